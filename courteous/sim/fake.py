@@ -10,6 +10,7 @@ forgets a car. No randomness, no wall clock: two runs with the same inputs are i
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass, field
 
 from courteous.errors import SimulationError
@@ -142,6 +143,15 @@ class FakeSimulator:
             car_id, float(x), float(y), float(theta), float(v), lane=lane,
             signal_l=bool(signals & SIGNAL_LEFT), signal_r=bool(signals & SIGNAL_RIGHT))
         self._written.add(car_id)
+
+    def hold(self, car_ids: Sequence[str]) -> None:
+        """Write each car of `car_ids` again as last written (`set_pose` with its previous
+        arguments)."""
+        self._check_open()
+        for cid in car_ids:
+            if cid not in self._cars:
+                raise SimulationError(f"unknown controlled car {cid!r}")
+        self._written.update(car_ids)
 
     def remove_car(self, car_id: str) -> None:
         """Remove a controlled car."""

@@ -9,7 +9,8 @@ Two kinds of cars live in a world:
 
 - *controlled* cars, inserted with `add_car` and positioned by the caller with `set_pose`
   every step (an adapter may drop a controlled car that is not written for a step, as SUMO
-  does; callers write every controlled car every step);
+  does; callers write every controlled car every step); `hold` writes standing cars again
+  as they were last written, in one call;
 - *other* cars, driven by the simulator itself (SUMO's car-following model, the fake's
   straight-line paths), read with `other_cars`.
 
@@ -22,6 +23,7 @@ at its stop line (see `stops_on`).
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import Protocol, runtime_checkable
 
@@ -105,6 +107,14 @@ class Simulator(Protocol):
         """
         ...
 
+    def hold(self, car_ids: Sequence[str]) -> None:
+        """Write each controlled car of `car_ids` again exactly as it was last written (pose,
+        speed, signals, lane hint): the same as calling `set_pose` with its previous
+        arguments, for cars standing still (e.g. parked), with as little work per car as the
+        adapter allows. SimulationError for an unknown car.
+        """
+        ...
+
     def remove_car(self, car_id: str) -> None:
         """Remove a controlled car from the world. SimulationError for an unknown car."""
         ...
@@ -118,7 +128,8 @@ class Simulator(Protocol):
         ...
 
     def other_cars(self) -> dict[str, CarState]:
-        """Return the simulator-driven cars currently in the world, by id."""
+        """Return the simulator-driven cars currently in the world, by id (they move only in
+        `step`: two calls within one step give equal answers)."""
         ...
 
     def light_states(self) -> dict[str, str]:

@@ -289,6 +289,7 @@ class SumoPort:
         self._move_to_xy = api.vehicle.moveToXY
         self._moves: dict[str, tuple[tuple, tuple]] = {}   # car -> (pose, moveToXY args)
         self._tls_now: dict[str, str] = {}                 # light states of this step
+        self._others: tuple[float, dict[str, CarState]] | None = None  # (time, other cars)
         self._cars: dict[str, CarStateLike] = {}
         self._written: set[str] = set()
         self._routes: dict[str, str] = {}
@@ -370,6 +371,7 @@ class SumoPort:
         self._move(car_id, x, y, theta, lane)
         self._cars[car_id] = CarStateLike(car_id, float(x), float(y), float(theta), float(v),
                                           lane, 0)
+        self._others = None
         self._written.add(car_id)
 
     def set_pose(self, car_id: str, x: float, y: float, theta: float, v: float,
@@ -387,8 +389,24 @@ class SumoPort:
                                               float(v), lane, int(signals))
         self._written.add(car_id)
 
+    def hold(self, car_ids: Sequence[str]) -> None:
+        """Write each car of `car_ids` again as last written: its last moveToXY again (the
+        same as `set_pose` with its previous arguments, without the per-car Python)."""
+        moves, mv = self._moves, self._move_to_xy
+        try:
+            args = [moves[cid][1] for cid in car_ids]
+        except KeyError as exc:
+            raise SimulationError(f"unknown controlled car {exc.args[0]!r}") from None
+        try:
+            for a in args:
+                mv(*a)
+        except Exception as exc:
+            raise SimulationError(f"moveToXY failed while holding cars: {exc}") from exc
+        self._written.update(car_ids)
+
     def _drop(self, car_id: str) -> None:
         del self._cars[car_id]
+        self._others = None
         self._moves.pop(car_id, None)
         self._written.discard(car_id)
         try:
@@ -425,8 +443,13 @@ class SumoPort:
         raise SimulationError(f"unknown car {car_id!r}")
 
     def other_cars(self) -> dict[str, CarState]:
-        """Return SUMO's own cars now (world frame)."""
+        """Return SUMO's own cars now (world frame); asked of SUMO once per simulation time
+        (they move only when SUMO steps)."""
         api = self._api
+        now = api.simulation.getTime()
+        memo = self._others
+        if memo is not None and memo[0] == now:
+            return dict(memo[1])
         out: dict[str, CarState] = {}
         for vid in api.vehicle.getIDList():
             if vid in self._cars:
@@ -443,7 +466,8 @@ class SumoPort:
             out[vid] = CarState(vid, x, y, th, float(api.vehicle.getSpeed(vid)), length, width,
                                 ro, bool(sig & SIGNAL_LEFT), bool(sig & SIGNAL_RIGHT),
                                 api.vehicle.getLaneID(vid) or None)
-        return out
+        self._others = (now, out)
+        return dict(out)
 
     # -- lights ---------------------------------------------------------------------------------
     def light_states(self) -> dict[str, str]:

@@ -168,3 +168,43 @@ def test_other_cars_move(world):
 def test_close_is_idempotent(world):
     world.sim.close()
     world.sim.close()
+
+
+def test_hold_rewrites_standing_cars_as_last_written(world):
+    x, y, th = world.pose
+    for cid, dx in (("h0", 0.0), ("h1", 8.0), ("h2", 16.0)):
+        world.sim.add_car(cid, x + dx * math.cos(th), y + dx * math.sin(th), th,
+                          lane=world.lane)
+    world.sim.step()
+    want = {}
+    for cid in ("h0", "h1", "h2"):
+        c = world.sim.car(cid)
+        world.sim.set_pose(cid, c.x, c.y, c.theta, 0.0, lane=world.lane)
+        want[cid] = (c.x, c.y, c.theta)
+    world.sim.step()
+    for _ in range(10):                  # h0, h1 held; h2 not written: it vanishes
+        world.sim.hold(("h0", "h1"))
+        world.sim.step()
+    assert set(world.sim.controlled_cars()) >= {"h0", "h1"}
+    assert "h2" not in world.sim.controlled_cars()
+    for cid in ("h0", "h1"):
+        c = world.sim.car(cid)
+        wx, wy, wt = want[cid]
+        assert math.hypot(c.x - wx, c.y - wy) < max(world.tol, 1e-9) + 1e-6
+        assert abs(math.remainder(c.theta - wt, 2 * math.pi)) < 1e-3
+        assert c.v == 0.0
+    with pytest.raises(SimulationError):
+        world.sim.hold(("h0", "nope"))
+
+
+def test_other_cars_are_the_same_within_a_step(world):
+    for _ in range(int(5 / world.sim.dt)):
+        world.sim.step()
+    a = world.sim.other_cars()
+    assert a, "a simulator-driven car is on the road after 5 s"
+    a.clear()                            # the caller's copy: the adapter's answer stays
+    b, c = world.sim.other_cars(), world.sim.other_cars()
+    assert b == c and b
+    world.sim.step()
+    d = world.sim.other_cars()
+    assert any((d[k].x, d[k].y) != (b[k].x, b[k].y) for k in b if k in d)
