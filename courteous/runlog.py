@@ -63,7 +63,9 @@ class RunLog:
         self.policy_ids: list[str] = []
         self._car_index: dict[str, int] = {}
         self._policy_index: dict[str, int] = {}
-        self._rows: dict[str, list] = {c: [] for c in COLUMNS}
+        self._pending: list[tuple] = []          # rows of `record` not yet in a block
+        self._blocks: list[np.ndarray] = []      # buffered rows, (n, len(COLUMNS)) each
+        self._n_rows = 0                         # rows buffered
         self._n_chunks = 0
         self._events = open(self.dir / "events.jsonl", "a", encoding="utf-8")
         self.n_events = 0
@@ -86,37 +88,84 @@ class RunLog:
             ids.append(key)
         return i
 
+    def car_index(self, car: str) -> int:
+        """Return the index of car id `car` in ``car_ids`` (appended on first use)."""
+        return self._index(self._car_index, self.car_ids, car)
+
+    def policy_index(self, policy: str | None) -> int:
+        """Return the index of `policy` in ``policy_ids`` (appended on first use); -1 for
+        None."""
+        return -1 if policy is None else self._index(self._policy_index, self.policy_ids,
+                                                     policy)
+
     def record(self, t: float, car: str, x: float, y: float, theta: float, v: float,
                phi: float = 0.0, signal_l: bool = False, signal_r: bool = False,
                stop: bool = False, policy: str | None = None) -> None:
         """Buffer one trajectory row [s, -, m, m, rad, m/s, rad]; write a chunk when full."""
-        r = self._rows
-        r["t"].append(t)
-        r["car"].append(self._index(self._car_index, self.car_ids, car))
-        r["x"].append(x)
-        r["y"].append(y)
-        r["theta"].append(theta)
-        r["v"].append(v)
-        r["phi"].append(phi)
-        r["signal_l"].append(signal_l)
-        r["signal_r"].append(signal_r)
-        r["stop"].append(stop)
-        r["policy"].append(-1 if policy is None else
-                           self._index(self._policy_index, self.policy_ids, policy))
-        if len(r["t"]) >= self.chunk_rows:
-            self.flush_chunk()
+        self._pending.append((t, self.car_index(car), x, y, theta, v, phi, signal_l, signal_r,
+                              stop, self.policy_index(policy)))
+        self._n_rows += 1
+        if self._n_rows >= self.chunk_rows:
+            self._write_full()
 
-    def flush_chunk(self) -> None:
-        """Write the buffered rows as one chunk file (atomic) and the id lists."""
-        if not self._rows["t"]:
+    def record_rows(self, rows: np.ndarray) -> None:
+        """Buffer a block of trajectory rows (after those buffered so far), e.g. one step of
+        many cars at once; write chunks when full.
+
+        rows: shape (n, len(COLUMNS)), the columns in `COLUMNS` order as numbers: car and
+        policy as indices (`car_index`, `policy_index`; -1: no policy), the flags as 0 / 1.
+        Each column is stored in its file dtype, as `record` would store the same values.
+        """
+        block = np.array(rows, dtype=np.float64)
+        if block.ndim != 2 or block.shape[1] != len(COLUMNS):
+            raise ValueError(f"rows must have shape (n, {len(COLUMNS)}), got {block.shape}")
+        if not len(block):
             return
-        arrays = {c: np.asarray(v, dtype=_DTYPES[c]) for c, v in self._rows.items()}
+        self._seal()
+        self._blocks.append(block)
+        self._n_rows += len(block)
+        if self._n_rows >= self.chunk_rows:
+            self._write_full()
+
+    def _seal(self) -> None:
+        """Turn the rows of `record` buffered so far into a block."""
+        if self._pending:
+            self._blocks.append(np.array(self._pending, dtype=np.float64))
+            self._pending = []
+
+    def _take(self) -> np.ndarray:
+        """Return every buffered row as one (n, len(COLUMNS)) block and empty the buffer."""
+        self._seal()
+        blocks, self._blocks, self._n_rows = self._blocks, [], 0
+        if not blocks:
+            return np.zeros((0, len(COLUMNS)))
+        return blocks[0] if len(blocks) == 1 else np.concatenate(blocks)
+
+    def _write_full(self) -> None:
+        """Write chunks of exactly `chunk_rows` rows while that many are buffered."""
+        rows = self._take()
+        n = self.chunk_rows
+        k = 0
+        while len(rows) - k >= n:
+            self._write_chunk(rows[k:k + n])
+            k += n
+        if k < len(rows):
+            self._blocks.append(rows[k:])
+            self._n_rows = len(rows) - k
+
+    def _write_chunk(self, rows: np.ndarray) -> None:
+        arrays = {c: rows[:, i].astype(_DTYPES[c]) for i, c in enumerate(COLUMNS)}
         path = self.dir / "traj_chunks" / f"chunk_{self._n_chunks:05d}.npz"
         _atomic_write_bytes(path, lambda f: np.savez(f, **arrays))
         ids = json.dumps({"car_ids": self.car_ids, "policy_ids": self.policy_ids})
         _atomic_write_bytes(self.dir / "traj_ids.json", lambda f: f.write(ids.encode()))
         self._n_chunks += 1
-        self._rows = {c: [] for c in COLUMNS}
+
+    def flush_chunk(self) -> None:
+        """Write the buffered rows as one chunk file (atomic) and the id lists."""
+        rows = self._take()
+        if len(rows):
+            self._write_chunk(rows)
 
     # -- close ---------------------------------------------------------------------------
     def close(self, summary: Mapping | None = None) -> None:

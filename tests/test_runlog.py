@@ -5,6 +5,7 @@ from __future__ import annotations
 import json
 
 import numpy as np
+import pytest
 
 from courteous.runlog import COLUMNS, RunLog, format_summary, read_events, read_trajectories
 
@@ -68,3 +69,33 @@ def test_console_table_lists_every_car():
     assert "min_clearance: 0.41" in text
     rows = [ln.split() for ln in text.splitlines()]
     assert ["a", "True"] in rows and ["b", "False"] in rows
+
+
+def test_blocks_of_rows_store_what_single_rows_store(tmp_path):
+    rng = np.random.default_rng(3)
+    rows = [(0.05 * k, c, *rng.normal(size=5).tolist(), bool(k % 2), bool(k % 3 == 0), c == "b",
+             None if k % 4 == 0 else f"p{k % 3}") for k in range(9) for c in ("a", "b", "c")]
+    one = RunLog(tmp_path / "one", chunk_rows=7)
+    for r in rows:
+        one.record(*r)
+    mixed = RunLog(tmp_path / "mixed", chunk_rows=7)
+    for k in range(0, len(rows), 5):           # single rows and blocks of 4, interleaved
+        mixed.record(*rows[k])
+        mixed.record_rows([(r[0], mixed.car_index(r[1]), *r[2:10], mixed.policy_index(r[10]))
+                           for r in rows[k + 1:k + 5]])
+    chunks = sorted((tmp_path / "mixed" / "traj_chunks").glob("chunk_*.npz"))
+    assert [len(np.load(p)["t"]) for p in chunks] == [7, 7, 7]    # 27 rows, 6 buffered
+    one.close()
+    mixed.close()
+    a, b = read_trajectories(tmp_path / "one"), read_trajectories(tmp_path / "mixed")
+    assert set(a) == set(b)
+    for k in a:
+        assert a[k].dtype == b[k].dtype and np.array_equal(a[k], b[k]), k
+    assert b["v"].dtype == np.float32 and b["stop"].dtype == np.bool_
+    assert len(b["t"]) == 27 and list(b["policy_ids"]) == ["p1", "p2", "p0"]
+
+
+def test_a_block_of_the_wrong_width_is_refused(tmp_path):
+    log = RunLog(tmp_path / "r")
+    with pytest.raises(ValueError):
+        log.record_rows(np.zeros((2, len(COLUMNS) - 1)))
