@@ -172,10 +172,14 @@ class Executive:
 
         One refinement of the article's rule "otherwise stay": while the car stays in its
         state because no successor consistent with the inputs has the pose in its domain,
-        it stops if every such successor has ``stop`` true (the discrete run would already
-        be in one of them, and the specs tie ``stop`` to ``hazard``): without it, a strategy
-        that answers a hazard with "stop in the next policy" would let the car run a red
-        light while it has not reached that policy's domain.
+        its ``stop`` output is that of those successors (the discrete run would already be
+        in one of them, and the specs tie ``stop`` to ``hazard``): it stops if every such
+        successor stops, and it moves on if one of them does not. Without the first, a
+        strategy that answers a hazard with "stop in the next policy" would let the car run
+        a red light while it has not reached that policy's domain; without the second, a
+        car that stopped in a state whose successors (once the hazard is gone) all lie in
+        the next policy would stand still forever, since only driving on in its current
+        policy brings it into their domains.
         """
         previous = self.state
         if self.state is None or self.error:
@@ -189,9 +193,10 @@ class Executive:
             consistent.append(nxt)
         if self.in_domain(self.policy_of(cur), pose):
             d = self._decision(previous, False)
-            if consistent and not d.stop and all(
-                    bool(n.outputs.get(self.stop_var, False)) for n in consistent):
-                d = replace(d, stop=True, held=True)
+            if consistent:
+                want = all(bool(n.outputs.get(self.stop_var, False)) for n in consistent)
+                if want != d.stop:
+                    d = replace(d, stop=want, held=want)
             return d
         self.error = True
         self.reason = (f"pose outside the domain of policy {self.policy_of(cur)!r} (state "

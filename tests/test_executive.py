@@ -153,3 +153,21 @@ def test_stay_stops_when_every_consistent_successor_stops():
     assert (d.state, d.stop, d.held) == (0, False, False)
     d = ex.step(pose(9.0), {"hazard": True})          # now in B's domain too: take state 1
     assert (d.state, d.policy, d.stop, d.held) == (1, "B", True, False)
+
+
+def test_stay_moves_on_when_a_consistent_successor_moves():
+    # 0 = (A, stop) was entered on a hazard; once it is gone the only answer is 1 = (B,
+    # moving), whose domain the car (standing in A) can reach only by driving on in A
+    states = [st(0, True, 0, [0, 1], True), st(1, False, 1, [0, 1])]
+    aut = Automaton((VarInfo("hazard"),), (VarInfo("policy", False, 0, 1), VarInfo("stop"),
+                                            VarInfo("signalL"), VarInfo("signalR")),
+                    states, (0,), {"policy": ("A", "B")})
+    ex = Executive(aut, in_domain)
+    assert ex.start(pose(2.0), {"hazard": True}).stop
+    d = ex.step(pose(2.0), {"hazard": True})          # hazard still there: 0 again
+    assert (d.state, d.stop, d.transitioned) == (0, True, True)
+    d = ex.step(pose(2.0), {"hazard": False})         # 2.0 is in A only: stay, but move
+    assert (d.state, d.policy, d.stop, d.held, d.transitioned) == (0, "A", False, False,
+                                                                     False)
+    d = ex.step(pose(9.0), {"hazard": False})         # in B's domain: take state 1
+    assert (d.state, d.policy, d.stop) == (1, "B", False)
