@@ -97,7 +97,8 @@ class SafetyMonitor:
     car_min_clearance: dict[str, float] = field(default_factory=dict)
     collisions: list[Collision] = field(default_factory=list)
     _open: dict[tuple[str, str], Collision] = field(default_factory=dict)
-    _prev: dict[str, tuple] = field(default_factory=dict)   # id -> body at the last check
+    _prev_ids: tuple[str, ...] = ()                          # the last check's cars
+    _prev_arr: np.ndarray = field(default_factory=lambda: np.zeros((0, 6)))  # their bodies
 
     def check(self, t: float, cars: Sequence[Body]) -> list[Collision]:
         """Examine one step's cars; return the collisions that started at this step.
@@ -108,30 +109,50 @@ class SafetyMonitor:
         plus both bodies' circumradii, which every pair within `near` passes); the exact
         polygon distance then keeps the pairs within `near`.
         """
+        ids = tuple(c.id for c in cars)
+        bodies = np.array([(c.x, c.y, c.theta, c.length, c.width, c.rear_overhang)
+                           for c in cars], dtype=float).reshape(len(ids), 6)
+        return self.check_bodies(t, ids, bodies)
+
+    def check_bodies(self, t: float, ids: Sequence[str], bodies: np.ndarray
+                     ) -> list[Collision]:
+        """Do `check` on bodies given as rows: car `ids[k]` has body ``bodies[k]`` = (x, y,
+        theta, length, width, rear_overhang) [m, m, rad, m, m, m] (ids distinct).
+
+        Moved bodies are found by comparing the rows with the last check's (one array
+        comparison when the ids are the same, in the same order, as last time).
+        """
         started: list[Collision] = []
         current: set[tuple[str, str]] = set()
-        prev = self._prev
-        keys = [(c.x, c.y, c.theta, c.length, c.width, c.rear_overhang) for c in cars]
-        ids = [c.id for c in cars]
-        self._prev = dict(zip(ids, keys, strict=True))
-        if len(cars) >= 2:
-            changed = np.fromiter((prev.get(i) != k for i, k in zip(ids, keys, strict=True)),
-                                  dtype=bool, count=len(ids))
-            for key in self._open:      # unmoved overlapping pairs still overlap
-                a, b = key
-                if a in self._prev and b in self._prev and prev.get(a) == self._prev[a] \
-                        and prev.get(b) == self._prev[b]:
-                    current.add(key)
+        ids = tuple(ids)
+        arr = np.array(bodies, dtype=float).reshape(len(ids), 6)
+        prev_ids, prev_arr = self._prev_ids, self._prev_arr
+        self._prev_ids, self._prev_arr = ids, arr
+        if len(ids) >= 2:
+            if ids == prev_ids:
+                changed = (arr != prev_arr).any(axis=1)
+            else:
+                where = {cid: k for k, cid in enumerate(prev_ids)}
+                changed = np.ones(len(ids), dtype=bool)
+                for k, cid in enumerate(ids):
+                    j = where.get(cid)
+                    if j is not None:
+                        changed[k] = bool((arr[k] != prev_arr[j]).any())
+            if self._open:              # unmoved overlapping pairs still overlap
+                pos = {cid: k for k, cid in enumerate(ids)}
+                for key in self._open:
+                    a, b = key
+                    if a in pos and b in pos and not changed[pos[a]] and not changed[pos[b]]:
+                        current.add(key)
             ci = np.flatnonzero(changed)
             if len(ci):
-                self._measure(t, ids, np.asarray(keys, dtype=float), changed, ci, current,
-                              started)
+                self._measure(t, ids, arr, changed, ci, current, started)
         for key in list(self._open):
             if key not in current:
                 self._open.pop(key).t_end = t
         return started
 
-    def _measure(self, t: float, ids: list[str], arr: np.ndarray, changed: np.ndarray,
+    def _measure(self, t: float, ids: Sequence[str], arr: np.ndarray, changed: np.ndarray,
                  ci: np.ndarray, current: set[tuple[str, str]],
                  started: list[Collision]) -> None:
         x, y, th, length, width, ro = arr.T

@@ -6,6 +6,7 @@ import math
 
 import numpy as np
 import pytest
+import shapely
 
 from courteous.safety import DeadlockWatchdog, SafetyMonitor, body_corners, penetration_depth
 from courteous.sim.port import CarState
@@ -111,3 +112,51 @@ def test_watchdog_reports_a_three_cycle_as_one_group():
     waits = {"a": "b", "b": "c", "c": {"a"}, "d": "a"}     # d waits on the cycle, not in it
     w.update(0.0, waits, {"a", "b", "c", "d"})
     assert w.update(1.5, waits, {"a", "b", "c", "d"}) == [("a", "b", "c")]
+
+
+def _brute_clearances(steps):
+    """Return every car's minimum body clearance over `steps` by measuring every pair."""
+    best: dict[str, float] = {}
+    for cars in steps:
+        for i, a in enumerate(cars):
+            for b in cars[i + 1:]:
+                pa = shapely.Polygon(body_corners(a.x, a.y, a.theta))
+                pb = shapely.Polygon(body_corners(b.x, b.y, b.theta))
+                d = pa.distance(pb)
+                if d <= 6.0:
+                    if d == 0:
+                        d = -penetration_depth(body_corners(a.x, a.y, a.theta),
+                                               body_corners(b.x, b.y, b.theta))
+                    for c in (a.id, b.id):
+                        best[c] = min(best.get(c, math.inf), d)
+    return best
+
+
+def test_skipping_unmoved_cars_loses_no_clearance_and_keeps_episodes_open():
+    # three standing cars, one mover driving through them, cars coming and going, order shuffled
+    rng = np.random.default_rng(7)
+    steps = []
+    for k in range(70):
+        cars = [CarState("p0", 0.0, 0.0, 0.0), CarState("p1", 6.0, 0.0, 0.0),
+                CarState("p2", 12.0, 2.5, 0.1)]
+        cars.append(CarState("m", -4.0 + 0.5 * k, 1.2, 0.0))
+        if 10 <= k < 25:
+            cars.append(CarState("o", 5.0, 4.0 - 0.1 * k, 1.5))
+        if k % 7 == 3:
+            rng.shuffle(cars)
+        steps.append(cars)
+    mon = SafetyMonitor(near=6.0)
+    for k, cars in enumerate(steps):
+        ids = [c.id for c in cars]
+        rows = np.array([(c.x, c.y, c.theta, c.length, c.width, c.rear_overhang) for c in cars])
+        mon.check_bodies(0.05 * k, ids, rows)
+    want = _brute_clearances(steps)
+    assert set(mon.car_min_clearance) == set(want)
+    for c, d in want.items():
+        assert mon.car_min_clearance[c] == pytest.approx(d, abs=1e-9)
+    assert mon.collisions and all(col.t_end is not None for col in mon.collisions)
+    overlapping = {tuple(sorted((a.id, b.id))) for cars in steps for i, a in enumerate(cars)
+                   for b in cars[i + 1:]
+                   if shapely.Polygon(body_corners(a.x, a.y, a.theta)).intersection(
+                       shapely.Polygon(body_corners(b.x, b.y, b.theta))).area > 0}
+    assert {(col.a, col.b) for col in mon.collisions} == overlapping
