@@ -408,6 +408,32 @@ class _Pending:
     fields: dict
 
 
+#: the body box `Cosim` gives every controlled car for the safety monitor (CarState's default)
+_BODY = CarState("", 0.0, 0.0, 0.0)
+
+
+@dataclass
+class _Layout:
+    """The per-step plan of `Cosim` for one set of controllers (rebuilt when it changes).
+
+    Standing cars (`ParkedController`s) neither act nor move: their views, trajectory rows
+    and bodies are built once here, and the ones already written as they stand are written
+    again with one `Simulator.hold` per run of consecutive such cars. Every other car takes
+    the general path each step (slots in `rows` and `bodies` filled then).
+    """
+
+    key: tuple                                  # what the plan was built for (`Cosim._key`)
+    views: dict[str, CarView | None]            # standing cars' views; None: viewed per step
+    active: list[tuple[str, Controller]]        # the controllers that act, in order
+    standing: list[Controller]                  # the standing controllers, in order
+    states: np.ndarray                          # their states (n, 4) when built
+    writes: list[tuple[tuple[str, ...] | None, str, int, int]]  # (hold ids, -, -, -) or
+    #                                           (None, car, row slot, body slot), in order
+    rows: np.ndarray | None                     # trajectory row template (n_rows, 11)
+    bodies: np.ndarray                          # body template (n_cars, 6)
+    body_ids: tuple[str, ...]                   # the cars of `bodies`, in order
+
+
 class Cosim:
     """Drive controllers over a simulator (see module docstring).
 
@@ -436,7 +462,8 @@ class Cosim:
         self.wall = 0.0
         self.world: WorldView | None = None
         self.hazard_cars: frozenset[str] = frozenset()
-        self._bodies: dict[str, CarState] = {}
+        self._layout: _Layout | None = None
+        self._settled: set[str] = set()     # standing cars last written as they stand
 
     # -- population ---------------------------------------------------------------------------
     def add(self, controller: Controller, at: float = 0.0, event: str | None = "enter",
@@ -465,9 +492,70 @@ class Cosim:
                 self.log.event(t, c.car_id, p.event, **p.fields)
 
     # -- the loop -------------------------------------------------------------------------------
+    def _key(self) -> tuple:
+        """Return what the step plan depends on: the controllers (ids and objects, in order),
+        the log and whether parked cars are logged."""
+        cs = self.controllers
+        return (tuple(cs), tuple(map(id, cs.values())), id(self.log), self.config.log_parked)
+
+    def _plan(self) -> _Layout:
+        """Return the step plan of the current controllers (see `_Layout`), rebuilt when they
+        changed or a standing car's state did."""
+        lay = self._layout
+        key = self._key()
+        if lay is not None and lay.key == key:
+            if not lay.standing or np.array_equal(
+                    np.stack([c.state for c in lay.standing]), lay.states):
+                return lay
+            self._settled.clear()           # a standing car was moved: write all in full
+        lay = self._layout = self._build_plan(key)
+        return lay
+
+    def _build_plan(self, key: tuple) -> _Layout:
+        log = self.log
+        log_standing = log is not None and self.config.log_parked
+        views: dict[str, CarView | None] = {}
+        active: list[tuple[str, Controller]] = []
+        standing: list[Controller] = []
+        writes: list = []
+        rows: list[tuple] = []
+        bodies: list[tuple] = []
+        run: list[str] = []
+        for cid, c in self.controllers.items():
+            if type(c) is ParkedController:
+                views[cid] = c.view(0.0)
+                standing.append(c)
+            else:
+                views[cid] = None
+                active.append((cid, c))
+            x, y, th, phi = c.state.tolist()
+            bodies.append((x, y, th, _BODY.length, _BODY.width, _BODY.rear_overhang))
+            if type(c) is ParkedController and cid in self._settled:
+                run.append(cid)
+                if log_standing:
+                    rows.append((0.0, log.car_index(cid), x, y, th, 0.0, phi, False, False,
+                                 True, -1))
+                continue
+            if run:
+                writes.append((tuple(run), "", -1, -1))
+                run = []
+            writes.append((None, cid, len(rows), len(bodies) - 1))
+            rows.append((0.0,) * 11)
+        if run:
+            writes.append((tuple(run), "", -1, -1))
+        states = (np.stack([c.state for c in standing]).astype(float, copy=True)
+                  if standing else np.zeros((0, 4)))
+        return _Layout(key, views, active, standing, states, writes,
+                       np.array(rows, dtype=float).reshape(len(rows), 11) if log else None,
+                       np.array(bodies, dtype=float).reshape(len(bodies), 6),
+                       tuple(self.controllers))
+
     def world_view(self, t: float) -> WorldView:
         """Return the view of the world at the start of this step."""
-        cars: dict[str, CarView] = {cid: c.view(t) for cid, c in self.controllers.items()}
+        lay = self._plan()
+        cars: dict[str, CarView] = dict(lay.views)          # type: ignore[arg-type]
+        for cid, c in lay.active:
+            cars[cid] = c.view(t)
         for cid, o in self.sim.other_cars().items():
             cars[cid] = CarView(cid, o.x, o.y, o.theta, o.v, o.length, o.width,
                                 o.rear_overhang, o.signal_l, o.signal_r, mode="other")
@@ -479,6 +567,9 @@ class Cosim:
         t = sim.time()
         self._activate(t)
         world = self.world = self.world_view(t)
+        lay = self._layout
+        if lay is None:                     # pragma: no cover - world_view plans
+            raise RuntimeError("no step plan")
         cmds = self._act_all(t, world, dt)
         waits: dict[str, set[str]] = {}
         stopped: set[str] = set()
@@ -508,48 +599,88 @@ class Cosim:
                                                          c.view(t).space)
             elif cmd.finished == "exit":
                 st["exited"] = round(t + dt, 6)
-        for cid, c in list(self.controllers.items()):
-            cmd = cmds[cid]
-            if cmd.finished == "exit":
-                sim.remove_car(cid)
-                del self.controllers[cid]
-                self._bodies.pop(cid, None)
-                continue
-            stop, sl, sr, pol = c.outputs()
-            x, y, th, phi = c.state.tolist()
-            v = cmd.v
-            sim.set_pose(cid, x, y, th, v,
-                         signals=(SIGNAL_LEFT if sl else 0) | (SIGNAL_RIGHT if sr else 0))
-            if self.log and (self.config.log_parked or not isinstance(c, ParkedController)):
-                self.log.record(t + dt, cid, x, y, th, v, phi, sl, sr, stop, pol)
-        bodies: list = [self._body(cid, c) for cid, c in self.controllers.items()]
-        bodies += list(sim.other_cars().values())
-        for col in self.safety.check(t + dt, bodies):
-            if self.log:
-                self.log.event(t + dt, col.a, "collision", cars=[col.a, col.b],
-                               depth=round(col.depth, 4))
+        self._write(t, dt, lay, cmds)
         for cyc in self.watchdog.update(t + dt, waits, stopped):
             if self.log:
                 self.log.event(t + dt, cyc[0], "deadlock", cars=list(cyc))
         sim.step()
         self.steps += 1
 
-    def _body(self, cid: str, c: Controller) -> CarState:
-        """Return the minivan body of a controlled car for the safety monitor (the same
-        object while its pose does not change)."""
-        x, y, th = c.state[:3].tolist()
-        hit = self._bodies.get(cid)
-        if hit is not None and hit.x == x and hit.y == y and hit.theta == th:
-            return hit
-        b = self._bodies[cid] = CarState(cid, x, y, th)
-        return b
+    def _write(self, t: float, dt: float, lay: _Layout, cmds: Mapping[str, Command]) -> None:
+        """Write every controlled pose to the simulator (standing cars held, exited cars
+        removed), log the trajectory rows and run the safety monitor, in controller order."""
+        sim, log, t1 = self.sim, self.log, t + dt
+        log_parked = self.config.log_parked
+        rows = None
+        if log is not None and lay.rows is not None:
+            rows = lay.rows.copy()
+            rows[:, 0] = t1
+        bodies = lay.bodies.copy()
+        drop_rows: list[int] = []
+        drop_bodies: list[int] = []
+        settled = self._settled
+        replan = False
+        for held, cid, slot, bslot in lay.writes:
+            if held is not None:
+                sim.hold(held)
+                continue
+            c = self.controllers[cid]
+            cmd = cmds.get(cid)
+            if cmd is not None and cmd.finished == "exit":
+                sim.remove_car(cid)
+                del self.controllers[cid]
+                settled.discard(cid)
+                drop_rows.append(slot)
+                drop_bodies.append(bslot)
+                continue
+            stop, sl, sr, pol = c.outputs()
+            x, y, th, phi = c.state.tolist()
+            v = cmd.v if cmd is not None else 0.0
+            sim.set_pose(cid, x, y, th, v,
+                         signals=(SIGNAL_LEFT if sl else 0) | (SIGNAL_RIGHT if sr else 0))
+            if cmd is None and type(c) is ParkedController:
+                if cid not in settled:      # written as it stands: hold it from now on
+                    settled.add(cid)
+                    replan = True
+            else:
+                settled.discard(cid)
+            if rows is not None:
+                if log_parked or not isinstance(c, ParkedController):
+                    rows[slot] = (t1, log.car_index(cid), x, y, th, v, phi, sl, sr, stop,
+                                  log.policy_index(pol))
+                else:
+                    drop_rows.append(slot)
+            bodies[bslot, :3] = (x, y, th)
+        if replan:
+            self._layout = None
+        if rows is not None:
+            if drop_rows:
+                rows = np.delete(rows, drop_rows, axis=0)
+            log.record_rows(rows)
+        ids = lay.body_ids
+        if drop_bodies:
+            gone = set(drop_bodies)
+            ids = tuple(cid for k, cid in enumerate(ids) if k not in gone)
+            bodies = np.delete(bodies, drop_bodies, axis=0)
+        others = sim.other_cars()
+        if others:
+            ids = ids + tuple(others)
+            bodies = np.concatenate([bodies, np.array(
+                [(o.x, o.y, o.theta, o.length, o.width, o.rear_overhang)
+                 for o in others.values()], dtype=float).reshape(len(others), 6)])
+        for col in self.safety.check_bodies(t1, ids, bodies):
+            if log:
+                log.event(t1, col.a, "collision", cars=[col.a, col.b],
+                          depth=round(col.depth, 4))
 
     def _act_all(self, t: float, world: WorldView, dt: float) -> dict[str, Command]:
-        """Run every controller for one step: decisions one by one, then the control laws
-        batched per policy and the kinematics batched per vehicle type."""
+        """Run every controller that acts (standing cars of the step plan do not) for one
+        step: decisions one by one, then the control laws batched per policy and the
+        kinematics batched per vehicle type."""
         cmds: dict[str, Command] = {}
         batch: list[tuple[str, AutomatonController, Policy | None]] = []
-        for cid, c in self.controllers.items():
+        lay = self._layout
+        for cid, c in (lay.active if lay is not None else self.controllers.items()):
             if isinstance(c, AutomatonController):
                 if c.finished is not None:
                     cmds[cid] = Command()
