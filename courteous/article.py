@@ -27,6 +27,7 @@ from courteous.errors import ConfigError
 REPO = Path(__file__).resolve().parents[1]
 SPECS = REPO / "specs"
 STEP_LENGTH = 0.05  # [s]
+FCD_PERIOD = 0.5  # [s] between SUMO's fcd.xml records (trajectories.npz has every step)
 CHECK_EVERY = 5.0  # [s] of simulated time between checks for the end of the scenario
 
 
@@ -54,13 +55,15 @@ def run(net: str | Path, demand: Any, duration: float, out_dir: str | Path, *,
         parking: str | Path | None = None, simulator: str = "sumo", seed: int = 0,
         snapshot_every: float | None = None, snapshot_at: Sequence[float] = (),
         cache_dir: str | Path | None = None, progress: bool = False,
-        stop_when_done: bool = True) -> dict:
+        stop_when_done: bool = True, fcd_period: float = FCD_PERIOD) -> dict:
     """Run `demand` on the block of `net` for at most `duration` [s]; return the summary.
 
     simulator: 'sumo' (libsumo, one per process) or 'fake' (pure Python, no SUMO);
     snapshot_every [s] / snapshot_at [s]: times of PNG snapshots; cache_dir: the automaton
     cache (default ``runs/cache``); stop_when_done: end as soon as no car is searching or
-    leaving any more and none is still to come.
+    leaving any more and none is still to come; fcd_period [s]: sampling period of SUMO's
+    own fcd.xml (SUMO's ``--device.fcd.period``; 0: every step), which costs SUMO time per
+    record (our trajectories.npz has every step regardless).
     """
     from courteous.controllers import load_controller
     from courteous.cosim import (
@@ -78,6 +81,9 @@ def run(net: str | Path, demand: Any, duration: float, out_dir: str | Path, *,
         raise ConfigError(f"simulator must be 'sumo' or 'fake', got {simulator!r}")
     if not (math.isfinite(duration) and duration > 0):
         raise ConfigError(f"duration must be a positive number of seconds, got {duration!r}")
+    if not (isinstance(fcd_period, (int, float)) and math.isfinite(fcd_period)
+            and fcd_period >= 0):
+        raise ConfigError(f"fcd_period must be a number of seconds >= 0, got {fcd_period!r}")
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
     wall0 = time.perf_counter()
@@ -106,6 +112,7 @@ def run(net: str | Path, demand: Any, duration: float, out_dir: str | Path, *,
         # collisions are ours to find, with the body polygons.
         sumo = SumoSimulation(block.net_path, [block.parking_path], step_length=STEP_LENGTH,
                               seed=seed, extra_args=["--fcd-output", str(out / "fcd.xml"),
+                                                     "--device.fcd.period", repr(float(fcd_period)),
                                                      "--time-to-teleport", "-1",
                                                      "--collision.action", "none"])
         sim = SumoPort(sumo)

@@ -5,7 +5,8 @@ By default (Kress-Gazit et al. 2008, "Results"): 35 of the 40 spaces occupied at
 parked cars leaving through given exits; every car runs its synthesized automaton on its own
 sensor inputs, driven by the verified tube policies, its pose written into SUMO (libsumo,
 headless) every 0.05 s step. Outputs go to `<out>/<timestamp>/` (`events.jsonl`,
-`trajectories.npz`, `fcd.xml`, `summary.json`, `demand.json`, snapshots); `--seeds N` runs N
+`trajectories.npz` (every step), SUMO's own `fcd.xml` (every `--fcd-period` s, default 0.5),
+`summary.json`, `demand.json`, snapshots); `--seeds N` runs N
 seeds (`--seed`, `--seed`+1, ...) into `seed-<k>/` folders and prints one line per seed.
 The run stops once every parker has parked and every leaver is gone, or at --duration.
 
@@ -92,6 +93,9 @@ def parse_args(argv: list[str] | None) -> argparse.Namespace:
     p.add_argument("--snapshot-every", default=None, help="PNG snapshot every S seconds")
     p.add_argument("--snapshot-at", default="", help="PNG snapshots at these times, e.g. 30,60")
     p.add_argument("--cache-dir", default=None, help="automaton cache (default runs/cache)")
+    p.add_argument("--fcd-period", default=None,
+                   help="seconds between SUMO's own fcd.xml records (default 0.5; 0: every "
+                        "step); trajectories.npz has every step")
     p.add_argument("--skeleton", action="store_true",
                    help="plain SUMO with SUMO-driven cars instead of the scenario")
     p.add_argument("--cars", default=str(DEFAULT_CARS),
@@ -110,6 +114,8 @@ def parse_args(argv: list[str] | None) -> argparse.Namespace:
     args.parkers = _number("--parkers", args.parkers, int, 0, strict=False)
     args.leavers = _number("--leavers", args.leavers, int, 0, strict=False)
     args.window = _number("--window", args.window, float, 0.0, strict=False)
+    args.fcd_period = (None if args.fcd_period is None
+                       else _number("--fcd-period", args.fcd_period, float, 0.0, strict=False))
     if args.snapshot_every is not None:
         args.snapshot_every = _number("--snapshot-every", args.snapshot_every, float, 0.0,
                                       strict=True)
@@ -227,6 +233,7 @@ def run_scenario(args: argparse.Namespace, block: Block, run_dir: Path) -> list[
 
     summaries = []
     seeds = range(args.seed, args.seed + args.seeds)
+    fcd = {} if args.fcd_period is None else {"fcd_period": args.fcd_period}
     for seed in seeds:
         out = run_dir if args.seeds == 1 else run_dir / f"seed-{seed}"
         demand = make_demand(block, occupancy=args.occupancy, n_parkers=args.parkers,
@@ -235,7 +242,7 @@ def run_scenario(args: argparse.Namespace, block: Block, run_dir: Path) -> list[
         s = article.run(block.net_path, demand, args.duration, out, simulator=args.simulator,
                         seed=seed, snapshot_every=args.snapshot_every,
                         snapshot_at=args.snapshot_at, cache_dir=args.cache_dir,
-                        progress=sys.stderr.isatty())
+                        progress=sys.stderr.isatty(), **fcd)
         summaries.append(s)
         if args.seeds == 1:
             print(format_summary(s))

@@ -52,6 +52,8 @@ def test_scenario_run_writes_every_output(tmp_path, capsys, simulator) -> None:
     (["--snapshot-at", "a,b"], "--snapshot-at"),
     (["--snapshot-every", "0"], "--snapshot-every"),
     (["--simulator", "carla"], "--simulator"),
+    (["--fcd-period", "-0.5"], "--fcd-period"),
+    (["--fcd-period", "often"], "--fcd-period"),
 ])
 def test_bad_scenario_arguments_are_one_line_exit_2(tmp_path, capsys, argv, word) -> None:
     assert run.main(["--net", str(NET), *argv, "--out", str(tmp_path)]) == 2
@@ -72,3 +74,35 @@ def test_parked_cars_outlive_sumos_jam_teleport(tmp_path) -> None:
     s = article.run(NET, demand, 310.0, tmp_path / "run", stop_when_done=False)
     assert s["timing"]["sim_time_s"] == pytest.approx(310.0)
     assert s["run"]["errors"] == 0 and s["run"]["collisions"] == 0
+
+
+@pytest.mark.slow
+@pytest.mark.sumo
+def test_fcd_period_thins_sumos_fcd_output_not_our_trajectories(tmp_path) -> None:
+    """--fcd-period 0.5 keeps one fcd.xml timestep in 10 (0.05 s steps); 0 keeps every step;
+    trajectories.npz has a row per step either way."""
+    import re
+
+    import numpy as np
+
+    got = {}
+    for period in ("0.5", "0"):
+        out = tmp_path / period
+        assert run.main(["--net", str(NET), "--duration", "3", "--parkers", "0", "--leavers",
+                         "0", "--fcd-period", period, "--out", str(out)]) == 0
+        d = _only_run_dir(out)
+        times = [float(t) for t in
+                 re.findall(r'<timestep time="([0-9.]+)"', (d / "fcd.xml").read_text())]
+        with np.load(d / "trajectories.npz") as z:
+            got[period] = (times, sorted(set(z["t"].round(6).tolist())))
+    assert got["0.5"][0] == pytest.approx([0.0, 0.5, 1.0, 1.5, 2.0, 2.5])
+    assert len(got["0"][0]) == 60
+    assert got["0.5"][1] == got["0"][1] and len(got["0"][1]) == 60
+
+
+def test_fcd_period_must_be_a_number_of_seconds(tmp_path) -> None:
+    from courteous import article
+    from courteous.errors import ConfigError
+
+    with pytest.raises(ConfigError, match="fcd_period"):
+        article.run(NET, Demand(0, (), (), (), ()), 10.0, tmp_path / "r", fcd_period=-1.0)
