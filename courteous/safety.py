@@ -4,9 +4,10 @@
 [-rear_overhang, length - rear_overhang], y in [-width/2, width/2] in the rear-axle frame,
 the same box as `courteous.vehicle.body_polygon`), finds the pairs within `near` metres
 (a circle test, then the polygon distance; only pairs with a car that moved since the last
-check), and for each pair records the body clearance (shapely distance) or, when the
-bodies overlap, a collision with its penetration depth (the minimum translation distance,
-exact for two convex polygons by the separating-axis theorem).
+check, and not those a separating axis proves farther apart than both cars' closest approach
+so far, which could change nothing), and for each pair records the body clearance (shapely
+distance) or, when the bodies overlap, a collision with its penetration depth (the minimum
+translation distance, exact for two convex polygons by the separating-axis theorem).
 
 `DeadlockWatchdog.update` builds the wait-for relation among stopped cars from the hazard
 causes (car -> the car it waits for) and reports every group of cars on a cycle (a strongly
@@ -70,6 +71,25 @@ def penetration_depth(a: np.ndarray, b: np.ndarray) -> float:
         if m <= 0:
             return 0.0
         best = min(best, m)
+    return best
+
+
+def separation_lower_bound(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """Return a lower bound of the distance between convex polygons a[k] and b[k] [m].
+
+    a, b: (n, m, 2) corners in order. The bound is the widest gap between the two polygons'
+    projections on any edge normal of either (a separating axis; projection onto a unit
+    axis never lengthens a distance); <= 0 when no such axis separates them (overlap).
+    """
+    best = np.full(len(a), -np.inf)
+    for poly in (a, b):
+        e = np.roll(poly, -1, axis=1) - poly
+        n = np.stack((-e[..., 1], e[..., 0]), axis=-1)
+        n /= np.linalg.norm(n, axis=-1, keepdims=True)
+        pa = np.einsum("nmc,nkc->nkm", a, n)
+        pb = np.einsum("nmc,nkc->nkm", b, n)
+        gap = np.maximum(pb.min(axis=-1) - pa.max(axis=-1), pa.min(axis=-1) - pb.max(axis=-1))
+        best = np.maximum(best, gap.max(axis=-1))
     return best
 
 
@@ -177,6 +197,18 @@ class SafetyMonitor:
         pos = np.full(len(ids), -1)
         pos[used] = np.arange(len(used))
         pl, ph = pos[lo], pos[hi]
+        cmap = self.car_min_clearance
+        if cmap:
+            # a pair whose bodies are provably farther apart than both cars' closest approach
+            # so far cannot lower either clearance (nor collide): not measured
+            cm = np.array([cmap.get(ids[k], math.inf) for k in used.tolist()])
+            lb = separation_lower_bound(corners[pl], corners[ph]) - 1e-9
+            far = (lb > 0.0) & (lb >= cm[pl]) & (lb >= cm[ph])
+            if far.any():
+                close = ~far
+                lo, hi, pl, ph = lo[close], hi[close], pl[close], ph[close]
+                if not len(lo):
+                    return
         dist = shapely.distance(polys[pl], polys[ph])
         for i, j, a_, b_, dd in zip(lo.tolist(), hi.tolist(), pl.tolist(), ph.tolist(),
                                    dist.tolist(), strict=True):
@@ -228,16 +260,20 @@ class DeadlockWatchdog:
         more than `timeout`; it re-arms when it breaks.
         """
         stopped = set(stopped)
-        g = nx.DiGraph()
+        edges: dict[tuple[str, str], None] = {}
         for car, w in waits.items():
             if car not in stopped or w is None:
                 continue
             for other in ([w] if isinstance(w, str) else w):
                 if other in stopped and other != car:
-                    g.add_edge(car, other)
-        # every strongly connected group of two or more cars is stopped for each other
-        cycles = ({frozenset(c) for c in nx.strongly_connected_components(g) if len(c) > 1}
-                  if g.number_of_edges() > 1 else set())
+                    edges[(car, other)] = None
+        # every strongly connected group of two or more cars is stopped for each other (a
+        # cycle needs two edges at least)
+        cycles: set[frozenset[str]] = set()
+        if len(edges) > 1:
+            g = nx.DiGraph()
+            g.add_edges_from(edges)
+            cycles = {frozenset(c) for c in nx.strongly_connected_components(g) if len(c) > 1}
         for key in list(self._since):
             if key not in cycles:
                 del self._since[key]

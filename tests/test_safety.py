@@ -160,3 +160,22 @@ def test_skipping_unmoved_cars_loses_no_clearance_and_keeps_episodes_open():
                    if shapely.Polygon(body_corners(a.x, a.y, a.theta)).intersection(
                        shapely.Polygon(body_corners(b.x, b.y, b.theta))).area > 0}
     assert {(col.a, col.b) for col in mon.collisions} == overlapping
+
+
+def test_separation_lower_bound_never_exceeds_the_distance():
+    from courteous.safety import separation_lower_bound
+
+    rng = np.random.default_rng(11)
+    n = 400
+    pa = rng.uniform(-8, 8, size=(n, 3))
+    pb = rng.uniform(-8, 8, size=(n, 3))
+    a = body_corners(pa[:, 0], pa[:, 1], pa[:, 2])
+    b = body_corners(pb[:, 0], pb[:, 1], pb[:, 2])
+    lb = separation_lower_bound(a, b)
+    d = shapely.distance(shapely.polygons(a), shapely.polygons(b))
+    assert np.all(lb <= d + 1e-12)
+    assert np.all(lb[d == 0] <= 1e-12)            # overlapping or touching: no separating gap
+    # parallel cars side by side: the bound is the gap itself
+    side = separation_lower_bound(body_corners(np.zeros(1), np.zeros(1), np.zeros(1)),
+                                  body_corners(np.zeros(1), np.full(1, 3.25), np.zeros(1)))
+    assert side[0] == pytest.approx(1.25, abs=1e-12)
