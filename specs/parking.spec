@@ -68,5 +68,11 @@ forall i in ParkPolicy: !park' -> !(policy' = i)
 park' -> policy' in ParkPolicy
 
 [SYS_LIVENESS]
-# phi_g^s (parking): /\_{i in VisitPolicy} []<>(Phi_i | park | stop): visit every ring lane
-forall i in VisitPolicy: policy = i | park | stop
+# phi_g^s (parking): /\_{i in VisitPolicy} []<>(Phi_i | park | stop): visit every ring lane,
+# here without the article's "| stop" (parking_all_eight_lanes.spec keeps it): with it, every
+# stop (each red light) counts as a visit of the lane the strategy is heading for, and a car
+# may circle one ring for minutes (seed 9 of the article's scenario: 450 s on the inner
+# ring while the only free space was on the outer one). Still realizable: stop constrains
+# no policy change (the discrete car may move on while stopped), so no hazard pattern can
+# keep it from a visit policy.
+forall i in VisitPolicy: policy = i | park

@@ -33,6 +33,7 @@ from courteous.controllers import (
     synthesize,
 )
 from courteous.errors import SpecError
+from courteous.gr1.formula import Or, Var
 from courteous.gr1.solve import solve
 
 REPO = Path(__file__).resolve().parents[1]
@@ -190,14 +191,15 @@ def parking(block_set, cache_dir):
     return rep.automaton
 
 
-def test_block_parking_goal_is_the_article_literal_one(block_set):
+def test_block_parking_goal_is_the_article_one_without_stop(block_set):
     ps, block = block_set
     spec, _ = controllers.read_bound_spec(SPECS / "parking.spec", ps, block=block)
     literal, _ = controllers.read_bound_spec(SPECS / "parking_all_eight_lanes.spec", ps,
                                              block=block)
-    # one goal per visit policy, the same formulas as the literal spec, no OtherRing
-    assert len(spec.sys_liveness) == 8
-    assert [c.formula for c in spec.sys_liveness] == [c.formula for c in literal.sys_liveness]
+    # one goal per visit policy: the literal spec's (Phi_i | park | stop) without "| stop"
+    assert len(spec.sys_liveness) == len(literal.sys_liveness) == 8
+    for ours, lit in zip(spec.sys_liveness, literal.sys_liveness, strict=True):
+        assert lit.formula == Or((*ours.formula.args, Var("stop")))
     assert "OtherRing" not in (SPECS / "parking.spec").read_text().split("[SYS_LIVENESS]")[1]
 
 
