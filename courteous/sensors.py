@@ -22,9 +22,12 @@ Conditions (each returns a `Hazard` with its cause and the car it is for):
 - ``passing``: I am leaving a space, not yet in the lane, and a moving car approaches in
   the lane (or the lane ahead of my space is blocked).
 - ``yield_turn``: a car with a turn signal on, already in an intersection, whose remaining
-  path crosses my corridor; I am not in the intersection.
-- ``parking_conflict``: two cars parking close to each other (opposite lanes, article
-  Fig. 6e-f): the one that started later pauses.
+  path crosses my corridor while I am not in it; a U-turn in progress in my next
+  intersection; a car standing in the area my body will sweep through my next
+  intersection; inside an intersection, a car that entered it before me and whose path
+  crosses mine ahead.
+- ``parking_conflict``: two cars parking (or one parking, one leaving) close to each other
+  at opposite curbs (article Fig. 6e-f): the one that started later pauses.
 
 Why none of them can hold two cars stopped for each other forever: no condition reacts to
 a car behind me (everything is measured ahead of my front bumper or, for the leaving car,
@@ -169,7 +172,7 @@ class SensorParams:
     space another car is parking into [m]; yield_range: look-ahead for cars turning across my
     path [m]; merge_zone: length of lane ahead of a space a leaving car needs clear [m];
     pass_range: how far behind my space a moving car in the lane makes me wait [m];
-    conflict_dist: space-centre distance under which two parkers conflict [m]; moving: speed
+    conflict_dist: space-centre distance under which two manoeuvres conflict [m]; moving: speed
     above which a car counts as moving [m/s]; aligned: heading difference under which a car
     counts as travelling along my path [rad]; uturn_range: distance [m] within which a U-turn
     in progress in the next intersection on my route keeps me out of it.
@@ -186,7 +189,7 @@ class SensorParams:
     yield_range: float = 15.0
     merge_zone: float = 8.0
     pass_range: float = 20.0
-    conflict_dist: float = 12.0
+    conflict_dist: float = 16.0
     uturn_range: float = 25.0
     moving: float = 0.1
     aligned: float = math.radians(45.0)
@@ -796,23 +799,39 @@ def passing(me: CarView, world: WorldView, params: SensorParams = SensorParams()
 
 
 def yield_turn(me: CarView, world: WorldView, params: SensorParams = SensorParams()) -> Hazard:
-    """Return a hazard when a signalling car in an intersection turns across my path.
+    """Return a hazard when a car in an intersection turns across my path.
 
-    Only a car already in the intersection (turn in progress) is yielded to, and only by a
-    car that is not in one: the wait-for relation goes one way. A car turning ahead of me
-    along my own path is a leader (`ahead` keeps the gap), not a car to yield to.
+    Outside an intersection I yield to a signalling car already in one (turn in progress)
+    whose remaining path crosses my path ahead, I keep out of an intersection with a U-turn
+    in progress (`_uturn_ahead`), and I do not enter one while a car outside it stands (or
+    drives) in the area my body sweeps through it (`_box_blocked`). Inside an intersection I
+    yield only to a car also inside with priority over me (`priority`: it entered earlier)
+    whose remaining path crosses mine ahead of my front (two cars that entered on the same
+    green from opposite approaches). The wait-for relation goes one way in each case. A car
+    turning ahead of me along my own path is a leader (`ahead` keeps the gap), not a car to
+    yield to.
     """
-    if me.mode in ("park", "leave", "parked", "other") or in_junction(me, world):
+    if me.mode in ("park", "leave", "parked", "other"):
         return NO_HAZARD
     ctx = _ctx(me, world, params)
     if ctx.path is None:
         return NO_HAZARD
-    uturner = _uturn_ahead(me, world, ctx.vis, params)
-    if uturner is not None:
-        return Hazard(True, "yield_turn", uturner)
+    inside = in_junction(me, world)
+    if not inside:
+        uturner = _uturn_ahead(me, world, ctx.vis, params)
+        if uturner is not None:
+            return Hazard(True, "yield_turn", uturner)
+        blocker = _box_blocked(ctx, params)
+        if blocker is not None:
+            return Hazard(True, "yield_turn", blocker)
     a, b = ctx.s_front, min(ctx.path.length - 1e-6, ctx.s_front + params.yield_range)
-    turning = [i for i, c in enumerate(ctx.vis)
-               if (c.signal_l or c.signal_r) and in_junction(c, world)]
+    if inside:
+        mine = priority(me, world)
+        turning = [i for i, c in enumerate(ctx.vis)
+                   if in_junction(c, world) and priority(c, world) < mine]
+    else:
+        turning = [i for i, c in enumerate(ctx.vis)
+                   if (c.signal_l or c.signal_r) and in_junction(c, world)]
     if not turning:
         return NO_HAZARD
     _, _, s_refs, lat_refs = ctx.neighbours()
@@ -830,6 +849,60 @@ def yield_turn(me: CarView, world: WorldView, params: SensorParams = SensorParam
         if np.any((s >= a) & (s <= b) & (np.abs(lat) <= ctx.corridor_half + c.width / 2)):
             return Hazard(True, "yield_turn", c.id)
     return NO_HAZARD
+
+
+def _swept_area(lane: LaneView, length: float, width: float, rear_overhang: float,
+                margin: float = 0.3):
+    """Return the area [m] a body of this size sweeps driving along a junction path: body
+    rectangles at its rear-axle points every 0.5 m (heading of the path there), their
+    union grown by `margin` [m] (the car tracks the path within its tube); memoised on the
+    lane (a prepared shapely geometry)."""
+    key = ("_swept_area", length, width, rear_overhang, margin)
+    hit = lane.routes.get(key)
+    if hit is None:
+        import shapely
+
+        poly = lane.poly
+        s = np.linspace(0.0, poly.length, max(2, int(math.ceil(poly.length / 0.5)) + 1))
+        pts, th = poly.point_at(s), poly.headings_at(np.minimum(s, poly.length - 1e-9))
+        c, sn = np.cos(th)[:, None], np.sin(th)[:, None]
+        lx = np.array([-rear_overhang, length - rear_overhang, length - rear_overhang,
+                       -rear_overhang])
+        ly = np.array([-width / 2, -width / 2, width / 2, width / 2])
+        xs = pts[:, 0:1] + c * lx - sn * ly
+        ys = pts[:, 1:2] + sn * lx + c * ly
+        boxes = shapely.polygons(np.stack([xs, ys], axis=-1))
+        hit = shapely.union_all(boxes).buffer(margin)
+        shapely.prepare(hit)
+        lane.routes[key] = hit
+    return hit
+
+
+def _box_blocked(ctx: _Ctx, params: SensorParams) -> str | None:
+    """Return the id of a car outside every intersection whose body lies in the area I
+    will sweep through the next intersection on my route, once my front is within
+    `stop_window` of its first path (None otherwise; parked cars never are, the cells are
+    verified clear of them)."""
+    me, world = ctx.me, ctx.world
+    paths = []
+    for lid in me.route[1:]:
+        ln = world.lanes.get(lid)
+        if ln is None:
+            break
+        if ln.junction:
+            paths.append(ln)
+        elif paths:
+            break
+    if not paths or _s_of(ctx, paths[0].shape[0]) - ctx.s_front > params.stop_window:
+        return None
+    for c in ctx.vis:
+        if c.mode == "parked" or in_junction(c, world):
+            continue
+        for ln in paths:
+            area = _swept_area(ln, me.length, me.width, me.rear_overhang)
+            if area.intersects(c.body):
+                return c.id
+    return None
 
 
 def _junction_of(lane_id: str) -> str | None:
@@ -859,21 +932,38 @@ def _uturn_ahead(me: CarView, world: WorldView, vis, params: SensorParams) -> st
 
 def parking_conflict(me: CarView, world: WorldView,
                      params: SensorParams = SensorParams()) -> Hazard:
-    """Return a hazard when I park near another parker that started earlier (Fig. 6e-f)."""
-    if me.mode != "park" or me.space not in world.spaces:
+    """Return a hazard when I park near another car in a manoeuvre that started earlier.
+
+    Two manoeuvres at spaces on opposite curbs within `conflict_dist` sweep towards the
+    same lane divider (article Fig. 6e-f: two cars parking at once; the same holds for a
+    car parking and one leaving a space): the one that started later (`priority`) pauses.
+    A leaving car whose body is already in its lane (`_committed`) pauses no more, and no
+    car pauses for one that waits for it (`_waits_for`).
+    """
+    if me.mode not in ("park", "leave") or me.space not in world.spaces:
+        return NO_HAZARD
+    if me.mode == "leave" and _committed(me, world):
         return NO_HAZARD
     mine = world.spaces[me.space]
     key = priority(me, world)
     for c in _ctx(me, world, params).vis:
-        if c.mode != "park" or c.space not in world.spaces or c.space == me.space:
+        if c.mode not in ("park", "leave") or c.space not in world.spaces \
+                or c.space == me.space:
             continue
         other = world.spaces[c.space]
         if other.lane == mine.lane:
             continue                  # same curb: the follower rules keep them apart
         if math.dist(other.centre, mine.centre) < params.conflict_dist and \
-                priority(c, world) < key:
+                priority(c, world) < key and not _waits_for(c, me, world, params):
             return Hazard(True, "parking_conflict", c.id)
     return NO_HAZARD
+
+
+def _waits_for(c: CarView, me: CarView, world: WorldView, params: SensorParams) -> bool:
+    """Return whether car c's own sensors (its other conditions, seen from its view) make it
+    wait for me: then I am in its way and must not pause for it."""
+    return any(cond(c, world, params).other == me.id for cond in CONDITIONS
+               if cond is not parking_conflict)
 
 
 CONDITIONS = (red_light, parking_conflict, passing, space_leaving, parking_ahead, yield_turn,

@@ -262,6 +262,41 @@ def test_a_uturn_in_progress_keeps_others_out_of_its_intersection():
     # the U-turning car never waits on this rule (one-way wait-for relation)
     assert not yield_turn(u, w).value
 
+def test_inside_an_intersection_yield_to_a_car_that_entered_it_before():
+    # two paths in one intersection: T northbound at x = 70, K eastbound on y = 0
+    lanes = dict(LANES, K=LaneView("K", ((60.0, 0.0), (80.0, 0.0)), junction=True))
+    a = CarView("a", 70.0, -6.0, PI / 2, route=("T",), since=5.0)      # entered first
+    b = CarView("b", 62.0, 0.0, 0.0, route=("K",), since=6.0)          # front at 66
+    w = WorldView(0.0, {"a": a, "b": b}, lanes, SPACES)
+    h = yield_turn(b, w)
+    assert (h.value, h.cause, h.other) == (True, "yield_turn", "a")
+    assert not yield_turn(a, w).value                    # the earlier one goes on
+    # not once its remaining path lies behind my front (it is across)
+    gone = CarView("a", 70.0, 8.0, PI / 2, route=("T",), since=5.0)
+    assert not yield_turn(b, WorldView(0.0, {"a": gone, "b": b}, lanes, SPACES)).value
+
+
+def test_no_entering_an_intersection_while_a_car_stands_in_my_sweep():
+    # my next path: a left turn from E at x = 60 to the north along x = 70
+    turn = LaneView("L", ((60.0, 0.0), (66.0, 0.0), (70.0, 4.0), (70.0, 10.0)),
+                    junction=True)
+    lanes = dict(LANES, L=turn)
+    me = east("me", 54.0, route=("E", "L"))              # front at 58, 2 m before L
+    stander = CarView("s", 73.0, 3.0, PI, route=("W",))  # body x 69..74 on lane W
+    w = WorldView(0.0, {"me": me, "s": stander}, lanes, SPACES)
+    h = yield_turn(me, w)
+    assert (h.value, h.cause, h.other) == (True, "yield_turn", "s")
+    clear = CarView("s", 90.0, 3.0, PI, route=("W",))     # body x 86..91: out of the sweep
+    assert not yield_turn(me, WorldView(0.0, {"me": me, "s": clear}, lanes, SPACES)).value
+    far = east("me", 40.0, route=("E", "L"))              # 16 m before L
+    assert not yield_turn(far, WorldView(0.0, {"me": far, "s": stander}, lanes,
+                                         SPACES)).value
+    # a car inside the intersection is left to the other rules; parked cars never count
+    inside = CarView("s", 73.0, 3.0, PI, route=("T",))
+    assert yield_turn(me, WorldView(0.0, {"me": me, "s": inside}, lanes, SPACES)).other \
+        != "s"
+
+
 # -- two parkers in opposite lanes ----------------------------------------------------------
 def test_later_parker_pauses_for_the_earlier_one():
     a = CarView("a", 43.0, 0.0, 0.0, mode="park", space="P_E_2", since=10.0, route=("E",))
@@ -272,6 +307,24 @@ def test_later_parker_pauses_for_the_earlier_one():
     assert not parking_conflict(a, w).value
     far = CarView("b", 90.0, 3.0, PI, mode="park", space="P_W_4", since=12.0, route=("W",))
     assert not parking_conflict(far, world(a, far)).value
+
+
+def test_parking_and_leaving_at_opposite_curbs_the_later_one_pauses():
+    parker = CarView("a", 43.0, 0.0, 0.0, mode="park", space="P_E_2", since=10.0,
+                     route=("E",))
+    sp = SPACES["P_W_2"]
+    leaver = CarView("b", sp.centre[0] + 1.45, sp.centre[1], PI, mode="leave",
+                     space="P_W_2", since=12.0, route=("W",))       # still in its space
+    h = parking_conflict(leaver, world(parker, leaver))
+    assert (h.value, h.cause, h.other) == (True, "parking_conflict", "a")
+    assert not parking_conflict(parker, world(parker, leaver)).value
+    early = CarView("b", leaver.x, leaver.y, PI, mode="leave", space="P_W_2", since=8.0,
+                    route=("W",))
+    assert parking_conflict(parker, world(parker, early)).other == "b"
+    # a leaving car already in its lane pauses no more
+    merged = CarView("b", 36.0, 3.0, PI, mode="leave", space="P_W_2", since=12.0,
+                     route=("W",))
+    assert not parking_conflict(merged, world(parker, merged)).value
 
 
 # -- park input ------------------------------------------------------------------------------
