@@ -395,17 +395,19 @@ def _join(lanes: Sequence[LaneView], s_me: float, tol: float = 0.5
 
 
 def _cars_table(world: WorldView) -> tuple[list[str], np.ndarray, np.ndarray, list]:
-    """Return this step's (ids sorted, (x, y, length) per id, mover row per id (-1 for a
-    parked car), movers in id order), memoised in the world."""
+    """Return this step's (ids sorted, (x, y, length, reach radius, |v|) per id, mover row
+    per id (-1 for a parked car), movers in id order), memoised in the world."""
     arr = world.cache.get("_xy")
     if arr is None:
         ids = sorted(world.cars)
         cars = [world.cars[i] for i in ids]
-        xy = np.array([[c.x, c.y, c.length] for c in cars], dtype=float).reshape(-1, 3)
+        xy = np.array([[c.x, c.y, c.length, _radius(c), abs(c.v)] for c in cars],
+                      dtype=float).reshape(-1, 5)
         movers = [c for c in cars if c.mode != "parked"]
         rows = np.full(len(ids), -1, dtype=int)
         rows[[k for k, c in enumerate(cars) if c.mode != "parked"]] = np.arange(len(movers))
         arr = world.cache["_xy"] = (ids, xy, rows, movers)
+        world.cache["_pos"] = {i: k for k, i in enumerate(ids)}
     return arr
 
 
@@ -414,8 +416,10 @@ def _visible_idx(me: CarView, world: WorldView, params: SensorParams) -> np.ndar
     if not ids:
         return np.zeros(0, dtype=int)
     near = np.hypot(xy[:, 0] - me.x, xy[:, 1] - me.y) <= params.range + xy[:, 2]
-    idx = np.flatnonzero(near)
-    return np.array([i for i in idx.tolist() if ids[i] != me.id], dtype=int)
+    k = world.cache["_pos"].get(me.id)
+    if k is not None:
+        near[k] = False
+    return np.flatnonzero(near)
 
 
 def visible(me: CarView, world: WorldView, params: SensorParams = SensorParams()) -> list[CarView]:
@@ -518,6 +522,43 @@ class _Ctx:
                 if c.mode == "parked":
                     memo[id(c)] = (c, ss[j].copy(), ll[j].copy())
         return s_out[:, :16], lat_out[:, :16], s_out[:, 16].copy(), lat_out[:, 16].copy()
+
+    def near_circle(self, cx: float, cy: float, r: float, predict: float) -> list[int]:
+        """Return the visible cars (indices into `vis`) whose body, swept `predict` [s]
+        ahead at its speed, may reach within r [m] of (cx, cy) [m]: rear axle within
+        r + |v| predict + the body's reach radius (a conservative circle test)."""
+        if not len(self.vis_idx):
+            return []
+        xy = _cars_table(self.world)[1][self.vis_idx]
+        d = np.hypot(xy[:, 0] - cx, xy[:, 1] - cy)
+        return np.flatnonzero(d <= r + xy[:, 4] * predict + xy[:, 3]).tolist()
+
+    def project_some(self, idx: Sequence[int]
+                     ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+        """Return `neighbours` for the visible cars idx only (rows in the order of idx),
+        the same values (projection is per point); memoised per car for this step."""
+        memo = self.__dict__.setdefault("_some", {})
+        todo = [i for i in idx if i not in memo]
+        if todo:
+            if self._proj is not None:
+                full = self._proj
+                for i in todo:
+                    memo[i] = (full[0][i], full[1][i], full[2][i], full[3][i])
+            else:
+                cars = [self.vis[i] for i in todo]
+                pts = np.concatenate([c.samples for c in cars]
+                                     + [np.array([[c.x, c.y] for c in cars])])
+                ss, ll = self.path.project(pts)
+                n = 16 * len(cars)
+                s16, l16 = ss[:n].reshape(-1, 16), ll[:n].reshape(-1, 16)
+                for j, i in enumerate(todo):
+                    memo[i] = (s16[j], l16[j], ss[n + j], ll[n + j])
+        if not idx:
+            z = np.zeros((0, 16))
+            return z, z, np.zeros(0), np.zeros(0)
+        rows = [memo[i] for i in idx]
+        return (np.stack([r[0] for r in rows]), np.stack([r[1] for r in rows]),
+                np.array([r[2] for r in rows]), np.array([r[3] for r in rows]))
 
     def in_band(self, s0: float, s1: float, half: float) -> np.ndarray:
         """Return, per visible car, the smallest s of its outline inside the band
@@ -623,17 +664,27 @@ def ahead(me: CarView, world: WorldView, params: SensorParams = SensorParams()) 
         return NO_HAZARD
     extra = params.release if me.stop else 0.0
     keep = params.safe_gap + extra
-    first = ctx.in_band(ctx.s_front, ctx.s_front + keep, ctx.corridor_half)
-    _, lat_out, s_ref, _ = ctx.neighbours()
+    reach = min(ctx.path.length - 1e-6, ctx.s_front + params.cross_range + extra)
+    # only cars that can reach the band [s_front, max(reach, s_front + keep)] of my
+    # corridor matter (every band point lies in this circle: arc length bounds the chord)
+    a, b = ctx.s_front, max(reach, ctx.s_front + keep)
+    mx, my = ctx.path.point_at_1(0.5 * (a + b))
+    cand = ctx.near_circle(mx, my, 0.5 * (b - a) + ctx.corridor_half + 1e-6, params.predict)
+    if not cand:
+        return NO_HAZARD
+    s_out, lat_out, s_ref, _ = ctx.project_some(cand)
+    inside = ((s_out >= ctx.s_front) & (s_out <= ctx.s_front + keep)
+              & (np.abs(lat_out) <= ctx.corridor_half) & (s_out < ctx.path.length - 1e-6))
+    first = np.where(inside, s_out, np.inf).min(axis=1)
     mine = None
     near_band: tuple[float, float, float] | None = None
     best: tuple[float, Hazard] | None = None
-    reach = min(ctx.path.length - 1e-6, ctx.s_front + params.cross_range + extra)
-    thetas = np.array([c.theta for c in ctx.vis])
+    thetas = np.array([ctx.vis[i].theta for i in cand])
     diff = np.abs((thetas - ctx.path.headings_at(s_ref) + math.pi) % (2 * math.pi) - math.pi)
     aligned = diff < params.aligned
-    for i in np.flatnonzero(~aligned | np.isfinite(first)):
-        c = ctx.vis[i]
+    for r in np.flatnonzero(~aligned | np.isfinite(first)).tolist():
+        i = r
+        c = ctx.vis[cand[r]]
         if aligned[i]:
             if s_ref[i] <= ctx.s_ref and c.mode != "parked":
                 continue            # beside or behind me on a merging path: not a leader
@@ -834,11 +885,11 @@ def yield_turn(me: CarView, world: WorldView, params: SensorParams = SensorParam
                    if (c.signal_l or c.signal_r) and in_junction(c, world)]
     if not turning:
         return NO_HAZARD
-    _, _, s_refs, lat_refs = ctx.neighbours()
-    for i in turning:
+    _, _, s_refs, lat_refs = ctx.project_some(turning)
+    for r, i in enumerate(turning):
         c = ctx.vis[i]
-        if abs(lat_refs[i]) <= ctx.corridor_half and abs(_wrap(
-                c.theta - ctx.path.heading_at(float(s_refs[i])))) < params.aligned:
+        if abs(lat_refs[r]) <= ctx.corridor_half and abs(_wrap(
+                c.theta - ctx.path.heading_at(float(s_refs[r])))) < params.aligned:
             continue                 # turning ahead of me along my own path: a leader
         jl = world.lanes[c.route[0]].poly
         s_c = float(jl.project(np.array([c.x, c.y]))[0][0]) if c.s is None else c.s
