@@ -75,22 +75,27 @@ def penetration_depth(a: np.ndarray, b: np.ndarray) -> float:
 
 
 def separation_lower_bound(a: np.ndarray, b: np.ndarray) -> np.ndarray:
-    """Return a lower bound of the distance between convex polygons a[k] and b[k] [m].
+    """Return a lower bound of the distance between the bodies a[k] and b[k] [m].
 
-    a, b: (n, m, 2) corners in order. The bound is the widest gap between the two polygons'
-    projections on any edge normal of either (a separating axis; projection onto a unit
-    axis never lengthens a distance); <= 0 when no such axis separates them (overlap).
+    a, b: (n, 6) body rows (x, y, theta, length, width, rear_overhang) [m, m, rad, m, m, m].
+    The bound is the widest gap between the two boxes' projections on the four box axes
+    (separating axes; projection onto a unit axis never lengthens a distance); <= 0 when
+    none separates them (they overlap).
     """
-    best = np.full(len(a), -np.inf)
-    for poly in (a, b):
-        e = np.roll(poly, -1, axis=1) - poly
-        n = np.stack((-e[..., 1], e[..., 0]), axis=-1)
-        n /= np.linalg.norm(n, axis=-1, keepdims=True)
-        pa = np.einsum("nmc,nkc->nkm", a, n)
-        pb = np.einsum("nmc,nkc->nkm", b, n)
-        gap = np.maximum(pb.min(axis=-1) - pa.max(axis=-1), pa.min(axis=-1) - pb.max(axis=-1))
-        best = np.maximum(best, gap.max(axis=-1))
-    return best
+    xa, ya, ta, la, wa, ra = np.asarray(a, dtype=float).T
+    xb, yb, tb, lb, wb, rb = np.asarray(b, dtype=float).T
+    ca, sa, cb, sb = np.cos(ta), np.sin(ta), np.cos(tb), np.sin(tb)
+    la, wa, lb, wb = la / 2, wa / 2, lb / 2, wb / 2       # half extents
+    oa, ob = la - ra, lb - rb                             # rear axle -> box centre
+    dx = (xb + cb * ob) - (xa + ca * oa)
+    dy = (yb + sb * ob) - (ya + sa * oa)
+    c = np.abs(ca * cb + sa * sb)                         # |cos|, |sin| of the heading gap
+    s = np.abs(sa * cb - ca * sb)
+    g1 = np.abs(dx * ca + dy * sa) - (la + lb * c + wb * s)
+    g2 = np.abs(dy * ca - dx * sa) - (wa + lb * s + wb * c)
+    g3 = np.abs(dx * cb + dy * sb) - (lb + la * c + wa * s)
+    g4 = np.abs(dy * cb - dx * sb) - (wb + la * s + wa * c)
+    return np.maximum(np.maximum(g1, g2), np.maximum(g3, g4))
 
 
 @dataclass
@@ -191,24 +196,25 @@ class SafetyMonitor:
         lo, hi = np.minimum(ii, jj), np.maximum(ii, jj)
         order = np.lexsort((hi, lo))
         lo, hi = lo[order], hi[order]
+        cmap = self.car_min_clearance
+        if cmap:
+            # a pair whose bodies are provably farther apart than both cars' closest approach
+            # so far cannot lower either clearance (nor collide): not measured
+            cm = np.fromiter((cmap.get(i, math.inf) for i in ids), dtype=float,
+                             count=len(ids))
+            gap = separation_lower_bound(arr[lo], arr[hi]) - 1e-9
+            far = (gap > 0.0) & (gap >= cm[lo]) & (gap >= cm[hi])
+            if far.any():
+                close = ~far
+                lo, hi = lo[close], hi[close]
+                if not len(lo):
+                    return
         used = np.unique(np.concatenate([lo, hi]))
         corners = body_corners(x[used], y[used], th[used], length[used], width[used], ro[used])
         polys = shapely.polygons(corners)
         pos = np.full(len(ids), -1)
         pos[used] = np.arange(len(used))
         pl, ph = pos[lo], pos[hi]
-        cmap = self.car_min_clearance
-        if cmap:
-            # a pair whose bodies are provably farther apart than both cars' closest approach
-            # so far cannot lower either clearance (nor collide): not measured
-            cm = np.array([cmap.get(ids[k], math.inf) for k in used.tolist()])
-            lb = separation_lower_bound(corners[pl], corners[ph]) - 1e-9
-            far = (lb > 0.0) & (lb >= cm[pl]) & (lb >= cm[ph])
-            if far.any():
-                close = ~far
-                lo, hi, pl, ph = lo[close], hi[close], pl[close], ph[close]
-                if not len(lo):
-                    return
         dist = shapely.distance(polys[pl], polys[ph])
         for i, j, a_, b_, dd in zip(lo.tolist(), hi.tolist(), pl.tolist(), ph.tolist(),
                                    dist.tolist(), strict=True):

@@ -171,11 +171,15 @@ def test_separation_lower_bound_never_exceeds_the_distance():
     pb = rng.uniform(-8, 8, size=(n, 3))
     a = body_corners(pa[:, 0], pa[:, 1], pa[:, 2])
     b = body_corners(pb[:, 0], pb[:, 1], pb[:, 2])
-    lb = separation_lower_bound(a, b)
+    box = np.tile([5.1, 2.0, 1.1], (n, 1))
+    lb = separation_lower_bound(np.hstack([pa, box]), np.hstack([pb, box]))
     d = shapely.distance(shapely.polygons(a), shapely.polygons(b))
     assert np.all(lb <= d + 1e-12)
     assert np.all(lb[d == 0] <= 1e-12)            # overlapping or touching: no separating gap
-    # parallel cars side by side: the bound is the gap itself
-    side = separation_lower_bound(body_corners(np.zeros(1), np.zeros(1), np.zeros(1)),
-                                  body_corners(np.zeros(1), np.full(1, 3.25), np.zeros(1)))
-    assert side[0] == pytest.approx(1.25, abs=1e-12)
+    assert np.mean(lb > 0.5 * d) > 0.5            # and it is not a trivial bound
+    # parallel cars side by side, or nose to tail: the bound is the gap itself
+    car = [[0.0, 0.0, 0.3, 5.1, 2.0, 1.1]]
+    beside = [[-3.25 * math.sin(0.3), 3.25 * math.cos(0.3), 0.3, 5.1, 2.0, 1.1]]
+    ahead = [[6.0 * math.cos(0.3), 6.0 * math.sin(0.3), 0.3, 5.1, 2.0, 1.1]]
+    assert separation_lower_bound(car, beside)[0] == pytest.approx(1.25, abs=1e-12)
+    assert separation_lower_bound(car, ahead)[0] == pytest.approx(0.9, abs=1e-12)
