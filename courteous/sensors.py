@@ -175,7 +175,8 @@ class SensorParams:
     conflict_dist: space-centre distance under which two manoeuvres conflict [m]; moving: speed
     above which a car counts as moving [m/s]; aligned: heading difference under which a car
     counts as travelling along my path [rad]; uturn_range: distance [m] within which a U-turn
-    in progress in the next intersection on my route keeps me out of it.
+    in progress in the next intersection on my route keeps me out of it (plus `release`
+    while I am stopped, as for `stop_window` before an intersection I may not enter).
     """
 
     range: float = 30.0
@@ -311,6 +312,12 @@ class CarView:
         local = _outline(self.length, self.width, self.rear_overhang)
         return local @ np.array([[c, s], [-s, c]]) + (self.x, self.y)
 
+    @cached_property
+    def table_row(self) -> tuple[float, float, float, float, float]:
+        """Return (x, y, length, reach radius, |v|) [m, m, m, m, m/s] for the sensors' table
+        (the radius: the largest distance of a body point from the rear axle)."""
+        return (self.x, self.y, self.length, _radius(self), abs(self.v))
+
     @property
     def is_reversing(self) -> bool:
         """Return whether the car shows that it is reversing."""
@@ -401,8 +408,7 @@ def _cars_table(world: WorldView) -> tuple[list[str], np.ndarray, np.ndarray, li
     if arr is None:
         ids = sorted(world.cars)
         cars = [world.cars[i] for i in ids]
-        xy = np.array([[c.x, c.y, c.length, _radius(c), abs(c.v)] for c in cars],
-                      dtype=float).reshape(-1, 5)
+        xy = np.array([c.table_row for c in cars], dtype=float).reshape(-1, 5)
         movers = [c for c in cars if c.mode != "parked"]
         rows = np.full(len(ids), -1, dtype=int)
         rows[[k for k, c in enumerate(cars) if c.mode != "parked"]] = np.arange(len(movers))
@@ -944,7 +950,8 @@ def _box_blocked(ctx: _Ctx, params: SensorParams) -> str | None:
             paths.append(ln)
         elif paths:
             break
-    if not paths or _s_of(ctx, paths[0].shape[0]) - ctx.s_front > params.stop_window:
+    window = params.stop_window + (params.release if me.stop else 0.0)   # hysteresis
+    if not paths or _s_of(ctx, paths[0].shape[0]) - ctx.s_front > window:
         return None
     for c in ctx.vis:
         if c.mode == "parked" or in_junction(c, world):
@@ -973,10 +980,11 @@ def _uturn_ahead(me: CarView, world: WorldView, vis, params: SensorParams) -> st
     j = _junction_of(nxt) if nxt is not None else None
     if j is None:
         return None
+    reach = params.uturn_range + (params.release if me.stop else 0.0)   # hysteresis
     for c in vis:
         r = c.route[0] if c.route else ""
         if (r.startswith("uturn:") and _junction_of(r) == j and c.id != me.id
-                and math.hypot(c.x - me.x, c.y - me.y) <= params.uturn_range):
+                and math.hypot(c.x - me.x, c.y - me.y) <= reach):
             return c.id
     return None
 

@@ -261,6 +261,11 @@ def test_a_uturn_in_progress_keeps_others_out_of_its_intersection():
     assert not yield_turn(far, WorldView(0.0, {"me": far, "u": u}, lanes, SPACES)).value
     # the U-turning car never waits on this rule (one-way wait-for relation)
     assert not yield_turn(u, w).value
+    # hysteresis: 25.5 m away, a moving car goes on, a car already stopped stays
+    edge = east("me", 108.0 - math.sqrt(25.5 ** 2 - 49.0), route=("E", "straight:X:from_W"))
+    assert not yield_turn(edge, WorldView(0.0, {"me": edge, "u": u}, lanes, SPACES)).value
+    held = east("me", edge.x, route=edge.route, stop=True)
+    assert yield_turn(held, WorldView(0.0, {"me": held, "u": u}, lanes, SPACES)).other == "u"
 
 def test_inside_an_intersection_yield_to_a_car_that_entered_it_before():
     # two paths in one intersection: T northbound at x = 70, K eastbound on y = 0
