@@ -878,7 +878,7 @@ def yield_turn(me: CarView, world: WorldView, params: SensorParams = SensorParam
         uturner = _uturn_ahead(me, world, ctx.vis, params)
         if uturner is not None:
             return Hazard(True, "yield_turn", uturner)
-        blocker = _box_blocked(ctx, params)
+        blocker = _box_blocked(ctx, params) or _into_sweep(ctx, params)
         if blocker is not None:
             return Hazard(True, "yield_turn", blocker)
     a, b = ctx.s_front, min(ctx.path.length - 1e-6, ctx.s_front + params.yield_range)
@@ -960,6 +960,37 @@ def _box_blocked(ctx: _Ctx, params: SensorParams) -> str | None:
             area = _swept_area(ln, me.length, me.width, me.rear_overhang)
             if area.intersects(c.body):
                 return c.id
+    return None
+
+
+def _into_sweep(ctx: _Ctx, params: SensorParams) -> str | None:
+    """Return the id of a car in an intersection (on another path than mine) whose body
+    sweep along its path I would enter within `stop_window` ahead of my front: the strip
+    of my width from my front bumper that far ahead (None otherwise). A car already in an
+    intersection has priority over me (I am outside one), and it never waits for me on
+    this rule."""
+    me, world = ctx.me, ctx.world
+    idx = [i for i, c in enumerate(ctx.vis) if c.route and c.route[0] not in me.route
+           and in_junction(c, world)]
+    if not idx:
+        return None
+    _, _, s_refs, _ = ctx.project_some(idx)
+    cars = [ctx.vis[i] for k, i in enumerate(idx)
+            if not (s_refs[k] <= ctx.s_ref and abs(_wrap(ctx.vis[i].theta - me.theta))
+                    < params.aligned)]          # a car behind me, my way: a follower
+    import shapely
+
+    window = params.stop_window + (params.release if me.stop else 0.0)
+    th = me.theta
+    c, sn = math.cos(th), math.sin(th)
+    r = me.length - me.rear_overhang              # from my front bumper on: only ahead
+    f, h = r + window, me.width / 2
+    band = shapely.Polygon([(me.x + c * a - sn * b, me.y + sn * a + c * b)
+                            for a, b in ((r, -h), (f, -h), (f, h), (r, h))])
+    for o in cars:
+        area = _swept_area(world.lanes[o.route[0]], o.length, o.width, o.rear_overhang)
+        if area.intersects(band):
+            return o.id
     return None
 
 

@@ -302,6 +302,21 @@ def test_no_entering_an_intersection_while_a_car_stands_in_my_sweep():
         != "s"
 
 
+def test_stop_short_of_the_sweep_of_a_car_in_an_intersection():
+    # a car on junction path T (north along x = 70, no signal) sweeps x in about [68.7, 71.3]
+    t = CarView("t", 70.0, -8.0, PI / 2, route=("T",), v=2.0)
+    near = east("me", 63.0)                  # front 67: the 3 m strip ahead reaches 70
+    h = yield_turn(near, world(near, t))
+    assert (h.value, h.cause, h.other) == (True, "yield_turn", "t")
+    clear = east("me", 60.0)                 # strip 64..67: short of the sweep
+    assert not yield_turn(clear, world(clear, t)).value
+    # a car in an intersection behind me, going my way, is a follower
+    lanes = dict(LANES, K=LaneView("K", ((30.0, 0.0), (50.0, 0.0)), junction=True))
+    me = east("me", 52.0)
+    follower = CarView("f", 45.0, 0.0, 0.0, route=("K",), v=2.0)
+    assert not yield_turn(me, WorldView(0.0, {"me": me, "f": follower}, lanes, SPACES)).value
+
+
 # -- two parkers in opposite lanes ----------------------------------------------------------
 def test_later_parker_pauses_for_the_earlier_one():
     a = CarView("a", 43.0, 0.0, 0.0, mode="park", space="P_E_2", since=10.0, route=("E",))
