@@ -426,7 +426,7 @@ class _Layout:
     views: dict[str, CarView | None]            # standing cars' views; None: viewed per step
     active: list[tuple[str, Controller]]        # the controllers that act, in order
     standing: list[Controller]                  # the standing controllers, in order
-    states: np.ndarray                          # their states (n, 4) when built
+    states: bytes                               # their states' bytes when built
     writes: list[tuple[tuple[str, ...] | None, str, int, int]]  # (hold ids, -, -, -) or
     #                                           (None, car, row slot, body slot), in order
     rows: np.ndarray | None                     # trajectory row template (n_rows, 11)
@@ -504,8 +504,7 @@ class Cosim:
         lay = self._layout
         key = self._key()
         if lay is not None and lay.key == key:
-            if not lay.standing or np.array_equal(
-                    np.stack([c.state for c in lay.standing]), lay.states):
+            if b"".join([c.state.tobytes() for c in lay.standing]) == lay.states:
                 return lay
             self._settled.clear()           # a standing car was moved: write all in full
         lay = self._layout = self._build_plan(key)
@@ -543,8 +542,7 @@ class Cosim:
             rows.append((0.0,) * 11)
         if run:
             writes.append((tuple(run), "", -1, -1))
-        states = (np.stack([c.state for c in standing]).astype(float, copy=True)
-                  if standing else np.zeros((0, 4)))
+        states = b"".join([c.state.tobytes() for c in standing])
         return _Layout(key, views, active, standing, states, writes,
                        np.array(rows, dtype=float).reshape(len(rows), 11) if log else None,
                        np.array(bodies, dtype=float).reshape(len(bodies), 6),

@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import math
 
+import numpy as np
 import pytest
 
 from courteous.cosim import (
@@ -166,3 +167,76 @@ def test_opposite_parkers_later_one_pauses(tmp_path, pols):
     waits = {(e["car"], e["cause"], e["other"]) for e in ev if e["type"] == "hazard_on"}
     assert ("B", "parking_conflict", "A") in waits
     assert not any(car == "A" for car, _, _ in waits)
+
+
+class _Counting(FakeSimulator):
+    """A fake world that counts `hold` calls and the cars they held."""
+
+    held = 0
+
+    def hold(self, car_ids):
+        self.held += len(car_ids)
+        super().hold(car_ids)
+
+
+class _Unplanned(Cosim):
+    """The loop without its step plan's shortcuts: every car acts and is written in full."""
+
+    def _plan(self):
+        self._settled.clear()
+        self._layout = None
+        return super()._plan()
+
+    def _act_all(self, t, world, dt):
+        self._layout.active = list(self.controllers.items())
+        return super()._act_all(t, world, dt)
+
+
+def _scenarios(pols):
+    names = tuple(pols)
+
+    def park(cs):                 # A parks in S0 between parked neighbours, B drives by
+        neighbours(cs)
+        cs.add(controller("A", (-33.0, Y, 0.0), pols, automaton(names, -4, park_from=0),
+                          base="search"), at=0.0)
+        cs.add(controller("B", (-52.0, Y, 0.0), pols, automaton(names, -7)), at=0.0)
+
+    def leave(cs):                # L stands in S0, then leaves (handed over at 3 s); C passes
+        neighbours(cs)
+        cs.add(ParkedController("L", np.array([*cells.PARK_EXIT, 0.0]), "S0"), at=0.0,
+               event=None)
+        cs.add(controller("L", cells.PARK_EXIT, pols, automaton(names, 3, start="leave")),
+               at=3.0, event=None)
+        cs.add(controller("C", (-20.0, Y, 0.0), pols, automaton(names, -4)), at=5.0)
+
+    return {"park": (park, 60.0, True), "leave": (leave, 40.0, False)}
+
+
+@pytest.mark.parametrize("name", ["park", "leave"])
+def test_step_plan_changes_no_output(tmp_path, pols, name):
+    """Holding parked cars, logging them in blocks and skipping their act gives the same
+    events, trajectories (every column, bit for bit) and summary as writing every car."""
+    from courteous.runlog import read_trajectories
+
+    setup, horizon, log_parked = _scenarios(pols)[name]
+    out = {}
+    for cls in (Cosim, _Unplanned):
+        sim = _Counting(0.05)
+        d = tmp_path / cls.__name__
+        cs = cls(sim, LANES, SPACES, RunLog(d),
+                 CosimConfig(horizon=horizon, log_parked=log_parked))
+        setup(cs)
+        cs.run()
+        s = cs.close()
+        s["run"].pop("wall_time")
+        s["run"].pop("steps_per_s")
+        out[cls] = (s, read_events(d), read_trajectories(d), sim)
+    (s1, e1, t1, sim1), (s2, e2, t2, sim2) = out[Cosim], out[_Unplanned]
+    assert sim1.held > int(horizon / 0.05) and sim2.held == 0   # 2-3 cars held a step
+    assert sim1.vanished == sim2.vanished == []
+    assert s1 == s2 and e1 == e2
+    assert set(t1) == set(t2)
+    for k in t1:
+        assert t1[k].dtype == t2[k].dtype and np.array_equal(t1[k], t2[k]), k
+    kinds = {(e["car"], e["type"]) for e in e1}
+    assert {("A", "parked"), ("B", "exit")} <= kinds or {("L", "exit"), ("C", "exit")} <= kinds
