@@ -20,7 +20,9 @@ Conditions (each returns a `Hazard` with its cause and the car it is for):
   `park_clear` behind the space's start (being polite).
 - ``space_leaving``: a car is leaving the space I will park in next.
 - ``passing``: I am leaving a space, not yet in the lane, and a moving car approaches in
-  the lane (or the lane ahead of my space is blocked).
+  the lane (or the lane ahead of my space is blocked); or I am about to swing over the lane
+  divider (parking, before reversing; leaving) while a car drives alongside in the opposite
+  lane (`oncoming`).
 - ``yield_turn``: a car with a turn signal on, already in an intersection, whose remaining
   path crosses my corridor while I am not in it; a U-turn in progress in my next
   intersection; a car standing in the area my body will sweep through my next
@@ -1079,8 +1081,47 @@ def _waits_for(c: CarView, me: CarView, world: WorldView, params: SensorParams) 
                if cond is not parking_conflict)
 
 
-CONDITIONS = (red_light, parking_conflict, passing, space_leaving, parking_ahead, yield_turn,
-              ahead)
+def oncoming(me: CarView, world: WorldView, params: SensorParams = SensorParams()) -> Hazard:
+    """Return a hazard (cause ``passing``) while my manoeuvre would swing over the lane
+    divider and a car drives in the opposite lane alongside it.
+
+    While I park and am not yet reversing (the swing starts with the reverse), or leave and
+    am not yet in my lane, I wait for a car (not parked) whose body is in the opposite lane
+    (2.8-6.2 m from my space's curb line into the street) from 1 m behind my space's start
+    to `merge_zone` + `park_clear` + 1 s at its speed beyond its end (where oncoming traffic
+    comes from; cars approaching my manoeuvre zone stop short of it, `parking_ahead`). A
+    car there that waits for me (`_waits_for`: I am in its way) is not waited for, and cars
+    in a manoeuvre themselves are left to `parking_conflict`.
+    """
+    if me.mode == "park":
+        if me.is_reversing:
+            return NO_HAZARD
+    elif me.mode != "leave" or _committed(me, world):
+        return NO_HAZARD
+    sp = world.spaces.get(me.space) if me.space else None
+    if sp is None:
+        return NO_HAZARD
+    (x0, y0), (x1, y1) = sp.start, sp.end
+    length = math.hypot(x1 - x0, y1 - y0)
+    if length < 1e-9:
+        return NO_HAZARD
+    ux, uy = (x1 - x0) / length, (y1 - y0) / length
+    for c in _ctx(me, world, params).vis:
+        if c.mode in ("parked", "park", "leave"):
+            continue                 # two manoeuvres: `parking_conflict` orders them
+        pts = c.samples
+        du, dv = pts[:, 0] - x0, pts[:, 1] - y0
+        u = du * ux + dv * uy
+        v = -du * uy + dv * ux
+        hi = length + params.merge_zone + params.park_clear + abs(c.v) * 1.0
+        if np.any((v >= 2.8) & (v <= 6.2) & (u >= -1.0) & (u <= hi)) and \
+                not _waits_for(c, me, world, params):
+            return Hazard(True, "passing", c.id)
+    return NO_HAZARD
+
+
+CONDITIONS = (red_light, parking_conflict, passing, oncoming, space_leaving, parking_ahead,
+              yield_turn, ahead)
 
 
 def hazards(me: CarView, world: WorldView, params: SensorParams = SensorParams()) -> list[Hazard]:

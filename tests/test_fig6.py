@@ -213,8 +213,14 @@ def test_ef_opposite_parkers_later_one_pauses(tmp_path, pols):
     assert parked["A"][1] == "S0" and parked["B"][1] == "T0"
     assert starts["A"] < starts["B"] < parked["A"][0] < parked["B"][0]   # both at once
     on = [e for e in ev if e["type"] == "hazard_on"]
-    assert {(e["car"], e["cause"], e["other"]) for e in on} == {("B", "parking_conflict", "A")}
-    assert all(starts["B"] <= e["t"] < parked["A"][0] for e in on)
+    on_b = [e for e in on if e["car"] == "B"]
+    assert {(e["cause"], e["other"]) for e in on_b} == {("parking_conflict", "A")}
+    assert all(starts["B"] <= e["t"] < parked["A"][0] for e in on_b)
+    # A (not yet reversing) may only wait for B driving past in the opposite lane, before
+    # B starts its own manoeuvre (`sensors.oncoming`)
+    on_a = [e for e in on if e["car"] == "A"]
+    assert {(e["cause"], e["other"]) for e in on_a} <= {("passing", "B")}
+    assert all(e["t"] < starts["B"] for e in on_a)
 
 
 def test_g_car_parks_in_the_space_another_car_just_left(tmp_path, pols):

@@ -181,6 +181,26 @@ def test_stop_short_of_a_manoeuvre_at_the_opposite_curb():
     assert not parking_ahead(close, world(close, searching)).value
 
 
+def test_a_manoeuvre_waits_while_a_car_drives_alongside_in_the_opposite_lane():
+    from courteous.sensors import oncoming
+
+    me = CarView("me", 43.0, 0.0, 0.0, v=1.0, mode="park", space="P_E_2", route=("E",))
+    w = CarView("w", 50.0, 3.0, PI, v=5.0, route=("W",))          # u = 16 beyond the start
+    h = oncoming(me, world(me, w))
+    assert (h.value, h.cause, h.other) == (True, "passing", "w")
+    far = CarView("w", 70.0, 3.0, PI, v=2.0, route=("W",))        # u >= 65.9 - 34 > 19
+    assert not oncoming(me, world(me, far)).value
+    gone = CarView("w", 25.0, 3.0, PI, v=5.0, route=("W",))       # past my space
+    assert not oncoming(me, world(me, gone)).value
+    reversing = CarView("me", 43.0, 0.0, 0.0, v=-1.0, mode="park", space="P_E_2",
+                        route=("E",))                             # the swing has begun
+    assert not oncoming(reversing, world(reversing, w)).value
+    sp = SPACES["P_E_2"]
+    leaver = CarView("me", sp.centre[0] - 1.45, sp.centre[1], 0.0, mode="leave",
+                     space="P_E_2", route=("E",))                 # still in its space
+    assert oncoming(leaver, world(leaver, w)).other == "w"
+
+
 # -- another car leaving the space I will park in next -----------------------------------------
 def test_wait_for_car_leaving_my_next_space():
     occupied = [parked(f"p{k}", k) for k in (0, 1)]
