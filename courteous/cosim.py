@@ -697,8 +697,9 @@ class Cosim:
             if pol is not None:
                 by_policy.setdefault(id(pol), []).append(i)
                 pols[id(pol)] = pol
+        every = np.array([c.state for _cid, c, _pol in batch], dtype=float)  # (n, 4)
         for key, rows in by_policy.items():
-            states = np.stack([batch[i][1].state for i in rows])
+            states = every[rows]
             pol = pols[key]
             if isinstance(pol, CompositePolicy) and len(rows) == 1:
                 vv, ww = _composite_control_1(pol, states)
@@ -711,7 +712,7 @@ class Cosim:
             by_vehicle.setdefault(id(c.vehicle), []).append(i)
         for rows in by_vehicle.values():
             veh = batch[rows[0]][1].vehicle
-            states = np.stack([batch[i][1].state for i in rows])
+            states = every[rows]
             new = np.asarray(vehicle_step(states, u[rows], dt, veh), dtype=float)
             for j, i in enumerate(rows):
                 cid, c, _pol = batch[i]

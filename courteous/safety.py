@@ -98,6 +98,27 @@ def separation_lower_bound(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     return np.maximum(np.maximum(g1, g2), np.maximum(g3, g4))
 
 
+def _separation_lower_bound_1(a: Sequence[float], b: Sequence[float]) -> float:
+    """Return `separation_lower_bound` of one pair of body rows, on plain floats [m]."""
+    xa, ya, ta, la, wa, ra = a
+    xb, yb, tb, lb, wb, rb = b
+    ca, sa, cb, sb = math.cos(ta), math.sin(ta), math.cos(tb), math.sin(tb)
+    la, wa, lb, wb = la / 2, wa / 2, lb / 2, wb / 2
+    oa, ob = la - ra, lb - rb
+    dx = (xb + cb * ob) - (xa + ca * oa)
+    dy = (yb + sb * ob) - (ya + sa * oa)
+    c = abs(ca * cb + sa * sb)
+    s = abs(sa * cb - ca * sb)
+    return max(abs(dx * ca + dy * sa) - (la + lb * c + wb * s),
+               abs(dy * ca - dx * sa) - (wa + lb * s + wb * c),
+               abs(dx * cb + dy * sb) - (lb + la * c + wa * s),
+               abs(dy * cb - dx * sb) - (wb + la * s + wa * c))
+
+
+#: above this many candidate pairs the separating-axis bound is taken with numpy
+_VECTOR_PAIRS = 24
+
+
 @dataclass
 class Collision:
     """One collision episode between cars `a` < `b`: start/end times [s], maximum depth [m]."""
@@ -200,12 +221,20 @@ class SafetyMonitor:
         if cmap:
             # a pair whose bodies are provably farther apart than both cars' closest approach
             # so far cannot lower either clearance (nor collide): not measured
-            cm = np.fromiter((cmap.get(i, math.inf) for i in ids), dtype=float,
-                             count=len(ids))
-            gap = separation_lower_bound(arr[lo], arr[hi]) - 1e-9
-            far = (gap > 0.0) & (gap >= cm[lo]) & (gap >= cm[hi])
-            if far.any():
-                close = ~far
+            inf = math.inf
+            if len(lo) > _VECTOR_PAIRS:
+                cm = np.array([cmap.get(i, inf) for i in ids])
+                gap = separation_lower_bound(arr[lo], arr[hi]) - 1e-9
+                close = ~((gap > 0.0) & (gap >= cm[lo]) & (gap >= cm[hi]))
+            else:                       # a few pairs: plain floats beat numpy's call costs
+                rows = arr.tolist()
+                close = np.ones(len(lo), dtype=bool)
+                for k, (i, j) in enumerate(zip(lo.tolist(), hi.tolist(), strict=True)):
+                    m = max(cmap.get(ids[i], inf), cmap.get(ids[j], inf))
+                    if m < inf:
+                        gap = _separation_lower_bound_1(rows[i], rows[j]) - 1e-9
+                        close[k] = not (gap > 0.0 and gap >= m)
+            if not close.all():
                 lo, hi = lo[close], hi[close]
                 if not len(lo):
                     return

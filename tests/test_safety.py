@@ -183,3 +183,38 @@ def test_separation_lower_bound_never_exceeds_the_distance():
     ahead = [[6.0 * math.cos(0.3), 6.0 * math.sin(0.3), 0.3, 5.1, 2.0, 1.1]]
     assert separation_lower_bound(car, beside)[0] == pytest.approx(1.25, abs=1e-12)
     assert separation_lower_bound(car, ahead)[0] == pytest.approx(0.9, abs=1e-12)
+    # the plain-float version (few pairs) is the same bound
+    from courteous.safety import _separation_lower_bound_1
+
+    rows_a, rows_b = np.hstack([pa, box]), np.hstack([pb, box])
+    one = [_separation_lower_bound_1(ra, rb)
+           for ra, rb in zip(rows_a.tolist(), rows_b.tolist(), strict=True)]
+    assert np.allclose(one, lb, rtol=0, atol=1e-12)
+
+
+def test_many_and_few_candidate_pairs_give_the_same_clearances():
+    """Above `_VECTOR_PAIRS` candidate pairs the bound is taken with numpy, below with
+    floats: a row of parked cars passed by one mover (few pairs) or a convoy (many)."""
+    import courteous.safety as safety
+
+    steps = []
+    for k in range(60):
+        cars = [CarState(f"p{i}", 6.0 * i, 0.0, 0.0) for i in range(12)]
+        cars += [CarState(f"m{i}", -30.0 + 0.8 * k + 7.0 * i, 3.1 + 0.2 * (i % 2), 0.02 * i)
+                 for i in range(6)]
+        steps.append(cars)
+    got = []
+    for limit in (0, 10_000):
+        old = safety._VECTOR_PAIRS
+        safety._VECTOR_PAIRS = limit
+        try:
+            mon = SafetyMonitor()
+            for k, cars in enumerate(steps):
+                mon.check(0.05 * k, cars)
+        finally:
+            safety._VECTOR_PAIRS = old
+        got.append(dict(mon.car_min_clearance))
+    assert got[0] == got[1]
+    want = _brute_clearances(steps)
+    assert set(got[0]) == set(want)
+    assert all(got[0][c] == pytest.approx(d, abs=1e-9) for c, d in want.items())
