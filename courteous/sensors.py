@@ -420,11 +420,23 @@ def _cars_table(world: WorldView) -> tuple[list[str], np.ndarray, np.ndarray, li
 
 
 def _visible_idx(me: CarView, world: WorldView, params: SensorParams) -> np.ndarray:
-    ids, xy, _, _ = _cars_table(world)
+    """Return the table rows of the cars within `range` (+ their length) of me, not me;
+    for the cars of this step, from one mover-by-car matrix per step and range."""
+    ids, xy, rows, movers = _cars_table(world)
     if not ids:
         return np.zeros(0, dtype=int)
-    near = np.hypot(xy[:, 0] - me.x, xy[:, 1] - me.y) <= params.range + xy[:, 2]
     k = world.cache["_pos"].get(me.id)
+    if k is not None and rows[k] >= 0 and world.cars[me.id] is me:
+        key = ("_vis", params.range)
+        mat = world.cache.get(key)
+        if mat is None:
+            mv = np.flatnonzero(rows >= 0)
+            d = np.hypot(xy[mv, 0:1] - xy[:, 0], xy[mv, 1:2] - xy[:, 1])
+            mat = d <= params.range + xy[:, 2]
+            mat[np.arange(len(mv)), mv] = False
+            world.cache[key] = mat
+        return np.flatnonzero(mat[rows[k]])
+    near = np.hypot(xy[:, 0] - me.x, xy[:, 1] - me.y) <= params.range + xy[:, 2]
     if k is not None:
         near[k] = False
     return np.flatnonzero(near)
@@ -528,7 +540,9 @@ class _Ctx:
             for j, i in enumerate(todo):
                 c = vis[i]
                 if c.mode == "parked":
-                    memo[id(c)] = (c, ss[j].copy(), ll[j].copy())
+                    memo[id(c)] = (c, ss[j].copy(), ll[j].copy(),
+                                   (ss[j][:16].copy(), ll[j][:16].copy(), ss[j][16],
+                                    ll[j][16]))
         return s_out[:, :16], lat_out[:, :16], s_out[:, 16].copy(), lat_out[:, 16].copy()
 
     def near_circle(self, cx: float, cy: float, r: float, predict: float) -> list[int]:
@@ -544,7 +558,8 @@ class _Ctx:
     def project_some(self, idx: Sequence[int]
                      ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
         """Return `neighbours` for the visible cars idx only (rows in the order of idx),
-        the same values (projection is per point); memoised per car for this step."""
+        the same values (projection is per point); memoised per car for this step, and
+        for a parked car (its view object is reused while it stands) on the path."""
         memo = self.__dict__.setdefault("_some", {})
         todo = [i for i in idx if i not in memo]
         if todo:
@@ -553,20 +568,57 @@ class _Ctx:
                 for i in todo:
                     memo[i] = (full[0][i], full[1][i], full[2][i], full[3][i])
             else:
-                cars = [self.vis[i] for i in todo]
-                pts = np.concatenate([c.samples for c in cars]
-                                     + [np.array([[c.x, c.y] for c in cars])])
-                ss, ll = self.path.project(pts)
-                n = 16 * len(cars)
-                s16, l16 = ss[:n].reshape(-1, 16), ll[:n].reshape(-1, 16)
-                for j, i in enumerate(todo):
-                    memo[i] = (s16[j], l16[j], ss[n + j], ll[n + j])
+                cmemo = self.path.car_memo
+                fresh = []
+                for i in todo:
+                    c = self.vis[i]
+                    hit = cmemo.get(id(c)) if c.mode == "parked" else None
+                    if hit is not None and hit[0] is c:
+                        memo[i] = hit[3]
+                    else:
+                        fresh.append(i)
+                if fresh:
+                    cars = [self.vis[i] for i in fresh]
+                    pts = np.concatenate([c.samples for c in cars]
+                                         + [np.array([[c.x, c.y] for c in cars])])
+                    ss, ll = self.path.project(pts)
+                    n = 16 * len(cars)
+                    s16, l16 = ss[:n].reshape(-1, 16), ll[:n].reshape(-1, 16)
+                    for j, i in enumerate(fresh):
+                        row = memo[i] = (s16[j], l16[j], ss[n + j], ll[n + j])
+                        c = cars[j]
+                        if c.mode == "parked":
+                            cmemo[id(c)] = (c, np.append(s16[j], ss[n + j]),
+                                            np.append(l16[j], ll[n + j]), row)
         if not idx:
             z = np.zeros((0, 16))
             return z, z, np.zeros(0), np.zeros(0)
         rows = [memo[i] for i in idx]
         return (np.stack([r[0] for r in rows]), np.stack([r[1] for r in rows]),
                 np.array([r[2] for r in rows]), np.array([r[3] for r in rows]))
+
+    def parked_clear(self, i: int, half: float) -> bool:
+        """Return whether visible car i is a parked car whose every outline sample lies
+        farther than `half` [m] from my path (so it is in no corridor band of mine): the
+        projection is memoised on the path while the car stands."""
+        c = self.vis[i]
+        if c.mode != "parked":
+            return False
+        key = ("clear", half)
+        hit = self.path.car_memo.get(id(c))
+        if hit is not None and hit[0] is c and len(hit) > 4 and key in hit[4]:
+            return hit[4][key]
+        self.project_some([i])
+        hit = self.path.car_memo.get(id(c))
+        if hit is None or hit[0] is not c:
+            return False
+        if len(hit) > 4 and key in hit[4]:
+            return hit[4][key]
+        out = bool(np.abs(hit[3][1]).min() > half + 1e-9)
+        if len(hit) == 4:
+            hit = self.path.car_memo[id(c)] = (*hit, {})
+        hit[4][key] = out
+        return out
 
     def in_band(self, s0: float, s1: float, half: float) -> np.ndarray:
         """Return, per visible car, the smallest s of its outline inside the band
@@ -677,7 +729,9 @@ def ahead(me: CarView, world: WorldView, params: SensorParams = SensorParams()) 
     # corridor matter (every band point lies in this circle: arc length bounds the chord)
     a, b = ctx.s_front, max(reach, ctx.s_front + keep)
     mx, my = ctx.path.point_at_1(0.5 * (a + b))
-    cand = ctx.near_circle(mx, my, 0.5 * (b - a) + ctx.corridor_half + 1e-6, params.predict)
+    cand = [i for i in ctx.near_circle(mx, my, 0.5 * (b - a) + ctx.corridor_half + 1e-6,
+                                       params.predict)
+            if not ctx.parked_clear(i, ctx.corridor_half)]
     if not cand:
         return NO_HAZARD
     s_out, lat_out, s_ref, _ = ctx.project_some(cand)
@@ -1086,12 +1140,14 @@ def oncoming(me: CarView, world: WorldView, params: SensorParams = SensorParams(
     divider and a car drives in the opposite lane alongside it.
 
     While I park and am not yet reversing (the swing starts with the reverse), or leave and
-    am not yet in my lane, I wait for a car (not parked) whose body is in the opposite lane
+    am not yet in my lane, I wait for a moving car whose body is in the opposite lane
     (2.8-6.2 m from my space's curb line into the street) from 1 m behind my space's start
     to `merge_zone` + `park_clear` + 1 s at its speed beyond its end (where oncoming traffic
     comes from; cars approaching my manoeuvre zone stop short of it, `parking_ahead`). A
-    car there that waits for me (`_waits_for`: I am in its way) is not waited for, and cars
-    in a manoeuvre themselves are left to `parking_conflict`.
+    standing car is not waited for (a queue in the opposite lane may lead to a car that
+    waits for me: only a moving car certainly passes), nor one that waits for me
+    (`_waits_for`: I am in its way); cars in a manoeuvre themselves are left to
+    `parking_conflict`.
     """
     if me.mode == "park":
         if me.is_reversing:
@@ -1109,6 +1165,8 @@ def oncoming(me: CarView, world: WorldView, params: SensorParams = SensorParams(
     for c in _ctx(me, world, params).vis:
         if c.mode in ("parked", "park", "leave"):
             continue                 # two manoeuvres: `parking_conflict` orders them
+        if abs(c.v) <= params.moving:
+            continue                 # standing: it may be queued behind a car waiting for me
         pts = c.samples
         du, dv = pts[:, 0] - x0, pts[:, 1] - y0
         u = du * ux + dv * uy
