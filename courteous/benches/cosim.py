@@ -1,13 +1,16 @@
 """Benchmark: co-simulation step rate vs plain SUMO stepping with moveToXY.
 
-``python -m courteous.bench cosim [--cars 10,50,200] [--steps N] [--out DIR]``
+``python -m courteous.bench cosim [--cars 10,50,200] [--parked P] [--steps N] [--out DIR]``
 
 For each car count N, three runs, each in its own process (libsumo: one simulation per
 process), on the block network with the N cars driven on straight parallel lanes laid out
-beside the block (10 cars per lane, 12 m apart, off SUMO's lanes: keepRoute=2):
+beside the block (10 cars per lane, 12 m apart, off SUMO's lanes: keepRoute=2), and P cars
+standing (parked) in a row south of the lanes, 6.5 m apart (the article's scenario has 35
+parked and up to 11 moving):
 
 - ``sumo``: plain SUMO stepping, every car written with moveToXY every step at constant
-  speed (the peer: the cost of the coupling alone, DESIGN §9);
+  speed, the parked ones where they stand (the peer: the cost of the coupling alone,
+  DESIGN §9);
 - ``cosim``: the full courteous loop over `SumoPort` (sensors, executive on a chain
   automaton, tube-policy control, Ackermann step, moveToXY, run-log buffering, safety
   monitor, deadlock watchdog);
@@ -35,6 +38,8 @@ LANE_GAP = 4.0      # [m] between the benchmark's parallel lanes
 Y0 = 300.0          # [m] the benchmark lanes sit north of the block
 CELL = 12.0         # [m] cell spacing along a lane
 N_CELLS = 34        # cells per lane (about 410 m)
+PARKED_GAP = 6.5    # [m] between parked cars
+PARKED_Y = Y0 - 6.0  # [m] the parked row, south of the first lane
 
 
 def _net() -> Path:
@@ -57,9 +62,24 @@ def _chain(n: int, names: tuple[str, ...]):
                       VarInfo("signalR")), states, (0,), {"policy": names})
 
 
-def _setup(n_cars: int, sim):
-    """Build lanes, policies and controllers for n_cars on the benchmark lanes."""
-    from courteous.cosim import AutomatonController, Cosim, CosimConfig, PolicyInfo, domain_test
+def _parked_poses(n: int) -> list[tuple[str, float, float]]:
+    """Return (id, x, y) of n parked cars in the row south of the lanes [m]."""
+    return [(f"P{i}", 1.0 + PARKED_GAP * i, PARKED_Y) for i in range(n)]
+
+
+def _setup(n_cars: int, sim, n_parked: int = 0):
+    """Build lanes, policies and controllers for n_cars on the benchmark lanes and n_parked
+    parked cars."""
+    import numpy as np
+
+    from courteous.cosim import (
+        AutomatonController,
+        Cosim,
+        CosimConfig,
+        ParkedController,
+        PolicyInfo,
+        domain_test,
+    )
     from courteous.executive import Executive
     from courteous.geometry import Line
     from courteous.policy.tube import TubeParams, TubePolicy
@@ -70,6 +90,8 @@ def _setup(n_cars: int, sim):
     n_lanes = math.ceil(n_cars / CARS_PER_LANE)
     lanes = {}
     cs = Cosim(sim, {}, config=CosimConfig(horizon=1e9, deadlock_timeout=1e9))
+    for cid, x, y in _parked_poses(n_parked):
+        cs.add(ParkedController(cid, np.array([x, y, 0.0, 0.0])), at=0.0, event=None)
     for j in range(n_lanes):
         y = Y0 + LANE_GAP * j
         lid = f"L{j}"
@@ -87,26 +109,26 @@ def _setup(n_cars: int, sim):
     return cs
 
 
-def run_one(mode: str, n_cars: int, steps: int) -> dict:
+def run_one(mode: str, n_cars: int, steps: int, n_parked: int = 0) -> dict:
     """Run one measurement in this process; return its figures."""
     if mode == "fake":
         from courteous.sim.fake import FakeSimulator
 
-        cs = _setup(n_cars, FakeSimulator(0.05))
+        cs = _setup(n_cars, FakeSimulator(0.05), n_parked)
         cs.step()                                    # insertion step, not timed
         t0, c0 = time.perf_counter(), time.process_time()
         for _ in range(steps):
             cs.step()
         wall, cpu = time.perf_counter() - t0, time.process_time() - c0
-        return {"mode": mode, "cars": n_cars, "steps": steps, "wall": wall,
-                "steps_per_s": steps / wall, "cpu": cpu, "cpu_steps_per_s": steps / cpu,
-                "collisions": len(cs.safety.collisions)}
+        return {"mode": mode, "cars": n_cars, "parked": n_parked, "steps": steps,
+                "wall": wall, "steps_per_s": steps / wall, "cpu": cpu,
+                "cpu_steps_per_s": steps / cpu, "collisions": len(cs.safety.collisions)}
     from courteous.sim.sumo import SumoPort, SumoSimulation
 
     port = SumoPort(SumoSimulation(_net(), step_length=0.05))
     try:
         if mode == "cosim":
-            cs = _setup(n_cars, port)
+            cs = _setup(n_cars, port, n_parked)
             cs.step()
             t0, c0 = time.perf_counter(), time.process_time()
             for _ in range(steps):
@@ -118,7 +140,8 @@ def run_one(mode: str, n_cars: int, steps: int) -> dict:
             for i in range(n_cars):
                 j, k = divmod(i, CARS_PER_LANE)
                 poses.append((f"c{i}", 1.0 + 12.0 * k, Y0 + LANE_GAP * j))
-            for cid, x, y in poses:
+            parked = _parked_poses(n_parked)
+            for cid, x, y in poses + parked:
                 port.add_car(cid, x, y, 0.0)
             port.step()
             t0, c0 = time.perf_counter(), time.process_time()
@@ -126,6 +149,8 @@ def run_one(mode: str, n_cars: int, steps: int) -> dict:
                 dx = 0.25 * (n + 1)
                 for cid, x, y in poses:
                     port.set_pose(cid, x + dx, y, 0.0, 5.0)
+                for cid, x, y in parked:
+                    port.set_pose(cid, x, y, 0.0, 0.0)
                 port.step()
             wall, cpu = time.perf_counter() - t0, time.process_time() - c0
             extra = {}
@@ -133,7 +158,7 @@ def run_one(mode: str, n_cars: int, steps: int) -> dict:
             raise ConfigError(f"mode must be sumo, cosim or fake, got {mode!r}")
     finally:
         port.close()
-    return {"mode": mode, "cars": n_cars, "steps": steps, "wall": wall,
+    return {"mode": mode, "cars": n_cars, "parked": n_parked, "steps": steps, "wall": wall,
             "steps_per_s": steps / wall, "cpu": cpu, "cpu_steps_per_s": steps / cpu, **extra}
 
 
@@ -141,6 +166,8 @@ def _parse(argv: list[str] | None) -> argparse.Namespace:
     p = argparse.ArgumentParser(prog="python -m courteous.bench cosim",
                                 description=__doc__.split("\n")[0])
     p.add_argument("--cars", default="10,50,200", help="comma-separated car counts")
+    p.add_argument("--parked", type=int, default=0,
+                   help="parked cars standing beside the lanes in every run (default 0)")
     p.add_argument("--steps", type=int, default=0,
                    help="timed steps per run (default: 4000 / cars, at least 20)")
     p.add_argument("--out", default="runs/bench", help="directory for cosim_bench.json")
@@ -153,7 +180,7 @@ def main(argv: list[str] | None = None) -> int:
     args = _parse(argv)
     if args.one:
         mode, n = args.one[0], int(args.one[1])
-        print(json.dumps(run_one(mode, n, args.steps or max(20, 4000 // n))))
+        print(json.dumps(run_one(mode, n, args.steps or max(20, 4000 // n), args.parked)))
         return 0
     try:
         counts = [int(c) for c in args.cars.split(",") if c.strip()]
@@ -164,20 +191,24 @@ def main(argv: list[str] | None = None) -> int:
     if not counts or min(counts) < 1:
         print("courteous.bench cosim: --cars needs positive counts", file=sys.stderr)
         return 2
+    if args.parked < 0:
+        print("courteous.bench cosim: --parked must be >= 0", file=sys.stderr)
+        return 2
     rows = []
     for n in counts:
         steps = args.steps or max(20, 4000 // n)
         for mode in ("sumo", "cosim", "fake"):
             proc = subprocess.run(
                 [sys.executable, "-m", "courteous.bench", "cosim", "--one", mode, str(n),
-                 "--steps", str(steps)], capture_output=True, text=True, check=False)
+                 "--steps", str(steps), "--parked", str(args.parked)], capture_output=True,
+                text=True, check=False)
             if proc.returncode != 0:
                 print(f"courteous.bench cosim: {mode} with {n} cars failed:\n{proc.stderr}",
                       file=sys.stderr)
                 return 1
             rows.append(json.loads(proc.stdout.strip().splitlines()[-1]))
     print(f"{'cars':>5} {'steps':>6} {'sumo+moveToXY':>14} {'courteous/SUMO':>15} "
-          f"{'courteous/fake':>15} {'cosim/sumo':>11}   [steps/s]")
+          f"{'courteous/fake':>15} {'cosim/sumo':>11}   [steps/s; {args.parked} parked]")
     for key, label in (("steps_per_s", "wall clock"), ("cpu_steps_per_s", "CPU time")):
         print(f"-- {label}")
         for n in counts:

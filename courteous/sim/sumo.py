@@ -286,7 +286,10 @@ class SumoPort:
         api.vehicletype.setWidth(CONTROLLED_TYPE, self.vehicle.width)
         api.vehicletype.setMinGap(CONTROLLED_TYPE, 0.0)
         self._front = self.vehicle.length - self.vehicle.rear_overhang
-        self._move_to_xy = api.vehicle.moveToXY
+        # libsumo's vehicle.moveToXY only forwards to this builtin: call it directly (the
+        # parked cars are written every step); TraCI (sumo-gui) has no such module
+        raw = getattr(getattr(api, "_libsumo", None), "vehicle_moveToXY", None)
+        self._move_to_xy = raw if callable(raw) else api.vehicle.moveToXY
         self._moves: dict[str, tuple[tuple, tuple]] = {}   # car -> (pose, moveToXY args)
         self._tls_now: dict[str, str] = {}                 # light states of this step
         self._others: tuple[float, dict[str, CarState]] | None = None  # (time, other cars)
@@ -476,8 +479,9 @@ class SumoPort:
 
     def is_red(self, lane: str, to_lane: str | None = None) -> bool:
         """Return whether a car on `lane` (towards `to_lane`, if given) must stop now."""
-        links = [ln for ln in self._links.get(lane, ())
-                 if to_lane is None or ln[2] == to_lane]
+        links = self._links.get(lane, ())
+        if to_lane is not None:
+            links = [ln for ln in links if ln[2] == to_lane]
         if not links:
             return False
         states = self._tls_now           # asked once per light per step
