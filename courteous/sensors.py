@@ -493,6 +493,17 @@ class _Ctx:
         self.s_ref = s_me
         self.s_front = s_me + front
 
+    @cached_property
+    def movers(self) -> list[CarView]:
+        """Return the visible cars that are not parked (most conditions look at these)."""
+        return [self.vis[i] for i in self.mover_idx]
+
+    @cached_property
+    def mover_idx(self) -> list[int]:
+        """Return the indices into `vis` of the visible cars that are not parked."""
+        rows = _cars_table(self.world)[2]
+        return np.flatnonzero(rows[self.vis_idx] >= 0).tolist() if len(self.vis_idx) else []
+
     @property
     def corridor_half(self) -> float:
         return self.me.width / 2 + self.params.corridor_margin
@@ -806,7 +817,7 @@ def parking_ahead(me: CarView, world: WorldView,
     lanes_ahead = {lid for lid, _a, b in ctx.spans if b > ctx.s_ref}
     rear = ctx.s_ref - me.rear_overhang
     window = params.park_clear + (params.release if me.stop else 0.0)
-    for c in ctx.vis:
+    for c in ctx.movers:
         if c.mode not in ("park", "leave") or c.space not in world.spaces:
             continue
         sp = world.spaces[c.space]
@@ -881,7 +892,7 @@ def space_leaving(me: CarView, world: WorldView,
     target = next_space(me, world, params)
     if target is None:
         return NO_HAZARD
-    for c in _ctx(me, world, params).vis:
+    for c in _ctx(me, world, params).movers:
         if c.mode == "leave" and c.space == target:
             return Hazard(True, "space_leaving", c.id)
     return NO_HAZARD
@@ -918,7 +929,7 @@ def passing(me: CarView, world: WorldView, params: SensorParams = SensorParams()
         s1 = float(line.project(np.array([me.x, me.y]))[0][0]) + me.length - me.rear_overhang
         s0 = s1 - me.length
     half = ln.width / 2
-    for c in _ctx(me, world, params).vis:
+    for c in _ctx(me, world, params).movers:
         if c.mode == "parked":
             continue
         s, lat = line.project(np.vstack([c.samples, [[c.x, c.y]]]))
@@ -954,7 +965,7 @@ def yield_turn(me: CarView, world: WorldView, params: SensorParams = SensorParam
         return NO_HAZARD
     inside = in_junction(me, world)
     if not inside:
-        uturner = _uturn_ahead(me, world, ctx.vis, params)
+        uturner = _uturn_ahead(me, world, ctx.movers, params)
         if uturner is not None:
             return Hazard(True, "yield_turn", uturner)
         blocker = _box_blocked(ctx, params) or _into_sweep(ctx, params)
@@ -963,11 +974,11 @@ def yield_turn(me: CarView, world: WorldView, params: SensorParams = SensorParam
     a, b = ctx.s_front, min(ctx.path.length - 1e-6, ctx.s_front + params.yield_range)
     if inside:
         mine = priority(me, world)
-        turning = [i for i, c in enumerate(ctx.vis)
-                   if in_junction(c, world) and priority(c, world) < mine]
+        turning = [i for i in ctx.mover_idx
+                   if in_junction(ctx.vis[i], world) and priority(ctx.vis[i], world) < mine]
     else:
-        turning = [i for i, c in enumerate(ctx.vis)
-                   if (c.signal_l or c.signal_r) and in_junction(c, world)]
+        turning = [i for i in ctx.mover_idx if (ctx.vis[i].signal_l or ctx.vis[i].signal_r)
+                   and in_junction(ctx.vis[i], world)]
     if not turning:
         return NO_HAZARD
     _, _, s_refs, lat_refs = ctx.project_some(turning)
@@ -1032,8 +1043,8 @@ def _box_blocked(ctx: _Ctx, params: SensorParams) -> str | None:
     window = params.stop_window + (params.release if me.stop else 0.0)   # hysteresis
     if not paths or _s_of(ctx, paths[0].shape[0]) - ctx.s_front > window:
         return None
-    for c in ctx.vis:
-        if c.mode == "parked" or in_junction(c, world):
+    for c in ctx.movers:
+        if in_junction(c, world):
             continue
         for ln in paths:
             area = _swept_area(ln, me.length, me.width, me.rear_overhang)
@@ -1049,8 +1060,8 @@ def _into_sweep(ctx: _Ctx, params: SensorParams) -> str | None:
     intersection has priority over me (I am outside one), and it never waits for me on
     this rule."""
     me, world = ctx.me, ctx.world
-    idx = [i for i, c in enumerate(ctx.vis) if c.route and c.route[0] not in me.route
-           and in_junction(c, world)]
+    idx = [i for i in ctx.mover_idx if ctx.vis[i].route
+           and ctx.vis[i].route[0] not in me.route and in_junction(ctx.vis[i], world)]
     if not idx:
         return None
     _, _, s_refs, _ = ctx.project_some(idx)
@@ -1115,7 +1126,7 @@ def parking_conflict(me: CarView, world: WorldView,
         return NO_HAZARD
     mine = world.spaces[me.space]
     key = priority(me, world)
-    for c in _ctx(me, world, params).vis:
+    for c in _ctx(me, world, params).movers:
         if c.mode not in ("park", "leave") or c.space not in world.spaces \
                 or c.space == me.space:
             continue
@@ -1162,7 +1173,7 @@ def oncoming(me: CarView, world: WorldView, params: SensorParams = SensorParams(
     if length < 1e-9:
         return NO_HAZARD
     ux, uy = (x1 - x0) / length, (y1 - y0) / length
-    for c in _ctx(me, world, params).vis:
+    for c in _ctx(me, world, params).movers:
         if c.mode in ("parked", "park", "leave"):
             continue                 # two manoeuvres: `parking_conflict` orders them
         if abs(c.v) <= params.moving:
