@@ -15,6 +15,10 @@ cars that have exited, runs the safety monitor and the deadlock watchdog, logs t
 `courteous.runlog.RunLog` and returns a summary. For `AutomatonController`s the step is
 split (`decide` per car, then the control laws batched per policy and the kinematics
 batched per vehicle type, then `advance` per car); any other `Controller` runs `act`.
+A `ParkedController` stands: it does not act, and the loop keeps its view, trajectory rows
+and body from step to step (a plan rebuilt when the controllers change), writing it back
+with `Simulator.hold` (the same as `set_pose` with the same arguments) and logging all
+standing cars' rows with one `RunLog.record_rows` per step.
 
 Wiring the block: `views_from_block(block)` gives the sensors' lanes, spaces and light
 lanes; `policy_views(policy_set)` gives each deployed policy's `PolicyInfo` and the paths
@@ -46,7 +50,7 @@ from courteous.sensors import (
     SensorParams,
     SpaceView,
     WorldView,
-    hazards,
+    first_hazard,
     park,
 )
 from courteous.sim.port import SIGNAL_LEFT, SIGNAL_RIGHT, CarState, Simulator
@@ -158,9 +162,10 @@ class AutomatonController:
     ordinary policies ("search" for a car looking for a space, "drive" otherwise);
     constants: constant inputs (e.g. the leaving automaton's exit inputs); sensor_params;
     vehicle: `VehicleParams`; hazard_input / park_input: input names in the automaton;
-    hazard_fn: the hazard sensor (default `courteous.sensors.hazards`; returns the hazards
-    that hold, each with its cause and the car it waits for); route_depth: how many planned
-    policies ahead the sensed route extends (`planned_route`).
+    hazard_fn: the hazard sensor (default `courteous.sensors.first_hazard`; returns the
+    hazards that hold, or the first of them, each with its cause and the car it waits
+    for); route_depth: how many planned policies ahead the sensed route extends
+    (`planned_route`).
     `since` (priority) is the time the car entered its current mode or intersection.
     """
 
@@ -169,7 +174,8 @@ class AutomatonController:
                  base_mode: str = "search", constants: Mapping[str, bool | int] | None = None,
                  sensor_params: SensorParams = DEFAULT_PARAMS, vehicle: VehicleParams = MINIVAN,
                  hazard_input: str = "hazard", park_input: str = "park",
-                 hazard_fn: Callable[[CarView, WorldView, SensorParams], list[Hazard]] = hazards,
+                 hazard_fn: Callable[[CarView, WorldView, SensorParams],
+                                     list[Hazard]] = first_hazard,
                  route_depth: int = 6) -> None:
         self.car_id = car_id
         self.hazard_fn = hazard_fn
@@ -616,6 +622,10 @@ class Cosim:
         bodies = lay.bodies.copy()
         drop_rows: list[int] = []
         drop_bodies: list[int] = []
+        row_at: list[int] = []              # general cars' row slots and rows
+        row_new: list[tuple] = []
+        body_at: list[int] = []             # their body slots and poses
+        body_new: list[tuple[float, float, float]] = []
         settled = self._settled
         replan = False
         for held, cid, slot, bslot in lay.writes:
@@ -644,14 +654,20 @@ class Cosim:
                 settled.discard(cid)
             if rows is not None:
                 if log_parked or not isinstance(c, ParkedController):
-                    rows[slot] = (t1, log.car_index(cid), x, y, th, v, phi, sl, sr, stop,
-                                  log.policy_index(pol))
+                    row_at.append(slot)
+                    row_new.append((t1, log.car_index(cid), x, y, th, v, phi, sl, sr, stop,
+                                    log.policy_index(pol)))
                 else:
                     drop_rows.append(slot)
-            bodies[bslot, :3] = (x, y, th)
+            body_at.append(bslot)
+            body_new.append((x, y, th))
         if replan:
             self._layout = None
+        if body_at:
+            bodies[body_at, :3] = body_new
         if rows is not None:
+            if row_at:
+                rows[row_at] = row_new
             if drop_rows:
                 rows = np.delete(rows, drop_rows, axis=0)
             log.record_rows(rows)
