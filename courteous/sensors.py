@@ -1205,6 +1205,20 @@ def hazards(me: CarView, world: WorldView, params: SensorParams = SensorParams()
     return out
 
 
+def first_hazard(me: CarView, world: WorldView,
+                 params: SensorParams = SensorParams()) -> list[Hazard]:
+    """Return [the first condition that holds] (in the order of CONDITIONS), or [].
+
+    What a car needs each step: `hazard` is true iff one condition holds, and its cause is
+    the first. The later conditions are not evaluated once one holds (most stops are at a
+    red light, the first and cheapest). The deadlock watchdog still sees every persistent
+    cycle: in a frozen state each stopped car's first condition is fixed, and a condition
+    without a car to wait for (a red light) does not last.
+    """
+    h = hazard(me, world, params)
+    return [h] if h.value else []
+
+
 def hazard(me: CarView, world: WorldView, params: SensorParams = SensorParams()) -> Hazard:
     """Return the `hazard` input of `me`: the first condition that holds, with its cause."""
     if me.mode in ("parked", "other"):
