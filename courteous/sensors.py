@@ -178,7 +178,9 @@ class SensorParams:
     above which a car counts as moving [m/s]; aligned: heading difference under which a car
     counts as travelling along my path [rad]; uturn_range: distance [m] within which a U-turn
     in progress in the next intersection on my route keeps me out of it (plus `release`
-    while I am stopped, as for `stop_window` before an intersection I may not enter).
+    while I am stopped, as for `stop_window` before an intersection I may not enter);
+    standing_wait: how long [s] into its manoeuvre a parking or leaving car still waits for
+    a standing car alongside in the opposite lane (`oncoming`).
     """
 
     range: float = 30.0
@@ -194,6 +196,7 @@ class SensorParams:
     pass_range: float = 20.0
     conflict_dist: float = 16.0
     uturn_range: float = 25.0
+    standing_wait: float = 10.0
     moving: float = 0.1
     aligned: float = math.radians(45.0)
 
@@ -1155,8 +1158,9 @@ def oncoming(me: CarView, world: WorldView, params: SensorParams = SensorParams(
     (2.8-6.2 m from my space's curb line into the street) from 1 m behind my space's start
     to `merge_zone` + `park_clear` + 1 s at its speed beyond its end (where oncoming traffic
     comes from; cars approaching my manoeuvre zone stop short of it, `parking_ahead`). A
-    standing car is not waited for (a queue in the opposite lane may lead to a car that
-    waits for me: only a moving car certainly passes), nor one that waits for me
+    standing car is waited for only during the first `standing_wait` seconds of my
+    manoeuvre (a queue in the opposite lane may lead to a car that waits for me: only a
+    moving car certainly passes), and no car that waits for me
     (`_waits_for`: I am in its way); cars in a manoeuvre themselves are left to
     `parking_conflict`.
     """
@@ -1176,7 +1180,7 @@ def oncoming(me: CarView, world: WorldView, params: SensorParams = SensorParams(
     for c in _ctx(me, world, params).movers:
         if c.mode in ("parked", "park", "leave"):
             continue                 # two manoeuvres: `parking_conflict` orders them
-        if abs(c.v) <= params.moving:
+        if abs(c.v) <= params.moving and world.t - me.since >= params.standing_wait:
             continue                 # standing: it may be queued behind a car waiting for me
         pts = c.samples
         du, dv = pts[:, 0] - x0, pts[:, 1] - y0

@@ -192,8 +192,10 @@ def test_a_manoeuvre_waits_while_a_car_drives_alongside_in_the_opposite_lane():
     assert not oncoming(me, world(me, far)).value
     gone = CarView("w", 25.0, 3.0, PI, v=5.0, route=("W",))       # past my space
     assert not oncoming(me, world(me, gone)).value
-    standing = CarView("w", 50.0, 3.0, PI, v=0.0, route=("W",))   # queued: not waited for
-    assert not oncoming(me, world(me, standing)).value
+    standing = CarView("w", 50.0, 3.0, PI, v=0.0, route=("W",))   # queued: waited for
+    assert oncoming(me, world(me, standing)).other == "w"          # only 10 s (since 0)
+    late = WorldView(10.0, {"me": me, "w": standing}, LANES, SPACES)
+    assert not oncoming(me, late).value
     reversing = CarView("me", 43.0, 0.0, 0.0, v=-1.0, mode="park", space="P_E_2",
                         route=("E",))                             # the swing has begun
     assert not oncoming(reversing, world(reversing, w)).value
