@@ -807,10 +807,6 @@ def parking_ahead(me: CarView, world: WorldView,
 
     I stop while my front bumper is within `park_clear` of the space's start (or past it),
     as long as the space's start is ahead of my rear bumper (spaces behind me are ignored).
-    A car parking into (or leaving) a space at the opposite curb of my street swings its
-    front over the lane divider: I stop `park_clear` short of its manoeuvre zone (from
-    `merge_zone` beyond the space in its travel direction to the space's far end) unless my
-    front is already in it (then I drive on out of it).
     """
     if me.mode not in ("search", "drive"):
         return NO_HAZARD
@@ -819,35 +815,16 @@ def parking_ahead(me: CarView, world: WorldView,
         return NO_HAZARD
     lanes_ahead = {lid for lid, _a, b in ctx.spans if b > ctx.s_ref}
     rear = ctx.s_ref - me.rear_overhang
-    window = params.park_clear + (params.release if me.stop else 0.0)
     for c in ctx.movers:
-        if c.mode not in ("park", "leave") or c.space not in world.spaces:
+        if c.mode != "park" or c.space not in world.spaces:
             continue
         sp = world.spaces[c.space]
         if sp.lane not in lanes_ahead:
-            zone = _opposite_zone(ctx, sp, params)
-            if zone is not None and -1e-6 <= zone - ctx.s_front <= window:
-                return Hazard(True, "parking_ahead", c.id)
-            continue
-        if c.mode != "park":
             continue
         s_start = _s_of(ctx, sp.start)
         if s_start > rear + 1e-6 and s_start - ctx.s_front < params.park_clear:
             return Hazard(True, "parking_ahead", c.id)
     return NO_HAZARD
-
-
-def _opposite_zone(ctx: _Ctx, sp: SpaceView, params: SensorParams) -> float | None:
-    """Return where (arc length on my path [m]) the manoeuvre zone of a space at the
-    opposite curb of my street begins, or None if the space is not at that curb (its curb
-    3.5-6 m to my left, its travel direction against mine)."""
-    key = ("zone", sp.id)
-    memo = ctx.path.memo
-    if key not in memo:
-        (s0, s1), (l0, l1) = ctx.path.project(np.array([sp.start, sp.end]))
-        opposite = s1 < s0 and all(3.5 <= v <= 6.0 for v in (l0, l1))
-        memo[key] = float(min(s0, s1)) - params.merge_zone if opposite else None
-    return memo[key]
 
 
 def _spaces_by_lane(world: WorldView) -> dict[str, list[SpaceView]]:
@@ -1157,8 +1134,7 @@ def oncoming(me: CarView, world: WorldView, params: SensorParams = SensorParams(
     am not yet in my lane, I wait for a moving car whose body is in the opposite lane
     (2.8-6.2 m from my space's curb line into the street) from 1 m behind my space's start
     to `merge_zone` + `park_clear` + 1 s at its speed beyond its end (where oncoming traffic
-    comes from; cars approaching my manoeuvre zone stop short of it, `parking_ahead`). A
-    standing car is waited for only during the first `standing_wait` seconds of my
+    comes from). A standing car is waited for only during the first `standing_wait` seconds of my
     manoeuvre (a queue in the opposite lane may lead to a car that waits for me: only a
     moving car certainly passes), and no car that waits for me
     (`_waits_for`: I am in its way); cars in a manoeuvre themselves are left to

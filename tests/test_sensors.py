@@ -165,22 +165,6 @@ def test_wait_behind_a_car_backing_into_a_space():
     assert not parking_ahead(passed, world(passed, p)).value
 
 
-def test_stop_short_of_a_manoeuvre_at_the_opposite_curb():
-    # P_W_1 spans x [34, 27] in W's travel order: its zone on my lane E begins at 27 - 8 = 19
-    for mode in ("park", "leave"):
-        p = CarView("p", 30.0, 4.0, PI - 0.4, v=-0.5, mode=mode, space="P_W_1", route=("W",))
-        close = east("me", 14.0)                # front at 18: 1 m short of the zone
-        h = parking_ahead(close, world(close, p))
-        assert (h.value, h.cause, h.other) == (True, "parking_ahead", "p")
-        assert not parking_ahead(east("me", 10.0), world(east("me", 10.0), p)).value  # 5 m
-        inside = east("me", 16.0)               # front at 20: in the zone, drive on out
-        assert not parking_ahead(inside, world(inside, p)).value
-    # a car merely driving (searching) at the opposite curb does not count
-    searching = CarView("p", 30.0, 3.0, PI, mode="search", route=("W",))
-    close = east("me", 14.0)
-    assert not parking_ahead(close, world(close, searching)).value
-
-
 def test_a_manoeuvre_waits_while_a_car_drives_alongside_in_the_opposite_lane():
     from courteous.sensors import oncoming
 
