@@ -726,13 +726,16 @@ class Cosim:
         by_vehicle: dict[int, list[int]] = {}
         for i, (_cid, c, _pol) in enumerate(batch):
             by_vehicle.setdefault(id(c.vehicle), []).append(i)
+        ul = u.tolist()
         for rows in by_vehicle.values():
             veh = batch[rows[0]][1].vehicle
-            states = every[rows]
-            new = np.asarray(vehicle_step(states, u[rows], dt, veh), dtype=float)
+            if len(rows) == len(batch):     # one vehicle type (vehicle.step is pure)
+                new = np.asarray(vehicle_step(every, u, dt, veh), dtype=float)
+            else:
+                new = np.asarray(vehicle_step(every[rows], u[rows], dt, veh), dtype=float)
             for j, i in enumerate(rows):
                 cid, c, _pol = batch[i]
-                c.advance(cmds[cid], new[j], float(u[i, 0]), float(u[i, 1]))
+                c.advance(cmds[cid], new[j], ul[i][0], ul[i][1])
         return cmds
 
     def run(self, until: float | None = None) -> dict:
