@@ -1132,7 +1132,8 @@ def oncoming(me: CarView, world: WorldView, params: SensorParams = SensorParams(
 
     While I park and am not yet reversing (the swing starts with the reverse), or leave and
     am not yet in my lane, I wait for a moving car whose body is in the opposite lane
-    (2.8-6.2 m from my space's curb line into the street) from 1 m behind my space's start
+    (4.0-7.4 m from my space's centre line into the street: half a space, my lane, 0.2 m
+    margins) from 1 m behind my space's start
     to `merge_zone` + `park_clear` + 1 s at its speed beyond its end (where oncoming traffic
     comes from). A standing car is waited for only during the first `standing_wait` seconds of my
     manoeuvre (a queue in the opposite lane may lead to a car that waits for me: only a
@@ -1153,6 +1154,7 @@ def oncoming(me: CarView, world: WorldView, params: SensorParams = SensorParams(
     if length < 1e-9:
         return NO_HAZARD
     ux, uy = (x1 - x0) / length, (y1 - y0) / length
+    vc = -(sp.centre[0] - x0) * uy + (sp.centre[1] - y0) * ux   # the space's centre line
     for c in _ctx(me, world, params).movers:
         if c.mode in ("parked", "park", "leave"):
             continue                 # two manoeuvres: `parking_conflict` orders them
@@ -1163,7 +1165,8 @@ def oncoming(me: CarView, world: WorldView, params: SensorParams = SensorParams(
         u = du * ux + dv * uy
         v = -du * uy + dv * ux
         hi = length + params.merge_zone + params.park_clear + abs(c.v) * 1.0
-        if np.any((v >= 2.8) & (v <= 6.2) & (u >= -1.0) & (u <= hi)) and \
+        v = v - vc
+        if np.any((v >= 4.0) & (v <= 7.4) & (u >= -1.0) & (u <= hi)) and \
                 not _waits_for(c, me, world, params):
             return Hazard(True, "passing", c.id)
     return NO_HAZARD

@@ -187,6 +187,15 @@ def test_a_manoeuvre_waits_while_a_car_drives_alongside_in_the_opposite_lane():
     leaver = CarView("me", sp.centre[0] - 1.45, sp.centre[1], 0.0, mode="leave",
                      space="P_E_2", route=("E",))                 # still in its space
     assert oncoming(leaver, world(leaver, w)).other == "w"
+    # a car in my own lane is not oncoming, whichever curb edge the space's ends lie on
+    # (the block's spaces give the outer curb, these the lane edge)
+    own = CarView("o", 50.0, 0.0, 0.0, v=5.0, route=("E",))
+    assert not oncoming(me, world(me, own)).value
+    outer = dict(SPACES, P_E_2=SpaceView("P_E_2", "E", sp.corners, (34.0, -3.9),
+                                         (41.0, -3.9)))
+    for car, hit in ((w, True), (own, False)):
+        wv = WorldView(0.0, {"me": me, car.id: car}, LANES, outer)
+        assert oncoming(me, wv).value is hit
 
 
 # -- another car leaving the space I will park in next -----------------------------------------
