@@ -813,11 +813,12 @@ def parking_ahead(me: CarView, world: WorldView,
     ctx = _ctx(me, world, params)
     if ctx.path is None:
         return NO_HAZARD
+    parkers = [c for c in ctx.movers if c.mode == "park" and c.space in world.spaces]
+    if not parkers:
+        return NO_HAZARD
     lanes_ahead = {lid for lid, _a, b in ctx.spans if b > ctx.s_ref}
     rear = ctx.s_ref - me.rear_overhang
-    for c in ctx.movers:
-        if c.mode != "park" or c.space not in world.spaces:
-            continue
+    for c in parkers:
         sp = world.spaces[c.space]
         if sp.lane not in lanes_ahead:
             continue
@@ -869,11 +870,14 @@ def space_leaving(me: CarView, world: WorldView,
     """Return a hazard when another car is leaving the space I will park in next."""
     if me.mode != "search":
         return NO_HAZARD
+    leaving = [c for c in _ctx(me, world, params).movers if c.mode == "leave"]
+    if not leaving:
+        return NO_HAZARD
     target = next_space(me, world, params)
     if target is None:
         return NO_HAZARD
-    for c in _ctx(me, world, params).movers:
-        if c.mode == "leave" and c.space == target:
+    for c in leaving:
+        if c.space == target:
             return Hazard(True, "space_leaving", c.id)
     return NO_HAZARD
 
@@ -1005,6 +1009,17 @@ def _swept_area(lane: LaneView, length: float, width: float, rear_overhang: floa
     return hit
 
 
+def _swept_box(lane: LaneView, length: float, width: float, rear_overhang: float
+               ) -> tuple[float, float, float, float]:
+    """Return the bounding box (xmin, ymin, xmax, ymax) [m] of `_swept_area`, memoised."""
+    key = ("_swept_box", length, width, rear_overhang)
+    hit = lane.routes.get(key)
+    if hit is None:
+        b = _swept_area(lane, length, width, rear_overhang).bounds
+        hit = lane.routes[key] = tuple(float(v) for v in b)
+    return hit
+
+
 def _box_blocked(ctx: _Ctx, params: SensorParams) -> str | None:
     """Return the id of a car outside every intersection whose body lies in the area I
     will sweep through the next intersection on my route, once my front is within
@@ -1023,11 +1038,15 @@ def _box_blocked(ctx: _Ctx, params: SensorParams) -> str | None:
     window = params.stop_window + (params.release if me.stop else 0.0)   # hysteresis
     if not paths or _s_of(ctx, paths[0].shape[0]) - ctx.s_front > window:
         return None
+    areas = [_swept_area(ln, me.length, me.width, me.rear_overhang) for ln in paths]
+    boxes = [_swept_box(ln, me.length, me.width, me.rear_overhang) for ln in paths]
     for c in ctx.movers:
         if in_junction(c, world):
             continue
-        for ln in paths:
-            area = _swept_area(ln, me.length, me.width, me.rear_overhang)
+        r = _radius(c)
+        for area, (x0, y0, x1, y1) in zip(areas, boxes, strict=True):
+            if c.x + r < x0 or c.x - r > x1 or c.y + r < y0 or c.y - r > y1:
+                continue             # the body lies outside the area's bounding box
             if area.intersects(c.body):
                 return c.id
     return None
