@@ -26,7 +26,8 @@ Conditions (each returns a `Hazard` with its cause and the car it is for):
 - ``yield_turn``: a car with a turn signal on, already in an intersection, whose remaining
   path crosses my corridor while I am not in it; a U-turn in progress in my next
   intersection; a car standing in the area my body will sweep through my next
-  intersection; inside an intersection, a car that entered it before me and whose path
+  intersection; a car inside an intersection whose sweep I would enter within
+  `stop_window`; inside an intersection, a car that entered it before me and whose path
   crosses mine ahead.
 - ``parking_conflict``: two cars parking (or one parking, one leaving) close to each other
   at opposite curbs (article Fig. 6e-f): the one that started later pauses.
@@ -38,8 +39,14 @@ symmetric situation (crossing, parking conflict, intersection) is broken by one 
 `priority`: parked and simulator-driven cars, then cars in an intersection or in a
 manoeuvre, then the others; ties by the time the car entered its current mode (`since`),
 then id. A car that may block a waiting car (a car leaving, once in the lane; a car parking)
-does not wait for the cars that wait for it. What remains (a queue around the whole block)
-is physical, and the deadlock watchdog in `courteous.safety` reports it.
+does not wait for the cars that wait for it (`_waits_for` checks the other car's own
+conditions), and waits for a standing car in the opposite lane only for a bounded time
+(`standing_wait`: a queue there may lead back to it). What remains (a queue around the
+whole block, or through an intersection) is physical, and the deadlock watchdog in
+`courteous.safety` reports it; the article's scenario shows none over 20 seeds (README).
+
+Only the first condition that holds is needed per step (`first_hazard`, in the order of
+`CONDITIONS`, cheapest and most frequent first); `hazards` lists all of them.
 """
 
 from __future__ import annotations
