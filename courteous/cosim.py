@@ -469,7 +469,8 @@ class Cosim:
         self.world: WorldView | None = None
         self.hazard_cars: frozenset[str] = frozenset()
         self._layout: _Layout | None = None
-        self._settled: set[str] = set()     # standing cars last written as they stand
+        # standing cars last written as they stand: car id -> its controller then
+        self._settled: dict[str, Controller] = {}
 
     # -- population ---------------------------------------------------------------------------
     def add(self, controller: Controller, at: float = 0.0, event: str | None = "enter",
@@ -535,7 +536,7 @@ class Cosim:
                 active.append((cid, c))
             x, y, th, phi = c.state.tolist()
             bodies.append((x, y, th, _BODY.length, _BODY.width, _BODY.rear_overhang))
-            if type(c) is ParkedController and cid in self._settled:
+            if type(c) is ParkedController and self._settled.get(cid) is c:
                 run.append(cid)
                 if log_standing:
                     rows.append((0.0, log.car_index(cid), x, y, th, 0.0, phi, False, False,
@@ -637,7 +638,7 @@ class Cosim:
             if cmd is not None and cmd.finished == "exit":
                 sim.remove_car(cid)
                 del self.controllers[cid]
-                settled.discard(cid)
+                settled.pop(cid, None)
                 drop_rows.append(slot)
                 drop_bodies.append(bslot)
                 continue
@@ -647,11 +648,11 @@ class Cosim:
             sim.set_pose(cid, x, y, th, v,
                          signals=(SIGNAL_LEFT if sl else 0) | (SIGNAL_RIGHT if sr else 0))
             if cmd is None and type(c) is ParkedController:
-                if cid not in settled:      # written as it stands: hold it from now on
-                    settled.add(cid)
+                if settled.get(cid) is not c:   # written as it stands: hold it from now on
+                    settled[cid] = c
                     replan = True
             else:
-                settled.discard(cid)
+                settled.pop(cid, None)
             if rows is not None:
                 if log_parked or not isinstance(c, ParkedController):
                     row_at.append(slot)

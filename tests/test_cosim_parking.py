@@ -240,3 +240,33 @@ def test_step_plan_changes_no_output(tmp_path, pols, name):
         assert t1[k].dtype == t2[k].dtype and np.array_equal(t1[k], t2[k]), k
     kinds = {(e["car"], e["type"]) for e in e1}
     assert {("A", "parked"), ("B", "exit")} <= kinds or {("L", "exit"), ("C", "exit")} <= kinds
+
+
+def test_a_parked_car_moved_or_replaced_is_written_where_it_now_stands(tmp_path):
+    """A standing car is held where it was last written only while its controller and state
+    stay the same: a new parked controller for the same car, or a state changed in place,
+    is written anew."""
+    from courteous.runlog import read_trajectories
+
+    got = {}
+    for cls in (Cosim, _Unplanned):
+        sim = _Counting(0.05)
+        d = tmp_path / cls.__name__
+        cs = cls(sim, LANES, SPACES, RunLog(d), CosimConfig(horizon=3.0))
+        cs.add(ParkedController("P", np.array([0.0, 1.2, 0.0, 0.0])), at=0.0, event=None)
+        cs.add(ParkedController("Q", np.array([10.0, 1.2, 0.0, 0.0])), at=0.0, event=None)
+        cs.add(ParkedController("P", np.array([5.0, 1.2, 0.1, 0.0])), at=1.0, event=None)
+        cs.run(until=2.0)
+        assert sim.car("P").x == 5.0 and sim.car("P").theta == 0.1
+        cs.controllers["Q"].state[0] = 12.0          # towed, in place
+        cs.run()
+        assert sim.car("Q").x == 12.0 and sim.vanished == []
+        cs.close()
+        got[cls] = read_trajectories(d)
+    a, b = got[Cosim], got[_Unplanned]
+    for k in a:
+        assert np.array_equal(a[k], b[k]), k
+    p = a["car"] == list(a["car_ids"]).index("P")
+    assert set(a["x"][p & (a["t"] > 1.01)].tolist()) == {5.0}
+    q = a["car"] == list(a["car_ids"]).index("Q")
+    assert set(a["x"][q & (a["t"] > 2.01)].tolist()) == {12.0}
