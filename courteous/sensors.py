@@ -590,10 +590,20 @@ class _Ctx:
                     memo[i] = (full[0][i], full[1][i], full[2][i], full[3][i])
             else:
                 cmemo = self.path.car_memo
+                # moving cars' projections on this path, shared this step by every car
+                # sensing along the same path (a queue on one lane projects each once)
+                step = self.world.cache.setdefault(("_proj_on", id(self.path)), {})
                 fresh = []
                 for i in todo:
                     c = self.vis[i]
-                    hit = cmemo.get(id(c)) if c.mode == "parked" else None
+                    if c.mode != "parked":
+                        hit = step.get(c.id)
+                        if hit is not None and hit[0] is c:
+                            memo[i] = hit[1]
+                        else:
+                            fresh.append(i)
+                        continue
+                    hit = cmemo.get(id(c))
                     if hit is not None and hit[0] is c:
                         memo[i] = hit[3]
                     else:
@@ -611,6 +621,8 @@ class _Ctx:
                         if c.mode == "parked":
                             cmemo[id(c)] = (c, np.append(s16[j], ss[n + j]),
                                             np.append(l16[j], ll[n + j]), row)
+                        else:
+                            step[c.id] = (c, row)
         if not idx:
             z = np.zeros((0, 16))
             return z, z, np.zeros(0), np.zeros(0)
