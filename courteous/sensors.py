@@ -462,6 +462,12 @@ def _wrap(a: float) -> float:
     return math.remainder(a, 2 * math.pi)
 
 
+#: up to this many moving cars in a step, all of them are projected on a path at once (one
+#: call, shared by every further car sensing along it) once a second car senses along it;
+#: otherwise only each car's candidates (shared too)
+_SHARE_ALL = 100
+
+
 class _Ctx:
     """One car's sensing context for one step: its route window and projected neighbours."""
 
@@ -593,9 +599,19 @@ class _Ctx:
                 # moving cars' projections on this path, shared this step by every car
                 # sensing along the same path (a queue on one lane projects each once)
                 step = self.world.cache.setdefault(("_proj_on", id(self.path)), {})
+                table = _cars_table(self.world)
+                users = self.world.cache.setdefault(("_path_users", id(self.path)), set())
+                users.add(self.me.id)
+                # a second car sensing along this path: project every moving car at once
+                every = len(users) >= 2 and len(table[3]) <= _SHARE_ALL
                 fresh = []
                 for i in todo:
                     c = self.vis[i]
+                    if c.mode != "parked" and every:
+                        ms, ml = _movers_on(self.path, self.world)
+                        k = table[2][self.vis_idx[i]]
+                        memo[i] = (ms[k, :16], ml[k, :16], ms[k, 16], ml[k, 16])
+                        continue
                     if c.mode != "parked":
                         hit = step.get(c.id)
                         if hit is not None and hit[0] is c:
