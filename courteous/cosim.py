@@ -115,12 +115,21 @@ def domain_test(policies: Mapping[str, Policy]) -> Callable[[str, tuple], bool]:
         p = policies.get(name)
         if p is None:
             return False
-        arr = np.asarray(pose, dtype=float)[None, :3]
+        x, y, th = (float(v) for v in pose[:3])
         if isinstance(p, CompositePolicy):     # contains = any cell: each on its float path
-            return any(bool(c.contains(arr)[0]) for c in p.cells)
-        return bool(p.contains(arr)[0])
+            return any(_contains_1(c, x, y, th) for c in p.cells)
+        return _contains_1(p, x, y, th)
 
     return in_domain
+
+
+def _contains_1(p, x: float, y: float, theta: float) -> bool:
+    """Return whether policy p contains one pose [m, m, rad] (its plain-float test when it
+    has one, else `contains` on a (1, 3) array)."""
+    f = getattr(p, "contains_1", None)
+    if f is not None:
+        return bool(f(x, y, theta))
+    return bool(p.contains(np.array([[x, y, theta]]))[0])
 
 
 @dataclass

@@ -469,15 +469,19 @@ class TubePolicy:
             lam = 1.0
         return ((d / D) ** 2 + ((e - h) / Theta) ** 2) / lam**2
 
+    def contains_1(self, x: float, y: float, theta: float) -> bool:
+        """Return whether one pose (x [m], y [m], theta [rad]) lies in the cell (plain
+        floats; the same test as `contains`)."""
+        s, d, e = self.segment.local_coordinates_1(x, y, theta)
+        return (0.0 <= s <= self.segment.length
+                and self._E_1(d, e, s, self.params.D, self.params.Theta) <= 1.0)
+
     def contains(self, poses: np.ndarray) -> np.ndarray:
         """Return whether pose(s) (N, 3+) lie in the cell: 0 <= s <= S and E <= 1."""
         poses = np.asarray(poses, dtype=float)
         if _is_one(poses):  # one pose: plain floats (about 10x faster than numpy)
             x = poses.reshape(-1)
-            s, d, e = self.segment.local_coordinates_1(float(x[0]), float(x[1]), float(x[2]))
-            ok = (0.0 <= s <= self.segment.length
-                  and self._E_1(d, e, s, self.params.D, self.params.Theta) <= 1.0)
-            return np.array([ok])
+            return np.array([self.contains_1(float(x[0]), float(x[1]), float(x[2]))])
         s, d, e = self.local(poses)
         E = ellipse_value(d, e, self.direction, self.params) / self.scale(s) ** 2
         return (s >= 0.0) & (s <= self.segment.length) & (E <= 1.0)
