@@ -86,6 +86,9 @@ class PolicyInfo:
     exit: str | None = None
 
 
+_NO_INFO = PolicyInfo()
+
+
 @dataclass
 class Command:
     """One step of a controller: input (v [m/s], omega [rad/s]) and what happened."""
@@ -216,8 +219,8 @@ class AutomatonController:
     def _info(self) -> PolicyInfo:
         d = self.decision
         if d is None or d.policy is None:
-            return PolicyInfo()
-        return self.info.get(d.policy, PolicyInfo())
+            return _NO_INFO
+        return self.info.get(d.policy, _NO_INFO)
 
     def mode(self) -> str:
         """Return the mode this car shows now."""
@@ -270,9 +273,10 @@ class AutomatonController:
         the same object while none of them changed (one per step at most)."""
         x, y, th = (float(a) for a in self.state[:3])
         d = self.decision
-        key = (x, y, th, self.v, d, self.since, self.finished, self.vehicle)
+        shown = None if d is None else (d.state, d.policy, d.stop, d.signal_l, d.signal_r)
+        key = (x, y, th, self.v, shown, self.since, self.finished, self.vehicle)
         cached = self._view
-        if cached is not None and cached[0] == key and cached[1] is d:
+        if cached is not None and cached[0] == key:
             return cached[2]
         inf = self._info()
         p = self.vehicle
