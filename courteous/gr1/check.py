@@ -60,6 +60,26 @@ def _kids(n: object) -> tuple:
     return ()
 
 
+def _postorder(f: object) -> list[object]:
+    """Return the distinct nodes of formula DAG `f`, every node after its children
+    (iterative: slugsin formulas can be deep)."""
+    order: list[object] = []
+    seen: set[int] = set()
+    stack: list[tuple[object, bool]] = [(f, False)]
+    while stack:
+        n, done = stack.pop()
+        if id(n) in seen:
+            continue
+        kids = _kids(n)
+        if kids and not done:
+            stack.append((n, True))
+            stack.extend((k, False) for k in kids if id(k) not in seen)
+            continue
+        seen.add(id(n))
+        order.append(n)
+    return order
+
+
 def evaluate(f: object, cur: dict[str, Value], nxt: dict[str, Value] | None = None) -> Value:
     """Return the value of formula or term `f` with current values `cur`, next values `nxt`.
 
@@ -67,16 +87,7 @@ def evaluate(f: object, cur: dict[str, Value], nxt: dict[str, Value] | None = No
     KeyError if a variable has no value.
     """
     memo: dict[int, Value] = {}
-    stack: list[tuple[object, bool]] = [(f, False)]
-    while stack:
-        n, done = stack.pop()
-        if id(n) in memo:
-            continue
-        kids = _kids(n)
-        if kids and not done:
-            stack.append((n, True))
-            stack.extend((k, False) for k in kids if id(k) not in memo)
-            continue
+    for n in _postorder(f):
         if isinstance(n, Const):
             v: Value = n.value
         elif isinstance(n, IntConst):
@@ -119,20 +130,8 @@ def compile_formula(f: object):
     computed once), so evaluation is linear in the DAG and fast; same semantics as
     `evaluate`.
     """
-    order: list[object] = []
-    index: dict[int, int] = {}
-    stack: list[tuple[object, bool]] = [(f, False)]
-    while stack:
-        n, done = stack.pop()
-        if id(n) in index:
-            continue
-        kids = _kids(n)
-        if kids and not done:
-            stack.append((n, True))
-            stack.extend((k, False) for k in kids if id(k) not in index)
-            continue
-        index[id(n)] = len(order)
-        order.append(n)
+    order = _postorder(f)
+    index = {id(n): k for k, n in enumerate(order)}
     consts: dict[str, object] = {}
     lines = ["def _f(c, n):"]
     ops = {"=": "==", "!=": "!=", "<": "<", "<=": "<=", ">": ">", ">=": ">="}
