@@ -214,6 +214,7 @@ class AutomatonController:
         self.route_depth = route_depth
         self._routes: dict[tuple[int, int], tuple[str, ...]] = {}
         self._view: tuple | None = None
+        self.sense_s = 0.0               # wall time [s] of the last step's sensing
 
     # -- what others see ---------------------------------------------------------------------
     def _info(self) -> PolicyInfo:
@@ -316,7 +317,9 @@ class AutomatonController:
         cmd = Command()
         if self.finished is not None:
             return cmd, None
+        t0 = time.perf_counter()
         inputs, hs = self.sense(t, world)
+        self.sense_s = time.perf_counter() - t0
         cmd.hazards = tuple(hs)
         pose = tuple(float(a) for a in self.state[:3])
         before = self.decision
@@ -479,6 +482,12 @@ class Cosim:
         self.stats: dict[str, dict] = {}
         self.steps = 0
         self.wall = 0.0
+        #: wall time [s] per phase of the loop: sensing, the rest of the cars' decisions
+        #: (executive, logging of decisions), control laws + kinematics, writing poses /
+        #: trajectory rows / safety monitor, the simulator's step, and the rest (world view,
+        #: statistics, watchdog)
+        self.phase_wall = dict.fromkeys(
+            ("sense", "decide", "control", "write", "simulator", "other"), 0.0)
         self.world: WorldView | None = None
         self.hazard_cars: frozenset[str] = frozenset()
         self._layout: _Layout | None = None
@@ -582,13 +591,17 @@ class Cosim:
     def step(self) -> None:
         """Run one step of the loop."""
         sim, dt = self.sim, self.sim.dt
+        ph = self.phase_wall
+        t_start = time.perf_counter()
         t = sim.time()
         self._activate(t)
         world = self.world = self.world_view(t)
         lay = self._layout
         if lay is None:                     # pragma: no cover - world_view plans
             raise RuntimeError("no step plan")
+        t_act = time.perf_counter()
         cmds = self._act_all(t, world, dt)
+        acted = time.perf_counter() - t_act
         waits: dict[str, set[str]] = {}
         stopped: set[str] = set()
         self.hazard_cars = frozenset(cid for cid, cmd in cmds.items() if cmd.hazards)
@@ -617,11 +630,18 @@ class Cosim:
                                                          c.view(t).space)
             elif cmd.finished == "exit":
                 st["exited"] = round(t + dt, 6)
+        t_write = time.perf_counter()
         self._write(t, dt, lay, cmds)
+        t_wrote = time.perf_counter()
+        ph["write"] += t_wrote - t_write
         for cyc in self.watchdog.update(t + dt, waits, stopped):
             if self.log:
                 self.log.event(t + dt, cyc[0], "deadlock", cars=list(cyc))
+        t_sim = time.perf_counter()
         sim.step()
+        t_end = time.perf_counter()
+        ph["simulator"] += t_end - t_sim
+        ph["other"] += (t_end - t_start) - (t_end - t_sim) - (t_wrote - t_write) - acted
         self.steps += 1
 
     def _write(self, t: float, dt: float, lay: _Layout, cmds: Mapping[str, Command]) -> None:
@@ -705,6 +725,9 @@ class Cosim:
         """Run every controller that acts (standing cars of the step plan do not) for one
         step: decisions one by one, then the control laws batched per policy and the
         kinematics batched per vehicle type."""
+        ph = self.phase_wall
+        t0 = time.perf_counter()
+        sensed = 0.0
         cmds: dict[str, Command] = {}
         batch: list[tuple[str, AutomatonController, Policy | None]] = []
         lay = self._layout
@@ -714,10 +737,14 @@ class Cosim:
                     cmds[cid] = Command()
                     continue
                 cmd, pol = c.decide(t, world)
+                sensed += c.sense_s
                 cmds[cid] = cmd
                 batch.append((cid, c, pol))
             else:
                 cmds[cid] = c.act(t, world, dt)
+        t1 = time.perf_counter()
+        ph["sense"] += sensed
+        ph["decide"] += (t1 - t0) - sensed
         if not batch:
             return cmds
         u = np.zeros((len(batch), 2))
@@ -750,6 +777,7 @@ class Cosim:
             for j, i in enumerate(rows):
                 cid, c, _pol = batch[i]
                 c.advance(cmds[cid], new[j], ul[i][0], ul[i][1])
+        ph["control"] += time.perf_counter() - t1
         return cmds
 
     def run(self, until: float | None = None) -> dict:
@@ -788,6 +816,7 @@ class Cosim:
                 "min_clearance": round(mc, 4) if math.isfinite(mc) else None,
                 "deadlocks": len(self.watchdog.reported),
                 "errors": sum(s["errors"] for s in self.stats.values()),
+                "phase_wall_s": {k: round(v, 3) for k, v in self.phase_wall.items()},
             },
             "cars": cars,
         }

@@ -252,4 +252,6 @@ def format_summary(summary: Mapping, cars: Iterable[str] | None = None) -> str:
 def _fmt(v) -> str:
     if isinstance(v, float):
         return "nan" if math.isnan(v) else f"{v:.2f}"
+    if isinstance(v, Mapping):
+        return "  ".join(f"{k} {_fmt(x)}" for k, x in v.items())
     return str(v)

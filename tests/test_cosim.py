@@ -130,6 +130,11 @@ def test_follower_keeps_safe_distance_and_nobody_collides(tmp_path, policies):
     assert s["cars"]["b"]["min_clearance"] == pytest.approx(min(min(gaps), 0.7), abs=0.05)
     assert "p" not in s["cars"]                   # parked cars are scenery, not reported
     assert s["run"]["exited"] == 2
+    # the loop's phases split its wall time: each >= 0, together the loop's wall time
+    ph = s["run"]["phase_wall_s"]
+    assert set(ph) == {"sense", "decide", "control", "write", "simulator", "other"}
+    assert min(ph.values()) >= 0.0 and ph["sense"] > 0.0
+    assert sum(ph.values()) == pytest.approx(s["run"]["wall_time"], rel=0.05, abs=0.01)
 
 
 def test_catastrophic_disturbance_raises_error_and_replans(tmp_path, policies):
