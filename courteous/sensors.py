@@ -58,6 +58,7 @@ from dataclasses import dataclass, field
 from functools import cached_property, lru_cache
 
 import numpy as np
+import shapely
 from shapely.geometry import LineString, Polygon
 
 MODES = ("search", "drive", "park", "leave", "parked", "other")
@@ -1026,8 +1027,6 @@ def _swept_area(lane: LaneView, length: float, width: float, rear_overhang: floa
     key = ("_swept_area", length, width, rear_overhang, margin)
     hit = lane.routes.get(key)
     if hit is None:
-        import shapely
-
         poly = lane.poly
         s = np.linspace(0.0, poly.length, max(2, int(math.ceil(poly.length / 0.5)) + 1))
         pts, th = poly.point_at(s), poly.headings_at(np.minimum(s, poly.length - 1e-9))
@@ -1102,14 +1101,12 @@ def _into_sweep(ctx: _Ctx, params: SensorParams) -> str | None:
     cars = [ctx.vis[i] for k, i in enumerate(idx)
             if not (s_refs[k] <= ctx.s_ref and abs(_wrap(ctx.vis[i].theta - me.theta))
                     < params.aligned)]          # a car behind me, my way: a follower
-    import shapely
-
     window = params.stop_window + (params.release if me.stop else 0.0)
     th = me.theta
     c, sn = math.cos(th), math.sin(th)
     r = me.length - me.rear_overhang              # from my front bumper on: only ahead
     f, h = r + window, me.width / 2
-    band = shapely.Polygon([(me.x + c * a - sn * b, me.y + sn * a + c * b)
+    band = Polygon([(me.x + c * a - sn * b, me.y + sn * a + c * b)
                             for a, b in ((r, -h), (f, -h), (f, h), (r, h))])
     for o in cars:
         area = _swept_area(world.lanes[o.route[0]], o.length, o.width, o.rear_overhang)
