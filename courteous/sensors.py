@@ -99,7 +99,7 @@ class Polyline:
         self._px, self._py = p[:-1, 0].copy(), p[:-1, 1].copy()
         self._ux, self._uy = self.u[:, 0].copy(), self.u[:, 1].copy()
         self.memo: dict[tuple[float, float], float] = {}   # fixed point -> s (see _s_of)
-        self.car_memo: dict[int, tuple] = {}   # parked car view id -> (view, s, lat) (17,)
+        self.car_memo: dict[int, tuple] = {}   # parked car view id -> (view, projection, clear)
         self._cum_list = self.cum.tolist()
         self._pts_list = [tuple(q) for q in p.tolist()]
         self._ux_list, self._uy_list = self._ux.tolist(), self._uy.tolist()
@@ -480,7 +480,6 @@ class _Ctx:
         self.path: Polyline | None = None
         self.spans: tuple[tuple[str, float, float], ...] = ()
         self.s_ref = self.s_front = 0.0
-        self._proj: tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray] | None = None
         lanes = []
         for lid in me.route:
             if lid not in world.lanes:
@@ -527,51 +526,11 @@ class _Ctx:
 
     def neighbours(self) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
         """Return (s, lat) of every visible car's outline samples (V, 16) and of its rear
-        axle (V,), projected on my route."""
-        if self._proj is None:
-            if not self.vis or self.path is None:
-                z = np.zeros((0, 16))
-                self._proj = (z, z, np.zeros(0), np.zeros(0))
-            else:
-                self._proj = self._project_vis()
-        return self._proj
-
-    def _project_vis(self) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
-        """Project the visible cars on my path; a parked car's projection (its view object
-        is reused while it stands) is memoised on the path (project is per point)."""
-        path, vis, world = self.path, self.vis, self.world
-        memo = path.car_memo
-        nv = len(vis)
-        s_out, lat_out = np.empty((nv, 17)), np.empty((nv, 17))
-        rows = _cars_table(world)[2][self.vis_idx]
-        mv = rows >= 0
-        if mv.any():
-            ms, ml = _movers_on(path, world)
-            s_out[mv], lat_out[mv] = ms[rows[mv]], ml[rows[mv]]
-        todo = []
-        for i in np.flatnonzero(~mv).tolist():
-            c = vis[i]
-            hit = memo.get(id(c))
-            if hit is not None and hit[0] is c:
-                s_out[i], lat_out[i] = hit[1], hit[2]
-            else:
-                todo.append(i)
-        if todo:
-            cars = [vis[i] for i in todo]
-            pts = np.concatenate([c.samples for c in cars]
-                                 + [np.array([[c.x, c.y] for c in cars])])
-            s, lat = path.project(pts)
-            n = 16 * len(cars)
-            ss = np.concatenate([s[:n].reshape(-1, 16), s[n:, None]], axis=1)
-            ll = np.concatenate([lat[:n].reshape(-1, 16), lat[n:, None]], axis=1)
-            s_out[todo], lat_out[todo] = ss, ll
-            for j, i in enumerate(todo):
-                c = vis[i]
-                if c.mode == "parked":
-                    memo[id(c)] = (c, ss[j].copy(), ll[j].copy(),
-                                   (ss[j][:16].copy(), ll[j][:16].copy(), ss[j][16],
-                                    ll[j][16]))
-        return s_out[:, :16], lat_out[:, :16], s_out[:, 16].copy(), lat_out[:, 16].copy()
+        axle (V,), projected on my route (`project_some` of all of them)."""
+        if self.path is None:
+            z = np.zeros((0, 16))
+            return z, z, np.zeros(0), np.zeros(0)
+        return self.project_some(range(len(self.vis)))
 
     def near_circle(self, cx: float, cy: float, r: float, predict: float) -> list[int]:
         """Return the visible cars (indices into `vis`) whose body, swept `predict` [s]
@@ -591,55 +550,49 @@ class _Ctx:
         memo = self.__dict__.setdefault("_some", {})
         todo = [i for i in idx if i not in memo]
         if todo:
-            if self._proj is not None:
-                full = self._proj
-                for i in todo:
-                    memo[i] = (full[0][i], full[1][i], full[2][i], full[3][i])
-            else:
-                cmemo = self.path.car_memo
-                # moving cars' projections on this path, shared this step by every car
-                # sensing along the same path (a queue on one lane projects each once)
-                step = self.world.cache.setdefault(("_proj_on", id(self.path)), {})
-                table = _cars_table(self.world)
-                users = self.world.cache.setdefault(("_path_users", id(self.path)), set())
-                users.add(self.me.id)
-                # a second car sensing along this path: project every moving car at once
-                every = len(users) >= 2 and len(table[3]) <= _SHARE_ALL
-                fresh = []
-                for i in todo:
-                    c = self.vis[i]
-                    if c.mode != "parked" and every:
-                        ms, ml = _movers_on(self.path, self.world)
-                        k = table[2][self.vis_idx[i]]
-                        memo[i] = (ms[k, :16], ml[k, :16], ms[k, 16], ml[k, 16])
-                        continue
-                    if c.mode != "parked":
-                        hit = step.get(c.id)
-                        if hit is not None and hit[0] is c:
-                            memo[i] = hit[1]
-                        else:
-                            fresh.append(i)
-                        continue
-                    hit = cmemo.get(id(c))
+            cmemo = self.path.car_memo
+            # moving cars' projections on this path, shared this step by every car
+            # sensing along the same path (a queue on one lane projects each once)
+            step = self.world.cache.setdefault(("_proj_on", id(self.path)), {})
+            table = _cars_table(self.world)
+            users = self.world.cache.setdefault(("_path_users", id(self.path)), set())
+            users.add(self.me.id)
+            # a second car sensing along this path: project every moving car at once
+            every = len(users) >= 2 and len(table[3]) <= _SHARE_ALL
+            fresh = []
+            for i in todo:
+                c = self.vis[i]
+                if c.mode != "parked" and every:
+                    ms, ml = _movers_on(self.path, self.world)
+                    k = table[2][self.vis_idx[i]]
+                    memo[i] = (ms[k, :16], ml[k, :16], ms[k, 16], ml[k, 16])
+                    continue
+                if c.mode != "parked":
+                    hit = step.get(c.id)
                     if hit is not None and hit[0] is c:
-                        memo[i] = hit[3]
+                        memo[i] = hit[1]
                     else:
                         fresh.append(i)
-                if fresh:
-                    cars = [self.vis[i] for i in fresh]
-                    pts = np.concatenate([c.samples for c in cars]
-                                         + [np.array([[c.x, c.y] for c in cars])])
-                    ss, ll = self.path.project(pts)
-                    n = 16 * len(cars)
-                    s16, l16 = ss[:n].reshape(-1, 16), ll[:n].reshape(-1, 16)
-                    for j, i in enumerate(fresh):
-                        row = memo[i] = (s16[j], l16[j], ss[n + j], ll[n + j])
-                        c = cars[j]
-                        if c.mode == "parked":
-                            cmemo[id(c)] = (c, np.append(s16[j], ss[n + j]),
-                                            np.append(l16[j], ll[n + j]), row)
-                        else:
-                            step[c.id] = (c, row)
+                    continue
+                hit = cmemo.get(id(c))
+                if hit is not None and hit[0] is c:
+                    memo[i] = hit[1]
+                else:
+                    fresh.append(i)
+            if fresh:
+                cars = [self.vis[i] for i in fresh]
+                pts = np.concatenate([c.samples for c in cars]
+                                     + [np.array([[c.x, c.y] for c in cars])])
+                ss, ll = self.path.project(pts)
+                n = 16 * len(cars)
+                s16, l16 = ss[:n].reshape(-1, 16), ll[:n].reshape(-1, 16)
+                for j, i in enumerate(fresh):
+                    row = memo[i] = (s16[j], l16[j], ss[n + j], ll[n + j])
+                    c = cars[j]
+                    if c.mode == "parked":
+                        cmemo[id(c)] = (c, row, {})     # + corridor half -> clear of it
+                    else:
+                        step[c.id] = (c, row)
         if not idx:
             z = np.zeros((0, 16))
             return z, z, np.zeros(0), np.zeros(0)
@@ -654,21 +607,14 @@ class _Ctx:
         c = self.vis[i]
         if c.mode != "parked":
             return False
-        key = ("clear", half)
-        hit = self.path.car_memo.get(id(c))
-        if hit is not None and hit[0] is c and len(hit) > 4 and key in hit[4]:
-            return hit[4][key]
-        self.project_some([i])
         hit = self.path.car_memo.get(id(c))
         if hit is None or hit[0] is not c:
-            return False
-        if len(hit) > 4 and key in hit[4]:
-            return hit[4][key]
-        out = bool(np.abs(hit[3][1]).min() > half + 1e-9)
-        if len(hit) == 4:
-            hit = self.path.car_memo[id(c)] = (*hit, {})
-        hit[4][key] = out
-        return out
+            self.project_some([i])
+            hit = self.path.car_memo[id(c)]
+        clear = hit[2]
+        if half not in clear:
+            clear[half] = bool(np.abs(hit[1][1]).min() > half + 1e-9)
+        return clear[half]
 
     def in_band(self, s0: float, s1: float, half: float) -> np.ndarray:
         """Return, per visible car, the smallest s of its outline inside the band
