@@ -51,6 +51,23 @@ def fake_simulator(block: Any, step_length: float = STEP_LENGTH) -> Any:
     return FakeSimulator(step_length, programs, links)
 
 
+def lots_for_block(block, out: Path):
+    """Return one `courteous.sim.sumo.Lot` per space of `block` at the pose of a car parked
+    there from the start (`courteous.cosim.parked_state`), written to ``out/lots.add.xml``
+    (so SUMO keeps those cars parked by itself), and the file's path."""
+    from courteous.cosim import parked_state
+    from courteous.sim.sumo import Lot, write_lots
+    from courteous.vehicle import MINIVAN
+
+    lots = []
+    for sid, sp in sorted(block.spaces.items()):
+        x, y, th, _phi = parked_state(sp).tolist()
+        lots.append(Lot(f"courteous_lot_{sid}", sp.lane, sp.start_pos, sp.end_pos, x, y, th))
+    path = write_lots(out / "lots.add.xml", lots, MINIVAN.length, MINIVAN.width,
+                      MINIVAN.length - MINIVAN.rear_overhang)
+    return lots, path
+
+
 def run(net: str | Path, demand: Any, duration: float, out_dir: str | Path, *,
         parking: str | Path | None = None, simulator: str = "sumo", seed: int = 0,
         snapshot_every: float | None = None, snapshot_at: Sequence[float] = (),
@@ -107,15 +124,17 @@ def run(net: str | Path, demand: Any, duration: float, out_dir: str | Path, *,
     if simulator == "sumo":
         from courteous.sim.sumo import SumoPort, SumoSimulation
 
+        lots, lots_path = lots_for_block(block, out)
         # SUMO must not act on the cars we drive: its jam teleport (a car standing for
         # 300 s, e.g. a parked one) and its lane-based collision handling would remove them;
         # collisions are ours to find, with the body polygons.
-        sumo = SumoSimulation(block.net_path, [block.parking_path], step_length=STEP_LENGTH,
-                              seed=seed, extra_args=["--fcd-output", str(out / "fcd.xml"),
-                                                     "--device.fcd.period", repr(float(fcd_period)),
-                                                     "--time-to-teleport", "-1",
-                                                     "--collision.action", "none"])
-        sim = SumoPort(sumo)
+        sumo = SumoSimulation(block.net_path, [block.parking_path, lots_path],
+                              step_length=STEP_LENGTH, seed=seed,
+                              extra_args=["--fcd-output", str(out / "fcd.xml"),
+                                          "--device.fcd.period", repr(float(fcd_period)),
+                                          "--time-to-teleport", "-1",
+                                          "--collision.action", "none"])
+        sim = SumoPort(sumo, lots=lots)
     else:
         sim = fake_simulator(block)
     demand.to_json(out / "demand.json")

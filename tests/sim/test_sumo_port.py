@@ -58,3 +58,51 @@ def test_controlled_car_follows_written_poses_on_and_off_lanes():
         assert port.controlled_cars() == ("c",) and port.vanished == []
     finally:
         port.close()
+
+
+@pytest.mark.sumo
+def test_a_car_at_a_lot_stands_parked_in_sumo_until_it_drives_off(tmp_path):
+    """SUMO itself keeps a car inserted at a lot's pose there (no moveToXY per step, SUMO's
+    own pose equal to ours), and moves it by moveToXY once it is written elsewhere."""
+    if not NET.exists():
+        pytest.skip("sumo_net/block.net.xml not built")
+    from courteous.article import lots_for_block
+    from courteous.sim.net import read_block
+    from courteous.sim.sumo import SumoPort, SumoSimulation
+
+    block = read_block(NET)
+    lots, path = lots_for_block(block, tmp_path)
+    assert len(lots) == len(block.spaces) == 40
+    port = SumoPort(SumoSimulation(block.net_path, [block.parking_path, path],
+                                   step_length=0.05), lots=lots)
+    calls = []
+    move = port._move_to_xy
+    port._move_to_xy = lambda *a: (calls.append(a[0]), move(*a))
+    api = port.simulation.api
+    front = port.vehicle.length - port.vehicle.rear_overhang
+    try:
+        a, b = lots[0], lots[1]
+        port.add_car("a", a.x, a.y, a.theta)
+        port.add_car("b", b.x, b.y + 1e-3, b.theta)        # not a lot's pose: moved
+        for _ in range(4):
+            port.hold(["a", "b"])
+            port.step()
+        assert api.vehicle.isStoppedParking("a") and not api.vehicle.isStoppedParking("b")
+        for cid, (x, y, th) in (("a", (a.x, a.y, a.theta)), ("b", (b.x, b.y + 1e-3, b.theta))):
+            fx, fy, angle = to_sumo_pose(x, y, th, front)
+            assert api.vehicle.getPosition(cid) == pytest.approx((fx, fy), abs=1e-6)
+            assert math.remainder(api.vehicle.getAngle(cid) - angle, 360.0) == pytest.approx(
+                0.0, abs=1e-6)
+        assert "a" not in calls and calls.count("b") == 5
+        # "a" drives off 0.5 m along its heading
+        for k in range(1, 6):
+            x, y = a.x + 0.1 * k * math.cos(a.theta), a.y + 0.1 * k * math.sin(a.theta)
+            port.set_pose("a", x, y, a.theta, 2.0, signals=1)
+            port.hold(["b"])
+            port.step()
+            fx, fy, _ = to_sumo_pose(x, y, a.theta, front)
+            assert api.vehicle.getPosition("a") == pytest.approx((fx, fy), abs=1e-6)
+        assert not api.vehicle.isStoppedParking("a") and api.vehicle.getSignals("a") == 1
+        assert port.controlled_cars() == ("a", "b") and port.vanished == []
+    finally:
+        port.close()
