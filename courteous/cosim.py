@@ -215,6 +215,7 @@ class AutomatonController:
         self._routes: dict[tuple[int, int], tuple[str, ...]] = {}
         self._view: tuple | None = None
         self.sense_s = 0.0               # wall time [s] of the last step's sensing
+        self._sensed: tuple | None = None  # (time [s], inputs, hazards) of the last sensing
 
     # -- what others see ---------------------------------------------------------------------
     def _info(self) -> PolicyInfo:
@@ -318,7 +319,14 @@ class AutomatonController:
         if self.finished is not None:
             return cmd, None
         t0 = time.perf_counter()
-        inputs, hs = self.sense(t, world)
+        last = self._sensed
+        d0 = self.decision
+        if (last is not None and d0 is not None and d0.stop and last[2] and self.v == 0.0
+                and t - last[0] < self.sensor_params.recheck - 1e-9):
+            inputs, hs = last[1], last[2]   # standing for a hazard: recheck periodically
+        else:
+            inputs, hs = self.sense(t, world)
+            self._sensed = (t, inputs, hs)
         self.sense_s = time.perf_counter() - t0
         cmd.hazards = tuple(hs)
         pose = tuple(float(a) for a in self.state[:3])

@@ -5,9 +5,10 @@
 the same box as `courteous.vehicle.body_polygon`), finds the pairs within `near` metres
 (a circle test, then the polygon distance; only pairs with a car that moved since the last
 check, and not those a separating axis proves farther apart than both cars' closest approach
-so far, which could change nothing), and for each pair records the body clearance (shapely
-distance) or, when the bodies overlap, a collision with its penetration depth (the minimum
-translation distance, exact for two convex polygons by the separating-axis theorem).
+so far, which could change nothing), and for each pair records the body clearance (the
+polygon distance: plain floats for a few pairs, shapely for many) or, when the bodies
+overlap, a collision with its penetration depth (the minimum translation distance, exact
+for two convex polygons by the separating-axis theorem).
 
 `DeadlockWatchdog.update` builds the wait-for relation among stopped cars from the hazard
 causes (car -> the car it waits for) and reports every group of cars on a cycle (a strongly
@@ -115,7 +116,63 @@ def _separation_lower_bound_1(a: Sequence[float], b: Sequence[float]) -> float:
                abs(dy * cb - dx * sb) - (wb + la * s + wa * c))
 
 
-#: above this many candidate pairs the separating-axis bound is taken with numpy
+def _corners_1(row: Sequence[float]) -> list[tuple[float, float]]:
+    """Return `body_corners` of one body row (x, y, theta, length, width, rear_overhang) as
+    plain floats, counter-clockwise from rear-right [m]."""
+    x, y, th, length, width, ro = row
+    c, s = math.cos(th), math.sin(th)
+    h = width / 2
+    return [(x + c * a - s * b, y + s * a + c * b)
+            for a, b in ((-ro, -h), (length - ro, -h), (length - ro, h), (-ro, h))]
+
+
+def _point_segment_2(px: float, py: float, ax: float, ay: float, bx: float, by: float
+                     ) -> float:
+    """Return the squared distance from point p to segment ab [m^2]."""
+    ex, ey = bx - ax, by - ay
+    dx, dy = px - ax, py - ay
+    ee = ex * ex + ey * ey
+    t = 0.0 if ee <= 0.0 else min(max((dx * ex + dy * ey) / ee, 0.0), 1.0)
+    qx, qy = dx - t * ex, dy - t * ey
+    return qx * qx + qy * qy
+
+
+def convex_distance_1(a: Sequence[tuple[float, float]], b: Sequence[tuple[float, float]]
+                      ) -> float:
+    """Return the distance between convex polygons a, b (corner lists, either orientation)
+    [m]: 0 when they overlap or touch (no separating edge normal), else the smallest
+    distance of a corner of one to an edge of the other (where the distance of two
+    disjoint convex polygons is attained). Plain floats; equals shapely's distance."""
+    for p, q in ((a, b), (b, a)):
+        n = len(p)
+        for i in range(n):
+            ax, ay = p[i]
+            bx, by = p[(i + 1) % n]
+            nx, ny = ay - by, bx - ax                   # an edge normal (either side)
+            pa = [nx * x + ny * y for x, y in p]
+            pb = [nx * x + ny * y for x, y in q]
+            if max(pa) < min(pb) or max(pb) < min(pa):
+                break                                   # separated along this normal
+        else:
+            continue
+        break
+    else:
+        return 0.0
+    best = math.inf
+    for p, q in ((a, b), (b, a)):
+        n = len(q)
+        for px, py in p:
+            for i in range(n):
+                ax, ay = q[i]
+                bx, by = q[(i + 1) % n]
+                d2 = _point_segment_2(px, py, ax, ay, bx, by)
+                if d2 < best:
+                    best = d2
+    return math.sqrt(best)
+
+
+#: above this many candidate pairs the separating-axis bound is taken with numpy, and the
+#: distances with shapely; below, with plain floats (numpy's and shapely's call costs)
 _VECTOR_PAIRS = 24
 
 
@@ -238,15 +295,35 @@ class SafetyMonitor:
                 lo, hi = lo[close], hi[close]
                 if not len(lo):
                     return
-        used = np.unique(np.concatenate([lo, hi]))
-        corners = body_corners(x[used], y[used], th[used], length[used], width[used], ro[used])
-        polys = shapely.polygons(corners)
-        pos = np.full(len(ids), -1)
-        pos[used] = np.arange(len(used))
-        pl, ph = pos[lo], pos[hi]
-        dist = shapely.distance(polys[pl], polys[ph])
-        for i, j, a_, b_, dd in zip(lo.tolist(), hi.tolist(), pl.tolist(), ph.tolist(),
-                                   dist.tolist(), strict=True):
+        li, hj = lo.tolist(), hi.tolist()
+        if len(li) > _VECTOR_PAIRS:
+            used = np.unique(np.concatenate([lo, hi]))
+            corners = body_corners(x[used], y[used], th[used], length[used], width[used],
+                                   ro[used])
+            polys = shapely.polygons(corners)
+            pos = np.full(len(ids), -1)
+            pos[used] = np.arange(len(used))
+            pl, ph = pos[lo], pos[hi]
+            dist = shapely.distance(polys[pl], polys[ph]).tolist()
+
+            def box(k: int) -> np.ndarray:
+                return corners[pos[k]]
+        else:
+            rows = arr.tolist()
+            cache: dict[int, list[tuple[float, float]]] = {}
+
+            def corners_of(k: int) -> list[tuple[float, float]]:
+                c = cache.get(k)
+                if c is None:
+                    c = cache[k] = _corners_1(rows[k])
+                return c
+
+            dist = [convex_distance_1(corners_of(i), corners_of(j))
+                    for i, j in zip(li, hj, strict=True)]
+
+            def box(k: int) -> np.ndarray:
+                return np.array(corners_of(k))
+        for i, j, dd in zip(li, hj, dist, strict=True):
             if dd > self.near:
                 continue
             a, b = sorted((ids[i], ids[j]))
@@ -254,7 +331,7 @@ class SafetyMonitor:
                 self._clear(a, dd)
                 self._clear(b, dd)
                 continue
-            depth = penetration_depth(corners[a_], corners[b_])
+            depth = penetration_depth(box(i), box(j))
             if depth <= 0:          # touching edges
                 self._clear(a, 0.0)
                 self._clear(b, 0.0)

@@ -188,7 +188,9 @@ class SensorParams:
     in progress in the next intersection on my route keeps me out of it (plus `release`
     while I am stopped, as for `stop_window` before an intersection I may not enter);
     standing_wait: how long [s] into its manoeuvre a parking or leaving car still waits for
-    a standing car alongside in the opposite lane (`oncoming`).
+    a standing car alongside in the opposite lane (`oncoming`); recheck: how often [s] a car
+    standing still for a hazard senses again (in between it keeps its inputs: standing is the
+    safe state, so this delays only its start, by up to `recheck`; 0: every step).
     """
 
     range: float = 30.0
@@ -205,6 +207,7 @@ class SensorParams:
     conflict_dist: float = 16.0
     uturn_range: float = 25.0
     standing_wait: float = 10.0
+    recheck: float = 0.2
     moving: float = 0.1
     aligned: float = math.radians(45.0)
 

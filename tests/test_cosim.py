@@ -321,3 +321,40 @@ def test_policy_views_treat_a_uturn_as_a_junction_path():
     lane = lanes["uturn:NE:from_S:1"]
     assert lane.junction and infos["uturn:NE:from_S:1"].route == ("uturn:NE:from_S:1",)
     assert lane.shape == ((1.0, 2.0), (5.0, 2.0), (9.0, 2.0))
+
+
+@pytest.mark.parametrize("recheck", [0.0, 0.2, 0.5])
+def test_a_car_standing_for_a_hazard_senses_every_recheck_seconds(policies, recheck):
+    """While a car stands still for a hazard (here a red light until t = 20 s) it senses
+    only every `SensorParams.recheck` seconds (every step while it moves), so it starts at
+    most `recheck` after the light turns green."""
+    from dataclasses import replace
+
+    from courteous.sensors import first_hazard
+
+    sensed: list[float] = []
+
+    def counting(me, world, params):
+        sensed.append(world.t)
+        return first_hazard(me, world, params)
+
+    c = car("a", 1.0, policies)
+    c.sensor_params = replace(c.sensor_params, recheck=recheck)
+    c.hazard_fn = counting
+    sim = fake()
+    cs = Cosim(sim, LANES, config=CosimConfig(horizon=25.0))
+    cs.add(c, at=0.0)
+    moved_at = None
+    x_red = None
+    while sim.time() < 25.0 - 1e-9:
+        cs.step()
+        if sim.time() <= 20.0:
+            x_red = float(c.state[0])
+        elif moved_at is None and float(c.state[0]) > x_red + 1e-9:
+            moved_at = sim.time()
+    waiting = [t for t in sensed if 12.0 <= t < 19.9]       # standing at the line
+    moving = [t for t in sensed if t < 10.0]
+    assert len(moving) == pytest.approx(10.0 / 0.05, abs=1)      # every step while moving
+    gaps = np.diff(waiting)
+    assert gaps.max() == pytest.approx(max(recheck, 0.05), abs=1e-6)
+    assert moved_at is not None and 20.0 < moved_at <= 20.0 + max(recheck, 0.05) + 0.1 + 1e-6

@@ -214,7 +214,34 @@ def test_many_and_few_candidate_pairs_give_the_same_clearances():
         finally:
             safety._VECTOR_PAIRS = old
         got.append(dict(mon.car_min_clearance))
-    assert got[0] == got[1]
+    assert set(got[0]) == set(got[1])       # (floats vs shapely: equal to rounding)
+    assert all(got[0][c] == pytest.approx(d, abs=1e-12) for c, d in got[1].items())
     want = _brute_clearances(steps)
     assert set(got[0]) == set(want)
     assert all(got[0][c] == pytest.approx(d, abs=1e-9) for c, d in want.items())
+
+
+def test_plain_float_polygon_distance_is_shapely_distance():
+    """`convex_distance_1` (few pairs) against shapely on random bodies: apart, overlapping,
+    touching side by side and corner to corner."""
+    from courteous.safety import _corners_1, convex_distance_1
+
+    rng = np.random.default_rng(7)
+    n = 3000
+    rows_a = np.hstack([rng.uniform(-6, 6, size=(n, 2)), rng.uniform(-4, 4, size=(n, 1)),
+                        rng.uniform(3, 6, size=(n, 1)), rng.uniform(1.5, 2.5, size=(n, 1)),
+                        rng.uniform(0.5, 1.5, size=(n, 1))])
+    rows_b = np.hstack([rng.uniform(-6, 6, size=(n, 2)), rng.uniform(-4, 4, size=(n, 1)),
+                        rows_a[:, 3:]])
+    ca = [_corners_1(r) for r in rows_a.tolist()]
+    cb = [_corners_1(r) for r in rows_b.tolist()]
+    got = np.array([convex_distance_1(a, b) for a, b in zip(ca, cb, strict=True)])
+    want = shapely.distance(shapely.polygons(np.array(ca)), shapely.polygons(np.array(cb)))
+    assert np.allclose(got, want, rtol=0, atol=1e-12)
+    assert 0.2 < np.mean(want == 0) < 0.8            # both cases are well represented
+    assert np.all(got[want == 0] == 0)
+    # touching: side by side at exactly one width, and corner on corner
+    car = _corners_1([0.0, 0.0, 0.0, 5.1, 2.0, 1.1])
+    assert convex_distance_1(car, _corners_1([0.0, 2.0, 0.0, 5.1, 2.0, 1.1])) == 0.0
+    assert convex_distance_1(car, _corners_1([5.1, 2.0, 0.0, 5.1, 2.0, 1.1])) == 0.0
+    assert convex_distance_1(car, _corners_1([0.0, 3.5, 0.0, 5.1, 2.0, 1.1])) == 1.5
