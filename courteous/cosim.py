@@ -215,7 +215,8 @@ class AutomatonController:
         self._routes: dict[tuple[int, int], tuple[str, ...]] = {}
         self._view: tuple | None = None
         self.sense_s = 0.0               # wall time [s] of the last step's sensing
-        self._sensed: tuple | None = None  # (time [s], inputs, hazards) of the last sensing
+        self._sensed: tuple | None = None    # (time [s], inputs, hazards) last sensed
+        self._decided: tuple | None = None   # (pose, inputs) of the last executive step
 
     # -- what others see ---------------------------------------------------------------------
     def _info(self) -> PolicyInfo:
@@ -320,21 +321,32 @@ class AutomatonController:
             return cmd, None
         t0 = time.perf_counter()
         last = self._sensed
-        d0 = self.decision
-        if (last is not None and d0 is not None and d0.stop and last[2] and self.v == 0.0
-                and t - last[0] < self.sensor_params.recheck - 1e-9):
-            inputs, hs = last[1], last[2]   # standing for a hazard: recheck periodically
+        before = self.decision
+        pose = tuple(float(a) for a in self.state[:3])
+        if (last is not None and before is not None and before.stop and last[2]
+                and self.v == 0.0 and t - last[0] < self.sensor_params.recheck - 1e-9):
+            # standing for a hazard: sense again every `recheck` s; the executive, given the
+            # same pose and inputs in the state it stayed in, would decide the same again
+            inputs, hs = last[1], last[2]
+            self.sense_s = time.perf_counter() - t0
+            dp = self._decided
+            same = (before.state == before.previous and not before.error
+                    and not before.replanned and dp is not None and dp[0] == pose
+                    and dp[1] is inputs)
         else:
             inputs, hs = self.sense(t, world)
             self._sensed = (t, inputs, hs)
-        self.sense_s = time.perf_counter() - t0
+            self.sense_s = time.perf_counter() - t0
+            same = False
         cmd.hazards = tuple(hs)
-        pose = tuple(float(a) for a in self.state[:3])
-        before = self.decision
-        if before is None:
-            d = self.executive.start(pose, inputs)
+        if same:
+            d = before
         else:
-            d = self.executive.step(pose, inputs)
+            if before is None:
+                d = self.executive.start(pose, inputs)
+            else:
+                d = self.executive.step(pose, inputs)
+            self._decided = (pose, inputs)
         self.decision = d
         self._log_decision(cmd, before, d, hs, inputs)
         mode = self.mode()

@@ -80,6 +80,10 @@ def clip_input(u: np.ndarray, params: VehicleParams = MINIVAN) -> np.ndarray:
     return np.stack([v, w], axis=-1)
 
 
+#: up to this many states, `step` integrates each with plain floats (numpy's call costs)
+_FEW = 8
+
+
 def _log_cos(phi: np.ndarray) -> np.ndarray:
     return np.log(np.cos(phi))
 
@@ -100,6 +104,10 @@ def step(
     state = np.asarray(state, dtype=float)
     if state.ndim == 1 and np.ndim(u) == 1:  # one state: plain floats, same formulas
         return np.array(_step_1(*state.tolist(), *np.asarray(u, float).tolist(), dt, params))
+    if state.ndim == 2 and np.ndim(u) == 2 and len(state) <= _FEW:   # a few: the same
+        return np.array([_step_1(*s, *uu, dt, params) for s, uu in
+                         zip(state.tolist(), np.asarray(u, float).tolist(), strict=True)],
+                        dtype=float).reshape(state.shape)
     uc = clip_input(u, params)
     x, y, th, phi0 = (state[..., i] for i in range(4))
     v, w = uc[..., 0], uc[..., 1]

@@ -341,6 +341,14 @@ def test_a_car_standing_for_a_hazard_senses_every_recheck_seconds(policies, rech
     c = car("a", 1.0, policies)
     c.sensor_params = replace(c.sensor_params, recheck=recheck)
     c.hazard_fn = counting
+    stepped: list[float] = []
+    ex_step = c.executive.step
+
+    def counting_step(pose, inputs):
+        stepped.append(sim.time())
+        return ex_step(pose, inputs)
+
+    c.executive.step = counting_step
     sim = fake()
     cs = Cosim(sim, LANES, config=CosimConfig(horizon=25.0))
     cs.add(c, at=0.0)
@@ -357,4 +365,6 @@ def test_a_car_standing_for_a_hazard_senses_every_recheck_seconds(policies, rech
     assert len(moving) == pytest.approx(10.0 / 0.05, abs=1)      # every step while moving
     gaps = np.diff(waiting)
     assert gaps.max() == pytest.approx(max(recheck, 0.05), abs=1e-6)
+    # in between, the executive (same pose, same inputs, state kept) is not asked again
+    assert [t for t in stepped if 12.0 <= t < 19.9] == pytest.approx(waiting)
     assert moved_at is not None and 20.0 < moved_at <= 20.0 + max(recheck, 0.05) + 0.1 + 1e-6

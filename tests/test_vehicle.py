@@ -84,6 +84,8 @@ def test_batch_step_equals_single_steps() -> None:
     batch = step(st, u, 0.1)
     for i in range(50):
         assert batch[i] == pytest.approx(step(st[i], u[i], 0.1))
+    few = step(st[:5], u[:5], 0.1)                # a few states: plain floats, same formulas
+    assert few.shape == (5, 4) and np.allclose(few, batch[:5], rtol=0, atol=1e-12)
 
 
 def test_body_polygon_dimensions() -> None:
