@@ -333,22 +333,29 @@ def min_clearances(t: np.ndarray, car: np.ndarray, x: np.ndarray, y: np.ndarray,
 
     best = np.full(n_cars, np.inf)
     order = np.lexsort((car, t))
-    ts, starts = np.unique(t[order], return_index=True)
-    bounds = list(starts) + [len(order)]
-    for k in range(len(ts)):
-        idx = order[bounds[k]:bounds[k + 1]]
-        if idx.size < 2:
-            continue
-        px, py = x[idx], y[idx]
-        d2 = (px[:, None] - px[None, :]) ** 2 + (py[:, None] - py[None, :]) ** 2
-        ii, jj = np.nonzero(np.triu(d2 < radius * radius, k=1))
-        if ii.size == 0:
-            continue
-        polys = shapely.polygons(body_corners(px, py, theta[idx]))
-        dist = shapely.distance(polys[ii], polys[jj])
-        ci, cj = car[idx][ii], car[idx][jj]
-        np.minimum.at(best, ci, dist)
-        np.minimum.at(best, cj, dist)
+    ts = t[order]
+    # every pair of rows at the same time: row k with row k + d of the time-sorted rows,
+    # for d = 1, 2, ... while some time still has more than d rows
+    ii_parts, jj_parts = [], []
+    for d in range(1, len(order)):
+        same = ts[d:] == ts[:-d]
+        if not same.any():
+            break
+        k = np.flatnonzero(same)
+        ii_parts.append(order[k])
+        jj_parts.append(order[k + d])
+    if not ii_parts:
+        return best
+    ii, jj = np.concatenate(ii_parts), np.concatenate(jj_parts)
+    near = (x[ii] - x[jj]) ** 2 + (y[ii] - y[jj]) ** 2 < radius * radius
+    ii, jj = ii[near], jj[near]
+    if ii.size == 0:
+        return best
+    used, inv = np.unique(np.concatenate([ii, jj]), return_inverse=True)
+    polys = shapely.polygons(body_corners(x[used], y[used], theta[used]))
+    dist = shapely.distance(polys[inv[:ii.size]], polys[inv[ii.size:]])
+    np.minimum.at(best, car[ii], dist)
+    np.minimum.at(best, car[jj], dist)
     return best
 
 

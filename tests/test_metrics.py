@@ -169,3 +169,29 @@ def test_collision_events_count_pairs_once(tmp_path) -> None:
                                 "cars": ["c0", "c1"], "depth": 0.1}) + "\n")
     s = summarize(outcomes_from_courteous_run(tmp_path))
     assert s["collisions"] == 1.0
+
+
+def test_min_clearances_equal_a_pair_by_pair_check() -> None:
+    """Random rows (cars absent at some times, rows in any order) against the distance of
+    every same-time pair within the radius, computed pair by pair with shapely."""
+    import shapely
+
+    from courteous.metrics import body_corners
+
+    rng = np.random.default_rng(3)
+    rows = [(float(k), c) for k in range(12) for c in range(7) if rng.random() < 0.7]
+    rng.shuffle(rows)
+    t = np.array([r[0] for r in rows])
+    car = np.array([r[1] for r in rows])
+    x, y = rng.uniform(0, 40, len(rows)), rng.uniform(0, 20, len(rows))
+    th = rng.uniform(-math.pi, math.pi, len(rows))
+    got = min_clearances(t, car, x, y, th, 8, radius=12.0)
+    want = np.full(8, np.inf)
+    poly = [shapely.Polygon(body_corners(x[i:i + 1], y[i:i + 1], th[i:i + 1])[0])
+            for i in range(len(rows))]
+    for i in range(len(rows)):
+        for j in range(len(rows)):
+            if i != j and t[i] == t[j] and math.hypot(x[i] - x[j], y[i] - y[j]) < 12.0:
+                want[car[i]] = min(want[car[i]], poly[i].distance(poly[j]))
+    assert np.isinf(got[7]) and np.allclose(got[:7], want[:7], rtol=0, atol=1e-12)
+    assert (want[:7] == 0).any() and (want[:7] > 0).any()
