@@ -126,48 +126,25 @@ def _corners_1(row: Sequence[float]) -> list[tuple[float, float]]:
             for a, b in ((-ro, -h), (length - ro, -h), (length - ro, h), (-ro, h))]
 
 
-def _point_segment_2(px: float, py: float, ax: float, ay: float, bx: float, by: float
-                     ) -> float:
-    """Return the squared distance from point p to segment ab [m^2]."""
-    ex, ey = bx - ax, by - ay
-    dx, dy = px - ax, py - ay
-    ee = ex * ex + ey * ey
-    t = 0.0 if ee <= 0.0 else min(max((dx * ex + dy * ey) / ee, 0.0), 1.0)
-    qx, qy = dx - t * ex, dy - t * ey
-    return qx * qx + qy * qy
-
-
-def convex_distance_1(a: Sequence[tuple[float, float]], b: Sequence[tuple[float, float]]
-                      ) -> float:
-    """Return the distance between convex polygons a, b (corner lists, either orientation)
-    [m]: 0 when they overlap or touch (no separating edge normal), else the smallest
-    distance of a corner of one to an edge of the other (where the distance of two
-    disjoint convex polygons is attained). Plain floats; equals shapely's distance."""
-    for p, q in ((a, b), (b, a)):
-        n = len(p)
-        for i in range(n):
-            ax, ay = p[i]
-            bx, by = p[(i + 1) % n]
-            nx, ny = ay - by, bx - ax                   # an edge normal (either side)
-            pa = [nx * x + ny * y for x, y in p]
-            pb = [nx * x + ny * y for x, y in q]
-            if max(pa) < min(pb) or max(pb) < min(pa):
-                break                                   # separated along this normal
-        else:
-            continue
-        break
-    else:
-        return 0.0
+def _box_distance_1(a: Sequence[float], b: Sequence[float]) -> float:
+    """Return the distance between the bodies of rows a, b (x, y, theta, length, width,
+    rear_overhang) that do not overlap [m]: the smallest distance of a corner of one body
+    to the other body's box (where two disjoint convex bodies come closest), each corner
+    taken into the box's own frame. Plain floats; for overlapping bodies use the
+    separating-axis bound first (`_separation_lower_bound_1` <= 0)."""
     best = math.inf
     for p, q in ((a, b), (b, a)):
-        n = len(q)
-        for px, py in p:
-            for i in range(n):
-                ax, ay = q[i]
-                bx, by = q[(i + 1) % n]
-                d2 = _point_segment_2(px, py, ax, ay, bx, by)
-                if d2 < best:
-                    best = d2
+        x, y, th, length, width, ro = q
+        c, s = math.cos(th), math.sin(th)
+        lo, hi, h = -ro, length - ro, width / 2
+        for px, py in _corners_1(p):
+            dx, dy = px - x, py - y
+            u, v = dx * c + dy * s, dy * c - dx * s
+            du = lo - u if u < lo else (u - hi if u > hi else 0.0)
+            dv = abs(v) - h
+            d2 = du * du + (dv * dv if dv > 0.0 else 0.0)
+            if d2 < best:
+                best = d2
     return math.sqrt(best)
 
 
@@ -284,69 +261,73 @@ class SafetyMonitor:
                 gap = separation_lower_bound(arr[lo], arr[hi]) - 1e-9
                 close = ~((gap > 0.0) & (gap >= cm[lo]) & (gap >= cm[hi]))
             else:                       # a few pairs: plain floats beat numpy's call costs
-                rows = arr.tolist()
-                close = np.ones(len(lo), dtype=bool)
-                for k, (i, j) in enumerate(zip(lo.tolist(), hi.tolist(), strict=True)):
-                    m = max(cmap.get(ids[i], inf), cmap.get(ids[j], inf))
-                    if m < inf:
-                        gap = _separation_lower_bound_1(rows[i], rows[j]) - 1e-9
-                        close[k] = not (gap > 0.0 and gap >= m)
+                self._measure_few(ids, arr.tolist(), lo.tolist(), hi.tolist(), t, current,
+                                  started)
+                return
             if not close.all():
                 lo, hi = lo[close], hi[close]
                 if not len(lo):
                     return
         li, hj = lo.tolist(), hi.tolist()
-        if len(li) > _VECTOR_PAIRS:
-            used = np.unique(np.concatenate([lo, hi]))
-            corners = body_corners(x[used], y[used], th[used], length[used], width[used],
-                                   ro[used])
-            polys = shapely.polygons(corners)
-            pos = np.full(len(ids), -1)
-            pos[used] = np.arange(len(used))
-            pl, ph = pos[lo], pos[hi]
-            dist = shapely.distance(polys[pl], polys[ph]).tolist()
-
-            def box(k: int) -> np.ndarray:
-                return corners[pos[k]]
-        else:
-            rows = arr.tolist()
-            cache: dict[int, list[tuple[float, float]]] = {}
-
-            def corners_of(k: int) -> list[tuple[float, float]]:
-                c = cache.get(k)
-                if c is None:
-                    c = cache[k] = _corners_1(rows[k])
-                return c
-
-            dist = [convex_distance_1(corners_of(i), corners_of(j))
-                    for i, j in zip(li, hj, strict=True)]
-
-            def box(k: int) -> np.ndarray:
-                return np.array(corners_of(k))
-        for i, j, dd in zip(li, hj, dist, strict=True):
-            if dd > self.near:
-                continue
-            a, b = sorted((ids[i], ids[j]))
+        if len(li) <= _VECTOR_PAIRS:
+            self._measure_few(ids, arr.tolist(), li, hj, t, current, started)
+            return
+        used = np.unique(np.concatenate([lo, hi]))
+        corners = body_corners(x[used], y[used], th[used], length[used], width[used], ro[used])
+        polys = shapely.polygons(corners)
+        pos = np.full(len(ids), -1)
+        pos[used] = np.arange(len(used))
+        pl, ph = pos[lo], pos[hi]
+        dist = shapely.distance(polys[pl], polys[ph]).tolist()
+        for i, j, a_, b_, dd in zip(lo.tolist(), hi.tolist(), pl.tolist(), ph.tolist(), dist,
+                                   strict=True):
             if dd > 0:
-                self._clear(a, dd)
-                self._clear(b, dd)
-                continue
-            depth = penetration_depth(box(i), box(j))
-            if depth <= 0:          # touching edges
-                self._clear(a, 0.0)
-                self._clear(b, 0.0)
-                continue
-            self._clear(a, -depth)
-            self._clear(b, -depth)
-            current.add((a, b))
-            col = self._open.get((a, b))
-            if col is None:
-                col = Collision(a, b, t, depth, max_depth=depth)
-                self._open[(a, b)] = col
-                self.collisions.append(col)
-                started.append(col)
+                if dd <= self.near:
+                    self._record(t, ids[i], ids[j], dd, current, started)
             else:
-                col.max_depth = max(col.max_depth, depth)
+                self._record(t, ids[i], ids[j], -penetration_depth(corners[a_], corners[b_]),
+                             current, started)
+
+    def _measure_few(self, ids: Sequence[str], rows: list[list[float]], lo: list[int],
+                     hi: list[int], t: float, current: set[tuple[str, str]],
+                     started: list[Collision]) -> None:
+        """Measure a few candidate pairs (lo[k], hi[k]) with plain floats: the separating-
+        axis bound first (it skips pairs that cannot lower a clearance, and tells overlap),
+        then the distance of disjoint boxes (`_box_distance_1`)."""
+        cmap, inf = self.car_min_clearance, math.inf
+        for i, j in zip(lo, hi, strict=True):
+            ra, rb = rows[i], rows[j]
+            gap = _separation_lower_bound_1(ra, rb)
+            if gap > 0.0:
+                m = max(cmap.get(ids[i], inf), cmap.get(ids[j], inf))
+                if gap - 1e-9 >= m or gap > self.near:
+                    continue
+                dd = _box_distance_1(ra, rb)
+                if dd <= self.near:
+                    self._record(t, ids[i], ids[j], dd, current, started)
+            else:
+                self._record(t, ids[i], ids[j], -penetration_depth(
+                    np.array(_corners_1(ra)), np.array(_corners_1(rb))), current, started)
+
+    def _record(self, t: float, i: str, j: str, d: float, current: set[tuple[str, str]],
+                started: list[Collision]) -> None:
+        """Record the clearance d [m] of cars i, j (< 0: overlap by -d, a collision)."""
+        a, b = (i, j) if i < j else (j, i)
+        d = d if d != 0.0 else 0.0              # touching: 0, not -0
+        self._clear(a, d)
+        self._clear(b, d)
+        if d >= 0:
+            return
+        depth = -d
+        current.add((a, b))
+        col = self._open.get((a, b))
+        if col is None:
+            col = Collision(a, b, t, depth, max_depth=depth)
+            self._open[(a, b)] = col
+            self.collisions.append(col)
+            started.append(col)
+        else:
+            col.max_depth = max(col.max_depth, depth)
 
     def _clear(self, car: str, d: float) -> None:
         self.min_clearance = min(self.min_clearance, d)

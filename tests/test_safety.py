@@ -221,10 +221,11 @@ def test_many_and_few_candidate_pairs_give_the_same_clearances():
     assert all(got[0][c] == pytest.approx(d, abs=1e-9) for c, d in want.items())
 
 
-def test_plain_float_polygon_distance_is_shapely_distance():
-    """`convex_distance_1` (few pairs) against shapely on random bodies: apart, overlapping,
-    touching side by side and corner to corner."""
-    from courteous.safety import _corners_1, convex_distance_1
+def test_plain_float_box_distance_is_shapely_distance():
+    """`_box_distance_1` (few pairs) against shapely on random bodies that do not overlap
+    (the separating-axis bound says which), and the bound is <= 0 exactly for the ones that
+    do: apart, overlapping, touching side by side and corner to corner."""
+    from courteous.safety import _box_distance_1, _corners_1, _separation_lower_bound_1
 
     rng = np.random.default_rng(7)
     n = 3000
@@ -233,15 +234,20 @@ def test_plain_float_polygon_distance_is_shapely_distance():
                         rng.uniform(0.5, 1.5, size=(n, 1))])
     rows_b = np.hstack([rng.uniform(-6, 6, size=(n, 2)), rng.uniform(-4, 4, size=(n, 1)),
                         rows_a[:, 3:]])
-    ca = [_corners_1(r) for r in rows_a.tolist()]
-    cb = [_corners_1(r) for r in rows_b.tolist()]
-    got = np.array([convex_distance_1(a, b) for a, b in zip(ca, cb, strict=True)])
-    want = shapely.distance(shapely.polygons(np.array(ca)), shapely.polygons(np.array(cb)))
-    assert np.allclose(got, want, rtol=0, atol=1e-12)
+    ra, rb = rows_a.tolist(), rows_b.tolist()
+    want = shapely.distance(shapely.polygons(np.array([_corners_1(r) for r in ra])),
+                            shapely.polygons(np.array([_corners_1(r) for r in rb])))
+    gap = np.array([_separation_lower_bound_1(a, b) for a, b in zip(ra, rb, strict=True)])
+    assert np.array_equal(gap <= 0, want == 0)
     assert 0.2 < np.mean(want == 0) < 0.8            # both cases are well represented
-    assert np.all(got[want == 0] == 0)
-    # touching: side by side at exactly one width, and corner on corner
-    car = _corners_1([0.0, 0.0, 0.0, 5.1, 2.0, 1.1])
-    assert convex_distance_1(car, _corners_1([0.0, 2.0, 0.0, 5.1, 2.0, 1.1])) == 0.0
-    assert convex_distance_1(car, _corners_1([5.1, 2.0, 0.0, 5.1, 2.0, 1.1])) == 0.0
-    assert convex_distance_1(car, _corners_1([0.0, 3.5, 0.0, 5.1, 2.0, 1.1])) == 1.5
+    apart = np.flatnonzero(gap > 0)
+    got = np.array([_box_distance_1(ra[k], rb[k]) for k in apart])
+    assert np.allclose(got, want[apart], rtol=0, atol=1e-12)
+    # side by side 1.5 m apart, nose to tail 0.9 m apart, corner to corner (3, 4) apart
+    car = [0.0, 0.0, 0.0, 5.1, 2.0, 1.1]
+    assert _box_distance_1(car, [0.0, 3.5, 0.0, 5.1, 2.0, 1.1]) == pytest.approx(1.5)
+    assert _box_distance_1(car, [6.0, 0.0, 0.0, 5.1, 2.0, 1.1]) == pytest.approx(0.9)
+    assert _box_distance_1(car, [4.0 + 3.0 + 1.1, 1.0 + 4.0 + 1.0, 0.0, 5.1, 2.0, 1.1]
+                           ) == pytest.approx(5.0)
+    # touching: no separating gap
+    assert _separation_lower_bound_1(car, [0.0, 2.0, 0.0, 5.1, 2.0, 1.1]) <= 0
