@@ -274,7 +274,7 @@ class AutomatonController:
     def view(self, t: float) -> CarView:
         """Return what this car shows (pose, speed, signals, stop, mode, route, space);
         the same object while none of them changed (one per step at most)."""
-        x, y, th = (float(a) for a in self.state[:3])
+        x, y, th = self.state[:3].tolist()
         d = self.decision
         shown = None if d is None else (d.state, d.policy, d.stop, d.signal_l, d.signal_r)
         key = (x, y, th, self.v, shown, self.since, self.finished, self.vehicle)

@@ -344,6 +344,7 @@ class SumoPort:
         self._moves: dict[str, tuple[tuple, tuple]] = {}   # car -> (pose, moveToXY args)
         self._lots = {(lot.x, lot.y, lot.theta): lot for lot in lots}   # pose -> lot
         self._parked: dict[str, tuple[float, float, float]] = {}  # car parked by SUMO -> pose
+        self._inserted = False          # a car added since SUMO last stepped
         self._tls_now: dict[str, str] = {}                 # light states of this step
         self._others: tuple[float, dict[str, CarState]] | None = None  # (time, other cars)
         self._cars: dict[str, CarStateLike] = {}
@@ -381,6 +382,7 @@ class SumoPort:
         self._written.clear()
         self._tls_now.clear()
         self.simulation.step()
+        self._inserted = False
 
     # -- controlled cars ------------------------------------------------------------------------
     def _move(self, car_id: str, x: float, y: float, theta: float, lane: str | None) -> None:
@@ -417,6 +419,7 @@ class SumoPort:
                 lot: Lot | None) -> None:
         """Add the SUMO vehicle of a controlled car: parked at `lot`, or moved to the pose."""
         api = self._api
+        self._inserted = True           # SUMO runs it from its next step
         if lot is not None:
             edge = lot.lane.rpartition("_")[0]
         else:
@@ -537,6 +540,10 @@ class SumoPort:
         if memo is not None and memo[0] == now:
             return dict(memo[1])
         out: dict[str, CarState] = {}
+        if not self._inserted and api.vehicle.getIDCount() == len(self._cars):
+            # only ours (all of them running: none added since SUMO last stepped)
+            self._others = (now, out)
+            return {}
         for vid in api.vehicle.getIDList():
             if vid in self._cars:
                 continue
