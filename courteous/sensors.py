@@ -1050,16 +1050,25 @@ def _into_sweep(ctx: _Ctx, params: SensorParams) -> str | None:
     cars = [ctx.vis[i] for k, i in enumerate(idx)
             if not (s_refs[k] <= ctx.s_ref and abs(_wrap(ctx.vis[i].theta - me.theta))
                     < params.aligned)]          # a car behind me, my way: a follower
+    if not cars:
+        return None
     window = params.stop_window + (params.release if me.stop else 0.0)
     th = me.theta
     c, sn = math.cos(th), math.sin(th)
     r = me.length - me.rear_overhang              # from my front bumper on: only ahead
     f, h = r + window, me.width / 2
-    band = Polygon([(me.x + c * a - sn * b, me.y + sn * a + c * b)
-                            for a, b in ((r, -h), (f, -h), (f, h), (r, h))])
+    corners = [(me.x + c * a - sn * b, me.y + sn * a + c * b)
+               for a, b in ((r, -h), (f, -h), (f, h), (r, h))]
+    bx0, bx1 = min(p[0] for p in corners), max(p[0] for p in corners)
+    by0, by1 = min(p[1] for p in corners), max(p[1] for p in corners)
+    band = None
     for o in cars:
-        area = _swept_area(world.lanes[o.route[0]], o.length, o.width, o.rear_overhang)
-        if area.intersects(band):
+        lane = world.lanes[o.route[0]]
+        x0, y0, x1, y1 = _swept_box(lane, o.length, o.width, o.rear_overhang)
+        if x0 > bx1 or x1 < bx0 or y0 > by1 or y1 < by0:
+            continue                # bounding boxes apart: the areas are too
+        band = Polygon(corners) if band is None else band
+        if _swept_area(lane, o.length, o.width, o.rear_overhang).intersects(band):
             return o.id
     return None
 
