@@ -322,7 +322,7 @@ class AutomatonController:
         t0 = time.perf_counter()
         last = self._sensed
         before = self.decision
-        pose = tuple(float(a) for a in self.state[:3])
+        pose = tuple(self.state[:3].tolist())
         if (last is not None and before is not None and before.stop and last[2]
                 and self.v == 0.0 and t - last[0] < self.sensor_params.recheck - 1e-9):
             # standing for a hazard: sense again every `recheck` s; the executive, given the

@@ -868,13 +868,20 @@ def space_leaving(me: CarView, world: WorldView,
 
 
 def _committed(me: CarView, world: WorldView) -> bool:
-    """Return whether a leaving car's body is already in its lane (it no longer yields)."""
-    if not me.route or me.route[0] not in world.lanes:
-        return False
-    ln = world.lanes[me.route[0]]
-    s, lat = ln.poly.project(me.samples)
-    inside = (np.abs(lat) < ln.width / 2 - 0.2) & (s > 1e-6) & (s < ln.poly.length - 1e-6)
-    return bool(inside.any())
+    """Return whether a leaving car's body is already in its lane (it no longer yields);
+    memoised for this step's world."""
+    key = ("_committed", me.id)
+    hit = world.cache.get(key)
+    if hit is not None and hit[0] is me:
+        return hit[1]
+    out = False
+    if me.route and me.route[0] in world.lanes:
+        ln = world.lanes[me.route[0]]
+        s, lat = ln.poly.project(me.samples)
+        inside = (np.abs(lat) < ln.width / 2 - 0.2) & (s > 1e-6) & (s < ln.poly.length - 1e-6)
+        out = bool(inside.any())
+    world.cache[key] = (me, out)
+    return out
 
 
 def passing(me: CarView, world: WorldView, params: SensorParams = SensorParams()) -> Hazard:
