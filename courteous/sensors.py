@@ -670,8 +670,7 @@ def red_light(me: CarView, world: WorldView, params: SensorParams = SensorParams
 
 def _on_lane(ctx: _Ctx) -> bool:
     me = ctx.me
-    _, lat = ctx.path.project(np.array([[me.x, me.y]]))
-    if abs(lat[0]) > 1.0:
+    if abs(ctx.path.project_1(me.x, me.y)[1]) > 1.0:
         return False
     return abs(_wrap(me.theta - ctx.path.heading_at(ctx.s_ref))) < math.radians(20.0)
 
@@ -782,7 +781,7 @@ def _s_of(ctx: _Ctx, p: tuple[float, float]) -> float:
     memo = ctx.path.memo
     hit = memo.get(p)
     if hit is None:
-        hit = memo[p] = float(ctx.path.project(np.asarray(p, dtype=float))[0][0])
+        hit = memo[p] = ctx.path.project_1(float(p[0]), float(p[1]))[0]
     return hit
 
 
@@ -899,10 +898,10 @@ def passing(me: CarView, world: WorldView, params: SensorParams = SensorParams()
     line = ln.poly
     sp = world.spaces.get(me.space) if me.space else None
     if sp is not None:
-        s0 = float(line.project(np.asarray(sp.start))[0][0])
-        s1 = float(line.project(np.asarray(sp.end))[0][0])
+        s0 = line.project_1(*sp.start)[0]
+        s1 = line.project_1(*sp.end)[0]
     else:
-        s1 = float(line.project(np.array([me.x, me.y]))[0][0]) + me.length - me.rear_overhang
+        s1 = line.project_1(me.x, me.y)[0] + me.length - me.rear_overhang
         s0 = s1 - me.length
     half = ln.width / 2
     for c in _ctx(me, world, params).movers:
@@ -964,7 +963,7 @@ def yield_turn(me: CarView, world: WorldView, params: SensorParams = SensorParam
                 c.theta - ctx.path.heading_at(float(s_refs[r])))) < params.aligned:
             continue                 # turning ahead of me along my own path: a leader
         jl = world.lanes[c.route[0]].poly
-        s_c = float(jl.project(np.array([c.x, c.y]))[0][0]) if c.s is None else c.s
+        s_c = jl.project_1(c.x, c.y)[0] if c.s is None else c.s
         if s_c >= jl.length - 1e-6:
             continue
         pts = np.vstack([jl.sample(s_c, jl.length, 1.0), c.samples])
