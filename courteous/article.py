@@ -79,8 +79,9 @@ def run(net: str | Path, demand: Any, duration: float, out_dir: str | Path, *,
     snapshot_every [s] / snapshot_at [s]: times of PNG snapshots; cache_dir: the automaton
     cache (default ``runs/cache``); stop_when_done: end as soon as no car is searching or
     leaving any more and none is still to come; fcd_period [s]: sampling period of SUMO's
-    own fcd.xml (SUMO's ``--device.fcd.period``; 0: every step), which costs SUMO time per
-    record (our trajectories.npz has every step regardless).
+    own fcd.xml (SUMO's ``--device.fcd.period``; 0: every step; from the first period on, not
+    t = 0), which costs SUMO time per record (our trajectories.npz has every step
+    regardless).
     """
     from courteous.controllers import load_controller
     from courteous.cosim import (
@@ -132,6 +133,11 @@ def run(net: str | Path, demand: Any, duration: float, out_dir: str | Path, *,
                               step_length=STEP_LENGTH, seed=seed,
                               extra_args=["--fcd-output", str(out / "fcd.xml"),
                                           "--device.fcd.period", repr(float(fcd_period)),
+                                          # from the first record after t = 0: SUMO parks
+                                          # the cars standing at lots one step after
+                                          # inserting them (at t = 0 it shows them on lanes)
+                                          "--device.fcd.begin",
+                                          repr(max(float(fcd_period), STEP_LENGTH)),
                                           "--time-to-teleport", "-1",
                                           "--collision.action", "none"])
         sim = SumoPort(sumo, lots=lots)

@@ -1,6 +1,7 @@
 """The article's scenario end to end through `python -m courteous.run` (fake world and SUMO)."""
 
 import json
+import math
 from pathlib import Path
 
 import pytest
@@ -79,11 +80,16 @@ def test_parked_cars_outlive_sumos_jam_teleport(tmp_path) -> None:
 @pytest.mark.slow
 @pytest.mark.sumo
 def test_fcd_period_thins_sumos_fcd_output_not_our_trajectories(tmp_path) -> None:
-    """--fcd-period 0.5 keeps one fcd.xml timestep in 10 (0.05 s steps); 0 keeps every step;
-    trajectories.npz has a row per step either way."""
+    """--fcd-period 0.5 keeps one fcd.xml timestep in 10 (0.05 s steps) from 0.5 s on; 0
+    keeps every step from the first; trajectories.npz has a row per step either way. In
+    fcd.xml every parked car stands at its pose (SUMO's front bumper, navigational angle)
+    from the first record."""
     import re
 
     import numpy as np
+
+    from courteous.sim.sumo import to_sumo_pose
+    from courteous.vehicle import MINIVAN
 
     got = {}
     for period in ("0.5", "0"):
@@ -91,12 +97,26 @@ def test_fcd_period_thins_sumos_fcd_output_not_our_trajectories(tmp_path) -> Non
         assert run.main(["--net", str(NET), "--duration", "3", "--parkers", "0", "--leavers",
                          "0", "--fcd-period", period, "--out", str(out)]) == 0
         d = _only_run_dir(out)
-        times = [float(t) for t in
-                 re.findall(r'<timestep time="([0-9.]+)"', (d / "fcd.xml").read_text())]
+        text = (d / "fcd.xml").read_text()
+        times = [float(t) for t in re.findall(r'<timestep time="([0-9.]+)"', text)]
         with np.load(d / "trajectories.npz") as z:
             got[period] = (times, sorted(set(z["t"].round(6).tolist())))
-    assert got["0.5"][0] == pytest.approx([0.0, 0.5, 1.0, 1.5, 2.0, 2.5])
-    assert len(got["0"][0]) == 60
+            first = {cid: k for k, cid in enumerate(z["car_ids"].tolist())}
+            rows = {int(c): (x, y, th) for c, x, y, th, t in
+                    zip(z["car"], z["x"], z["y"], z["theta"], z["t"], strict=True)
+                    if abs(t - 0.05) < 1e-9}
+        block = text.split("</timestep>")[0]
+        cars = re.findall(r'<vehicle id="([^"]+)" x="([-0-9.]+)" y="([-0-9.]+)" '
+                          r'angle="([-0-9.]+)"', block)
+        assert len(cars) == 35
+        for cid, fx, fy, angle in cars:
+            x, y, th = rows[first[cid]]
+            want = to_sumo_pose(float(x), float(y), float(th),
+                                MINIVAN.length - MINIVAN.rear_overhang)
+            assert (float(fx), float(fy)) == pytest.approx(want[:2], abs=0.006)
+            assert math.remainder(float(angle) - want[2], 360.0) == pytest.approx(0, abs=0.006)
+    assert got["0.5"][0] == pytest.approx([0.5, 1.0, 1.5, 2.0, 2.5])
+    assert len(got["0"][0]) == 59 and got["0"][0][0] == pytest.approx(0.05)
     assert got["0.5"][1] == got["0"][1] and len(got["0"][1]) == 60
 
 
