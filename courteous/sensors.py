@@ -550,6 +550,17 @@ class _Ctx:
         """Return `neighbours` for the visible cars idx only (rows in the order of idx),
         the same values (projection is per point); memoised per car for this step, and
         for a parked car (its view object is reused while it stands) on the path."""
+        if len(idx) > 1:
+            # every car moving, and every moving car of this step projected on this path at
+            # once (a second car senses along it): slices of that projection
+            table = _cars_table(self.world)
+            users = self.world.cache.setdefault(("_path_users", id(self.path)), set())
+            users.add(self.me.id)
+            if len(users) >= 2 and len(table[3]) <= _SHARE_ALL:
+                rows = table[2][self.vis_idx[list(idx)]]
+                if rows.min() >= 0:
+                    ms, ml = _movers_on(self.path, self.world)
+                    return ms[rows, :16], ml[rows, :16], ms[rows, 16], ml[rows, 16]
         memo = self.__dict__.setdefault("_some", {})
         todo = [i for i in idx if i not in memo]
         if todo:
