@@ -468,8 +468,9 @@ def _wrap(a: float) -> float:
 
 #: up to this many moving cars in a step, all of them are projected on a path at once (one
 #: call, shared by every further car sensing along it) once a second car senses along it;
-#: otherwise only each car's candidates (shared too)
-_SHARE_ALL = 100
+#: otherwise only each car's candidates (shared too). Sharing still pays at 200 cars in
+#: dense queues (`python -m courteous.bench cosim`: 8.3-9.1 against 6.8-7.2 steps/s)
+_SHARE_ALL = 400
 
 
 class _Ctx:

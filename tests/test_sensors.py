@@ -499,3 +499,39 @@ def test_route_through_a_t_section_never_doubles_back():
     lead = CarView("lead", 10.6, 0.0, 0.0, route=("R",))           # rear at x = 9.5
     h = ahead(me, WorldView(0.0, {"me": me, "lead": lead}, lanes, {}))
     assert (h.value, h.cause, h.other) == (True, "safe_distance", "lead")
+
+
+@pytest.mark.parametrize("n_cars", [12, 150])
+def test_shared_projections_equal_each_cars_own(n_cars):
+    """Projecting every moving car on a path at once (shared by the cars sensing along it)
+    gives bit for bit the values of projecting each car's candidates alone, and the same
+    hazards."""
+    import courteous.sensors as sensors
+
+    rng = np.random.default_rng(n_cars)
+    lane = LaneView("L", ((0.0, 0.0), (40.0, 0.0), (80.0, 6.0), (400.0, 6.0)))
+    xs = np.sort(rng.uniform(0.0, 380.0, n_cars))
+    cars = {}
+    for k, x in enumerate(xs.tolist()):
+        y = float(np.interp(x, [0.0, 40.0, 80.0, 400.0], [0.0, 0.0, 6.0, 6.0]))
+        cars[f"c{k:03d}"] = CarView(f"c{k:03d}", x, y + rng.uniform(-0.5, 0.5),
+                                    rng.uniform(-0.2, 0.2), v=rng.uniform(0.0, 6.0),
+                                    route=("L",))
+    got = {}
+    old = sensors._SHARE_ALL
+    try:
+        for share in (0, 10_000):
+            sensors._SHARE_ALL = share
+            world = WorldView(0.0, cars, {"L": lane})
+            out = []
+            for cid in cars:
+                ctx = sensors._ctx(cars[cid], world, sensors.DEFAULT_PARAMS)
+                out.append((tuple(a.tobytes() for a in ctx.project_some(range(len(ctx.vis)))),
+                            hazard(cars[cid], world)))
+            shared = any(k[0] == "_movers_on" for k in world.cache if isinstance(k, tuple))
+            assert shared == (share > 0)
+            got[share] = out
+    finally:
+        sensors._SHARE_ALL = old
+    assert got[0] == got[10_000]
+    assert any(h.value for _, h in got[0]) and any(len(p[0]) for p, _ in got[0])
