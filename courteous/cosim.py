@@ -790,10 +790,7 @@ class Cosim:
         ul = u.tolist()
         for rows in by_vehicle.values():
             veh = batch[rows[0]][1].vehicle
-            if len(rows) == len(batch):     # one vehicle type (vehicle.step is pure)
-                new = np.asarray(vehicle_step(every, u, dt, veh), dtype=float)
-            else:
-                new = np.asarray(vehicle_step(every[rows], u[rows], dt, veh), dtype=float)
+            new = np.asarray(vehicle_step(every[rows], u[rows], dt, veh), dtype=float)
             for j, i in enumerate(rows):
                 cid, c, _pol = batch[i]
                 c.advance(cmds[cid], new[j], ul[i][0], ul[i][1])

@@ -251,27 +251,20 @@ class SafetyMonitor:
         lo, hi = np.minimum(ii, jj), np.maximum(ii, jj)
         order = np.lexsort((hi, lo))
         lo, hi = lo[order], hi[order]
+        if len(lo) <= _VECTOR_PAIRS:        # a few pairs: plain floats beat numpy's costs
+            self._measure_few(ids, arr.tolist(), lo.tolist(), hi.tolist(), t, current, started)
+            return
         cmap = self.car_min_clearance
         if cmap:
             # a pair whose bodies are provably farther apart than both cars' closest approach
             # so far cannot lower either clearance (nor collide): not measured
-            inf = math.inf
-            if len(lo) > _VECTOR_PAIRS:
-                cm = np.array([cmap.get(i, inf) for i in ids])
-                gap = separation_lower_bound(arr[lo], arr[hi]) - 1e-9
-                close = ~((gap > 0.0) & (gap >= cm[lo]) & (gap >= cm[hi]))
-            else:                       # a few pairs: plain floats beat numpy's call costs
-                self._measure_few(ids, arr.tolist(), lo.tolist(), hi.tolist(), t, current,
-                                  started)
-                return
+            cm = np.array([cmap.get(i, math.inf) for i in ids])
+            gap = separation_lower_bound(arr[lo], arr[hi]) - 1e-9
+            close = ~((gap > 0.0) & (gap >= cm[lo]) & (gap >= cm[hi]))
             if not close.all():
                 lo, hi = lo[close], hi[close]
                 if not len(lo):
                     return
-        li, hj = lo.tolist(), hi.tolist()
-        if len(li) <= _VECTOR_PAIRS:
-            self._measure_few(ids, arr.tolist(), li, hj, t, current, started)
-            return
         used = np.unique(np.concatenate([lo, hi]))
         corners = body_corners(x[used], y[used], th[used], length[used], width[used], ro[used])
         polys = shapely.polygons(corners)
@@ -306,8 +299,9 @@ class SafetyMonitor:
                 if dd <= self.near:
                     self._record(t, ids[i], ids[j], dd, current, started)
             else:
-                self._record(t, ids[i], ids[j], -penetration_depth(
-                    np.array(_corners_1(ra)), np.array(_corners_1(rb))), current, started)
+                self._record(t, ids[i], ids[j], -penetration_depth(body_corners(*ra),
+                                                                  body_corners(*rb)),
+                             current, started)
 
     def _record(self, t: float, i: str, j: str, d: float, current: set[tuple[str, str]],
                 started: list[Collision]) -> None:

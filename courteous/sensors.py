@@ -469,7 +469,8 @@ def _wrap(a: float) -> float:
 #: up to this many moving cars in a step, all of them are projected on a path at once (one
 #: call, shared by every further car sensing along it) once a second car senses along it;
 #: otherwise only each car's candidates (shared too). Sharing still pays at 200 cars in
-#: dense queues (`python -m courteous.bench cosim`: 8.3-9.1 against 6.8-7.2 steps/s)
+#: dense queues: `courteous.benches.cosim.run_one("cosim", 200, 20)` (the benchmark's
+#: 200-car run) gave 8.3-9.1 CPU steps/s at 400 against 6.8-7.2 at 100
 _SHARE_ALL = 400
 
 

@@ -337,8 +337,8 @@ class SumoPort:
         api.vehicletype.setWidth(CONTROLLED_TYPE, self.vehicle.width)
         api.vehicletype.setMinGap(CONTROLLED_TYPE, 0.0)
         self._front = self.vehicle.length - self.vehicle.rear_overhang
-        # libsumo's vehicle.moveToXY only forwards to this builtin: call it directly (the
-        # parked cars are written every step); TraCI (sumo-gui) has no such module
+        # libsumo's vehicle.moveToXY only forwards to this builtin: call it directly (every
+        # car not parked at a lot is written every step); TraCI (sumo-gui) has no such module
         raw = getattr(getattr(api, "_libsumo", None), "vehicle_moveToXY", None)
         self._move_to_xy = raw if callable(raw) else api.vehicle.moveToXY
         self._moves: dict[str, tuple[tuple, tuple]] = {}   # car -> (pose, moveToXY args)
