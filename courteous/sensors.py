@@ -55,13 +55,33 @@ import math
 from bisect import bisect_right
 from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import dataclass, field
-from functools import cached_property, lru_cache
+from functools import lru_cache
 
 import numpy as np
 import shapely
 from shapely.geometry import LineString, Polygon
 
 MODES = ("search", "drive", "park", "leave", "parked", "other")
+
+
+class cached_property:  # noqa: N801 - the name of the functools descriptor it replaces
+    """`functools.cached_property` without its lock (Python 3.11 takes an RLock on every
+    first access; the sensors create a few views per car and step, single-threaded): the
+    value is computed once and stored in the instance's ``__dict__``."""
+
+    def __init__(self, func) -> None:
+        self.func = func
+        self.name = func.__name__
+        self.__doc__ = func.__doc__
+
+    def __set_name__(self, owner, name: str) -> None:
+        self.name = name
+
+    def __get__(self, obj, objtype=None):
+        if obj is None:
+            return self
+        value = obj.__dict__[self.name] = self.func(obj)
+        return value
 
 
 @lru_cache(maxsize=64)
@@ -440,26 +460,37 @@ def _visible_idx(me: CarView, world: WorldView, params: SensorParams) -> np.ndar
     if not ids:
         return np.zeros(0, dtype=int)
     k = world.cache["_pos"].get(me.id)
-    if k is not None and rows[k] >= 0 and world.cars[me.id] is me:
+    if k is not None and world.cars[me.id] is me:
         key = ("_vis", params.range)
-        mat = world.cache.get(key)
-        if mat is None:
-            mv = np.flatnonzero(rows >= 0)
+        per = world.cache.get(key)
+        if per is None:
+            mv = _nonzero(rows >= 0)
             d = np.hypot(xy[mv, 0:1] - xy[:, 0], xy[mv, 1:2] - xy[:, 1])
             mat = d <= params.range + xy[:, 2]
             mat[np.arange(len(mv)), mv] = False
-            world.cache[key] = mat
-        return np.flatnonzero(mat[rows[k]])
+            r, c = mat.nonzero()            # row-major: each mover's cars in table order
+            cut = np.searchsorted(r, np.arange(len(mv) + 1))
+            per = world.cache[key] = dict(zip(mv.tolist(), np.split(c, cut[1:-1]),
+                                              strict=True))
+        hit = per.get(k)
+        if hit is not None:
+            return hit
     near = np.hypot(xy[:, 0] - me.x, xy[:, 1] - me.y) <= params.range + xy[:, 2]
     if k is not None:
         near[k] = False
-    return np.flatnonzero(near)
+    return _nonzero(near)
 
 
 def visible(me: CarView, world: WorldView, params: SensorParams = SensorParams()) -> list[CarView]:
     """Return the other cars within sensing range of `me`, by id."""
     ids = _cars_table(world)[0]
     return [world.cars[ids[i]] for i in _visible_idx(me, world, params).tolist()]
+
+
+def _nonzero(mask: np.ndarray) -> np.ndarray:
+    """Return the indices where a 1-D boolean array is true (`np.flatnonzero` without its
+    ravel and dispatch)."""
+    return mask.nonzero()[0]
 
 
 def _wrap(a: float) -> float:
@@ -523,7 +554,7 @@ class _Ctx:
     def mover_idx(self) -> list[int]:
         """Return the indices into `vis` of the visible cars that are not parked."""
         rows = _cars_table(self.world)[2]
-        return np.flatnonzero(rows[self.vis_idx] >= 0).tolist() if len(self.vis_idx) else []
+        return _nonzero(rows[self.vis_idx] >= 0).tolist() if len(self.vis_idx) else []
 
     @property
     def corridor_half(self) -> float:
@@ -543,9 +574,15 @@ class _Ctx:
         r + |v| predict + the body's reach radius (a conservative circle test)."""
         if not len(self.vis_idx):
             return []
-        xy = _cars_table(self.world)[1][self.vis_idx]
-        d = np.hypot(xy[:, 0] - cx, xy[:, 1] - cy)
-        return np.flatnonzero(d <= r + xy[:, 4] * predict + xy[:, 3]).tolist()
+        x, y, _, reach, speed = self.vis_xy
+        d = np.hypot(x - cx, y - cy)
+        return _nonzero(d <= r + speed * predict + reach).tolist()
+
+    @cached_property
+    def vis_xy(self) -> np.ndarray:
+        """Return the visible cars' table columns (x, y, length, reach radius, |v|),
+        shape (5, V) [m, m, m, m, m/s]."""
+        return _cars_table(self.world)[1][self.vis_idx].T
 
     def project_some(self, idx: Sequence[int]
                      ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
@@ -615,6 +652,26 @@ class _Ctx:
         rows = [memo[i] for i in idx]
         return (np.stack([r[0] for r in rows]), np.stack([r[1] for r in rows]),
                 np.array([r[2] for r in rows]), np.array([r[3] for r in rows]))
+
+    def axle(self, i: int) -> tuple[float, float]:
+        """Return (s, lat) [m] of visible car i's rear axle on my path: the value
+        `project_some` gives (the same arithmetic, `Polyline.project_1`), taken from a
+        projection already made this step where there is one."""
+        c = self.vis[i]
+        if c.mode != "parked":
+            hit = self.world.cache.get(("_movers_on", id(self.path)))
+            if hit is not None and hit[0] is self.path:
+                k = _cars_table(self.world)[2][self.vis_idx[i]]
+                return float(hit[1][0][k, 16]), float(hit[1][1][k, 16])
+            step = self.world.cache.get(("_proj_on", id(self.path)))
+            got = step.get(c.id) if step is not None else None
+            if got is not None and got[0] is c:
+                return float(got[1][2]), float(got[1][3])
+        else:
+            got = self.path.car_memo.get(id(c))
+            if got is not None and got[0] is c:
+                return float(got[1][2]), float(got[1][3])
+        return self.path.project_1(c.x, c.y)
 
     def parked_clear(self, i: int, half: float) -> bool:
         """Return whether visible car i is a parked car whose every outline sample lies
@@ -755,7 +812,7 @@ def ahead(me: CarView, world: WorldView, params: SensorParams = SensorParams()) 
     thetas = np.array([ctx.vis[i].theta for i in cand])
     diff = np.abs((thetas - ctx.path.headings_at(s_ref) + math.pi) % (2 * math.pi) - math.pi)
     aligned = diff < params.aligned
-    for r in np.flatnonzero(~aligned | np.isfinite(first)).tolist():
+    for r in _nonzero(~aligned | np.isfinite(first)).tolist():
         i = r
         c = ctx.vis[cand[r]]
         if aligned[i]:
@@ -969,11 +1026,11 @@ def yield_turn(me: CarView, world: WorldView, params: SensorParams = SensorParam
                    and in_junction(ctx.vis[i], world)]
     if not turning:
         return NO_HAZARD
-    _, _, s_refs, lat_refs = ctx.project_some(turning)
-    for r, i in enumerate(turning):
+    for i in turning:
         c = ctx.vis[i]
-        if abs(lat_refs[r]) <= ctx.corridor_half and abs(_wrap(
-                c.theta - ctx.path.heading_at(float(s_refs[r])))) < params.aligned:
+        s_ref, lat_ref = ctx.axle(i)
+        if abs(lat_ref) <= ctx.corridor_half and abs(_wrap(
+                c.theta - ctx.path.heading_at(s_ref))) < params.aligned:
             continue                 # turning ahead of me along my own path: a leader
         jl = world.lanes[c.route[0]].poly
         s_c = jl.project_1(c.x, c.y)[0] if c.s is None else c.s
@@ -1065,12 +1122,6 @@ def _into_sweep(ctx: _Ctx, params: SensorParams) -> str | None:
            and ctx.vis[i].route[0] not in me.route and in_junction(ctx.vis[i], world)]
     if not idx:
         return None
-    _, _, s_refs, _ = ctx.project_some(idx)
-    cars = [ctx.vis[i] for k, i in enumerate(idx)
-            if not (s_refs[k] <= ctx.s_ref and abs(_wrap(ctx.vis[i].theta - me.theta))
-                    < params.aligned)]          # a car behind me, my way: a follower
-    if not cars:
-        return None
     window = params.stop_window + (params.release if me.stop else 0.0)
     th = me.theta
     c, sn = math.cos(th), math.sin(th)
@@ -1081,11 +1132,14 @@ def _into_sweep(ctx: _Ctx, params: SensorParams) -> str | None:
     bx0, bx1 = min(p[0] for p in corners), max(p[0] for p in corners)
     by0, by1 = min(p[1] for p in corners), max(p[1] for p in corners)
     band = None
-    for o in cars:
+    for i in idx:
+        o = ctx.vis[i]
         lane = world.lanes[o.route[0]]
         x0, y0, x1, y1 = _swept_box(lane, o.length, o.width, o.rear_overhang)
         if x0 > bx1 or x1 < bx0 or y0 > by1 or y1 < by0:
             continue                # bounding boxes apart: the areas are too
+        if ctx.axle(i)[0] <= ctx.s_ref and abs(_wrap(o.theta - me.theta)) < params.aligned:
+            continue                # a car behind me, my way: a follower
         band = Polygon(corners) if band is None else band
         if _swept_area(lane, o.length, o.width, o.rear_overhang).intersects(band):
             return o.id
