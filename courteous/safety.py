@@ -3,9 +3,10 @@
 `SafetyMonitor.check` builds every car's body rectangle (the minivan box: x in
 [-rear_overhang, length - rear_overhang], y in [-width/2, width/2] in the rear-axle frame,
 the same box as `courteous.vehicle.body_polygon`), finds the pairs within `near` metres
-(a circle test, then the polygon distance; only pairs with a car that moved since the last
-check, and not those a separating axis proves farther apart than both cars' closest approach
-so far, which could change nothing), and for each pair records the body clearance (the
+(a circle test, on a grid of body centres kept over checks when few cars moved, then the
+polygon distance; only pairs with a car that moved since the last check, and not those a
+separating axis proves farther apart than both cars' closest approach so far, which could
+change nothing), and for each pair records the body clearance (the
 polygon distance: plain floats for a few pairs, shapely for many) or, when the bodies
 overlap, a collision with its penetration depth (the minimum translation distance, exact
 for two convex polygons by the separating-axis theorem).
@@ -152,6 +153,11 @@ def _box_distance_1(a: Sequence[float], b: Sequence[float]) -> float:
 #: distances with shapely; below, with plain floats (numpy's and shapely's call costs)
 _VECTOR_PAIRS = 24
 
+#: up to this many moved cars in a check, their candidate pairs come from a grid of body
+#: centres kept over checks (plain floats: a few moved cars among many standing ones, the
+#: article's scenario); above, from one numpy distance matrix
+_GRID_CARS = 16
+
 
 @dataclass
 class Collision:
@@ -179,6 +185,12 @@ class SafetyMonitor:
     _open: dict[tuple[str, str], Collision] = field(default_factory=dict)
     _prev_ids: tuple[str, ...] = ()                          # the last check's cars
     _prev_arr: np.ndarray = field(default_factory=lambda: np.zeros((0, 6)))  # their bodies
+    # grid of the last check's body centres: cell -> {car: (cx, cy, radius)}, car -> cell,
+    # the cell size [m] (0: no grid; rebuilt when next needed)
+    _grid: dict[tuple[int, int], dict[str, tuple[float, float, float]]] = field(
+        default_factory=dict, repr=False)
+    _cell_of: dict[str, tuple[int, int]] = field(default_factory=dict, repr=False)
+    _gsize: float = 0.0
 
     def check(self, t: float, cars: Sequence[Body]) -> list[Collision]:
         """Examine one step's cars; return the collisions that started at this step.
@@ -208,6 +220,11 @@ class SafetyMonitor:
         arr = np.array(bodies, dtype=float).reshape(len(ids), 6)
         prev_ids, prev_arr = self._prev_ids, self._prev_arr
         self._prev_ids, self._prev_arr = ids, arr
+        if ids != prev_ids and self._gsize:
+            keep = set(ids)
+            for cid in prev_ids:
+                if cid not in keep:
+                    self._grid[self._cell_of.pop(cid)].pop(cid)
         if len(ids) >= 2:
             if ids == prev_ids:
                 changed = (arr != prev_arr).any(axis=1)
@@ -224,9 +241,20 @@ class SafetyMonitor:
                     a, b = key
                     if a in pos and b in pos and not changed[pos[a]] and not changed[pos[b]]:
                         current.add(key)
-            ci = np.flatnonzero(changed)
-            if len(ci):
+            ci = changed.nonzero()[0]
+            if 0 < len(ci) <= _GRID_CARS:
+                rows = arr.tolist()
+                lo, hi = self._grid_pairs(ids, rows, ci.tolist(), changed.tolist())
+                if len(lo) <= _VECTOR_PAIRS:
+                    self._measure_few(ids, rows, lo, hi, t, current, started)
+                else:
+                    self._measure_pairs(t, ids, arr, np.array(lo), np.array(hi), current,
+                                        started)
+            elif len(ci):
+                self._gsize = 0.0           # the grid is not kept on this path
                 self._measure(t, ids, arr, changed, ci, current, started)
+        else:
+            self._gsize = 0.0
         for key in list(self._open):
             if key not in current:
                 self._open.pop(key).t_end = t
@@ -254,6 +282,68 @@ class SafetyMonitor:
         if len(lo) <= _VECTOR_PAIRS:        # a few pairs: plain floats beat numpy's costs
             self._measure_few(ids, arr.tolist(), lo.tolist(), hi.tolist(), t, current, started)
             return
+        self._measure_pairs(t, ids, arr, lo, hi, current, started)
+
+    def _grid_pairs(self, ids: tuple[str, ...], rows: list[list[float]], ci: list[int],
+                    changed: list[bool]) -> tuple[list[int], list[int]]:
+        """Return the candidate pairs (lo, hi), sorted, of the moved cars ci: the pairs of
+        `_measure`'s circle test (centres within `near` + both radii), and maybe a few more
+        (a tolerance of 1e-6 m against its rounding), which lie farther than `near` apart
+        and so record nothing. The grid of body centres is updated for the moved cars (its
+        cells are `near` + twice the largest radius wide: a candidate lies in one of the 3 x 3
+        cells around a car's own)."""
+        grid, cell_of = self._grid, self._cell_of
+
+        def centre(row: list[float]) -> tuple[float, float, float]:
+            x, y, th, length, width, ro = row
+            off = length / 2 - ro
+            return (x + math.cos(th) * off, y + math.sin(th) * off,
+                    math.hypot(length / 2, width / 2))
+
+        moved = {k: centre(rows[k]) for k in ci}
+        g = self._gsize
+        if not g or any(c[2] > (g - self.near) / 2 for c in moved.values()):
+            geo = [moved.get(k) or centre(r) for k, r in enumerate(rows)]
+            g = self._gsize = self.near + 2 * max(c[2] for c in geo) + 1e-6
+            grid.clear()
+            cell_of.clear()
+            upd = list(enumerate(geo))
+        else:
+            upd = list(moved.items())
+        for k, c in upd:
+            cid = ids[k]
+            cell = (math.floor(c[0] / g), math.floor(c[1] / g))
+            old = cell_of.get(cid)
+            if old is not None and old != cell:
+                grid[old].pop(cid)
+            cell_of[cid] = cell
+            grid.setdefault(cell, {})[cid] = c
+        pos = {cid: k for k, cid in enumerate(ids)}
+        near = self.near + 1e-6
+        pairs = []
+        for k, (cx, cy, r) in moved.items():
+            gx, gy = cell_of[ids[k]]
+            for ix in (gx - 1, gx, gx + 1):
+                for iy in (gy - 1, gy, gy + 1):
+                    cell = grid.get((ix, iy))
+                    if not cell:
+                        continue
+                    for cid, (ox, oy, orad) in cell.items():
+                        j = pos[cid]
+                        if j == k or (changed[j] and j < k):
+                            continue        # myself; a moved pair once (from its lower)
+                        lim = near + r + orad
+                        if (ox - cx) ** 2 + (oy - cy) ** 2 <= lim * lim:
+                            pairs.append((k, j) if k < j else (j, k))
+        pairs.sort()
+        return [a for a, _ in pairs], [b for _, b in pairs]
+
+    def _measure_pairs(self, t: float, ids: Sequence[str], arr: np.ndarray, lo: np.ndarray,
+                       hi: np.ndarray, current: set[tuple[str, str]],
+                       started: list[Collision]) -> None:
+        """Measure many candidate pairs (lo[k], hi[k]), sorted: the separating-axis bound
+        with numpy, then the distances with shapely."""
+        x, y, th, length, width, ro = arr.T
         cmap = self.car_min_clearance
         if cmap:
             # a pair whose bodies are provably farther apart than both cars' closest approach

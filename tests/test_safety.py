@@ -251,3 +251,51 @@ def test_plain_float_box_distance_is_shapely_distance():
                            ) == pytest.approx(5.0)
     # touching: no separating gap
     assert _separation_lower_bound_1(car, [0.0, 2.0, 0.0, 5.1, 2.0, 1.1]) <= 0
+
+
+def test_grid_of_centres_finds_the_pairs_the_distance_matrix_finds():
+    """Up to `_GRID_CARS` moved cars take their candidate pairs from a grid of body centres
+    kept over checks, more from a numpy distance matrix: both give the same clearances and
+    collision episodes, bit for bit, while cars come and go, cross cells, overlap, and a
+    longer body (a larger radius: a wider grid) arrives."""
+    import courteous.safety as safety
+
+    rng = np.random.default_rng(5)
+    parked = [(f"p{i}", 6.5 * i, 0.0, 0.0, 5.1, 2.0, 1.1) for i in range(14)]
+    movers = {f"m{i}": [rng.uniform(-10, 90), rng.uniform(-6, 8), rng.uniform(-3, 3)]
+              for i in range(6)}
+    steps = []
+    for k in range(300):
+        rows = list(parked)
+        for i, (cid, p) in enumerate(movers.items()):
+            if (k // 40 + i) % 5 == 0:
+                continue                    # this mover is away for a while
+            p[0] += 0.6 * math.cos(p[2]) + rng.normal(0, 0.05)
+            p[1] += 0.6 * math.sin(p[2]) + rng.normal(0, 0.05)
+            p[2] += rng.normal(0, 0.1)
+            if not (-15 < p[0] < 100 and -10 < p[1] < 12):
+                p[:] = [rng.uniform(-10, 90), rng.uniform(-6, 8), rng.uniform(-3, 3)]
+            rows.append((cid, *p, 5.1, 2.0, 1.1))
+        rows.append(("q", 0.0, -30.0, 0.0, 5.1, 2.0, 1.1))    # away from the movers
+        if k >= 120:                        # a long bus drives up behind q, stops 1 m short
+            front = -1.1 - max(1.0, 20.0 - 0.25 * (k - 120))
+            rows.append(("bus", front - 17.0, -30.0, 0.0, 20.0, 2.5, 3.0))
+        if k % 9 == 4:
+            rows = [rows[j] for j in rng.permutation(len(rows))]
+        steps.append(rows)
+    got = []
+    for limit in (0, 10_000):
+        old = safety._GRID_CARS
+        safety._GRID_CARS = limit
+        try:
+            mon = SafetyMonitor()
+            for k, rows in enumerate(steps):
+                mon.check_bodies(0.05 * k, [r[0] for r in rows],
+                                 np.array([r[1:] for r in rows], dtype=float))
+        finally:
+            safety._GRID_CARS = old
+        got.append((dict(mon.car_min_clearance), mon.min_clearance,
+                    [(c.a, c.b, c.t_start, c.t_end, c.max_depth) for c in mon.collisions]))
+    assert got[0] == got[1]
+    assert got[0][2], "the random walk should contain collisions"
+    assert got[0][0]["bus"] == pytest.approx(1.0, abs=1e-9)   # its centre 13.6 m from q's
