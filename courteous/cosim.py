@@ -466,6 +466,7 @@ class _Layout:
 
     key: tuple                                  # what the plan was built for (`Cosim._key`)
     views: dict[str, CarView | None]            # standing cars' views; None: viewed per step
+    standing_views: dict[str, CarView]          # the standing cars' views alone
     active: list[tuple[str, Controller]]        # the controllers that act, in order
     standing: list[Controller]                  # the standing controllers, in order
     states: bytes                               # their states' bytes when built
@@ -592,7 +593,8 @@ class Cosim:
         if run:
             writes.append((tuple(run), "", -1, -1))
         states = b"".join([c.state.tobytes() for c in standing])
-        return _Layout(key, views, active, standing, states, writes,
+        return _Layout(key, views, {k: v for k, v in views.items() if v is not None},
+                       active, standing, states, writes,
                        np.array(rows, dtype=float).reshape(len(rows), 11) if log else None,
                        np.array(bodies, dtype=float).reshape(len(bodies), 6),
                        tuple(self.controllers))
@@ -606,7 +608,8 @@ class Cosim:
         for cid, o in self.sim.other_cars().items():
             cars[cid] = CarView(cid, o.x, o.y, o.theta, o.v, o.length, o.width,
                                 o.rear_overhang, o.signal_l, o.signal_r, mode="other")
-        return WorldView(t, cars, self.lanes, self.spaces, RedLanes(self.sim, self.light_lanes))
+        return WorldView(t, cars, self.lanes, self.spaces, RedLanes(self.sim, self.light_lanes),
+                         standing=lay.standing_views)
 
     def step(self) -> None:
         """Run one step of the loop."""

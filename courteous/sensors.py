@@ -370,6 +370,9 @@ class WorldView:
     spaces: Mapping[str, SpaceView] = field(default_factory=dict)
     red_lanes: frozenset[str] = frozenset()
     cache: dict = field(default_factory=dict, compare=False, repr=False)  # per-step memo
+    #: parked cars of `cars` that are the same objects over many steps' worlds (given as
+    #: the same mapping object): their part of the sensors' table is built once for them
+    standing: Mapping[str, CarView] | None = field(default=None, compare=False, repr=False)
 
 
 @dataclass(frozen=True)
@@ -441,6 +444,8 @@ def _cars_table(world: WorldView) -> tuple[list[str], np.ndarray, np.ndarray, li
     """Return this step's (ids sorted, (x, y, length, reach radius, |v|) per id, mover row
     per id (-1 for a parked car), movers in id order), memoised in the world."""
     arr = world.cache.get("_xy")
+    if arr is None and world.standing is not None:
+        arr = _cars_table_standing(world)
     if arr is None:
         ids = sorted(world.cars)
         cars = [world.cars[i] for i in ids]
@@ -450,6 +455,49 @@ def _cars_table(world: WorldView) -> tuple[list[str], np.ndarray, np.ndarray, li
         rows[[k for k, c in enumerate(cars) if c.mode != "parked"]] = np.arange(len(movers))
         arr = world.cache["_xy"] = (ids, xy, rows, movers)
         world.cache["_pos"] = {i: k for k, i in enumerate(ids)}
+    return arr
+
+
+#: the last `_cars_table_standing` layout: (standing mapping, its other cars' ids, ids,
+#: positions of the standing cars, of the others, the table with the standing rows filled,
+#: mover rows, id -> table row)
+_STANDING: list[tuple] = []
+
+
+def _cars_table_standing(world: WorldView) -> tuple[list[str], np.ndarray, np.ndarray, list
+                                                   ] | None:
+    """Return `_cars_table` of a world with `standing` cars (the same table, in id order):
+    the standing cars' rows are kept from the last world with the same standing mapping and
+    other car ids; None when a standing car is not what the mapping holds, or not parked."""
+    cars, standing = world.cars, world.standing
+    others = [k for k in cars if k not in standing]
+    others.sort()
+    key = tuple(others)
+    views = [cars[k] for k in others]
+    if not all(v.mode != "parked" for v in views):
+        return None
+    hit = _STANDING[0] if _STANDING else None
+    if hit is None or hit[0] is not standing or hit[1] != key:
+        if len(cars) != len(standing) + len(others) or not all(
+                cars.get(k) is v and v.mode == "parked" for k, v in standing.items()):
+            return None
+        ids = sorted(cars)
+        pos = {i: k for k, i in enumerate(ids)}
+        sp = [pos[k] for k in standing]
+        op = [pos[k] for k in others]
+        base = np.zeros((len(ids), 5))
+        if sp:
+            base[sp] = [v.table_row for v in standing.values()]
+        rows = np.full(len(ids), -1, dtype=int)
+        rows[op] = np.arange(len(op))
+        hit = (standing, key, ids, sp, op, base, rows, pos)
+        _STANDING[:] = [hit]
+    _, _, ids, _sp, op, base, rows, pos = hit
+    xy = base.copy()
+    if op:
+        xy[op] = [v.table_row for v in views]
+    arr = world.cache["_xy"] = (ids, xy, rows, views)
+    world.cache["_pos"] = pos
     return arr
 
 

@@ -535,3 +535,28 @@ def test_shared_projections_equal_each_cars_own(n_cars):
         sensors._SHARE_ALL = old
     assert got[0] == got[10_000]
     assert any(h.value for _, h in got[0]) and any(len(p[0]) for p, _ in got[0])
+
+
+def test_standing_cars_table_equals_the_table_built_from_scratch():
+    """A world that names its standing (parked) cars keeps their part of the sensors' table
+    over steps: the table (ids, rows, mover rows, movers) is the one built from all cars,
+    step after step, as movers come and go; a standing mapping that does not match the
+    world's cars (or holds a car that is not parked) falls back to building it all."""
+    from courteous.sensors import CarView, WorldView, _cars_table
+
+    parked = {f"p{i:02d}": CarView(f"p{i:02d}", 6.5 * i, 0.0, 0.0, mode="parked")
+              for i in range(12)}
+    for step in range(6):
+        movers = {f"m{i}": CarView(f"m{i}", 3.0 * i + step, 3.0, 0.1 * i, v=1.0 + i,
+                                   mode="search") for i in range(step // 2)}
+        if step >= 4:
+            movers["a0"] = CarView("a0", 1.0, 1.0, 0.0, mode="other")
+        cars = {**parked, **movers}
+        for standing in (parked, {**parked, "m9": CarView("m9", 0.0, 0.0, 0.0, mode="parked")},
+                         {**parked, "p00": CarView("p00", 0.0, 0.0, 0.0, mode="parked")}):
+            got = _cars_table(WorldView(0.05 * step, cars, {}, standing=standing))
+            want = _cars_table(WorldView(0.05 * step, cars, {}))
+            assert got[0] == want[0]
+            assert np.array_equal(got[1], want[1]) and np.array_equal(got[2], want[2])
+            assert [c.id for c in got[3]] == [c.id for c in want[3]]
+            assert all(a is b for a, b in zip(got[3], want[3], strict=True))
