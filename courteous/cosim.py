@@ -666,6 +666,9 @@ class Cosim:
         ph["simulator"] += t_end - t_sim
         ph["other"] += (t_end - t_start) - (t_end - t_sim) - (t_wrote - t_write) - acted
         self.steps += 1
+        # the sensors' per-step memo refers back to the world (a reference cycle): emptied,
+        # the step's objects go by reference counting instead of the cyclic collector
+        world.cache.clear()
 
     def _write(self, t: float, dt: float, lay: _Layout, cmds: Mapping[str, Command]) -> None:
         """Write every controlled pose to the simulator (standing cars held, exited cars

@@ -604,8 +604,9 @@ class _Ctx:
         rows = _cars_table(self.world)[2]
         return _nonzero(rows[self.vis_idx] >= 0).tolist() if len(self.vis_idx) else []
 
-    @property
+    @cached_property
     def corridor_half(self) -> float:
+        """Return half the width of my forward corridor [m]."""
         return self.me.width / 2 + self.params.corridor_margin
 
     def neighbours(self) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
@@ -697,6 +698,9 @@ class _Ctx:
         if not idx:
             z = np.zeros((0, 16))
             return z, z, np.zeros(0), np.zeros(0)
+        if len(idx) == 1:               # one car: its memoised rows as (1, 16) views
+            r = memo[idx[0]]
+            return r[0][None, :], r[1][None, :], np.array([r[2]]), np.array([r[3]])
         rows = [memo[i] for i in idx]
         return (np.stack([r[0] for r in rows]), np.stack([r[1] for r in rows]),
                 np.array([r[2] for r in rows]), np.array([r[3] for r in rows]))
