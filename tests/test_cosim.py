@@ -368,3 +368,27 @@ def test_a_car_standing_for_a_hazard_senses_every_recheck_seconds(policies, rech
     # in between, the executive (same pose, same inputs, state kept) is not asked again
     assert [t for t in stepped if 12.0 <= t < 19.9] == pytest.approx(waiting)
     assert moved_at is not None and 20.0 < moved_at <= 20.0 + max(recheck, 0.05) + 0.1 + 1e-6
+
+
+def test_a_step_leaves_no_cyclic_garbage(policies):
+    """Each step's world and the sensors' memo on it are freed by reference counting when
+    the next step replaces them (the memo refers back to the world: `Cosim.step` empties
+    it), so the cyclic garbage collector finds nothing to free, however many steps run."""
+    import gc
+
+    cs = Cosim(fake(), LANES, config=CosimConfig(horizon=40.0))
+    cs.add(car("a", 13.0, policies), at=0.0)
+    cs.add(car("b", 1.0, policies), at=1.0)
+    cs.add(ParkedController("p", np.array([30.0, -2.7, 0.0, 0.0]), "P0"), at=0.0, event=None)
+    for _ in range(40):
+        cs.step()                        # both cars in, hazards sensed
+    gc.collect()
+    gc.disable()
+    try:
+        for _ in range(200):
+            cs.step()
+        found = gc.collect()
+    finally:
+        gc.enable()
+    cs.close()
+    assert found < 20, f"{found} objects in reference cycles after 200 steps"
