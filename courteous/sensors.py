@@ -1204,6 +1204,11 @@ def _junction_of(lane_id: str) -> str | None:
     return parts[1] if len(parts) >= 3 else None
 
 
+#: id of a route tuple -> (the route, the lanes, the intersection of the first junction path
+#: on it after its first lane, or None): routes are the same tuple objects over many steps
+_NEXT_JUNCTION: dict[int, tuple] = {}
+
+
 def _uturn_ahead(me: CarView, world: WorldView, vis, params: SensorParams) -> str | None:
     """Return the id of a car making a U-turn in the next intersection on my route, if near.
 
@@ -1211,8 +1216,16 @@ def _uturn_ahead(me: CarView, world: WorldView, vis, params: SensorParams) -> st
     while one is in progress no other car enters that intersection: the cars outside wait,
     the U-turning car never waits for them (the wait-for relation goes one way).
     """
-    nxt = next((r for r in me.route[1:] if r in world.lanes and world.lanes[r].junction), None)
-    j = _junction_of(nxt) if nxt is not None else None
+    hit = _NEXT_JUNCTION.get(id(me.route))
+    if hit is None or hit[0] is not me.route or hit[1] is not world.lanes:
+        nxt = next((r for r in me.route[1:] if r in world.lanes and world.lanes[r].junction),
+                   None)
+        hit = _NEXT_JUNCTION[id(me.route)] = (me.route, world.lanes,
+                                              _junction_of(nxt) if nxt is not None else None)
+        if len(_NEXT_JUNCTION) > 4096:
+            _NEXT_JUNCTION.clear()
+            _NEXT_JUNCTION[id(me.route)] = hit
+    j = hit[2]
     if j is None:
         return None
     reach = params.uturn_range + (params.release if me.stop else 0.0)   # hysteresis
