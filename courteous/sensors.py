@@ -124,6 +124,7 @@ class Polyline:
         self._pts_list = [tuple(q) for q in p.tolist()]
         self._ux_list, self._uy_list = self._ux.tolist(), self._uy.tolist()
         self._len_list = self.seg_len.tolist()
+        self._hd_list = self.headings.tolist()
 
     def project(self, q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """Return arc length s [m] of the closest point and signed distance (left +) [m]."""
@@ -164,7 +165,13 @@ class Polyline:
         return float(self.headings[min(max(k, 0), len(self.u) - 1)])
 
     def headings_at(self, s: np.ndarray) -> np.ndarray:
-        """Return the headings [rad] of the segments at arc lengths s [m] (vectorised)."""
+        """Return the headings [rad] of the segments at arc lengths s [m] (vectorised; a
+        few by bisection, the same segments)."""
+        if len(s) <= 4:
+            last = len(self._len_list) - 1
+            hd, cum = self._hd_list, self._cum_list
+            return np.array([hd[min(max(bisect_right(cum, v) - 1, 0), last)]
+                             for v in np.asarray(s, dtype=float).tolist()])
         k = np.searchsorted(self.cum, s, side="right") - 1
         return self.headings[np.minimum(np.maximum(k, 0), len(self.u) - 1)]
 

@@ -469,7 +469,8 @@ def test_crossing_car_is_seen_before_it_reaches_my_path():
 
 
 def test_polyline_single_point_paths_equal_the_array_paths():
-    """project_1 / point_at_1 (plain floats) give exactly what project / point_at give."""
+    """project_1 / point_at_1 (plain floats) give exactly what project / point_at give, and
+    headings_at the same for a few arc lengths (bisection) as for many (numpy)."""
     import numpy as np
 
     from courteous.sensors import Polyline
@@ -481,6 +482,15 @@ def test_polyline_single_point_paths_equal_the_array_paths():
         assert line.project_1(float(q[0]), float(q[1])) == (s[0], lat[0])
     for s in rng.uniform(-5.0, line.length + 5.0, size=50):
         assert line.point_at_1(float(s)) == tuple(line.point_at(s))
+    # headings: a few arc lengths by bisection, many with numpy, the same segments (ends,
+    # vertices and beyond the ends included)
+    s = np.concatenate([rng.uniform(-5.0, line.length + 5.0, size=60), line.cum,
+                        [0.0, line.length, -1.0, line.length + 1.0]])
+    many = line.headings_at(s)
+    assert len(s) > 4 and many.dtype == float
+    for k in range(0, len(s), 3):
+        few = line.headings_at(s[k:k + 3])
+        assert np.array_equal(few, many[k:k + 3]) and few.dtype == many.dtype
 
 
 def test_route_through_a_t_section_never_doubles_back():
