@@ -517,17 +517,19 @@ def _visible_idx(me: CarView, world: WorldView, params: SensorParams) -> np.ndar
     k = world.cache["_pos"].get(me.id)
     if k is not None and world.cars[me.id] is me:
         key = ("_vis", params.range)
-        per = world.cache.get(key)
-        if per is None:
+        got = world.cache.get(key)
+        if got is None:
             mv = _nonzero(rows >= 0)
             d = np.hypot(xy[mv, 0:1] - xy[:, 0], xy[mv, 1:2] - xy[:, 1])
             mat = d <= params.range + xy[:, 2]
             mat[np.arange(len(mv)), mv] = False
-            r, c = mat.nonzero()            # row-major: each mover's cars in table order
-            cut = np.searchsorted(r, np.arange(len(mv) + 1))
-            per = world.cache[key] = dict(zip(mv.tolist(), np.split(c, cut[1:-1]),
-                                              strict=True))
+            got = world.cache[key] = (mat, {})
+        mat, per = got
         hit = per.get(k)
+        if hit is None:
+            r = rows[k]
+            if r >= 0:
+                hit = per[k] = mat[r].nonzero()[0]
         if hit is not None:
             return hit
     near = np.hypot(xy[:, 0] - me.x, xy[:, 1] - me.y) <= params.range + xy[:, 2]
