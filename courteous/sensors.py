@@ -378,7 +378,8 @@ class WorldView:
     red_lanes: frozenset[str] = frozenset()
     cache: dict = field(default_factory=dict, compare=False, repr=False)  # per-step memo
     #: parked cars of `cars` that are the same objects over many steps' worlds (given as
-    #: the same mapping object): their part of the sensors' table is built once for them
+    #: the same mapping object, never changed in place): their part of the sensors' table
+    #: is built once for them
     standing: Mapping[str, CarView] | None = field(default=None, compare=False, repr=False)
 
 
