@@ -332,8 +332,22 @@ def min_clearances(t: np.ndarray, car: np.ndarray, x: np.ndarray, y: np.ndarray,
     import shapely
 
     best = np.full(n_cars, np.inf)
+    if len(t) < 2:
+        return best
+    # a row "held" keeps its car's pose from the car's row at the previous time: a pair of
+    # held rows has the distance of the same two cars one time earlier, so only the pairs
+    # with a row that is not held are measured (two parked cars once, not at every step)
+    _, ti = np.unique(t, return_inverse=True)
+    ti = ti.reshape(-1)
+    by_car = np.lexsort((t, car))
+    cs, tis = car[by_car], ti[by_car]
+    xs, ys, ths = x[by_car], y[by_car], theta[by_car]
+    held = np.zeros(len(t), dtype=bool)
+    held[by_car[1:]] = ((cs[1:] == cs[:-1]) & (tis[1:] == tis[:-1] + 1) & (xs[1:] == xs[:-1])
+                        & (ys[1:] == ys[:-1]) & (ths[1:] == ths[:-1]))
     order = np.lexsort((car, t))
     ts = t[order]
+    fresh = ~held[order]
     # every pair of rows at the same time: row k with row k + d of the time-sorted rows,
     # for d = 1, 2, ... while some time still has more than d rows
     ii_parts, jj_parts = [], []
@@ -341,7 +355,7 @@ def min_clearances(t: np.ndarray, car: np.ndarray, x: np.ndarray, y: np.ndarray,
         same = ts[d:] == ts[:-d]
         if not same.any():
             break
-        k = np.flatnonzero(same)
+        k = np.flatnonzero(same & (fresh[d:] | fresh[:-d]))
         ii_parts.append(order[k])
         jj_parts.append(order[k + d])
     if not ii_parts:
@@ -352,6 +366,7 @@ def min_clearances(t: np.ndarray, car: np.ndarray, x: np.ndarray, y: np.ndarray,
     if ii.size == 0:
         return best
     used, inv = np.unique(np.concatenate([ii, jj]), return_inverse=True)
+    inv = inv.reshape(-1)
     polys = shapely.polygons(body_corners(x[used], y[used], theta[used]))
     dist = shapely.distance(polys[inv[:ii.size]], polys[inv[ii.size:]])
     np.minimum.at(best, car[ii], dist)

@@ -172,8 +172,9 @@ def test_collision_events_count_pairs_once(tmp_path) -> None:
 
 
 def test_min_clearances_equal_a_pair_by_pair_check() -> None:
-    """Random rows (cars absent at some times, rows in any order) against the distance of
-    every same-time pair within the radius, computed pair by pair with shapely."""
+    """Random rows (cars absent at some times, rows in any order, three cars standing
+    still) against the distance of every same-time pair within the radius, computed pair by
+    pair with shapely."""
     import shapely
 
     from courteous.metrics import body_corners
@@ -185,6 +186,8 @@ def test_min_clearances_equal_a_pair_by_pair_check() -> None:
     car = np.array([r[1] for r in rows])
     x, y = rng.uniform(0, 40, len(rows)), rng.uniform(0, 20, len(rows))
     th = rng.uniform(-math.pi, math.pi, len(rows))
+    for c in (0, 1, 2):                 # cars 0-2 stand still (one distance per pose pair)
+        x[car == c], y[car == c], th[car == c] = 6.0 * c, 5.0, 0.1 * c
     got = min_clearances(t, car, x, y, th, 8, radius=12.0)
     want = np.full(8, np.inf)
     poly = [shapely.Polygon(body_corners(x[i:i + 1], y[i:i + 1], th[i:i + 1])[0])
@@ -195,3 +198,19 @@ def test_min_clearances_equal_a_pair_by_pair_check() -> None:
                 want[car[i]] = min(want[car[i]], poly[i].distance(poly[j]))
     assert np.isinf(got[7]) and np.allclose(got[:7], want[:7], rtol=0, atol=1e-12)
     assert (want[:7] == 0).any() and (want[:7] > 0).any()
+
+
+def test_min_clearances_measure_a_pose_pair_again_after_a_car_was_away() -> None:
+    """Pairs of two cars that both kept their poses since the previous time are not
+    measured again (the same distance): a car away for a while has not kept its pose
+    over that time. Car 0 stands at the same pose at t = 1 and t = 3, away at t = 2; car 1
+    comes 0.5 m beside it at t = 2 and stays: the pair meets only at t = 3."""
+    t = np.array([1.0, 1.0, 2.0, 3.0, 3.0])
+    car = np.array([0, 1, 1, 0, 1])
+    x = np.array([0.0, 40.0, 0.0, 0.0, 0.0])
+    y = np.array([0.0, 0.0, 2.5, 0.0, 2.5])
+    th = np.zeros(5)
+    got = min_clearances(t, car, x, y, th, 2, radius=12.0)
+    assert got == pytest.approx([0.5, 0.5], abs=1e-12)
+    assert np.isinf(min_clearances(t[:1], car[:1], x[:1], y[:1], th[:1], 2)).all()
+    assert np.isinf(min_clearances(t[:3], car[:3], x[:3], y[:3], th[:3], 2)).all()
