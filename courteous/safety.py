@@ -243,16 +243,17 @@ class SafetyMonitor:
                         current.add(key)
             ci = changed.nonzero()[0]
             if 0 < len(ci) <= _GRID_CARS:
-                rows = arr.tolist()
-                lo, hi = self._grid_pairs(ids, rows, ci.tolist(), changed.tolist())
-                if len(lo) <= _VECTOR_PAIRS:
-                    self._measure_few(ids, rows, lo, hi, t, current, started)
-                else:
-                    self._measure_pairs(t, ids, arr, np.array(lo), np.array(hi), current,
-                                        started)
+                lo, hi = self._grid_pairs(ids, arr.tolist(), ci.tolist(), changed.tolist())
             elif len(ci):
                 self._gsize = 0.0           # the grid is not kept on this path
-                self._measure(t, ids, arr, changed, ci, current, started)
+                lo, hi = self._matrix_pairs(arr, changed, ci)
+            else:
+                lo = hi = []
+            if len(lo) > _VECTOR_PAIRS:
+                self._measure_pairs(t, ids, arr, np.asarray(lo), np.asarray(hi), current,
+                                    started)
+            elif len(lo):                   # a few pairs: plain floats beat numpy's costs
+                self._measure_few(ids, arr.tolist(), list(lo), list(hi), t, current, started)
         else:
             self._gsize = 0.0
         for key in list(self._open):
@@ -260,9 +261,11 @@ class SafetyMonitor:
                 self._open.pop(key).t_end = t
         return started
 
-    def _measure(self, t: float, ids: Sequence[str], arr: np.ndarray, changed: np.ndarray,
-                 ci: np.ndarray, current: set[tuple[str, str]],
-                 started: list[Collision]) -> None:
+    def _matrix_pairs(self, arr: np.ndarray, changed: np.ndarray, ci: np.ndarray
+                      ) -> tuple[np.ndarray, np.ndarray]:
+        """Return the candidate pairs (lo, hi), sorted, of the moved cars ci (rows of arr):
+        body centres within `near` plus both bodies' circumradii, from one numpy distance
+        matrix of the moved cars against all."""
         x, y, th, length, width, ro = arr.T
         off = length / 2 - ro
         cx, cy = x + np.cos(th) * off, y + np.sin(th) * off
@@ -274,20 +277,14 @@ class SafetyMonitor:
         # each pair once: a changed-unchanged pair appears once, a changed-changed pair twice
         keep = (ii != jj) & (~changed[jj] | (ii < jj))
         ii, jj = ii[keep], jj[keep]
-        if not len(ii):
-            return
         lo, hi = np.minimum(ii, jj), np.maximum(ii, jj)
         order = np.lexsort((hi, lo))
-        lo, hi = lo[order], hi[order]
-        if len(lo) <= _VECTOR_PAIRS:        # a few pairs: plain floats beat numpy's costs
-            self._measure_few(ids, arr.tolist(), lo.tolist(), hi.tolist(), t, current, started)
-            return
-        self._measure_pairs(t, ids, arr, lo, hi, current, started)
+        return lo[order], hi[order]
 
     def _grid_pairs(self, ids: tuple[str, ...], rows: list[list[float]], ci: list[int],
                     changed: list[bool]) -> tuple[list[int], list[int]]:
         """Return the candidate pairs (lo, hi), sorted, of the moved cars ci: the pairs of
-        `_measure`'s circle test (centres within `near` + both radii), and maybe a few more
+        `_matrix_pairs`' circle test (centres within `near` + both radii), and maybe a few more
         (a tolerance of 1e-6 m against its rounding), which lie farther than `near` apart
         and so record nothing. The grid of body centres is updated for the moved cars (its
         cells are `near` + twice the largest radius wide: a candidate lies in one of the 3 x 3

@@ -467,8 +467,8 @@ def _cars_table(world: WorldView) -> tuple[list[str], np.ndarray, np.ndarray, li
 
 
 #: the last `_cars_table_standing` layout: (standing mapping, its other cars' ids, ids,
-#: positions of the standing cars, of the others, the table with the standing rows filled,
-#: mover rows, id -> table row)
+#: positions of the others, the table with the standing rows filled, mover rows,
+#: id -> table row)
 _STANDING: list[tuple] = []
 
 
@@ -498,9 +498,9 @@ def _cars_table_standing(world: WorldView) -> tuple[list[str], np.ndarray, np.nd
             base[sp] = [v.table_row for v in standing.values()]
         rows = np.full(len(ids), -1, dtype=int)
         rows[op] = np.arange(len(op))
-        hit = (standing, key, ids, sp, op, base, rows, pos)
+        hit = (standing, key, ids, op, base, rows, pos)
         _STANDING[:] = [hit]
-    _, _, ids, _sp, op, base, rows, pos = hit
+    _, _, ids, op, base, rows, pos = hit
     xy = base.copy()
     if op:
         xy[op] = [v.table_row for v in views]
@@ -648,17 +648,13 @@ class _Ctx:
         """Return `neighbours` for the visible cars idx only (rows in the order of idx),
         the same values (projection is per point); memoised per car for this step, and
         for a parked car (its view object is reused while it stands) on the path."""
-        if len(idx) > 1:
+        if len(idx) > 1 and self._shares_all():
             # every car moving, and every moving car of this step projected on this path at
             # once (a second car senses along it): slices of that projection
-            table = _cars_table(self.world)
-            users = self.world.cache.setdefault(("_path_users", id(self.path)), set())
-            users.add(self.me.id)
-            if len(users) >= 2 and len(table[3]) <= _SHARE_ALL:
-                rows = table[2][self.vis_idx[list(idx)]]
-                if rows.min() >= 0:
-                    ms, ml = _movers_on(self.path, self.world)
-                    return ms[rows, :16], ml[rows, :16], ms[rows, 16], ml[rows, 16]
+            rows = _cars_table(self.world)[2][self.vis_idx[list(idx)]]
+            if rows.min() >= 0:
+                ms, ml = _movers_on(self.path, self.world)
+                return ms[rows, :16], ml[rows, :16], ms[rows, 16], ml[rows, 16]
         memo = self.__dict__.setdefault("_some", {})
         todo = [i for i in idx if i not in memo]
         if todo:
@@ -667,10 +663,7 @@ class _Ctx:
             # sensing along the same path (a queue on one lane projects each once)
             step = self.world.cache.setdefault(("_proj_on", id(self.path)), {})
             table = _cars_table(self.world)
-            users = self.world.cache.setdefault(("_path_users", id(self.path)), set())
-            users.add(self.me.id)
-            # a second car sensing along this path: project every moving car at once
-            every = len(users) >= 2 and len(table[3]) <= _SHARE_ALL
+            every = self._shares_all()
             fresh = []
             for i in todo:
                 c = self.vis[i]
@@ -715,16 +708,24 @@ class _Ctx:
         return (np.stack([r[0] for r in rows]), np.stack([r[1] for r in rows]),
                 np.array([r[2] for r in rows]), np.array([r[3] for r in rows]))
 
+    def _shares_all(self) -> bool:
+        """Count me as a car sensing along my path this step; return whether every moving
+        car is projected on it at once (`_movers_on`): once a second car senses along it,
+        up to `_SHARE_ALL` moving cars."""
+        users = self.world.cache.setdefault(("_path_users", id(self.path)), set())
+        users.add(self.me.id)
+        return len(users) >= 2 and len(_cars_table(self.world)[3]) <= _SHARE_ALL
+
     def axle(self, i: int) -> tuple[float, float]:
         """Return (s, lat) [m] of visible car i's rear axle on my path: the value
         `project_some` gives (the same arithmetic, `Polyline.project_1`), taken from a
         projection already made this step where there is one."""
         c = self.vis[i]
         if c.mode != "parked":
-            hit = self.world.cache.get(("_movers_on", id(self.path)))
-            if hit is not None and hit[0] is self.path:
+            made = _movers_on_made(self.path, self.world)
+            if made is not None:
                 k = _cars_table(self.world)[2][self.vis_idx[i]]
-                return float(hit[1][0][k, 16]), float(hit[1][1][k, 16])
+                return float(made[0][k, 16]), float(made[1][k, 16])
             step = self.world.cache.get(("_proj_on", id(self.path)))
             got = step.get(c.id) if step is not None else None
             if got is not None and got[0] is c:
@@ -764,18 +765,23 @@ def _movers_on(path: Polyline, world: WorldView) -> tuple[np.ndarray, np.ndarray
     order), projected on `path` in one call (16 outline samples, then the rear axle); shared
     by all cars sensing along the same path (projection is per point, so the values are
     those of projecting each car alone)."""
-    key = ("_movers_on", id(path))
-    hit = world.cache.get(key)
-    if hit is not None and hit[0] is path:
-        return hit[1]
+    made = _movers_on_made(path, world)
+    if made is not None:
+        return made
     cars = _cars_table(world)[3]
     pts = np.concatenate([c.samples for c in cars] + [np.array([[c.x, c.y] for c in cars])])
     s, lat = path.project(pts)
     n = 16 * len(cars)
     out = (np.concatenate([s[:n].reshape(-1, 16), s[n:, None]], axis=1),
            np.concatenate([lat[:n].reshape(-1, 16), lat[n:, None]], axis=1))
-    world.cache[key] = (path, out)
+    world.cache[("_movers_on", id(path))] = (path, out)
     return out
+
+
+def _movers_on_made(path: Polyline, world: WorldView) -> tuple[np.ndarray, np.ndarray] | None:
+    """Return `_movers_on` if it was already made this step, else None."""
+    hit = world.cache.get(("_movers_on", id(path)))
+    return hit[1] if hit is not None and hit[0] is path else None
 
 
 def _ctx(me: CarView, world: WorldView, params: SensorParams) -> _Ctx:

@@ -192,7 +192,7 @@ def test_separation_lower_bound_never_exceeds_the_distance():
     assert np.allclose(one, lb, rtol=0, atol=1e-12)
 
 
-def test_many_and_few_candidate_pairs_give_the_same_clearances():
+def test_many_and_few_candidate_pairs_give_the_same_clearances(monkeypatch):
     """Above `_VECTOR_PAIRS` candidate pairs the bound is taken with numpy, below with
     floats: a row of parked cars passed by one mover (few pairs) or a convoy (many)."""
     import courteous.safety as safety
@@ -205,14 +205,10 @@ def test_many_and_few_candidate_pairs_give_the_same_clearances():
         steps.append(cars)
     got = []
     for limit in (0, 10_000):
-        old = safety._VECTOR_PAIRS
-        safety._VECTOR_PAIRS = limit
-        try:
-            mon = SafetyMonitor()
-            for k, cars in enumerate(steps):
-                mon.check(0.05 * k, cars)
-        finally:
-            safety._VECTOR_PAIRS = old
+        monkeypatch.setattr(safety, "_VECTOR_PAIRS", limit)
+        mon = SafetyMonitor()
+        for k, cars in enumerate(steps):
+            mon.check(0.05 * k, cars)
         got.append(dict(mon.car_min_clearance))
     assert set(got[0]) == set(got[1])       # (floats vs shapely: equal to rounding)
     assert all(got[0][c] == pytest.approx(d, abs=1e-12) for c, d in got[1].items())
@@ -253,7 +249,7 @@ def test_plain_float_box_distance_is_shapely_distance():
     assert _separation_lower_bound_1(car, [0.0, 2.0, 0.0, 5.1, 2.0, 1.1]) <= 0
 
 
-def test_grid_of_centres_finds_the_pairs_the_distance_matrix_finds():
+def test_grid_of_centres_finds_the_pairs_the_distance_matrix_finds(monkeypatch):
     """Up to `_GRID_CARS` moved cars take their candidate pairs from a grid of body centres
     kept over checks, more from a numpy distance matrix: both give the same clearances and
     collision episodes, bit for bit, while cars come and go, cross cells, overlap, and a
@@ -285,15 +281,11 @@ def test_grid_of_centres_finds_the_pairs_the_distance_matrix_finds():
         steps.append(rows)
     got = []
     for limit in (0, 10_000):
-        old = safety._GRID_CARS
-        safety._GRID_CARS = limit
-        try:
-            mon = SafetyMonitor()
-            for k, rows in enumerate(steps):
-                mon.check_bodies(0.05 * k, [r[0] for r in rows],
-                                 np.array([r[1:] for r in rows], dtype=float))
-        finally:
-            safety._GRID_CARS = old
+        monkeypatch.setattr(safety, "_GRID_CARS", limit)
+        mon = SafetyMonitor()
+        for k, rows in enumerate(steps):
+            mon.check_bodies(0.05 * k, [r[0] for r in rows],
+                             np.array([r[1:] for r in rows], dtype=float))
         got.append((dict(mon.car_min_clearance), mon.min_clearance,
                     [(c.a, c.b, c.t_start, c.t_end, c.max_depth) for c in mon.collisions]))
     assert got[0] == got[1]
