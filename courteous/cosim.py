@@ -32,6 +32,7 @@ import time
 from collections.abc import Callable, Mapping, Sequence
 from collections.abc import Set as AbstractSet
 from dataclasses import dataclass, field
+from operator import attrgetter
 from pathlib import Path
 from typing import TYPE_CHECKING, Protocol
 
@@ -477,6 +478,16 @@ class _Layout:
     body_ids: tuple[str, ...]                   # the cars of `bodies`, in order
 
 
+_STATE = attrgetter("state")
+
+
+def _states_bytes(controllers: Sequence[Controller]) -> bytes:
+    """Return the bytes of the controllers' states, one after the other (one array)."""
+    if not controllers:
+        return b""
+    return np.concatenate(list(map(_STATE, controllers))).tobytes()
+
+
 class Cosim:
     """Drive controllers over a simulator (see module docstring).
 
@@ -554,7 +565,7 @@ class Cosim:
         lay = self._layout
         key = self._key()
         if lay is not None and lay.key == key:
-            if b"".join([c.state.tobytes() for c in lay.standing]) == lay.states:
+            if _states_bytes(lay.standing) == lay.states:
                 return lay
             self._settled.clear()           # a standing car was moved: write all in full
         lay = self._layout = self._build_plan(key)
@@ -592,7 +603,7 @@ class Cosim:
             rows.append((0.0,) * 11)
         if run:
             writes.append((tuple(run), "", -1, -1))
-        states = b"".join([c.state.tobytes() for c in standing])
+        states = _states_bytes(standing)
         return _Layout(key, views, {k: v for k, v in views.items() if v is not None},
                        active, standing, states, writes,
                        np.array(rows, dtype=float).reshape(len(rows), 11) if log else None,

@@ -191,6 +191,8 @@ class SafetyMonitor:
         default_factory=dict, repr=False)
     _cell_of: dict[str, tuple[int, int]] = field(default_factory=dict, repr=False)
     _gsize: float = 0.0
+    _pos_ids: tuple[str, ...] = ()                           # `_positions` kept for these
+    _pos: dict[str, int] = field(default_factory=dict, repr=False)
 
     def check(self, t: float, cars: Sequence[Body]) -> list[Collision]:
         """Examine one step's cars; return the collisions that started at this step.
@@ -236,14 +238,15 @@ class SafetyMonitor:
                     if j is not None:
                         changed[k] = bool((arr[k] != prev_arr[j]).any())
             if self._open:              # unmoved overlapping pairs still overlap
-                pos = {cid: k for k, cid in enumerate(ids)}
+                pos = self._positions(ids)
                 for key in self._open:
                     a, b = key
                     if a in pos and b in pos and not changed[pos[a]] and not changed[pos[b]]:
                         current.add(key)
             ci = changed.nonzero()[0]
-            if 0 < len(ci) <= _GRID_CARS:
-                lo, hi = self._grid_pairs(ids, arr.tolist(), ci.tolist(), changed.tolist())
+            rows = arr.tolist() if 0 < len(ci) <= _GRID_CARS else None
+            if rows is not None:
+                lo, hi = self._grid_pairs(ids, rows, ci.tolist(), changed.tolist())
             elif len(ci):
                 self._gsize = 0.0           # the grid is not kept on this path
                 lo, hi = self._matrix_pairs(arr, changed, ci)
@@ -253,13 +256,20 @@ class SafetyMonitor:
                 self._measure_pairs(t, ids, arr, np.asarray(lo), np.asarray(hi), current,
                                     started)
             elif len(lo):                   # a few pairs: plain floats beat numpy's costs
-                self._measure_few(ids, arr.tolist(), list(lo), list(hi), t, current, started)
+                self._measure_few(ids, arr.tolist() if rows is None else rows, list(lo),
+                                  list(hi), t, current, started)
         else:
             self._gsize = 0.0
         for key in list(self._open):
             if key not in current:
                 self._open.pop(key).t_end = t
         return started
+
+    def _positions(self, ids: tuple[str, ...]) -> dict[str, int]:
+        """Return car id -> index in `ids` (kept while the ids stay the same)."""
+        if ids != self._pos_ids:
+            self._pos_ids, self._pos = ids, {cid: k for k, cid in enumerate(ids)}
+        return self._pos
 
     def _matrix_pairs(self, arr: np.ndarray, changed: np.ndarray, ci: np.ndarray
                       ) -> tuple[np.ndarray, np.ndarray]:
@@ -315,7 +325,7 @@ class SafetyMonitor:
                 grid[old].pop(cid)
             cell_of[cid] = cell
             grid.setdefault(cell, {})[cid] = c
-        pos = {cid: k for k, cid in enumerate(ids)}
+        pos = self._positions(ids)
         near = self.near + 1e-6
         pairs = []
         for k, (cx, cy, r) in moved.items():
