@@ -650,7 +650,7 @@ class Cosim:
             if any(typ == "error" for typ, _ in cmd.events):
                 st["errors"] += 1
             old = world.cars[cid]
-            x, y, th = (float(a) for a in c.state[:3])
+            x, y, th = c.state[:3].tolist()
             st["distance"] += math.hypot(x - old.x, y - old.y)
             if cmd.hazards:
                 st["hazard_time"] += dt

@@ -594,7 +594,7 @@ class _Ctx:
                 break
             n += 1
             total += ln.poly.length
-        key = tuple(ln.id for ln in lanes[:n])
+        key = tuple(me.route[:n])       # = the ids of lanes[:n]
         hit = lanes[0].routes.get(key)
         if hit is None:
             hit = lanes[0].routes[key] = _join(lanes[:n], s_me)

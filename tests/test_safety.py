@@ -114,6 +114,33 @@ def test_watchdog_reports_a_three_cycle_as_one_group():
     assert w.update(1.5, waits, {"a", "b", "c", "d"}) == [("a", "b", "c")]
 
 
+
+def test_cycle_precheck_says_no_cycle_only_where_networkx_finds_none():
+    """The watchdog calls networkx only when peeling off nodes without an in- or out-edge
+    leaves some: on random wait-for graphs, nothing left exactly when networkx finds no
+    strongly connected group of two or more cars."""
+    import random
+
+    import networkx as nx
+
+    from courteous.safety import _has_cycle_candidates
+
+    rng = random.Random(3)
+    seen = {True: 0, False: 0}
+    for _ in range(2000):
+        n = rng.randint(2, 7)
+        edges = {(f"c{a}", f"c{b}") for a in range(n) for b in range(n)
+                 if a != b and rng.random() < 0.25}
+        if not edges:
+            continue
+        g = nx.DiGraph(list(edges))
+        cyclic = any(len(c) > 1 for c in nx.strongly_connected_components(g))
+        assert _has_cycle_candidates(edges) == cyclic, sorted(edges)
+        seen[cyclic] += 1
+    assert min(seen.values()) > 200            # both kinds of graph were drawn
+    assert not _has_cycle_candidates({("a", "b"), ("b", "c"), ("d", "c")})   # a queue
+    assert _has_cycle_candidates({("a", "b"), ("b", "a"), ("c", "a")})
+
 def _brute_clearances(steps):
     """Return every car's minimum body clearance over `steps` by measuring every pair."""
     best: dict[str, float] = {}
