@@ -1379,16 +1379,28 @@ def hazard(me: CarView, world: WorldView, params: SensorParams = SensorParams())
 def space_free(space: SpaceView, world: WorldView, me: str | None = None,
                shrink: float = 0.3) -> bool:
     """Return whether no car (other than `me`) is in, parking into or leaving `space`."""
+    if any(cid != me for cid in _space_holders(world).get(space.id, ())):
+        return False
     area = space.inner if shrink == 0.3 else space.polygon.buffer(-shrink)
     cx, cy = space.centre
     for c in world.cars.values():
         if c.id == me:
             continue
-        if c.space == space.id and c.mode in ("parked", "park", "leave"):
-            return False
         if math.hypot(c.x - cx, c.y - cy) < c.length + 6.0 and c.body.intersects(area):
             return False
     return True
+
+
+def _space_holders(world: WorldView) -> dict[str, list[str]]:
+    """Return space id -> the cars in, parking into or leaving it, memoised for this step's
+    world."""
+    hit = world.cache.get("_holders")
+    if hit is None:
+        hit = world.cache["_holders"] = {}
+        for c in world.cars.values():
+            if c.space is not None and c.mode in ("parked", "park", "leave"):
+                hit.setdefault(c.space, []).append(c.id)
+    return hit
 
 
 def park(me: CarView, world: WorldView, candidates: Sequence[str] | Iterable[str],
@@ -1402,11 +1414,8 @@ def park(me: CarView, world: WorldView, candidates: Sequence[str] | Iterable[str
     ctx = _ctx(me, world, params)
     for sid in candidates:
         sp = world.spaces.get(sid)
-        if sp is None or not space_free(sp, world, me.id):
-            continue
-        if any(c.mode == "park" and c.space == sid for c in world.cars.values()
-               if c.id != me.id):
-            continue
+        if sp is None or not space_free(sp, world, me.id):    # (also: no other car
+            continue                                          # parks into it)
         if ctx.path is not None and _follower_in_sweep(ctx, sp):
             continue
         return sid

@@ -404,6 +404,19 @@ def test_a_space_someone_is_parking_into_is_not_free():
     assert park(me, world(me, other), ["P_E_2"]) is None
 
 
+
+def test_a_space_is_held_by_its_parking_or_leaving_car_wherever_its_body_is():
+    """A car in, parking into or leaving a space holds it even while its body is far from
+    it; the car itself does not (each mode, and a car of another mode that names it)."""
+    sp = SPACES["P_E_2"]
+    for mode in ("park", "leave", "parked"):
+        far = CarView("o", 5.0, 40.0, 0.0, mode=mode, space="P_E_2", route=("E",))
+        assert not space_free(sp, world(far), None)
+        assert not space_free(sp, world(far), "me")
+        assert space_free(sp, world(far), "o")
+    passing_by = CarView("o", 5.0, 40.0, 0.0, mode="drive", space="P_E_2", route=("E",))
+    assert space_free(sp, world(passing_by), None)
+
 # -- sensing range and whole-hazard order ------------------------------------------------------
 def test_cars_out_of_range_are_not_seen():
     me = east("me", 10.0)
