@@ -32,7 +32,6 @@ import time
 from collections.abc import Callable, Mapping, Sequence
 from collections.abc import Set as AbstractSet
 from dataclasses import dataclass, field
-from operator import attrgetter
 from pathlib import Path
 from typing import TYPE_CHECKING, Protocol
 
@@ -478,14 +477,10 @@ class _Layout:
     body_ids: tuple[str, ...]                   # the cars of `bodies`, in order
 
 
-_STATE = attrgetter("state")
-
-
 def _states_bytes(controllers: Sequence[Controller]) -> bytes:
-    """Return the bytes of the controllers' states, one after the other (one array)."""
-    if not controllers:
-        return b""
-    return np.concatenate(list(map(_STATE, controllers))).tobytes()
+    """Return the bytes of the controllers' states, one after the other (`np.concatenate`
+    of 35 states takes twice as long)."""
+    return b"".join([c.state.tobytes() for c in controllers])
 
 
 class Cosim:
@@ -784,7 +779,7 @@ class Cosim:
         ph["decide"] += (t1 - t0) - sensed
         if not batch:
             return cmds
-        u = np.zeros((len(batch), 2))
+        n = len(batch)
         by_policy: dict[int, list[int]] = {}
         pols: dict[int, Policy] = {}
         for i, (_cid, _c, pol) in enumerate(batch):
@@ -792,22 +787,32 @@ class Cosim:
                 by_policy.setdefault(id(pol), []).append(i)
                 pols[id(pol)] = pol
         every = np.array([c.state for _cid, c, _pol in batch], dtype=float)  # (n, 4)
+        ul = [[0.0, 0.0] for _ in range(n)]                  # (v, omega) per car
         for key, rows in by_policy.items():
-            states = every[rows]
             pol = pols[key]
-            if isinstance(pol, CompositePolicy) and len(rows) == 1:
-                vv, ww = _composite_control_1(pol, states)
+            if len(rows) == 1:          # one car: its row as a view, the policy's float path
+                i = rows[0]
+                states = every[i:i + 1]
+                if isinstance(pol, CompositePolicy):
+                    vv, ww = _composite_control_1(pol, states)
+                else:
+                    vv, ww = pol.control(states)
+                ul[i] = [float(vv[0]), float(ww[0])]
             else:
-                vv, ww = pol.control(states)
-            u[rows, 0] = vv
-            u[rows, 1] = ww
+                vv, ww = pol.control(every[rows])
+                for i, a, b in zip(rows, np.asarray(vv, dtype=float).tolist(),
+                                   np.asarray(ww, dtype=float).tolist(), strict=True):
+                    ul[i] = [a, b]
         by_vehicle: dict[int, list[int]] = {}
         for i, (_cid, c, _pol) in enumerate(batch):
             by_vehicle.setdefault(id(c.vehicle), []).append(i)
-        ul = u.tolist()
+        u = np.array(ul, dtype=float).reshape(n, 2)
         for rows in by_vehicle.values():
             veh = batch[rows[0]][1].vehicle
-            new = np.asarray(vehicle_step(every[rows], u[rows], dt, veh), dtype=float)
+            if len(rows) == n:          # every car one vehicle type: no selection
+                new = np.asarray(vehicle_step(every, u, dt, veh), dtype=float)
+            else:
+                new = np.asarray(vehicle_step(every[rows], u[rows], dt, veh), dtype=float)
             for j, i in enumerate(rows):
                 cid, c, _pol = batch[i]
                 c.advance(cmds[cid], new[j], ul[i][0], ul[i][1])
