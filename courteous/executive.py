@@ -83,6 +83,7 @@ class Executive:
         self.state: int | None = None
         self.error: bool = False
         self.reason: str | None = None
+        self._last: tuple | None = None      # (what `_decision` got, its decision)
 
     def _set_automaton(self, automaton: Automaton) -> None:
         if self.policy_var not in {v.name for v in automaton.outputs}:
@@ -147,13 +148,20 @@ class Executive:
         if self.state is None:
             return Decision(None, previous, False, None, True, False, False, self.error,
                             self.reason, replanned)
+        key = (self.automaton, self.state, previous, transitioned, self.error, self.reason,
+               replanned)
+        last = self._last
+        if last is not None and last[0] == key:
+            return last[1]          # staying in a state: the same decision as the last step
         s = self.automaton.states[self.state]
         out = s.outputs
-        return Decision(self.state, previous, transitioned, self.policy_of(s),
-                        bool(out.get(self.stop_var, False)) or self.error,
-                        bool(out.get(self.signal_l_var, False)),
-                        bool(out.get(self.signal_r_var, False)),
-                        self.error, self.reason, replanned)
+        d = Decision(self.state, previous, transitioned, self.policy_of(s),
+                     bool(out.get(self.stop_var, False)) or self.error,
+                     bool(out.get(self.signal_l_var, False)),
+                     bool(out.get(self.signal_r_var, False)),
+                     self.error, self.reason, replanned)
+        self._last = (key, d)
+        return d
 
     def start(self, pose: Pose, inputs: Inputs) -> Decision:
         """Find the initial state (initial states first, then all); error flag if none."""
