@@ -219,6 +219,7 @@ class Executive:
             new = self.replan(pose, inputs)
             if new is not None:
                 self._set_automaton(new)
+                self.state = None       # an old state id means nothing in the new automaton
         found = self.find_state(pose, inputs)
         if found is None:
             return False

@@ -171,3 +171,54 @@ def test_stay_moves_on_when_a_consistent_successor_moves():
                                                                      False)
     d = ex.step(pose(9.0), {"hazard": False})         # in B's domain: take state 1
     assert (d.state, d.policy, d.stop) == (1, "B", False)
+
+
+def test_decisions_kept_over_steps_equal_fresh_ones():
+    """A step that stays in its state returns the last step's decision: over random walks
+    with hazards, errors, replanning and a new automaton, every decision equals the one
+    built afresh (the memo emptied before each step)."""
+    import random
+
+    new = Automaton((VarInfo("hazard"),), (VarInfo("policy", False, 0, 0), VarInfo("stop")),
+                    [State(0, {"hazard": False}, {"policy": 0, "stop": True}, 0, (0,))],
+                    (0,), {"policy": ("Z",)})
+    rng = random.Random(5)
+    kinds = set()
+    for _ in range(40):
+        runs = []
+        seed = rng.random()
+        for fresh in (False, True):
+            r = random.Random(seed)
+            ex = Executive(automaton(), in_domain, replan=lambda p, i: new if p[0] > 99 else None)
+            out = [ex.start(pose(1.0), {"hazard": False})]
+            x = 1.0
+            for _ in range(60):
+                x = min(110.0, max(0.0, x + r.choice((0.0, 0.0, 0.7, 1.5, -0.5, 40.0))))
+                if fresh:
+                    ex._last = None
+                out.append(ex.step(pose(x), {"hazard": r.random() < 0.3}))
+            runs.append(out)
+        assert runs[0] == runs[1]
+        for d in runs[0]:
+            kinds.add((d.transitioned, d.error, d.replanned, d.state == d.previous))
+    assert {(False, False, False, True), (True, False, False, False)} <= kinds
+    assert any(k[1] for k in kinds) and any(k[2] for k in kinds)
+
+
+def test_a_new_automaton_without_a_consistent_state_leaves_no_stale_state():
+    """Replanning may bring a new automaton in which no state fits the pose and inputs:
+    the car then has no state (halted, error flag up), not the old automaton's state id."""
+    new = Automaton((VarInfo("hazard"),), (VarInfo("policy", False, 0, 0), VarInfo("stop")),
+                    [State(0, {"hazard": False}, {"policy": 0, "stop": True}, 0, (0,))],
+                    (0,), {"policy": ("Z",)})
+    ex = Executive(automaton(), in_domain, replan=lambda p, i: new)
+    ex.start(pose(1.0), {"hazard": False})
+    ex.step(pose(9.0), {"hazard": False})          # state 1 (B)
+    ex.step(pose(19.0), {"hazard": False})         # state 3 (C)
+    d = ex.step(pose(50.0), {"hazard": True})      # outside C; Z has no hazard state
+    assert d.error and d.stop and not d.replanned and (d.state, d.policy) == (3, "C")
+    assert ex.automaton is new and ex.state is None
+    d = ex.step(pose(50.0), {"hazard": True})      # still none
+    assert d.error and d.stop and d.state is None and d.policy is None
+    d = ex.step(pose(105.0), {"hazard": False})    # now Z's state fits
+    assert d.replanned and not d.error and ex.policy_of(new.states[ex.state]) == "Z"
