@@ -506,6 +506,7 @@ def _cars_table_standing(world: WorldView) -> tuple[list[str], np.ndarray, np.nd
         xy[op] = [v.table_row for v in views]
     arr = world.cache["_xy"] = (ids, xy, rows, views)
     world.cache["_pos"] = pos
+    world.cache["_standing_table"] = True       # the standing cars are `standing`'s views
     return arr
 
 
@@ -1379,7 +1380,7 @@ def hazard(me: CarView, world: WorldView, params: SensorParams = SensorParams())
 def space_free(space: SpaceView, world: WorldView, me: str | None = None,
                shrink: float = 0.3) -> bool:
     """Return whether no car (other than `me`) is in, parking into or leaving `space`."""
-    if any(cid != me for cid in _space_holders(world).get(space.id, ())):
+    if _held_by_other(space.id, world, me):
         return False
     area = space.inner if shrink == 0.3 else space.polygon.buffer(-shrink)
     cx, cy = space.centre
@@ -1391,15 +1392,47 @@ def space_free(space: SpaceView, world: WorldView, me: str | None = None,
     return True
 
 
-def _space_holders(world: WorldView) -> dict[str, list[str]]:
-    """Return space id -> the cars in, parking into or leaving it, memoised for this step's
-    world."""
+def _held_by_other(space_id: str, world: WorldView, me: str | None) -> bool:
+    """Return whether a car other than `me` is in, parking into or leaving the space."""
+    for holders in _space_holders(world):
+        if any(cid != me for cid in holders.get(space_id, ())):
+            return True
+    return False
+
+
+#: the standing cars' holders (`_space_holders`) of the last standing mapping, kept over steps
+_STANDING_HOLDERS: list[tuple] = []
+
+
+def _space_holders(world: WorldView) -> tuple[dict[str, list[str]], ...]:
+    """Return mappings space id -> the cars in, parking into or leaving it, memoised for
+    this step's world: the standing cars' (kept while the sensors' table keeps them, see
+    `_cars_table_standing`) and the other cars', or one of every car."""
     hit = world.cache.get("_holders")
-    if hit is None:
-        hit = world.cache["_holders"] = {}
-        for c in world.cars.values():
-            if c.space is not None and c.mode in ("parked", "park", "leave"):
-                hit.setdefault(c.space, []).append(c.id)
+    if hit is not None:
+        return hit
+    table = _cars_table(world)
+    if world.cache.get("_standing_table"):
+        standing = world.standing
+        kept = _STANDING_HOLDERS[0] if _STANDING_HOLDERS else None
+        if kept is None or kept[0] is not standing:
+            by_space: dict[str, list[str]] = {}
+            for c in standing.values():             # type: ignore[union-attr]
+                if c.space is not None:
+                    by_space.setdefault(c.space, []).append(c.id)
+            kept = (standing, by_space)
+            _STANDING_HOLDERS[:] = [kept]
+        rest: dict[str, list[str]] = {}
+        for c in table[3]:                          # the other cars (none is parked)
+            if c.space is not None and c.mode in ("park", "leave"):
+                rest.setdefault(c.space, []).append(c.id)
+        hit = world.cache["_holders"] = (kept[1], rest)
+        return hit
+    every: dict[str, list[str]] = {}
+    for c in world.cars.values():
+        if c.space is not None and c.mode in ("parked", "park", "leave"):
+            every.setdefault(c.space, []).append(c.id)
+    hit = world.cache["_holders"] = (every,)
     return hit
 
 

@@ -583,3 +583,35 @@ def test_standing_cars_table_equals_the_table_built_from_scratch():
             assert np.array_equal(got[1], want[1]) and np.array_equal(got[2], want[2])
             assert [c.id for c in got[3]] == [c.id for c in want[3]]
             assert all(a is b for a, b in zip(got[3], want[3], strict=True))
+
+
+
+def test_space_holders_kept_for_standing_cars_equal_those_of_every_car():
+    """The spaces' holders (cars in, parking into or leaving a space) come from the standing
+    cars kept over steps plus the other cars: each space free or held as found from every
+    car, for each car asking, as cars park, leave and pass, with standing mappings that do
+    and do not match the world."""
+    from courteous.sensors import _held_by_other
+
+    sids = list(SPACES)
+    parked_v = {f"p{k}": CarView(f"p{k}", 0.0, 5.0 * k, 0.0, mode="parked", space=sids[k])
+                for k in range(3)}
+    parked_v["q"] = CarView("q", 0.0, -9.0, 0.0, mode="parked")      # parked, no space
+    for step in range(4):
+        movers = {"a": CarView("a", 1.0 + step, 0.0, 0.0, mode="park", space=sids[3]),
+                  "b": CarView("b", 20.0, 1.0, 0.0, mode=("leave", "search")[step % 2],
+                               space=sids[0]),
+                  "c": CarView("c", 30.0, 1.0, 0.0, mode="drive", space=sids[4])}
+        cars = {**parked_v, **movers}
+        for standing in (parked_v, {**parked_v, "z": CarView("z", 0.0, 0.0, 0.0,
+                                                             mode="parked")}):
+            got_w = WorldView(0.0, cars, LANES, SPACES, standing=standing)
+            want_w = WorldView(0.0, cars, LANES, SPACES)
+            for sid in sids:
+                for me in (None, "a", "b", "c", "p0", "p1"):
+                    assert _held_by_other(sid, got_w, me) == _held_by_other(sid, want_w, me)
+    held = WorldView(0.0, cars, LANES, SPACES, standing=parked_v)
+    assert _held_by_other(sids[0], held, None)           # p0 stands in it (b searches)
+    assert not _held_by_other(sids[0], held, "p0")
+    assert _held_by_other(sids[3], held, "p0") and not _held_by_other(sids[3], held, "a")
+    assert not _held_by_other(sids[4], held, None)       # c drives, it does not hold it
