@@ -460,15 +460,17 @@ def _cars_table(world: WorldView) -> tuple[list[str], np.ndarray, np.ndarray, li
         xy = np.array([c.table_row for c in cars], dtype=float).reshape(-1, 5)
         movers = [c for c in cars if c.mode != "parked"]
         rows = np.full(len(ids), -1, dtype=int)
-        rows[[k for k, c in enumerate(cars) if c.mode != "parked"]] = np.arange(len(movers))
+        mv = np.array([k for k, c in enumerate(cars) if c.mode != "parked"], dtype=int)
+        rows[mv] = np.arange(len(movers))
         arr = world.cache["_xy"] = (ids, xy, rows, movers)
         world.cache["_pos"] = {i: k for k, i in enumerate(ids)}
+        world.cache["_mv"] = (mv, np.arange(len(mv)))
     return arr
 
 
 #: the last `_cars_table_standing` layout: (standing mapping, its other cars' ids, ids,
 #: positions of the others, the table with the standing rows filled, mover rows,
-#: id -> table row)
+#: id -> table row, (the others' rows, 0..M-1) as arrays)
 _STANDING: list[tuple] = []
 
 
@@ -498,14 +500,19 @@ def _cars_table_standing(world: WorldView) -> tuple[list[str], np.ndarray, np.nd
             base[sp] = [v.table_row for v in standing.values()]
         rows = np.full(len(ids), -1, dtype=int)
         rows[op] = np.arange(len(op))
-        hit = (standing, key, ids, op, base, rows, pos)
+        hit = (standing, key, ids, op, base, rows, pos,
+               (np.array(op, dtype=int), np.arange(len(op))))
         _STANDING[:] = [hit]
-    _, _, ids, op, base, rows, pos = hit
+    _, _, ids, op, base, rows, pos, mv = hit
     xy = base.copy()
-    if op:
+    if len(op) <= 4:                # a few rows one by one beat a fancy assignment
+        for k, v in zip(op, views, strict=True):
+            xy[k] = v.table_row
+    else:
         xy[op] = [v.table_row for v in views]
     arr = world.cache["_xy"] = (ids, xy, rows, views)
     world.cache["_pos"] = pos
+    world.cache["_mv"] = mv                     # the mover rows, and 0..M-1
     world.cache["_standing_table"] = True       # the standing cars are `standing`'s views
     return arr
 
@@ -521,10 +528,10 @@ def _visible_idx(me: CarView, world: WorldView, params: SensorParams) -> np.ndar
         key = ("_vis", params.range)
         got = world.cache.get(key)
         if got is None:
-            mv = _nonzero(rows >= 0)
+            mv, order = world.cache["_mv"]
             d = np.hypot(xy[mv, 0:1] - xy[:, 0], xy[mv, 1:2] - xy[:, 1])
             mat = d <= params.range + xy[:, 2]
-            mat[np.arange(len(mv)), mv] = False
+            mat[order, mv] = False
             got = world.cache[key] = (mat, {})
         mat, per = got
         hit = per.get(k)
