@@ -274,7 +274,7 @@ class AutomatonController:
     def view(self, t: float) -> CarView:
         """Return what this car shows (pose, speed, signals, stop, mode, route, space);
         the same object while none of them changed (one per step at most)."""
-        x, y, th = self.state[:3].tolist()
+        x, y, th = self.state.tolist()[:3]
         d = self.decision
         shown = None if d is None else (d.state, d.policy, d.stop, d.signal_l, d.signal_r)
         key = (x, y, th, self.v, shown, self.since, self.finished, self.vehicle)
@@ -322,7 +322,7 @@ class AutomatonController:
         t0 = time.perf_counter()
         last = self._sensed
         before = self.decision
-        pose = tuple(self.state[:3].tolist())
+        pose = tuple(self.state.tolist()[:3])
         if (last is not None and before is not None and before.stop and last[2]
                 and self.v == 0.0 and t - last[0] < self.sensor_params.recheck - 1e-9):
             # standing for a hazard: sense again every `recheck` s; the executive, given the
@@ -645,7 +645,7 @@ class Cosim:
             if any(typ == "error" for typ, _ in cmd.events):
                 st["errors"] += 1
             old = world.cars[cid]
-            x, y, th = c.state[:3].tolist()
+            x, y, th = c.state.tolist()[:3]
             st["distance"] += math.hypot(x - old.x, y - old.y)
             if cmd.hazards:
                 st["hazard_time"] += dt

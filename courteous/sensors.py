@@ -1036,9 +1036,10 @@ def passing(me: CarView, world: WorldView, params: SensorParams = SensorParams()
     me), or any car in the lane over the stretch I merge into (from my space's start to
     `merge_zone` beyond its end). Stopped cars behind me do not hold me.
     """
-    if me.mode != "leave" or _committed(me, world):
+    if me.mode != "leave" or not me.route or me.route[0] not in world.lanes:
         return NO_HAZARD
-    if not me.route or me.route[0] not in world.lanes:
+    movers = _ctx(me, world, params).movers
+    if not movers or _committed(me, world):
         return NO_HAZARD
     ln = world.lanes[me.route[0]]
     line = ln.poly
@@ -1050,18 +1051,18 @@ def passing(me: CarView, world: WorldView, params: SensorParams = SensorParams()
         s1 = line.project_1(me.x, me.y)[0] + me.length - me.rear_overhang
         s0 = s1 - me.length
     half = ln.width / 2
-    for c in _ctx(me, world, params).movers:
+    for c in movers:
         if c.mode == "parked":
             continue
-        s, lat = line.project(np.vstack([c.samples, [[c.x, c.y]]]))
+        s, lat = line.project(np.concatenate([c.samples, [[c.x, c.y]]]))
         if abs(_wrap(c.theta - line.heading_at(float(s[-1])))) > math.pi / 2:
             continue                 # the other direction
         s, lat = s[:-1], lat[:-1]
         inlane = np.abs(lat) <= half - 0.1
-        if np.any(inlane & (s >= s0) & (s <= s1 + params.merge_zone)):
+        if (inlane & (s >= s0) & (s <= s1 + params.merge_zone)).any():
             return Hazard(True, "passing", c.id)
-        if abs(c.v) > params.moving and np.any(
-                inlane & (s >= s1 - params.pass_range) & (s <= s1)):
+        if abs(c.v) > params.moving and (
+                inlane & (s >= s1 - params.pass_range) & (s <= s1)).any():
             return Hazard(True, "passing", c.id)
     return NO_HAZARD
 
@@ -1112,9 +1113,9 @@ def yield_turn(me: CarView, world: WorldView, params: SensorParams = SensorParam
         s_c = jl.project_1(c.x, c.y)[0] if c.s is None else c.s
         if s_c >= jl.length - 1e-6:
             continue
-        pts = np.vstack([jl.sample(s_c, jl.length, 1.0), c.samples])
+        pts = np.concatenate([jl.sample(s_c, jl.length, 1.0), c.samples])
         s, lat = ctx.path.project(pts)
-        if np.any((s >= a) & (s <= b) & (np.abs(lat) <= ctx.corridor_half + c.width / 2)):
+        if ((s >= a) & (s <= b) & (np.abs(lat) <= ctx.corridor_half + c.width / 2)).any():
             return Hazard(True, "yield_turn", c.id)
     return NO_HAZARD
 
@@ -1161,6 +1162,8 @@ def _box_blocked(ctx: _Ctx, params: SensorParams) -> str | None:
     `stop_window` of its first path (None otherwise; parked cars never are, the cells are
     verified clear of them)."""
     me, world = ctx.me, ctx.world
+    if not ctx.mover_idx:
+        return None                 # only moving cars can block it
     paths = []
     for lid in me.route[1:]:
         ln = world.lanes.get(lid)
@@ -1273,11 +1276,12 @@ def parking_conflict(me: CarView, world: WorldView,
     """
     if me.mode not in ("park", "leave") or me.space not in world.spaces:
         return NO_HAZARD
-    if me.mode == "leave" and _committed(me, world):
+    movers = _ctx(me, world, params).movers
+    if not movers or (me.mode == "leave" and _committed(me, world)):
         return NO_HAZARD
     mine = world.spaces[me.space]
     key = priority(me, world)
-    for c in _ctx(me, world, params).movers:
+    for c in movers:
         if c.mode not in ("park", "leave") or c.space not in world.spaces \
                 or c.space == me.space:
             continue
@@ -1315,7 +1319,10 @@ def oncoming(me: CarView, world: WorldView, params: SensorParams = SensorParams(
     if me.mode == "park":
         if me.is_reversing:
             return NO_HAZARD
-    elif me.mode != "leave" or _committed(me, world):
+    elif me.mode != "leave":
+        return NO_HAZARD
+    movers = _ctx(me, world, params).movers
+    if not movers or (me.mode == "leave" and _committed(me, world)):
         return NO_HAZARD
     sp = world.spaces.get(me.space) if me.space else None
     if sp is None:
@@ -1326,7 +1333,7 @@ def oncoming(me: CarView, world: WorldView, params: SensorParams = SensorParams(
         return NO_HAZARD
     ux, uy = (x1 - x0) / length, (y1 - y0) / length
     vc = -(sp.centre[0] - x0) * uy + (sp.centre[1] - y0) * ux   # the space's centre line
-    for c in _ctx(me, world, params).movers:
+    for c in movers:
         if c.mode in ("parked", "park", "leave"):
             continue                 # two manoeuvres: `parking_conflict` orders them
         if abs(c.v) <= params.moving and world.t - me.since >= params.standing_wait:
@@ -1337,7 +1344,7 @@ def oncoming(me: CarView, world: WorldView, params: SensorParams = SensorParams(
         v = -du * uy + dv * ux
         hi = length + params.merge_zone + params.park_clear + abs(c.v) * 1.0
         v = v - vc
-        if np.any((v >= 4.0) & (v <= 7.4) & (u >= -1.0) & (u <= hi)) and \
+        if ((v >= 4.0) & (v <= 7.4) & (u >= -1.0) & (u <= hi)).any() and \
                 not _waits_for(c, me, world, params):
             return Hazard(True, "passing", c.id)
     return NO_HAZARD
