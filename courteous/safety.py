@@ -296,7 +296,9 @@ class SafetyMonitor:
         """Return the candidate pairs (lo, hi), sorted, of the moved cars ci: the pairs of
         `_matrix_pairs`' circle test (centres within `near` + both radii), and maybe a few more
         (a tolerance of 1e-6 m against its rounding), which lie farther than `near` apart
-        and so record nothing. The grid of body centres is updated for the moved cars (its
+        and so record nothing; without the pairs whose centres lie farther apart than both
+        cars' closest approach so far (when positive) + both radii, which record nothing
+        either. The grid of body centres is updated for the moved cars (its
         cells are `near` + twice the largest radius wide: a candidate lies in one of the 3 x 3
         cells around a car's own)."""
         grid, cell_of = self._grid, self._cell_of
@@ -327,9 +329,11 @@ class SafetyMonitor:
             grid.setdefault(cell, {})[cid] = c
         pos = self._positions(ids)
         near = self.near + 1e-6
+        cmap, inf = self.car_min_clearance, math.inf
         pairs = []
         for k, (cx, cy, r) in moved.items():
             gx, gy = cell_of[ids[k]]
+            mine = cmap.get(ids[k], inf)
             for ix in (gx - 1, gx, gx + 1):
                 for iy in (gy - 1, gy, gy + 1):
                     cell = grid.get((ix, iy))
@@ -340,7 +344,15 @@ class SafetyMonitor:
                         if j == k or (changed[j] and j < k):
                             continue        # myself; a moved pair once (from its lower)
                         lim = near + r + orad
-                        if (ox - cx) ** 2 + (oy - cy) ** 2 <= lim * lim:
+                        d2 = (ox - cx) ** 2 + (oy - cy) ** 2
+                        if d2 <= lim * lim:
+                            # bodies farther apart than both cars' (positive) closest
+                            # approach so far: measuring them could change nothing
+                            m = max(mine, cmap.get(cid, inf))
+                            if 0.0 < m < near:
+                                t = m + r + orad + 1e-6
+                                if d2 > t * t:
+                                    continue
                             pairs.append((k, j) if k < j else (j, k))
         pairs.sort()
         return [a for a, _ in pairs], [b for _, b in pairs]
