@@ -478,8 +478,7 @@ class _Layout:
 
 
 def _states_bytes(controllers: Sequence[Controller]) -> bytes:
-    """Return the bytes of the controllers' states, one after the other (`np.concatenate`
-    of 35 states takes twice as long)."""
+    """Return the bytes of the controllers' states, one after the other."""
     return b"".join([c.state.tobytes() for c in controllers])
 
 
@@ -809,10 +808,9 @@ class Cosim:
         u = np.array(ul, dtype=float).reshape(n, 2)
         for rows in by_vehicle.values():
             veh = batch[rows[0]][1].vehicle
-            if len(rows) == n:          # every car one vehicle type: no selection
-                new = np.asarray(vehicle_step(every, u, dt, veh), dtype=float)
-            else:
-                new = np.asarray(vehicle_step(every[rows], u[rows], dt, veh), dtype=float)
+            # every car one vehicle type (the usual case): no selection
+            st, uu = (every, u) if len(rows) == n else (every[rows], u[rows])
+            new = np.asarray(vehicle_step(st, uu, dt, veh), dtype=float)
             for j, i in enumerate(rows):
                 cid, c, _pol = batch[i]
                 c.advance(cmds[cid], new[j], ul[i][0], ul[i][1])

@@ -23,6 +23,7 @@ from __future__ import annotations
 import math
 from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import dataclass, field
+from graphlib import CycleError, TopologicalSorter
 from typing import Protocol
 
 import networkx as nx
@@ -466,7 +467,7 @@ class DeadlockWatchdog:
         # every strongly connected group of two or more cars is stopped for each other (a
         # cycle needs two edges at least)
         cycles: set[frozenset[str]] = set()
-        if len(edges) > 1 and _has_cycle_candidates(edges):
+        if len(edges) > 1 and _has_cycle(edges):
             g = nx.DiGraph()
             g.add_edges_from(edges)
             cycles = {frozenset(c) for c in nx.strongly_connected_components(g) if len(c) > 1}
@@ -485,30 +486,15 @@ class DeadlockWatchdog:
         return new
 
 
-def _has_cycle_candidates(edges: Iterable[tuple[str, str]]) -> bool:
-    """Return whether the directed graph of `edges` has a cycle: whether peeling off every
-    node without an incoming or without an outgoing edge, again and again, leaves some (a
-    node of a cycle is never peeled off; an acyclic graph always has a node to peel)."""
-    succ: dict[str, set[str]] = {}
-    pred: dict[str, set[str]] = {}
+
+def _has_cycle(edges: Iterable[tuple[str, str]]) -> bool:
+    """Return whether the directed graph of `edges` has a cycle (`graphlib` finds one while
+    it orders the nodes; a queue of cars waiting one for the next has none)."""
+    order = TopologicalSorter()
     for a, b in edges:
-        succ.setdefault(a, set()).add(b)
-        pred.setdefault(b, set()).add(a)
-        succ.setdefault(b, set())
-        pred.setdefault(a, set())
-    todo = [n for n in succ if not succ[n] or not pred[n]]
-    gone: set[str] = set()
-    while todo:
-        n = todo.pop()
-        if n in gone:
-            continue
-        gone.add(n)
-        for m in succ[n]:
-            pred[m].discard(n)
-            if not pred[m] and m not in gone:
-                todo.append(m)
-        for m in pred[n]:
-            succ[m].discard(n)
-            if not succ[m] and m not in gone:
-                todo.append(m)
-    return len(gone) < len(succ)
+        order.add(a, b)
+    try:
+        order.prepare()
+    except CycleError:
+        return True
+    return False

@@ -470,7 +470,8 @@ def _cars_table(world: WorldView) -> tuple[list[str], np.ndarray, np.ndarray, li
 
 #: the last `_cars_table_standing` layout: (standing mapping, its other cars' ids, ids,
 #: positions of the others, the table with the standing rows filled, mover rows,
-#: id -> table row, (the others' rows, 0..M-1) as arrays)
+#: id -> table row, (the others' rows, 0..M-1) as arrays, the standing cars' space holders
+#: (`_space_holders`))
 _STANDING: list[tuple] = []
 
 
@@ -500,10 +501,14 @@ def _cars_table_standing(world: WorldView) -> tuple[list[str], np.ndarray, np.nd
             base[sp] = [v.table_row for v in standing.values()]
         rows = np.full(len(ids), -1, dtype=int)
         rows[op] = np.arange(len(op))
+        holders: dict[str, list[str]] = {}
+        for v in standing.values():
+            if v.space is not None:
+                holders.setdefault(v.space, []).append(v.id)
         hit = (standing, key, ids, op, base, rows, pos,
-               (np.array(op, dtype=int), np.arange(len(op))))
+               (np.array(op, dtype=int), np.arange(len(op))), holders)
         _STANDING[:] = [hit]
-    _, _, ids, op, base, rows, pos, mv = hit
+    _, _, ids, op, base, rows, pos, mv, holders = hit
     xy = base.copy()
     if len(op) <= 4:                # a few rows one by one beat a fancy assignment
         for k, v in zip(op, views, strict=True):
@@ -513,7 +518,7 @@ def _cars_table_standing(world: WorldView) -> tuple[list[str], np.ndarray, np.nd
     arr = world.cache["_xy"] = (ids, xy, rows, views)
     world.cache["_pos"] = pos
     world.cache["_mv"] = mv                     # the mover rows, and 0..M-1
-    world.cache["_standing_table"] = True       # the standing cars are `standing`'s views
+    world.cache["_standing_holders"] = holders
     return arr
 
 
@@ -1414,33 +1419,21 @@ def _held_by_other(space_id: str, world: WorldView, me: str | None) -> bool:
     return False
 
 
-#: the standing cars' holders (`_space_holders`) of the last standing mapping, kept over steps
-_STANDING_HOLDERS: list[tuple] = []
-
-
 def _space_holders(world: WorldView) -> tuple[dict[str, list[str]], ...]:
     """Return mappings space id -> the cars in, parking into or leaving it, memoised for
-    this step's world: the standing cars' (kept while the sensors' table keeps them, see
+    this step's world: the standing cars' (kept with the sensors' standing table, see
     `_cars_table_standing`) and the other cars', or one of every car."""
     hit = world.cache.get("_holders")
     if hit is not None:
         return hit
     table = _cars_table(world)
-    if world.cache.get("_standing_table"):
-        standing = world.standing
-        kept = _STANDING_HOLDERS[0] if _STANDING_HOLDERS else None
-        if kept is None or kept[0] is not standing:
-            by_space: dict[str, list[str]] = {}
-            for c in standing.values():             # type: ignore[union-attr]
-                if c.space is not None:
-                    by_space.setdefault(c.space, []).append(c.id)
-            kept = (standing, by_space)
-            _STANDING_HOLDERS[:] = [kept]
+    standing = world.cache.get("_standing_holders")
+    if standing is not None:
         rest: dict[str, list[str]] = {}
         for c in table[3]:                          # the other cars (none is parked)
             if c.space is not None and c.mode in ("park", "leave"):
                 rest.setdefault(c.space, []).append(c.id)
-        hit = world.cache["_holders"] = (kept[1], rest)
+        hit = world.cache["_holders"] = (standing, rest)
         return hit
     every: dict[str, list[str]] = {}
     for c in world.cars.values():

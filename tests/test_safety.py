@@ -116,14 +116,13 @@ def test_watchdog_reports_a_three_cycle_as_one_group():
 
 
 def test_cycle_precheck_says_no_cycle_only_where_networkx_finds_none():
-    """The watchdog calls networkx only when peeling off nodes without an in- or out-edge
-    leaves some: on random wait-for graphs, nothing left exactly when networkx finds no
-    strongly connected group of two or more cars."""
+    """The watchdog calls networkx only for a wait-for graph with a cycle: on random graphs,
+    a cycle exactly when networkx finds a strongly connected group of two or more cars."""
     import random
 
     import networkx as nx
 
-    from courteous.safety import _has_cycle_candidates
+    from courteous.safety import _has_cycle
 
     rng = random.Random(3)
     seen = {True: 0, False: 0}
@@ -135,11 +134,27 @@ def test_cycle_precheck_says_no_cycle_only_where_networkx_finds_none():
             continue
         g = nx.DiGraph(list(edges))
         cyclic = any(len(c) > 1 for c in nx.strongly_connected_components(g))
-        assert _has_cycle_candidates(edges) == cyclic, sorted(edges)
+        assert _has_cycle(edges) == cyclic, sorted(edges)
         seen[cyclic] += 1
     assert min(seen.values()) > 200            # both kinds of graph were drawn
-    assert not _has_cycle_candidates({("a", "b"), ("b", "c"), ("d", "c")})   # a queue
-    assert _has_cycle_candidates({("a", "b"), ("b", "a"), ("c", "a")})
+    assert not _has_cycle({("a", "b"), ("b", "c"), ("d", "c")})   # a queue
+    assert _has_cycle({("a", "b"), ("b", "a"), ("c", "a")})
+
+
+def _monitors_over(monkeypatch, limit: str, steps, check) -> list[SafetyMonitor]:
+    """Return two monitors run over `steps` (``check(monitor, t, step)``, t = 0.05 s per
+    step), the module limit `limit` of `courteous.safety` set to 0 for the first and to
+    10,000 for the second (so each takes the other side of the limit's dispatch)."""
+    import courteous.safety as safety
+
+    mons = []
+    for value in (0, 10_000):
+        monkeypatch.setattr(safety, limit, value)
+        mon = SafetyMonitor()
+        for k, step in enumerate(steps):
+            check(mon, 0.05 * k, step)
+        mons.append(mon)
+    return mons
 
 def _brute_clearances(steps):
     """Return every car's minimum body clearance over `steps` by measuring every pair."""
@@ -222,7 +237,6 @@ def test_separation_lower_bound_never_exceeds_the_distance():
 def test_many_and_few_candidate_pairs_give_the_same_clearances(monkeypatch):
     """Above `_VECTOR_PAIRS` candidate pairs the bound is taken with numpy, below with
     floats: a row of parked cars passed by one mover (few pairs) or a convoy (many)."""
-    import courteous.safety as safety
 
     steps = []
     for k in range(60):
@@ -230,13 +244,8 @@ def test_many_and_few_candidate_pairs_give_the_same_clearances(monkeypatch):
         cars += [CarState(f"m{i}", -30.0 + 0.8 * k + 7.0 * i, 3.1 + 0.2 * (i % 2), 0.02 * i)
                  for i in range(6)]
         steps.append(cars)
-    got = []
-    for limit in (0, 10_000):
-        monkeypatch.setattr(safety, "_VECTOR_PAIRS", limit)
-        mon = SafetyMonitor()
-        for k, cars in enumerate(steps):
-            mon.check(0.05 * k, cars)
-        got.append(dict(mon.car_min_clearance))
+    got = [dict(mon.car_min_clearance) for mon in _monitors_over(
+        monkeypatch, "_VECTOR_PAIRS", steps, lambda mon, t, cars: mon.check(t, cars))]
     assert set(got[0]) == set(got[1])       # (floats vs shapely: equal to rounding)
     assert all(got[0][c] == pytest.approx(d, abs=1e-12) for c, d in got[1].items())
     want = _brute_clearances(steps)
@@ -281,7 +290,6 @@ def test_grid_of_centres_finds_the_pairs_the_distance_matrix_finds(monkeypatch):
     kept over checks, more from a numpy distance matrix: both give the same clearances and
     collision episodes, bit for bit, while cars come and go, cross cells, overlap, and a
     longer body (a larger radius: a wider grid) arrives."""
-    import courteous.safety as safety
 
     rng = np.random.default_rng(5)
     parked = [(f"p{i}", 6.5 * i, 0.0, 0.0, 5.1, 2.0, 1.1) for i in range(14)]
@@ -306,15 +314,12 @@ def test_grid_of_centres_finds_the_pairs_the_distance_matrix_finds(monkeypatch):
         if k % 9 == 4:
             rows = [rows[j] for j in rng.permutation(len(rows))]
         steps.append(rows)
-    got = []
-    for limit in (0, 10_000):
-        monkeypatch.setattr(safety, "_GRID_CARS", limit)
-        mon = SafetyMonitor()
-        for k, rows in enumerate(steps):
-            mon.check_bodies(0.05 * k, [r[0] for r in rows],
-                             np.array([r[1:] for r in rows], dtype=float))
-        got.append((dict(mon.car_min_clearance), mon.min_clearance,
-                    [(c.a, c.b, c.t_start, c.t_end, c.max_depth) for c in mon.collisions]))
+    got = [(dict(mon.car_min_clearance), mon.min_clearance,
+            [(c.a, c.b, c.t_start, c.t_end, c.max_depth) for c in mon.collisions])
+           for mon in _monitors_over(monkeypatch, "_GRID_CARS", steps, lambda mon, t, rows:
+                                     mon.check_bodies(t, [r[0] for r in rows],
+                                                      np.array([r[1:] for r in rows],
+                                                               dtype=float)))]
     assert got[0] == got[1]
     assert got[0][2], "the random walk should contain collisions"
     assert got[0][0]["bus"] == pytest.approx(1.0, abs=1e-9)   # its centre 13.6 m from q's
