@@ -514,6 +514,8 @@ class Cosim:
         #: statistics, watchdog)
         self.phase_wall = dict.fromkeys(
             ("sense", "decide", "control", "write", "simulator", "other"), 0.0)
+        #: per number of acting (not standing) cars in a step: [steps, their wall time [s]]
+        self.wall_by_active: dict[int, list] = {}
         self.world: WorldView | None = None
         self.hazard_cars: frozenset[str] = frozenset()
         self._layout: _Layout | None = None
@@ -670,6 +672,11 @@ class Cosim:
         t_end = time.perf_counter()
         ph["simulator"] += t_end - t_sim
         ph["other"] += (t_end - t_start) - (t_end - t_sim) - (t_wrote - t_write) - acted
+        by = self.wall_by_active.get(len(lay.active))
+        if by is None:
+            by = self.wall_by_active[len(lay.active)] = [0, 0.0]
+        by[0] += 1
+        by[1] += t_end - t_start
         self.steps += 1
         # the sensors' per-step memo refers back to the world (a reference cycle): emptied,
         # the step's objects go by reference counting instead of the cyclic collector
@@ -854,6 +861,11 @@ class Cosim:
                 "deadlocks": len(self.watchdog.reported),
                 "errors": sum(s["errors"] for s in self.stats.values()),
                 "phase_wall_s": {k: round(v, 3) for k, v in self.phase_wall.items()},
+                # the steps with n acting cars: how many, and their mean wall time [ms]
+                "steps_by_active": {str(n): k for n, (k, _w) in
+                                    sorted(self.wall_by_active.items())},
+                "step_ms_by_active": {str(n): round(1e3 * w / k, 3) for n, (k, w) in
+                                      sorted(self.wall_by_active.items())},
             },
             "cars": cars,
         }

@@ -135,6 +135,13 @@ def test_follower_keeps_safe_distance_and_nobody_collides(tmp_path, policies):
     assert set(ph) == {"sense", "decide", "control", "write", "simulator", "other"}
     assert min(ph.values()) >= 0.0 and ph["sense"] > 0.0
     assert sum(ph.values()) == pytest.approx(s["run"]["wall_time"], rel=0.05, abs=0.01)
+    # the steps by number of acting cars: every step once, the step times the loop's
+    n, ms = s["run"]["steps_by_active"], s["run"]["step_ms_by_active"]
+    assert set(n) == set(ms) and sum(n.values()) == s["run"]["steps"]
+    assert max(map(int, n)) == 2                  # a and b; the parked car does not act
+    assert n["1"] >= round(1.0 / 0.05)            # a alone until b enters at 1 s
+    assert sum(n[k] * ms[k] for k in n) / 1e3 == pytest.approx(s["run"]["wall_time"], rel=0.05,
+                                                              abs=0.01)
 
 
 def test_catastrophic_disturbance_raises_error_and_replans(tmp_path, policies):

@@ -235,6 +235,8 @@ def test_step_plan_changes_no_output(tmp_path, pols, name):
         s["run"].pop("wall_time")
         s["run"].pop("steps_per_s")
         s["run"].pop("phase_wall_s")
+        s["run"].pop("step_ms_by_active")
+        s["run"].pop("steps_by_active")         # _Unplanned lets every car act
         out[cls] = (s, read_events(d), read_trajectories(d), sim)
     (s1, e1, t1, sim1), (s2, e2, t2, sim2) = out[Cosim], out[_Unplanned]
     assert sim1.held > int(horizon / 0.05) and sim2.held == 0   # 2-3 cars held a step

@@ -17,7 +17,9 @@ parked and up to 11 moving):
 - ``fake``: the same courteous loop over the pure-Python fake simulator (no SUMO).
 
 Prints steps/s of each and the ratio cosim / sumo, by wall clock and by the process's CPU
-time (steadier on a shared machine), and writes ``cosim_bench.json`` in --out. Figures are
+time (steadier on a shared machine), then where a courteous step goes: its wall time per
+phase of the loop (sensing, decisions, control, writing, SUMO's step, the rest), per car and
+step against plain SUMO's, and writes ``cosim_bench.json`` in --out. Figures are
 for whatever machine runs it: compare within one run only.
 """
 
@@ -109,6 +111,12 @@ def _setup(n_cars: int, sim, n_parked: int = 0):
     return cs
 
 
+def _phase_us(cs, before: dict[str, float], steps: int) -> dict[str, float]:
+    """Return the loop's wall time per step by phase (`Cosim.phase_wall`) since `before`,
+    in microseconds."""
+    return {k: 1e6 * (v - before[k]) / steps for k, v in cs.phase_wall.items()}
+
+
 def run_one(mode: str, n_cars: int, steps: int, n_parked: int = 0) -> dict:
     """Run one measurement in this process; return its figures."""
     if mode == "fake":
@@ -116,13 +124,15 @@ def run_one(mode: str, n_cars: int, steps: int, n_parked: int = 0) -> dict:
 
         cs = _setup(n_cars, FakeSimulator(0.05), n_parked)
         cs.step()                                    # insertion step, not timed
+        ph0 = dict(cs.phase_wall)
         t0, c0 = time.perf_counter(), time.process_time()
         for _ in range(steps):
             cs.step()
         wall, cpu = time.perf_counter() - t0, time.process_time() - c0
         return {"mode": mode, "cars": n_cars, "parked": n_parked, "steps": steps,
                 "wall": wall, "steps_per_s": steps / wall, "cpu": cpu,
-                "cpu_steps_per_s": steps / cpu, "collisions": len(cs.safety.collisions)}
+                "cpu_steps_per_s": steps / cpu, "collisions": len(cs.safety.collisions),
+                "phase_us": _phase_us(cs, ph0, steps)}
     from courteous.sim.sumo import SumoPort, SumoSimulation
 
     port = SumoPort(SumoSimulation(_net(), step_length=0.05))
@@ -130,11 +140,13 @@ def run_one(mode: str, n_cars: int, steps: int, n_parked: int = 0) -> dict:
         if mode == "cosim":
             cs = _setup(n_cars, port, n_parked)
             cs.step()
+            ph0 = dict(cs.phase_wall)
             t0, c0 = time.perf_counter(), time.process_time()
             for _ in range(steps):
                 cs.step()
             wall, cpu = time.perf_counter() - t0, time.process_time() - c0
-            extra = {"collisions": len(cs.safety.collisions)}
+            extra = {"collisions": len(cs.safety.collisions),
+                     "phase_us": _phase_us(cs, ph0, steps)}
         elif mode == "sumo":
             poses = []
             for i in range(n_cars):
@@ -216,6 +228,17 @@ def main(argv: list[str] | None = None) -> int:
             print(f"{n:>5} {r['sumo']['steps']:>6} {r['sumo'][key]:>14.1f} "
                   f"{r['cosim'][key]:>15.1f} {r['fake'][key]:>15.1f} "
                   f"{r['cosim'][key] / r['sumo'][key]:>11.3f}")
+    print("-- where a step goes (wall clock, courteous over SUMO) [µs per step]; the same per"
+          " car and step, and plain SUMO's")
+    phases = tuple(next(r for r in rows if r["mode"] == "cosim")["phase_us"])
+    print(f"{'cars':>5} " + " ".join(f"{k:>9}" for k in phases)
+          + f" {'per car':>9} {'SUMO/car':>9}")
+    for n in counts:
+        r = {row["mode"]: row for row in rows if row["cars"] == n}
+        ph = r["cosim"]["phase_us"]
+        print(f"{n:>5} " + " ".join(f"{ph[k]:>9.1f}" for k in phases)
+              + f" {1e6 / r['cosim']['steps_per_s'] / n:>9.1f}"
+              f" {1e6 / r['sumo']['steps_per_s'] / n:>9.1f}")
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
     (out / "cosim_bench.json").write_text(json.dumps(rows, indent=1))

@@ -1,0 +1,60 @@
+"""`python -m courteous.bench cosim`: its table agrees with its JSON; bad arguments exit 2."""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+
+import pytest
+
+
+def _bench(*args: str) -> subprocess.CompletedProcess:
+    return subprocess.run([sys.executable, "-m", "courteous.bench", *args],
+                          capture_output=True, text=True, check=False, timeout=300)
+
+
+@pytest.mark.sumo
+def test_cosim_bench_prints_its_json_and_where_a_step_goes(tmp_path):
+    p = _bench("cosim", "--cars", "3", "--steps", "20", "--out", str(tmp_path))
+    assert p.returncode == 0, p.stderr
+    rows = json.loads((tmp_path / "cosim_bench.json").read_text())
+    r = {row["mode"]: row for row in rows}
+    assert set(r) == {"sumo", "cosim", "fake"}
+    assert all(row["cars"] == 3 and row["steps"] == 20 for row in rows)
+    assert r["cosim"]["collisions"] == r["fake"]["collisions"] == 0
+    lines = p.stdout.splitlines()
+    # the wall-clock row: the steps/s of each mode and their ratio cosim / sumo
+    wall = lines[lines.index("-- wall clock") + 1].split()
+    assert [int(wall[0]), int(wall[1])] == [3, 20]
+    assert float(wall[2]) == pytest.approx(r["sumo"]["steps_per_s"], abs=0.06)
+    assert float(wall[5]) == pytest.approx(r["cosim"]["steps_per_s"] / r["sumo"]["steps_per_s"],
+                                           abs=6e-4)
+    # the phases split the timed steps' wall time (the loop around them adds little)
+    ph = r["cosim"]["phase_us"]
+    assert set(ph) == {"sense", "decide", "control", "write", "simulator", "other"}
+    assert min(ph.values()) >= 0.0 and ph["sense"] > 0.0
+    per_step = 1e6 * r["cosim"]["wall"] / 20
+    assert sum(ph.values()) == pytest.approx(per_step, rel=0.1)
+    head = next(k for k, line in enumerate(lines) if line.startswith("-- where a step goes"))
+    cols = lines[head + 1].split()
+    vals = lines[head + 2].split()
+    assert cols[1:7] == list(ph) and int(vals[0]) == 3
+    assert [float(v) for v in vals[1:7]] == pytest.approx([ph[k] for k in cols[1:7]], abs=0.06)
+    # per car and step: courteous's and plain SUMO's
+    assert float(vals[7]) == pytest.approx(per_step / 3, rel=1e-3, abs=0.06)
+    assert float(vals[8]) == pytest.approx(1e6 / r["sumo"]["steps_per_s"] / 3, rel=1e-3,
+                                           abs=0.06)
+
+
+@pytest.mark.parametrize(("args", "says"), [
+    (("cosim", "--cars", "x"), "--cars must be integers"),
+    (("cosim", "--cars", "0"), "--cars needs positive counts"),
+    (("cosim", "--parked", "-1"), "--parked must be >= 0"),
+    (("nope",), "unknown benchmark 'nope'"),
+])
+def test_bad_bench_arguments_exit_2_with_one_line(args, says):
+    p = _bench(*args)
+    assert p.returncode == 2
+    assert says in p.stderr and len(p.stderr.strip().splitlines()) == 1
+    assert "Traceback" not in p.stderr
