@@ -411,6 +411,17 @@ def in_junction(car: CarView, world: WorldView) -> bool:
     return bool(car.route) and car.route[0] in world.lanes and world.lanes[car.route[0]].junction
 
 
+def _junction_movers(world: WorldView) -> frozenset[str]:
+    """Return the ids of this step's moving (not parked) cars in an intersection
+    (`in_junction`), memoised in the world: the conditions that look for such cars skip
+    every car not in it, and return at once when there is none."""
+    hit = world.cache.get("_jn")
+    if hit is None:
+        hit = world.cache["_jn"] = frozenset(c.id for c in _cars_table(world)[3]
+                                             if in_junction(c, world))
+    return hit
+
+
 def _join(lanes: Sequence[LaneView], s_me: float, tol: float = 0.5
           ) -> tuple[Polyline, tuple[tuple[str, float, float], ...]]:
     """Return the path along consecutive lanes and each lane's span (id, offset of its s = 0,
@@ -1099,13 +1110,16 @@ def yield_turn(me: CarView, world: WorldView, params: SensorParams = SensorParam
         if blocker is not None:
             return Hazard(True, "yield_turn", blocker)
     a, b = ctx.s_front, min(ctx.path.length - 1e-6, ctx.s_front + params.yield_range)
+    jn = _junction_movers(world)
+    if not jn:
+        return NO_HAZARD
     if inside:
         mine = priority(me, world)
         turning = [i for i in ctx.mover_idx
-                   if in_junction(ctx.vis[i], world) and priority(ctx.vis[i], world) < mine]
+                   if ctx.vis[i].id in jn and priority(ctx.vis[i], world) < mine]
     else:
         turning = [i for i in ctx.mover_idx if (ctx.vis[i].signal_l or ctx.vis[i].signal_r)
-                   and in_junction(ctx.vis[i], world)]
+                   and ctx.vis[i].id in jn]
     if not turning:
         return NO_HAZARD
     for i in turning:
@@ -1183,8 +1197,9 @@ def _box_blocked(ctx: _Ctx, params: SensorParams) -> str | None:
         return None
     areas = [_swept_area(ln, me.length, me.width, me.rear_overhang) for ln in paths]
     boxes = [_swept_box(ln, me.length, me.width, me.rear_overhang) for ln in paths]
+    jn = _junction_movers(world)
     for c in ctx.movers:
-        if in_junction(c, world):
+        if c.id in jn:
             continue
         r = _radius(c)
         for area, (x0, y0, x1, y1) in zip(areas, boxes, strict=True):
@@ -1202,8 +1217,11 @@ def _into_sweep(ctx: _Ctx, params: SensorParams) -> str | None:
     intersection has priority over me (I am outside one), and it never waits for me on
     this rule."""
     me, world = ctx.me, ctx.world
-    idx = [i for i in ctx.mover_idx if ctx.vis[i].route
-           and ctx.vis[i].route[0] not in me.route and in_junction(ctx.vis[i], world)]
+    jn = _junction_movers(world)
+    if not jn:
+        return None
+    idx = [i for i in ctx.mover_idx if ctx.vis[i].id in jn
+           and ctx.vis[i].route[0] not in me.route]
     if not idx:
         return None
     window = params.stop_window + (params.release if me.stop else 0.0)
