@@ -672,9 +672,10 @@ class Cosim:
         t_end = time.perf_counter()
         ph["simulator"] += t_end - t_sim
         ph["other"] += (t_end - t_start) - (t_end - t_sim) - (t_wrote - t_write) - acted
-        by = self.wall_by_active.get(len(lay.active))
+        n_active = len(lay.active)
+        by = self.wall_by_active.get(n_active)
         if by is None:
-            by = self.wall_by_active[len(lay.active)] = [0, 0.0]
+            by = self.wall_by_active[n_active] = [0, 0.0]
         by[0] += 1
         by[1] += t_end - t_start
         self.steps += 1

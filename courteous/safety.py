@@ -486,7 +486,6 @@ class DeadlockWatchdog:
         return new
 
 
-
 def _has_cycle(edges: Iterable[tuple[str, str]]) -> bool:
     """Return whether the directed graph of `edges` has a cycle (`graphlib` finds one while
     it orders the nodes; a queue of cars waiting one for the next has none)."""

@@ -512,12 +512,8 @@ def _cars_table_standing(world: WorldView) -> tuple[list[str], np.ndarray, np.nd
             base[sp] = [v.table_row for v in standing.values()]
         rows = np.full(len(ids), -1, dtype=int)
         rows[op] = np.arange(len(op))
-        holders: dict[str, list[str]] = {}
-        for v in standing.values():
-            if v.space is not None:
-                holders.setdefault(v.space, []).append(v.id)
         hit = (standing, key, ids, op, base, rows, pos,
-               (np.array(op, dtype=int), np.arange(len(op))), holders)
+               (np.array(op, dtype=int), np.arange(len(op))), _holders(standing.values()))
         _STANDING[:] = [hit]
     _, _, ids, op, base, rows, pos, mv, holders = hit
     xy = base.copy()
@@ -1446,19 +1442,20 @@ def _space_holders(world: WorldView) -> tuple[dict[str, list[str]], ...]:
         return hit
     table = _cars_table(world)
     standing = world.cache.get("_standing_holders")
-    if standing is not None:
-        rest: dict[str, list[str]] = {}
-        for c in table[3]:                          # the other cars (none is parked)
-            if c.space is not None and c.mode in ("park", "leave"):
-                rest.setdefault(c.space, []).append(c.id)
-        hit = world.cache["_holders"] = (standing, rest)
-        return hit
-    every: dict[str, list[str]] = {}
-    for c in world.cars.values():
-        if c.space is not None and c.mode in ("parked", "park", "leave"):
-            every.setdefault(c.space, []).append(c.id)
-    hit = world.cache["_holders"] = (every,)
+    if standing is not None:                        # + the other cars' (none is parked)
+        hit = world.cache["_holders"] = (standing, _holders(table[3]))
+    else:
+        hit = world.cache["_holders"] = (_holders(world.cars.values()),)
     return hit
+
+
+def _holders(cars: Iterable[CarView]) -> dict[str, list[str]]:
+    """Return space id -> the ids of those of `cars` in, parking into or leaving it."""
+    out: dict[str, list[str]] = {}
+    for c in cars:
+        if c.space is not None and c.mode in ("parked", "park", "leave"):
+            out.setdefault(c.space, []).append(c.id)
+    return out
 
 
 def park(me: CarView, world: WorldView, candidates: Sequence[str] | Iterable[str],
