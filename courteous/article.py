@@ -72,7 +72,8 @@ def run(net: str | Path, demand: Any, duration: float, out_dir: str | Path, *,
         parking: str | Path | None = None, simulator: str = "sumo", seed: int = 0,
         snapshot_every: float | None = None, snapshot_at: Sequence[float] = (),
         cache_dir: str | Path | None = None, progress: bool = False,
-        stop_when_done: bool = True, fcd_period: float = FCD_PERIOD) -> dict:
+        stop_when_done: bool = True, fcd_period: float = FCD_PERIOD,
+        sumo_process: bool | None = None) -> dict:
     """Run `demand` on the block of `net` for at most `duration` [s]; return the summary.
 
     simulator: 'sumo' (libsumo, one per process) or 'fake' (pure Python, no SUMO);
@@ -81,7 +82,10 @@ def run(net: str | Path, demand: Any, duration: float, out_dir: str | Path, *,
     leaving any more and none is still to come; fcd_period [s]: sampling period of SUMO's
     own fcd.xml (SUMO's ``--device.fcd.period``; 0: every step; from the first period on, not
     t = 0), which costs SUMO time per record (our trajectories.npz has every step
-    regardless).
+    regardless); sumo_process: run SUMO in a child process, so that its step and the
+    moveToXY writes run on a second core while the cars decide (`SumoSimulation`'s
+    `process`; the same calls, in the same order: the same results); None: when this
+    process may use two cores or more.
     """
     from courteous.controllers import load_controller
     from courteous.cosim import (
@@ -123,6 +127,7 @@ def run(net: str | Path, demand: Any, duration: float, out_dir: str | Path, *,
     infos, junction_lanes = policy_views(pset)
     lanes.update(junction_lanes)
     if simulator == "sumo":
+        from courteous.sim.remote import two_cores
         from courteous.sim.sumo import SumoPort, SumoSimulation
 
         lots, lots_path = lots_for_block(block, out)
@@ -139,7 +144,8 @@ def run(net: str | Path, demand: Any, duration: float, out_dir: str | Path, *,
                                           "--device.fcd.begin",
                                           repr(max(float(fcd_period), STEP_LENGTH)),
                                           "--time-to-teleport", "-1",
-                                          "--collision.action", "none"])
+                                          "--collision.action", "none"],
+                              process=two_cores() if sumo_process is None else sumo_process)
         sim = SumoPort(sumo, lots=lots)
     else:
         sim = fake_simulator(block)

@@ -96,6 +96,9 @@ def parse_args(argv: list[str] | None) -> argparse.Namespace:
     p.add_argument("--fcd-period", default=None,
                    help="seconds between SUMO's own fcd.xml records (default 0.5; 0: every "
                         "step); trajectories.npz has every step")
+    p.add_argument("--sumo-process", action=argparse.BooleanOptionalAction, default=None,
+                   help="run SUMO in a child process, stepping on a second core while the "
+                        "cars decide (default: when two cores are free to this process)")
     p.add_argument("--skeleton", action="store_true",
                    help="plain SUMO with SUMO-driven cars instead of the scenario")
     p.add_argument("--cars", default=str(DEFAULT_CARS),
@@ -242,7 +245,8 @@ def run_scenario(args: argparse.Namespace, block: Block, run_dir: Path) -> list[
         s = article.run(block.net_path, demand, args.duration, out, simulator=args.simulator,
                         seed=seed, snapshot_every=args.snapshot_every,
                         snapshot_at=args.snapshot_at, cache_dir=args.cache_dir,
-                        progress=sys.stderr.isatty(), **fcd)
+                        progress=sys.stderr.isatty(), sumo_process=args.sumo_process,
+                        **fcd)
         summaries.append(s)
         if args.seeds == 1:
             print(format_summary(s))

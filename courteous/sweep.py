@@ -123,13 +123,15 @@ def run_courteous(net: str, parking: str, demand: Any, duration: float,
     """Run the courteous co-simulation on `demand` for `duration` [s] and read its records.
 
     Calls `courteous.article.run` (SUMO simulator, the demand's seed), which writes
-    events.jsonl, trajectories.npz and its own summary.json into `out_dir`/cosim.
+    events.jsonl, trajectories.npz and its own summary.json into `out_dir`/cosim. SUMO runs
+    in this process: a sweep already keeps every core busy with one run each.
     """
     from courteous import article
     from courteous.metrics import outcomes_from_courteous_run
 
     run_dir = Path(out_dir) / "cosim"
-    article.run(net, demand, duration, run_dir, parking=parking or None, seed=demand.seed)
+    article.run(net, demand, duration, run_dir, parking=parking or None, seed=demand.seed,
+                sumo_process=False)
     return outcomes_from_courteous_run(run_dir)
 
 

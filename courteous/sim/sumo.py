@@ -20,13 +20,18 @@ from __future__ import annotations
 
 import math
 import os
+from collections import deque
 from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
 from types import ModuleType, TracebackType
+from typing import TYPE_CHECKING, Any
 
 from courteous.errors import SimulationError
 from courteous.sim.port import RED_STATES, SIGNAL_LEFT, SIGNAL_RIGHT, CarState
+
+if TYPE_CHECKING:
+    from courteous.sim.remote import Probe, RemoteLibsumo
 
 
 def sumo_binary(gui: bool = False) -> Path:
@@ -46,7 +51,16 @@ class SumoSimulation:
 
     Parameters: net_path (SUMO .net.xml), additional (additional files, e.g. parking areas),
     step_length [s], seed (SUMO's random seed), gui (sumo-gui via TraCI instead of libsumo),
-    extra_args (more SUMO command-line options).
+    extra_args (more SUMO command-line options), process (headless only: libsumo in a child
+    process, `courteous.sim.remote`, so that SUMO's step runs on another core while the
+    caller works; `step` then returns at once).
+
+    With `process`, what is read between a step and SUMO's answer to it is predicted from
+    SUMO's state after the step before, and only where that step cannot change it: the
+    time (one step length later), a light's state (while its next switch is later), the
+    number of vehicles (while no vehicle waits to depart, and no call was made since that
+    step that could add one). Everything else waits for SUMO. Each prediction is checked
+    against SUMO's answer when it comes (SimulationError if they differ).
     """
 
     def __init__(
@@ -58,6 +72,7 @@ class SumoSimulation:
         seed: int = 0,
         gui: bool = False,
         extra_args: Sequence[str] = (),
+        process: bool = False,
     ) -> None:
         if not step_length > 0.0:
             raise SimulationError(f"step_length must be > 0 s, got {step_length}")
@@ -67,7 +82,13 @@ class SumoSimulation:
         self.seed = int(seed)
         self.gui = bool(gui)
         self.extra_args = tuple(extra_args)
+        self.process = bool(process) and not self.gui
         self._api: ModuleType | None = None
+        self._remote: RemoteLibsumo | None = None
+        self._probe: Probe | None = None    # SUMO's last answered state
+        #: per step in flight, oldest first: what was predicted of the state after it
+        self._said: deque[dict[str, Any]] = deque()
+        self._tls_ids: tuple[str, ...] | None = None
 
     # -- life cycle -------------------------------------------------------------------------
     def command(self) -> list[str]:
@@ -101,6 +122,8 @@ class SumoSimulation:
             if not has_display():
                 raise SimulationError("no display (DISPLAY is not set): cannot open sumo-gui")
             import traci as api
+        elif self.process:
+            return self._start_remote()
         else:
             import libsumo as api
 
@@ -116,9 +139,27 @@ class SumoSimulation:
         self._api = api
         return self
 
+    def _start_remote(self) -> SumoSimulation:
+        """Start SUMO in a child process (`process`)."""
+        from courteous.sim.remote import RemoteLibsumo
+
+        remote = RemoteLibsumo()
+        try:
+            remote.start(self.command())
+        except Exception as exc:
+            remote.close()
+            raise SimulationError(f"SUMO failed to start on {self.net_path}: {exc}") from exc
+        remote.on_probe = self._check
+        self._remote = remote
+        self._api = remote                  # type: ignore[assignment]
+        self._probe = remote.probe()
+        self._tls_ids = tuple(self._probe.lights)
+        return self
+
     def close(self) -> None:
         """Close SUMO (idempotent)."""
         api, self._api = self._api, None
+        self._remote = None
         if api is not None:
             try:
                 api.close()
@@ -146,6 +187,11 @@ class SumoSimulation:
     # -- time -------------------------------------------------------------------------------
     def step(self) -> float:
         """Advance one step; return the new simulation time [s]."""
+        remote = self._remote
+        if remote is not None:
+            self._said.append({})
+            remote.step_async()
+            return self.time
         api = self.api
         try:
             api.simulationStep()
@@ -156,7 +202,69 @@ class SumoSimulation:
     @property
     def time(self) -> float:
         """Return the current simulation time [s]."""
+        r = self._remote
+        if r is not None:
+            # SUMO's clock: its last answered time, one step length per step in flight
+            if not r.flights:
+                if not r.changes:
+                    return self._probe.time
+            else:
+                said = self._said[-1]
+                t = said.get("time")
+                if t is None:
+                    ms = (round(self._probe.time * 1000)
+                          + len(r.flights) * round(self.step_length * 1000))
+                    t = said["time"] = ms / 1000.0
+                return t
         return float(self.api.simulation.getTime())
+
+    def has_vehicles(self, n: int) -> bool:
+        """Return whether exactly n vehicles are in the net now.
+
+        With `process`, predicted (and checked later) when SUMO's last answered state had
+        exactly n vehicles and none waiting to depart: the caller's own, which it moves
+        itself (SUMO does not end their routes).
+        """
+        if self._remote is not None:
+            probe = self._probe
+            if self._current():
+                return probe.vehicles == n
+            if self._ahead() and probe.vehicles == probe.expected == n:
+                self._said[-1]["vehicles"] = n
+                return True
+        return int(self.api.vehicle.getIDCount()) == n
+
+    # -- the child process's predictions (`process`) ------------------------------------------
+    def _ahead(self) -> int:
+        """Return how many steps are in flight when SUMO's state now is its last answered
+        state stepped that often with only queued calls between (no call since the last
+        answered state that could change it); else 0."""
+        r = self._remote
+        if r is None or r.changes or not all(r.flights):
+            return 0
+        return len(r.flights)
+
+    def _current(self) -> bool:
+        """Return True when SUMO's last answered state is its state now (no step in flight,
+        no call since that could change it)."""
+        r = self._remote
+        return r is not None and not r.flights and not r.changes
+
+    def _check(self, probe: Probe) -> None:
+        """Take SUMO's answer to a step: check what was predicted of it."""
+        said = self._said.popleft()
+        self._probe = probe
+        bad = []
+        if "time" in said and said["time"] != probe.time:
+            bad.append(f"time {said['time']} s, SUMO {probe.time} s")
+        if "vehicles" in said and said["vehicles"] != probe.vehicles:
+            bad.append(f"{said['vehicles']} vehicles, SUMO {probe.vehicles}")
+        for tls, st in said.get("lights", {}).items():
+            if probe.lights[tls][0] != st:
+                bad.append(f"light {tls} {st!r}, SUMO {probe.lights[tls][0]!r}")
+        if bad:
+            raise SimulationError("SUMO's step differs from what was predicted of it ("
+                                  + "; ".join(bad) + "): run SUMO in-process instead")
 
     # -- routes and vehicles ----------------------------------------------------------------
     def find_route(self, from_edge: str, to_edge: str) -> tuple[str, ...]:
@@ -221,10 +329,21 @@ class SumoSimulation:
     # -- traffic lights ---------------------------------------------------------------------
     def traffic_light_ids(self) -> tuple[str, ...]:
         """Return the ids of the traffic lights."""
+        if self._tls_ids is not None:
+            return self._tls_ids
         return tuple(self.api.trafficlight.getIDList())
 
     def traffic_light_state(self, tls_id: str) -> str:
         """Return a light's current state string (one of rRyYgGuos per link index)."""
+        if self._remote is not None:
+            hit = self._probe.lights.get(tls_id)
+            if hit is not None:
+                if self._current():
+                    return hit[0]
+                # no switch within the steps in flight
+                if self._ahead() and self.time + 1e-9 < hit[1]:
+                    self._said[-1].setdefault("lights", {})[tls_id] = hit[0]
+                    return hit[0]
         return str(self.api.trafficlight.getRedYellowGreenState(tls_id))
 
     def traffic_light_states(self) -> dict[str, str]:
@@ -338,9 +457,16 @@ class SumoPort:
         api.vehicletype.setMinGap(CONTROLLED_TYPE, 0.0)
         self._front = self.vehicle.length - self.vehicle.rear_overhang
         # libsumo's vehicle.moveToXY only forwards to this builtin: call it directly (every
-        # car not parked at a lot is written every step); TraCI (sumo-gui) has no such module
-        raw = getattr(getattr(api, "_libsumo", None), "vehicle_moveToXY", None)
-        self._move_to_xy = raw if callable(raw) else api.vehicle.moveToXY
+        # car not parked at a lot is written every step); TraCI (sumo-gui) has no such
+        # module; SUMO in a child process takes them queued, with the step
+        poster = getattr(api, "poster", None)
+        if poster is not None:
+            self._move_to_xy = poster("vehicle.moveToXY")
+            self._set_signals = poster("vehicle.setSignals")
+        else:
+            raw = getattr(getattr(api, "_libsumo", None), "vehicle_moveToXY", None)
+            self._move_to_xy = raw if callable(raw) else api.vehicle.moveToXY
+            self._set_signals = api.vehicle.setSignals
         self._moves: dict[str, tuple[tuple, tuple]] = {}   # car -> (pose, moveToXY args)
         self._lots = {(lot.x, lot.y, lot.theta): lot for lot in lots}   # pose -> lot
         self._parked: dict[str, tuple[float, float, float]] = {}  # car parked by SUMO -> pose
@@ -371,7 +497,7 @@ class SumoPort:
 
     def time(self) -> float:
         """Return the simulation time [s]."""
-        return float(self._api.simulation.getTime())
+        return self.simulation.time
 
     def step(self) -> None:
         """Advance one step; remove controlled cars that were not written this step."""
@@ -469,7 +595,7 @@ class SumoPort:
                 raise SimulationError(f"cannot take {car_id} out of its lot: {exc}") from exc
             self._insert(car_id, x, y, theta, lane, None)
         if signals or signals != old.signals:   # SUMO keeps signals set for one step only
-            self._api.vehicle.setSignals(car_id, int(signals))
+            self._set_signals(car_id, int(signals))
         if (old.x != x or old.y != y or old.theta != theta or old.v != v or old.lane != lane
                 or old.signals != signals):
             self._cars[car_id] = CarStateLike(car_id, float(x), float(y), float(theta),
@@ -535,12 +661,12 @@ class SumoPort:
         """Return SUMO's own cars now (world frame); asked of SUMO once per simulation time
         (they move only when SUMO steps)."""
         api = self._api
-        now = api.simulation.getTime()
+        now = self.simulation.time
         memo = self._others
         if memo is not None and memo[0] == now:
             return dict(memo[1])
         out: dict[str, CarState] = {}
-        if not self._inserted and api.vehicle.getIDCount() == len(self._cars):
+        if not self._inserted and self.simulation.has_vehicles(len(self._cars)):
             # only ours (all of them running: none added since SUMO last stepped)
             self._others = (now, out)
             return {}

@@ -40,15 +40,17 @@ REPO = Path(__file__).resolve().parents[2]
 NET = REPO / "sumo_net" / "block.net.xml"
 
 
-def make_sumo() -> World:
-    """Start SUMO on the block; one SUMO-driven car from an entry to an exit."""
+def make_sumo(process: bool = False) -> World:
+    """Start SUMO on the block (in a child process if `process`); one SUMO-driven car from
+    an entry to an exit."""
     if not NET.exists():
         pytest.skip("sumo_net/block.net.xml not built")
     from courteous.sim.net import pose_along, read_block
     from courteous.sim.sumo import SumoPort, SumoSimulation
 
     block = read_block(NET)
-    sim = SumoSimulation(block.net_path, [block.parking_path], step_length=0.05)
+    sim = SumoSimulation(block.net_path, [block.parking_path], step_length=0.05,
+                         process=process)
     port = SumoPort(sim)
     ring = block.ring_lanes["N_in"]
     pose = pose_along(ring.shape, 20.0)
@@ -61,8 +63,14 @@ def make_sumo() -> World:
     return World(port, pose, ring.lanes[0], light_lane, 1e-3)
 
 
+def make_sumo_process() -> World:
+    """The same SUMO world, with SUMO in a child process (`courteous.sim.remote`)."""
+    return make_sumo(process=True)
+
+
 ADAPTERS = [pytest.param(make_fake, id="fake"),
-            pytest.param(make_sumo, id="sumo", marks=pytest.mark.sumo)]
+            pytest.param(make_sumo, id="sumo", marks=pytest.mark.sumo),
+            pytest.param(make_sumo_process, id="sumo-process", marks=pytest.mark.sumo)]
 
 
 @pytest.fixture(params=ADAPTERS)

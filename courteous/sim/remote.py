@@ -1,0 +1,379 @@
+"""libsumo in a child process, so that SUMO steps on a second core while the cars decide.
+
+`RemoteLibsumo` stands in for the libsumo module (`api.vehicle.getIDCount()`,
+`api.simulation.getTime()`, ...): every such call runs in the child process, synchronously,
+and returns its result (SUMO's own objects, e.g. a route stage, come back as
+`types.SimpleNamespace` of their fields). Two more entry points keep the step loop from
+waiting on the child:
+
+- `post(name, args)` queues a call whose result is not needed (moveToXY, setSignals); the
+  queue travels with the next message, in order, so SUMO sees the same calls in the same
+  order as in-process;
+- `step_async()` sends the queue and SUMO's step, and returns at once. The child steps, then
+  answers with a `Probe` of the new state (time, vehicle counts, every light's state and
+  its next switch time); the reply is collected when the next step is sent, or earlier
+  when a synchronous call needs the child.
+
+What the caller reads between a step and its reply (time, the lights, whether any vehicle
+but its own runs) is predicted from the previous probe by `SumoSimulation` only where the
+step cannot change it, and checked against the reply when it comes (`Probe`); an error of a
+queued call is raised, as SimulationError, when the reply comes.
+
+The child spins on its pipe for a few milliseconds after each message before it blocks: a
+blocked process woken from another core costs the waker tens of microseconds on a virtual
+machine, which is more than a whole step of SUMO here.
+"""
+
+from __future__ import annotations
+
+import marshal
+import os
+import pickle
+import select
+import subprocess
+import sys
+import time
+import types
+from collections import deque
+from collections.abc import Callable, Sequence
+from multiprocessing.connection import Connection
+from typing import Any, NamedTuple
+
+from courteous.errors import SimulationError
+
+#: the child polls its pipe this long [s] after each message before it blocks
+SPIN_S = 0.004
+#: the parent polls for a reply this long [s] before it blocks
+WAIT_SPIN_S = 0.002
+_PROTO = pickle.HIGHEST_PROTOCOL
+#: libsumo's functions that only read SUMO's state, by the start of their names
+_READERS = ("get", "is", "convert", "find")
+
+
+class Probe(NamedTuple):
+    """SUMO's state right after a step: time [s], vehicles in the net, vehicles in the net
+    or waiting to depart (`simulation.getMinExpectedNumber`), and per light its state
+    string and next switch time [s]."""
+
+    time: float
+    vehicles: int
+    expected: int
+    lights: dict[str, tuple[str, float]]
+
+
+def _encode(msg: Any) -> bytes:
+    """Return `msg` as bytes: marshal (fast) when it holds only plain values, else pickle."""
+    try:
+        return b"m" + marshal.dumps(msg)
+    except ValueError:
+        return b"p" + pickle.dumps(msg, _PROTO)
+
+
+def _decode(data: bytes) -> Any:
+    """Return the message of `_encode`'s bytes."""
+    return marshal.loads(data[1:]) if data[:1] == b"m" else pickle.loads(data[1:])
+
+
+def _waiter(fd: int) -> Callable[[], bool]:
+    """Return a function telling, without blocking, whether `fd` has data to read."""
+    poller = select.poll()
+    poller.register(fd, select.POLLIN)
+    poll = poller.poll
+
+    def ready() -> bool:
+        return bool(poll(0))
+
+    return ready
+
+
+def two_cores() -> bool:
+    """Return True when this process may run on two CPU cores or more."""
+    try:
+        return len(os.sched_getaffinity(0)) >= 2
+    except AttributeError:                  # pragma: no cover - no affinity on this OS
+        return (os.cpu_count() or 1) >= 2
+
+
+class RemoteError(Exception):
+    """A libsumo call failed in the child process (its message is SUMO's)."""
+
+
+def _plain(value: Any) -> Any:
+    """Return `value` with SUMO's SWIG objects turned into SimpleNamespaces (picklable)."""
+    if value is None or isinstance(value, (bool, int, float, str, bytes)):
+        return value
+    if isinstance(value, (list, tuple)):
+        return type(value)(_plain(v) for v in value)
+    if isinstance(value, dict):
+        return {k: _plain(v) for k, v in value.items()}
+    fields = {k: _plain(getattr(value, k)) for k in dir(value)
+              if not k.startswith("_") and not callable(getattr(value, k, None))
+              and k != "thisown"}
+    return types.SimpleNamespace(**fields)
+
+
+def _serve(inbox: Connection, outbox: Connection) -> None:  # pragma: no cover - the child
+    """The child's loop: run the parent's messages on libsumo until told to quit."""
+    import libsumo
+
+    raw = getattr(libsumo, "_libsumo", None)
+    calls: dict[str, Callable[..., Any]] = {}
+    posted: dict[str, Callable[..., Any]] = {}
+
+    def resolve(name: str) -> Callable[..., Any]:
+        """libsumo's function `name` (``domain.function``), as its module offers it."""
+        f = calls.get(name)
+        if f is None:
+            obj: Any = libsumo
+            for part in name.split("."):
+                obj = getattr(obj, part)
+            f = calls[name] = obj
+        return f
+
+    def resolve_posted(name: str) -> Callable[..., Any]:
+        """The same, positional arguments only: the SWIG builtin when there is one (the
+        module's function only forwards to it)."""
+        f = posted.get(name)
+        if f is None:
+            dom, _, attr = name.rpartition(".")
+            f = getattr(raw, f"{dom}_{attr}", None)
+            f = posted[name] = f if callable(f) else resolve(name)
+        return f
+
+    def run_posts(posts: Sequence[tuple[str, tuple]], errors: list[str]) -> None:
+        for name, args in posts:
+            try:
+                resolve_posted(name)(*args)
+            except Exception as exc:
+                if not errors:
+                    errors.append(f"{name}{args[:1]} failed: {exc}")
+
+    tl, sim = libsumo.trafficlight, libsumo.simulation
+    lights: list[tuple[str, ...]] = []      # the light ids, once SUMO has started
+
+    def probe() -> tuple:
+        """`Probe`'s fields."""
+        if not lights:
+            lights.append(tl.getIDList())
+        return (sim.getTime(), libsumo.vehicle.getIDCount(), sim.getMinExpectedNumber(),
+                {i: (tl.getRedYellowGreenState(i), tl.getNextSwitch(i)) for i in lights[0]})
+
+    ready, recv, send = _waiter(inbox.fileno()), inbox.recv_bytes, outbox.send_bytes
+    while True:
+        if not ready():
+            until = time.perf_counter() + SPIN_S
+            while not ready() and time.perf_counter() < until:
+                pass
+        try:
+            msg = _decode(recv())
+        except EOFError:                            # the parent is gone
+            if libsumo.simulation.isLoaded():
+                libsumo.close()
+            return
+        kind = msg[0]
+        errors: list[str] = []
+        if kind == "step":
+            run_posts(msg[1], errors)
+            try:
+                libsumo.simulationStep()
+                reply: tuple = ("ok", probe(), errors)
+            except Exception as exc:
+                reply = ("err", f"SUMO step failed: {exc}", errors)
+        elif kind == "call":
+            _, posts, name, args, kwargs = msg
+            run_posts(posts, errors)
+            try:
+                reply = ("ok", _plain(resolve(name)(*args, **kwargs)), errors)
+            except Exception as exc:
+                reply = ("err", str(exc), errors)
+        elif kind == "probe":
+            run_posts(msg[1], errors)
+            reply = ("ok", probe(), errors)
+        else:                                       # "quit"
+            run_posts(msg[1], errors)
+            try:
+                if libsumo.simulation.isLoaded():
+                    libsumo.close()
+                reply = ("ok", None, errors)
+            except Exception as exc:
+                reply = ("err", f"SUMO failed to close: {exc}", errors)
+            send(_encode(reply))
+            return
+        send(_encode(reply))
+
+
+class _Domain:
+    """One libsumo domain (vehicle, simulation, ...) of the child: attribute -> a call."""
+
+    def __init__(self, owner: RemoteLibsumo, name: str) -> None:
+        self._owner, self._name = owner, name
+
+    def __getattr__(self, fn: str) -> Callable[..., Any]:
+        owner, name = self._owner, f"{self._name}.{fn}"
+
+        def call(*args: Any, **kwargs: Any) -> Any:
+            return owner.call(name, *args, **kwargs)
+
+        call.__name__ = fn
+        return call
+
+
+class RemoteLibsumo:
+    """The libsumo module of a child process (see the module docstring).
+
+    `start(cmd)` launches the child and SUMO in it; `close()` closes both (idempotent).
+    depth: how many steps may be in flight (sent, not yet answered) when `step_async`
+    returns; 2 lets a slow SUMO step (its fcd output, a stolen moment of the core) be
+    absorbed by the next step instead of stalling the caller.
+    Calls raise `RemoteError` (libsumo's message) when SUMO refuses them, SimulationError
+    when the child is gone.
+    """
+
+    def __init__(self, depth: int = 2) -> None:
+        if depth < 1:
+            raise ValueError(f"depth must be >= 1, got {depth}")
+        self.depth = int(depth)
+        down_r, down_w = os.pipe()          # parent -> child
+        up_r, up_w = os.pipe()              # child -> parent
+        try:
+            self._proc = subprocess.Popen(
+                [sys.executable, "-m", "courteous.sim.remote", str(down_r), str(up_w)],
+                pass_fds=(down_r, up_w), stdin=subprocess.DEVNULL)
+        except OSError as exc:
+            for fd in (down_r, down_w, up_r, up_w):
+                os.close(fd)
+            raise SimulationError(f"cannot start SUMO's process: {exc}") from exc
+        os.close(down_r)
+        os.close(up_w)
+        self._out = Connection(down_w, readable=False)
+        self._conn = Connection(up_r, writable=False)
+        self._ready = _waiter(up_r)
+        self._posts: list[tuple[str, tuple]] = []
+        #: the steps sent whose replies are not collected yet, oldest first: True for each
+        #: one sent with no change since the step before (only queued calls)
+        self.flights: deque[bool] = deque()
+        self._closed = False
+        self._gone = False                  # the child found dead
+        #: called with each step's Probe when its reply is collected
+        self.on_probe: Callable[[Probe], None] | None = None
+        #: calls since the last `step_async` that may have changed SUMO's state (any but
+        #: libsumo's readers: get..., is..., convert..., find...)
+        self.changes = 0
+
+    # -- the module's surface -----------------------------------------------------------------
+    def __getattr__(self, domain: str) -> _Domain:
+        if domain.startswith("_"):
+            raise AttributeError(domain)
+        d = _Domain(self, domain)
+        setattr(self, domain, d)
+        return d
+
+    def start(self, cmd: Sequence[str]) -> None:
+        """Start SUMO in the child with command line `cmd`."""
+        self.call("start", list(cmd))
+
+    def close(self) -> None:
+        """Close SUMO and end the child (idempotent)."""
+        if self._closed:
+            return
+        self._closed = True
+        try:
+            if self._gone:
+                return                          # already reported when it was found
+            self._send(("quit", self._take_posts()))
+            while self.flights:
+                self.flights.popleft()
+                self._reply()
+            self._reply()
+        finally:
+            self._out.close()
+            self._conn.close()
+            try:
+                self._proc.wait(timeout=10)
+            except subprocess.TimeoutExpired:   # pragma: no cover - a hung SUMO
+                self._proc.kill()
+                self._proc.wait()
+
+    # -- calls --------------------------------------------------------------------------------
+    def poster(self, name: str) -> Callable[..., None]:
+        """Return a function queueing call `name` (e.g. ``vehicle.moveToXY``) with its
+        positional arguments; it runs in order with the next message."""
+        append = self._posts.append
+
+        def post(*args: Any) -> None:
+            append((name, args))
+
+        return post
+
+    def call(self, name: str, *args: Any, **kwargs: Any) -> Any:
+        """Run libsumo's `name` (e.g. ``vehicle.getIDList``) in the child; return its result."""
+        if not name.rpartition(".")[2].startswith(_READERS):
+            self.changes += 1
+        self._send(("call", self._take_posts(), name, args, kwargs))
+        while self.flights:
+            self._collect()
+        return self._reply()
+
+    def step_async(self) -> None:
+        """Send the queued calls and SUMO's step; collect the oldest steps' replies until at
+        most `depth` steps are in flight."""
+        self._send(("step", self._take_posts()))
+        self.flights.append(self.changes == 0)
+        self.changes = 0
+        while len(self.flights) > self.depth:
+            self._collect()
+
+    def probe(self) -> Probe:
+        """Return SUMO's state now (after every call so far), waiting for the child."""
+        self._send(("probe", self._take_posts()))
+        while self.flights:
+            self._collect()
+        return Probe(*self._reply())
+
+    # -- transport ----------------------------------------------------------------------------
+    def _take_posts(self) -> list[tuple[str, tuple]]:
+        posts = self._posts[:]
+        self._posts.clear()
+        return posts
+
+    def _send(self, msg: tuple) -> None:
+        if self._closed and msg[0] != "quit":
+            raise SimulationError("SUMO's process is closed")
+        try:
+            self._out.send_bytes(_encode(msg))
+        except (OSError, ValueError) as exc:
+            self._gone = True
+            raise SimulationError(f"SUMO's process is gone: {exc}") from exc
+
+    def _collect(self) -> None:
+        """Take the oldest in-flight step's reply and hand its probe on."""
+        self.flights.popleft()
+        probe = Probe(*self._reply(step=True))
+        if self.on_probe is not None:
+            self.on_probe(probe)
+
+    def _reply(self, step: bool = False) -> Any:
+        ready = self._ready
+        try:
+            if not ready():
+                until = time.perf_counter() + WAIT_SPIN_S
+                while not ready() and time.perf_counter() < until:
+                    pass
+            status, value, errors = _decode(self._conn.recv_bytes())
+        except (EOFError, OSError) as exc:
+            self._gone = True
+            code = self._proc.poll()
+            raise SimulationError(f"SUMO's process ended unexpectedly (exit code {code})"
+                                  ) from exc
+        if errors:
+            raise SimulationError(errors[0])
+        if status != "ok":
+            raise (SimulationError if step else RemoteError)(value)
+        return value
+
+
+if __name__ == "__main__":  # pragma: no cover - the child process
+    from courteous.sim import remote as _this  # the module's own objects, not __main__'s
+
+    _this._serve(Connection(int(sys.argv[1]), writable=False),
+                 Connection(int(sys.argv[2]), readable=False))

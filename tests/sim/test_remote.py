@@ -1,0 +1,185 @@
+"""SUMO in a child process (`courteous.sim.remote`, `SumoSimulation(process=True)`).
+
+The contract suite runs the port on it too (`test_port_contract.py`, id sumo-process); these
+tests check what only this mode has: the same run as in-process, no waiting on SUMO in
+steady steps, the predictions checked, and SUMO's failures reported.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from courteous.errors import SimulationError
+
+pytestmark = pytest.mark.sumo
+
+REPO = Path(__file__).resolve().parents[2]
+NET = REPO / "sumo_net" / "block.net.xml"
+
+
+@pytest.fixture(scope="module")
+def block():
+    if not NET.exists():
+        pytest.skip("sumo_net/block.net.xml not built")
+    from courteous.sim.net import read_block
+
+    return read_block(NET)
+
+
+def _port(block, process: bool):
+    from courteous.sim.sumo import SumoPort, SumoSimulation
+
+    return SumoPort(SumoSimulation(block.net_path, [block.parking_path], step_length=0.05,
+                                   process=process))
+
+
+def _drive(port, block, steps: int) -> list[tuple]:
+    """Drive one car along a ring lane for `steps` steps, reading what the co-simulation
+    reads each step; return what it read."""
+    from courteous.sim.net import pose_along
+
+    ring = block.ring_lanes["N_in"]
+    light_lanes = sorted({ln[0] for tl in block.lights.values() for ln in tl.links})
+    x, y, th = pose_along(ring.shape, 1.0)
+    port.add_car("c", x, y, th)
+    port.step()
+    seen = []
+    for k in range(steps):
+        x, y, th = pose_along(ring.shape, 1.0 + 0.02 * k)
+        port.set_pose("c", x, y, th, 0.4, signals=2 if k % 40 < 10 else 0)
+        seen.append((port.time(), tuple(port.is_red(ln) for ln in light_lanes),
+                     tuple(port.other_cars())))
+        port.step()
+    c = port.car("c")
+    seen.append((port.time(), round(c.x, 9), round(c.y, 9), round(c.theta, 9)))
+    return seen
+
+
+def test_the_child_reads_what_in_process_sumo_reads_across_light_switches(block):
+    """2,000 steps (100 s: every light switches several times): time, every stop line's
+    red, the other cars and the final pose are the same, step by step."""
+    runs = []
+    for process in (False, True):
+        port = _port(block, process)
+        try:
+            runs.append(_drive(port, block, 2000))
+        finally:
+            port.close()
+    assert runs[0] == runs[1]
+    reds = {s[1] for s in runs[0][:-1]}
+    assert len(reds) >= 3                   # the lights did switch
+
+
+def test_steady_steps_wait_for_nothing(block, monkeypatch):
+    """Once the car is in, a step makes no synchronous call to the child, except around
+    a light's switch (where the state after the steps in flight is unknown)."""
+    from courteous.sim import remote
+
+    calls: list[tuple[float, str]] = []
+    port = _port(block, True)
+    original = remote.RemoteLibsumo.call
+
+    def counted(self, name, *args, **kwargs):
+        calls.append((port.simulation._probe.time, name))
+        return original(self, name, *args, **kwargs)
+
+    try:
+        monkeypatch.setattr(remote.RemoteLibsumo, "call", counted)
+        _drive(port, block, 2000)
+        switches = len({(t, s) for t, s in calls})
+    finally:
+        port.close()
+    names = {n for _t, n in calls}
+    assert names <= {"vehicle.getIDList", "simulation.convertRoad", "route.add", "vehicle.add",
+                     "vehicle.setSpeedMode", "vehicle.setLaneChangeMode",
+                     "trafficlight.getRedYellowGreenState", "simulation.getTime",
+                     "vehicle.getIDCount", "vehicle.getPosition", "vehicle.getAngle",
+                     "vehicle.getLaneID"}
+    reads = [c for c in calls if c[1] == "trafficlight.getRedYellowGreenState"]
+    # 4 lights, a switch every few seconds: a few dozen reads in 100 s, not 2,000 x 8
+    assert 0 < len(reads) < 200 and switches < 400
+
+
+def test_a_wrong_prediction_is_an_error(block):
+    """The predictions are checked: one made wrong on purpose raises when SUMO answers."""
+    port = _port(block, True)
+    try:
+        for _ in range(5):
+            port.step()
+        port.time()
+        port.simulation._said[-1]["time"] = 123.0
+        with pytest.raises(SimulationError, match="predicted"):
+            for _ in range(3):
+                port.step()
+    finally:
+        port.close()
+
+
+def test_a_failed_queued_call_is_reported_with_the_next_answer(block):
+    port = _port(block, True)
+    try:
+        port.step()
+        port._move_to_xy("nobody", "", -1, 0.0, 0.0, 0.0, 2, 5.0)
+        with pytest.raises(SimulationError, match=r"moveToXY\('nobody',\) failed"):
+            for _ in range(3):
+                port.step()
+    finally:
+        port.close()
+
+
+def test_the_child_dying_is_a_one_line_simulation_error(block):
+    port = _port(block, True)
+    try:
+        port.step()
+        port.simulation._remote._proc.kill()
+        port.simulation._remote._proc.wait()
+        with pytest.raises(SimulationError, match="SUMO's process"):
+            for _ in range(3):
+                port.step()
+                port.time()
+    finally:
+        port.close()
+
+
+def test_sumo_refusing_to_start_is_reported(tmp_path):
+    from courteous.sim.sumo import SumoSimulation
+
+    bad = tmp_path / "bad.net.xml"
+    bad.write_text("<net>\n")
+    with pytest.raises(SimulationError, match="SUMO failed to start"):
+        SumoSimulation(bad, process=True).start()
+
+
+@pytest.mark.slow
+def test_a_scenario_runs_the_same_with_sumo_in_a_child_process(tmp_path, block):
+    """Two parkers and a leaver for 60 s: events, trajectories and SUMO's own fcd output are
+    identical with SUMO in-process and in a child process."""
+    from courteous import article
+    from courteous.scenario import make_demand
+
+    demand = make_demand(block, occupancy=0.875, n_parkers=2, n_leavers=1, seed=4,
+                         arrival_window=(0.0, 20.0))
+    out = {}
+    for process in (False, True):
+        d = tmp_path / ("process" if process else "inproc")
+        s = article.run(NET, demand, 60.0, d, sumo_process=process, stop_when_done=False)
+        out[process] = d
+        assert s["run"]["collisions"] == 0
+    a, b = out[False], out[True]
+    events = (a / "events.jsonl").read_bytes()
+    assert events == (b / "events.jsonl").read_bytes()
+    assert len(events.splitlines()) > 20
+    ta, tb = np.load(a / "trajectories.npz"), np.load(b / "trajectories.npz")
+    assert sorted(ta.files) == sorted(tb.files)
+    for k in ta.files:
+        assert np.array_equal(ta[k], tb[k]), k
+    fcd = [(d / "fcd.xml").read_text() for d in (a, b)]     # after the dated header
+    assert fcd[0].count("<timestep") > 100
+    assert fcd[0][fcd[0].index("<timestep"):] == fcd[1][fcd[1].index("<timestep"):]
+    summary = json.loads((b / "summary.json").read_text())
+    assert math.isclose(summary["run"]["sim_time"], 60.0)
