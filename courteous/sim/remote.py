@@ -36,7 +36,6 @@ import time
 import types
 from collections import deque
 from collections.abc import Callable, Sequence
-from multiprocessing.connection import Connection
 from typing import Any, NamedTuple
 
 from courteous.errors import SimulationError
@@ -74,16 +73,58 @@ def _decode(data: bytes) -> Any:
     return marshal.loads(data[1:]) if data[:1] == b"m" else pickle.loads(data[1:])
 
 
-def _waiter(fd: int) -> Callable[[], bool]:
-    """Return a function telling, without blocking, whether `fd` has data to read."""
-    poller = select.poll()
-    poller.register(fd, select.POLLIN)
-    poll = poller.poll
+class _Channel:
+    """Messages (bytes, each after its length) over two pipe ends: one to read from, one to
+    write to. A read takes whatever the pipe holds in one call (often a whole message), and
+    when it holds nothing, polls for `spin` [s] before it blocks."""
 
-    def ready() -> bool:
-        return bool(poll(0))
+    def __init__(self, rfd: int, wfd: int, spin: float) -> None:
+        self.rfd, self.wfd, self.spin = rfd, wfd, spin
+        os.set_blocking(rfd, False)
+        self._buf = bytearray()
+        self._poller = select.poll()
+        self._poller.register(rfd, select.POLLIN)
 
-    return ready
+    def send(self, data: bytes) -> None:
+        """Write one message (OSError when the other end is closed)."""
+        view = memoryview(len(data).to_bytes(4, "little") + data)
+        while view:
+            view = view[os.write(self.wfd, view):]
+
+    def recv(self) -> bytes:
+        """Return the next message; EOFError when the other end is closed."""
+        buf, read, rfd = self._buf, os.read, self.rfd
+        while True:
+            if len(buf) >= 4:
+                n = int.from_bytes(buf[:4], "little") + 4
+                if len(buf) >= n:
+                    data = bytes(buf[4:n])
+                    del buf[:n]
+                    return data
+            try:
+                chunk = read(rfd, 1 << 16)
+            except BlockingIOError:
+                self._wait()
+                continue
+            if not chunk:
+                raise EOFError("the other end of the pipe is closed")
+            buf += chunk
+
+    def _wait(self) -> None:
+        poll, clock = self._poller.poll, time.perf_counter
+        until = clock() + self.spin
+        while not poll(0):
+            if clock() >= until:
+                poll()
+                return
+
+    def close(self) -> None:
+        """Close both pipe ends (idempotent)."""
+        for fd in (self.rfd, self.wfd):
+            try:
+                os.close(fd)
+            except OSError:
+                pass
 
 
 def two_cores() -> bool:
@@ -112,7 +153,7 @@ def _plain(value: Any) -> Any:
     return types.SimpleNamespace(**fields)
 
 
-def _serve(inbox: Connection, outbox: Connection) -> None:  # pragma: no cover - the child
+def _serve(chan: _Channel) -> None:  # pragma: no cover - runs in the child process
     """The child's loop: run the parent's messages on libsumo until told to quit."""
     import libsumo
 
@@ -151,19 +192,19 @@ def _serve(inbox: Connection, outbox: Connection) -> None:  # pragma: no cover -
     tl, sim = libsumo.trafficlight, libsumo.simulation
     lights: list[tuple[str, ...]] = []      # the light ids, once SUMO has started
 
-    def probe() -> tuple:
-        """`Probe`'s fields."""
+    sent: list[tuple] = [()]                 # the last probe sent
+
+    def probe() -> tuple | float:
+        """`Probe`'s fields; only the time when nothing else changed since the last."""
         if not lights:
             lights.append(tl.getIDList())
-        return (sim.getTime(), libsumo.vehicle.getIDCount(), sim.getMinExpectedNumber(),
-                {i: (tl.getRedYellowGreenState(i), tl.getNextSwitch(i)) for i in lights[0]})
+        p = (sim.getTime(), libsumo.vehicle.getIDCount(), sim.getMinExpectedNumber(),
+             {i: (tl.getRedYellowGreenState(i), tl.getNextSwitch(i)) for i in lights[0]})
+        last, sent[0] = sent[0], p
+        return p[0] if last[1:] == p[1:] else p
 
-    ready, recv, send = _waiter(inbox.fileno()), inbox.recv_bytes, outbox.send_bytes
+    recv, send = chan.recv, chan.send
     while True:
-        if not ready():
-            until = time.perf_counter() + SPIN_S
-            while not ready() and time.perf_counter() < until:
-                pass
         try:
             msg = _decode(recv())
         except EOFError:                            # the parent is gone
@@ -245,9 +286,8 @@ class RemoteLibsumo:
             raise SimulationError(f"cannot start SUMO's process: {exc}") from exc
         os.close(down_r)
         os.close(up_w)
-        self._out = Connection(down_w, readable=False)
-        self._conn = Connection(up_r, writable=False)
-        self._ready = _waiter(up_r)
+        self._chan = _Channel(up_r, down_w, WAIT_SPIN_S)
+        self._last: Probe | None = None     # the last probe received
         self._posts: list[tuple[str, tuple]] = []
         #: the steps sent whose replies are not collected yet, oldest first: True for each
         #: one sent with no change since the step before (only queued calls)
@@ -286,8 +326,7 @@ class RemoteLibsumo:
                 self._reply()
             self._reply()
         finally:
-            self._out.close()
-            self._conn.close()
+            self._chan.close()
             try:
                 self._proc.wait(timeout=10)
             except subprocess.TimeoutExpired:   # pragma: no cover - a hung SUMO
@@ -328,7 +367,16 @@ class RemoteLibsumo:
         self._send(("probe", self._take_posts()))
         while self.flights:
             self._collect()
-        return Probe(*self._reply())
+        return self._probe(self._reply())
+
+    def _probe(self, value: tuple | float) -> Probe:
+        """Return the Probe of a reply: its fields, or only the time (the rest as before)."""
+        if isinstance(value, float):
+            probe = self._last._replace(time=value)     # type: ignore[union-attr]
+        else:
+            probe = Probe(*value)
+        self._last = probe
+        return probe
 
     # -- transport ----------------------------------------------------------------------------
     def _take_posts(self) -> list[tuple[str, tuple]]:
@@ -340,7 +388,7 @@ class RemoteLibsumo:
         if self._closed and msg[0] != "quit":
             raise SimulationError("SUMO's process is closed")
         try:
-            self._out.send_bytes(_encode(msg))
+            self._chan.send(_encode(msg))
         except (OSError, ValueError) as exc:
             self._gone = True
             raise SimulationError(f"SUMO's process is gone: {exc}") from exc
@@ -348,18 +396,13 @@ class RemoteLibsumo:
     def _collect(self) -> None:
         """Take the oldest in-flight step's reply and hand its probe on."""
         self.flights.popleft()
-        probe = Probe(*self._reply(step=True))
+        probe = self._probe(self._reply(step=True))
         if self.on_probe is not None:
             self.on_probe(probe)
 
     def _reply(self, step: bool = False) -> Any:
-        ready = self._ready
         try:
-            if not ready():
-                until = time.perf_counter() + WAIT_SPIN_S
-                while not ready() and time.perf_counter() < until:
-                    pass
-            status, value, errors = _decode(self._conn.recv_bytes())
+            status, value, errors = _decode(self._chan.recv())
         except (EOFError, OSError) as exc:
             self._gone = True
             code = self._proc.poll()
@@ -375,5 +418,4 @@ class RemoteLibsumo:
 if __name__ == "__main__":  # pragma: no cover - the child process
     from courteous.sim import remote as _this  # the module's own objects, not __main__'s
 
-    _this._serve(Connection(int(sys.argv[1]), writable=False),
-                 Connection(int(sys.argv[2]), readable=False))
+    _this._serve(_this._Channel(int(sys.argv[1]), int(sys.argv[2]), SPIN_S))
