@@ -20,16 +20,20 @@ def test_cosim_bench_prints_its_json_and_where_a_step_goes(tmp_path):
     assert p.returncode == 0, p.stderr
     rows = json.loads((tmp_path / "cosim_bench.json").read_text())
     r = {row["mode"]: row for row in rows}
-    assert set(r) == {"sumo", "cosim", "fake"}
+    assert set(r) == {"sumo", "cosim", "cosim-process", "fake"}
     assert all(row["cars"] == 3 and row["steps"] == 20 for row in rows)
     assert r["cosim"]["collisions"] == r["fake"]["collisions"] == 0
+    assert r["cosim-process"]["collisions"] == 0
     lines = p.stdout.splitlines()
-    # the wall-clock row: the steps/s of each mode and their ratio cosim / sumo
+    # the wall-clock row: the steps/s of each mode and the ratios cosim / sumo and
+    # cosim-process / sumo
     wall = lines[lines.index("-- wall clock") + 1].split()
     assert [int(wall[0]), int(wall[1])] == [3, 20]
-    assert float(wall[2]) == pytest.approx(r["sumo"]["steps_per_s"], abs=0.06)
-    assert float(wall[5]) == pytest.approx(r["cosim"]["steps_per_s"] / r["sumo"]["steps_per_s"],
-                                           abs=6e-4)
+    assert [float(w) for w in wall[2:6]] == pytest.approx(
+        [r[m]["steps_per_s"] for m in ("sumo", "cosim", "cosim-process", "fake")], abs=0.06)
+    for col, mode in ((6, "cosim"), (7, "cosim-process")):
+        assert float(wall[col]) == pytest.approx(
+            r[mode]["steps_per_s"] / r["sumo"]["steps_per_s"], abs=6e-4)
     # the phases split the timed steps' wall time (the loop around them adds little)
     ph = r["cosim"]["phase_us"]
     assert set(ph) == {"sense", "decide", "control", "write", "simulator", "other"}

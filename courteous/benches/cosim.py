@@ -2,7 +2,7 @@
 
 ``python -m courteous.bench cosim [--cars 10,50,200] [--parked P] [--steps N] [--out DIR]``
 
-For each car count N, three runs, each in its own process (libsumo: one simulation per
+For each car count N, four runs, each in its own process (libsumo: one simulation per
 process), on the block network with the N cars driven on straight parallel lanes laid out
 beside the block (10 cars per lane, 12 m apart, off SUMO's lanes: keepRoute=2), and P cars
 standing (parked) in a row south of the lanes, 6.5 m apart (the article's scenario has 35
@@ -14,10 +14,13 @@ parked and up to 11 moving):
 - ``cosim``: the full courteous loop over `SumoPort` (sensors, executive on a chain
   automaton, tube-policy control, Ackermann step, moveToXY, run-log buffering, safety
   monitor, deadlock watchdog);
+- ``cosim-process``: the same loop with SUMO in a child process (`SumoSimulation`'s
+  `process`, the default of `courteous.run` on two cores): moveToXY and SUMO's step run on
+  the second core; its CPU time adds the child's (Linux's /proc);
 - ``fake``: the same courteous loop over the pure-Python fake simulator (no SUMO).
 
-Prints steps/s of each and the ratio cosim / sumo, by wall clock and by the process's CPU
-time (steadier on a shared machine), then where a courteous step goes: its wall time per
+Prints steps/s of each and the ratios cosim / sumo and cosim-process / sumo, by wall clock
+and by CPU time (steadier on a shared machine), then where a courteous step goes: its wall time per
 phase of the loop (sensing, decisions, control, writing, SUMO's step, the rest), per car and
 step against plain SUMO's, and writes ``cosim_bench.json`` in --out. Figures are
 for whatever machine runs it: compare within one run only.
@@ -28,6 +31,7 @@ from __future__ import annotations
 import argparse
 import json
 import math
+import os
 import subprocess
 import sys
 import time
@@ -117,6 +121,17 @@ def _phase_us(cs, before: dict[str, float], steps: int) -> dict[str, float]:
     return {k: 1e6 * (v - before[k]) / steps for k, v in cs.phase_wall.items()}
 
 
+def _child_cpu(port) -> float:
+    """Return the CPU time [s] SUMO's child process has used so far (0 in-process or where
+    /proc is missing)."""
+    remote = getattr(port.simulation, "_remote", None)
+    try:
+        fields = Path(f"/proc/{remote._proc.pid}/stat").read_text().rsplit(")", 1)[1].split()
+    except (AttributeError, OSError):
+        return 0.0
+    return (int(fields[11]) + int(fields[12])) / os.sysconf("SC_CLK_TCK")
+
+
 def run_one(mode: str, n_cars: int, steps: int, n_parked: int = 0) -> dict:
     """Run one measurement in this process; return its figures."""
     if mode == "fake":
@@ -135,16 +150,19 @@ def run_one(mode: str, n_cars: int, steps: int, n_parked: int = 0) -> dict:
                 "phase_us": _phase_us(cs, ph0, steps)}
     from courteous.sim.sumo import SumoPort, SumoSimulation
 
-    port = SumoPort(SumoSimulation(_net(), step_length=0.05))
+    port = SumoPort(SumoSimulation(_net(), step_length=0.05,
+                                   process=mode == "cosim-process"))
     try:
-        if mode == "cosim":
+        if mode in ("cosim", "cosim-process"):
             cs = _setup(n_cars, port, n_parked)
             cs.step()
             ph0 = dict(cs.phase_wall)
-            t0, c0 = time.perf_counter(), time.process_time()
+            t0, c0 = time.perf_counter(), time.process_time() + _child_cpu(port)
             for _ in range(steps):
                 cs.step()
-            wall, cpu = time.perf_counter() - t0, time.process_time() - c0
+            port.simulation.api.simulation.getTime()     # the steps in flight done
+            wall = time.perf_counter() - t0
+            cpu = time.process_time() + _child_cpu(port) - c0
             extra = {"collisions": len(cs.safety.collisions),
                      "phase_us": _phase_us(cs, ph0, steps)}
         elif mode == "sumo":
@@ -167,7 +185,7 @@ def run_one(mode: str, n_cars: int, steps: int, n_parked: int = 0) -> dict:
             wall, cpu = time.perf_counter() - t0, time.process_time() - c0
             extra = {}
         else:
-            raise ConfigError(f"mode must be sumo, cosim or fake, got {mode!r}")
+            raise ConfigError(f"mode must be sumo, cosim, cosim-process or fake, got {mode!r}")
     finally:
         port.close()
     return {"mode": mode, "cars": n_cars, "parked": n_parked, "steps": steps, "wall": wall,
@@ -209,7 +227,7 @@ def main(argv: list[str] | None = None) -> int:
     rows = []
     for n in counts:
         steps = args.steps or max(20, 4000 // n)
-        for mode in ("sumo", "cosim", "fake"):
+        for mode in ("sumo", "cosim", "cosim-process", "fake"):
             proc = subprocess.run(
                 [sys.executable, "-m", "courteous.bench", "cosim", "--one", mode, str(n),
                  "--steps", str(steps), "--parked", str(args.parked)], capture_output=True,
@@ -220,14 +238,16 @@ def main(argv: list[str] | None = None) -> int:
                 return 1
             rows.append(json.loads(proc.stdout.strip().splitlines()[-1]))
     print(f"{'cars':>5} {'steps':>6} {'sumo+moveToXY':>14} {'courteous/SUMO':>15} "
-          f"{'courteous/fake':>15} {'cosim/sumo':>11}   [steps/s; {args.parked} parked]")
+          f"{'SUMO-process':>13} {'courteous/fake':>15} {'cosim/sumo':>11} "
+          f"{'process/sumo':>13}   [steps/s; {args.parked} parked]")
     for key, label in (("steps_per_s", "wall clock"), ("cpu_steps_per_s", "CPU time")):
         print(f"-- {label}")
         for n in counts:
             r = {row["mode"]: row for row in rows if row["cars"] == n}
             print(f"{n:>5} {r['sumo']['steps']:>6} {r['sumo'][key]:>14.1f} "
-                  f"{r['cosim'][key]:>15.1f} {r['fake'][key]:>15.1f} "
-                  f"{r['cosim'][key] / r['sumo'][key]:>11.3f}")
+                  f"{r['cosim'][key]:>15.1f} {r['cosim-process'][key]:>13.1f} "
+                  f"{r['fake'][key]:>15.1f} {r['cosim'][key] / r['sumo'][key]:>11.3f} "
+                  f"{r['cosim-process'][key] / r['sumo'][key]:>13.3f}")
     print("-- where a step goes (wall clock, courteous over SUMO) [µs per step]; the same per"
           " car and step, and plain SUMO's")
     phases = tuple(next(r for r in rows if r["mode"] == "cosim")["phase_us"])

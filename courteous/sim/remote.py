@@ -19,9 +19,10 @@ but its own runs) is predicted from the previous probe by `SumoSimulation` only 
 step cannot change it, and checked against the reply when it comes (`Probe`); an error of a
 queued call is raised, as SimulationError, when the reply comes.
 
-The child spins on its pipe for a few milliseconds after each message before it blocks: a
-blocked process woken from another core costs the waker tens of microseconds on a virtual
-machine, which is more than a whole step of SUMO here.
+Between messages the child blocks on its pipe: a child spinning there slowed the caller's
+own work on this machine more than waking it costs (with two steps in flight, the caller
+seldom waits for the child to wake). The caller, when it must wait for an answer, polls for
+a moment before it blocks.
 """
 
 from __future__ import annotations
@@ -40,8 +41,8 @@ from typing import Any, NamedTuple
 
 from courteous.errors import SimulationError
 
-#: the child polls its pipe this long [s] after each message before it blocks
-SPIN_S = 0.004
+#: the child polls its pipe this long [s] after each message before it blocks (0: it blocks)
+SPIN_S = 0.0
 #: the parent polls for a reply this long [s] before it blocks
 WAIT_SPIN_S = 0.002
 _PROTO = pickle.HIGHEST_PROTOCOL
