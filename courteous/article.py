@@ -165,7 +165,7 @@ def run(net: str | Path, demand: Any, duration: float, out_dir: str | Path, *,
             target = min(duration, t + CHECK_EVERY)
             if shots and shots[0] <= target + 1e-9:
                 target = shots[0]
-            cs.run(until=target)
+            cs.run(until=target, summary=False)
             if bar is not None:
                 bar.update(round(sim.time()) - bar.n)
             t = sim.time()
@@ -179,6 +179,7 @@ def run(net: str | Path, demand: Any, duration: float, out_dir: str | Path, *,
     finally:
         if bar is not None:
             bar.close()
+        cs.release_events()                 # an error: what is known, before SUMO goes
         closer = getattr(sim, "close", None)
         if closer is not None:
             closer()

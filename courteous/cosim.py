@@ -37,6 +37,7 @@ from typing import TYPE_CHECKING, Protocol
 
 import numpy as np
 
+from courteous.errors import CourteousError
 from courteous.executive import Decision, Executive
 from courteous.policy.tube import CompositePolicy
 from courteous.runlog import RunLog, format_summary
@@ -503,7 +504,21 @@ class Cosim:
             lid: lid for lid, ln in self.lanes.items() if ln.stop_line is not None}
         self.controllers: dict[str, Controller] = {}
         self.pending: list[_Pending] = []
-        self.safety = SafetyMonitor(near=config.near)
+        self._safety = SafetyMonitor(near=config.near)
+        # with SUMO in a child process (`SumoPort.sidecar`), the safety monitor runs there,
+        # beside SUMO's step; the events of a step then wait for its verdict (`_held`)
+        self._beside = None
+        self._post_check: Callable[..., None] | None = None
+        self._sent_ids: tuple[str, ...] | None = None
+        side = getattr(sim, "sidecar", None)
+        if callable(side) and (remote := side()) is not None:
+            remote.host("safety", "courteous.safety:SafetyMonitor", near=config.near)
+            remote.on_output = self._verdicts
+            self._beside = remote
+            self._post_check = remote.poster("@safety.check_packed")
+        #: events not yet written, in order, with a None in the place of each step's
+        #: collisions whose verdict has not come back (only with the monitor beside SUMO)
+        self._held: list[tuple | None] = []
         self.watchdog = DeadlockWatchdog(timeout=config.deadlock_timeout)
         self.stats: dict[str, dict] = {}
         self.steps = 0
@@ -521,6 +536,46 @@ class Cosim:
         self._layout: _Layout | None = None
         # standing cars last written as they stand: car id -> its controller then
         self._settled: dict[str, Controller] = {}
+
+    @property
+    def safety(self) -> SafetyMonitor:
+        """The safety monitor, every step so far checked (beside SUMO: a copy of the child's,
+        taken now while SUMO runs, else the last one taken)."""
+        remote = self._beside
+        if remote is not None and remote.running:
+            self._safety = remote.fetch("safety")
+        return self._safety
+
+    # -- events -------------------------------------------------------------------------------
+    def _event(self, t: float, car: str, typ: str, **fields) -> None:
+        """Log one event, after the held ones (if any)."""
+        if self._held:
+            self._held.append((t, car, typ, fields))
+        elif self.log:
+            self.log.event(t, car, typ, **fields)
+
+    def _verdicts(self, outputs: list) -> None:
+        """Take the safety monitor's verdicts of steps checked beside SUMO, in order: each
+        step's collisions go in its place among the held events, which are written up to the
+        next step still unchecked."""
+        held = self._held
+        for started in outputs:
+            if None not in held:             # released unchecked (`release_events`): late
+                held.append(None)
+            k = held.index(None)
+            held[k:k + 1] = [(t1, a, "collision", {"cars": [a, b], "depth": round(d, 4)})
+                             for t1, a, b, d in started]
+        self._release()
+
+    def _release(self, all_: bool = False) -> None:
+        """Write the held events up to the first unchecked step (all_: all of them, the
+        unchecked steps' collisions left out: their verdicts will not come)."""
+        held, log = self._held, self.log
+        n = len(held) if all_ or None not in held else held.index(None)
+        for ev in held[:n]:
+            if ev is not None and log:
+                log.event(ev[0], ev[1], ev[2], **ev[3])
+        del held[:n]
 
     # -- population ---------------------------------------------------------------------------
     def add(self, controller: Controller, at: float = 0.0, event: str | None = "enter",
@@ -546,7 +601,7 @@ class Cosim:
                 self.stats.setdefault(c.car_id, {"distance": 0.0, "hazard_time": 0.0,
                                                  "stop_time": 0.0, "errors": 0})
             if p.event and self.log:
-                self.log.event(t, c.car_id, p.event, **p.fields)
+                self._event(t, c.car_id, p.event, **p.fields)
 
     # -- the loop -------------------------------------------------------------------------------
     def _key(self) -> tuple:
@@ -642,7 +697,7 @@ class Cosim:
             st = self.stats[cid]
             if self.log:
                 for typ, f in cmd.events:
-                    self.log.event(t, cid, typ, **f)
+                    self._event(t, cid, typ, **f)
             if any(typ == "error" for typ, _ in cmd.events):
                 st["errors"] += 1
             old = world.cars[cid]
@@ -666,7 +721,7 @@ class Cosim:
         ph["write"] += t_wrote - t_write
         for cyc in self.watchdog.update(t + dt, waits, stopped):
             if self.log:
-                self.log.event(t + dt, cyc[0], "deadlock", cars=list(cyc))
+                self._event(t + dt, cyc[0], "deadlock", cars=list(cyc))
         t_sim = time.perf_counter()
         sim.step()
         t_end = time.perf_counter()
@@ -755,10 +810,16 @@ class Cosim:
             bodies = np.concatenate([bodies, np.array(
                 [(o.x, o.y, o.theta, o.length, o.width, o.rear_overhang)
                  for o in others.values()], dtype=float).reshape(len(others), 6)])
-        for col in self.safety.check_bodies(t1, ids, bodies):
+        if self._post_check is not None:          # beside SUMO: the ids only when new
+            same = ids == self._sent_ids
+            self._sent_ids = ids
+            self._post_check(t1, None if same else ids, bodies.tobytes())
+            self._held.append(None)
+            return
+        for col in self._safety.check_bodies(t1, ids, bodies):
             if log:
-                log.event(t1, col.a, "collision", cars=[col.a, col.b],
-                          depth=round(col.depth, 4))
+                self._event(t1, col.a, "collision", cars=[col.a, col.b],
+                            depth=round(col.depth, 4))
 
     def _act_all(self, t: float, world: WorldView, dt: float) -> dict[str, Command]:
         """Run every controller that acts (standing cars of the step plan do not) for one
@@ -825,25 +886,27 @@ class Cosim:
         ph["control"] += time.perf_counter() - t1
         return cmds
 
-    def run(self, until: float | None = None) -> dict:
-        """Step until time `until` (default: the horizon) [s]; return the summary."""
+    def run(self, until: float | None = None, summary: bool = True) -> dict | None:
+        """Step until time `until` (default: the horizon) [s]; return the summary (None
+        unless `summary`)."""
         end = self.config.horizon if until is None else until
         wall0 = time.perf_counter()
         n = int(round((end - self.sim.time()) / self.sim.dt))
         for _ in range(max(0, n)):
             self.step()
         self.wall += time.perf_counter() - wall0
-        return self.summary()
+        return self.summary() if summary else None
 
     def summary(self) -> dict:
         """Return the per-run and per-car figures so far."""
-        mc = self.safety.min_clearance
+        saf = self.safety
+        mc = saf.min_clearance
         cars = {}
         for cid, st in sorted(self.stats.items()):
             row = {k: (round(v, 3) if isinstance(v, float) else v) for k, v in st.items()}
-            c = self.safety.car_min_clearance.get(cid, math.inf)
+            c = saf.car_min_clearance.get(cid, math.inf)
             row["min_clearance"] = round(c, 4) if math.isfinite(c) else None
-            row["collisions"] = sum(cid in (k.a, k.b) for k in self.safety.collisions)
+            row["collisions"] = sum(cid in (k.a, k.b) for k in saf.collisions)
             cars[cid] = row
         return {
             "horizon": round(self.sim.time(), 6),
@@ -855,8 +918,8 @@ class Cosim:
                 "cars": len(self.stats),
                 "parked": sum("parked" in s for s in self.stats.values()),
                 "exited": sum("exited" in s for s in self.stats.values()),
-                "collisions": len(self.safety.collisions),
-                "max_depth": round(max((c.max_depth for c in self.safety.collisions),
+                "collisions": len(saf.collisions),
+                "max_depth": round(max((c.max_depth for c in saf.collisions),
                                        default=0.0), 4),
                 "min_clearance": round(mc, 4) if math.isfinite(mc) else None,
                 "deadlocks": len(self.watchdog.reported),
@@ -883,10 +946,23 @@ class Cosim:
 
     def close(self) -> dict:
         """Finish: write summary.json and merge the trajectories (if logging); return it."""
-        s = self.summary()
+        s = self.summary()                  # beside SUMO: every verdict in
+        self._release(all_=True)
         if self.log:
             self.log.close(s)
         return s
+
+    def release_events(self) -> None:
+        """Write every event still held (for a run ending early, e.g. by an error): the
+        verdicts still to come are waited for while SUMO's process runs; without it, the
+        collisions of the steps not checked are not known."""
+        remote = self._beside
+        if self._held and remote is not None and remote.running:
+            try:
+                remote.probe()                  # every step in flight answered
+            except CourteousError:
+                pass
+        self._release(all_=True)
 
 
 def views_from_block(block: Block, lane_width: float = 3.0

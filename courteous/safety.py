@@ -266,6 +266,16 @@ class SafetyMonitor:
                 self._open.pop(key).t_end = t
         return started
 
+    def check_packed(self, t: float, ids: Sequence[str] | None, data: bytes
+                     ) -> list[tuple[float, str, str, float]]:
+        """Do `check_bodies` on the bodies as raw float64 bytes (rows of 6, in `ids` order;
+        None: the last check's ids); return the collisions that started, as (t, a, b,
+        depth) (plain values, to travel between processes)."""
+        if ids is None:
+            ids = self._prev_ids
+        bodies = np.frombuffer(data, dtype=np.float64).reshape(len(ids), 6)
+        return [(t, c.a, c.b, c.depth) for c in self.check_bodies(t, ids, bodies)]
+
     def _positions(self, ids: tuple[str, ...]) -> dict[str, int]:
         """Return car id -> index in `ids` (kept while the ids stay the same)."""
         if ids != self._pos_ids:

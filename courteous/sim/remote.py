@@ -156,11 +156,14 @@ def _plain(value: Any) -> Any:
 
 def _serve(chan: _Channel) -> None:  # pragma: no cover - runs in the child process
     """The child's loop: run the parent's messages on libsumo until told to quit."""
+    import importlib
+
     import libsumo
 
     raw = getattr(libsumo, "_libsumo", None)
     calls: dict[str, Callable[..., Any]] = {}
     posted: dict[str, Callable[..., Any]] = {}
+    hosted: dict[str, Any] = {}
 
     def resolve(name: str) -> Callable[..., Any]:
         """libsumo's function `name` (``domain.function``), as its module offers it."""
@@ -174,25 +177,33 @@ def _serve(chan: _Channel) -> None:  # pragma: no cover - runs in the child proc
 
     def resolve_posted(name: str) -> Callable[..., Any]:
         """The same, positional arguments only: the SWIG builtin when there is one (the
-        module's function only forwards to it)."""
+        module's function only forwards to it); ``@key.method``: a hosted object's."""
         f = posted.get(name)
         if f is None:
-            dom, _, attr = name.rpartition(".")
-            f = getattr(raw, f"{dom}_{attr}", None)
-            f = posted[name] = f if callable(f) else resolve(name)
+            if name.startswith("@"):
+                key, _, method = name[1:].partition(".")
+                f = getattr(hosted[key], method)
+            else:
+                dom, _, attr = name.rpartition(".")
+                f = getattr(raw, f"{dom}_{attr}", None)
+                f = f if callable(f) else resolve(name)
+            posted[name] = f
         return f
 
-    def run_posts(posts: Sequence[tuple[str, tuple]], errors: list[str]) -> None:
+    def run_posts(posts: Sequence[tuple[str, tuple]], errors: list[str],
+                  outputs: list[Any]) -> None:
         for name, args in posts:
             try:
-                resolve_posted(name)(*args)
+                out = resolve_posted(name)(*args)
             except Exception as exc:
                 if not errors:
                     errors.append(f"{name}{args[:1]} failed: {exc}")
+                continue
+            if name.startswith("@"):
+                outputs.append(out)
 
     tl, sim = libsumo.trafficlight, libsumo.simulation
     lights: list[tuple[str, ...]] = []      # the light ids, once SUMO has started
-
     sent: list[tuple] = [()]                 # the last probe sent
 
     def probe() -> tuple | float:
@@ -204,6 +215,12 @@ def _serve(chan: _Channel) -> None:  # pragma: no cover - runs in the child proc
         last, sent[0] = sent[0], p
         return p[0] if last[1:] == p[1:] else p
 
+    def host(key: str, target: str, kwargs: dict) -> None:
+        module, _, attr = target.partition(":")
+        hosted[key] = getattr(importlib.import_module(module), attr)(**kwargs)
+        for name in [n for n in posted if n.startswith(f"@{key}.")]:
+            del posted[name]
+
     recv, send = chan.recv, chan.send
     while True:
         try:
@@ -214,34 +231,39 @@ def _serve(chan: _Channel) -> None:  # pragma: no cover - runs in the child proc
             return
         kind = msg[0]
         errors: list[str] = []
-        if kind == "step":
-            run_posts(msg[1], errors)
-            try:
-                libsumo.simulationStep()
-                reply: tuple = ("ok", probe(), errors)
-            except Exception as exc:
-                reply = ("err", f"SUMO step failed: {exc}", errors)
-        elif kind == "call":
-            _, posts, name, args, kwargs = msg
-            run_posts(posts, errors)
-            try:
-                reply = ("ok", _plain(resolve(name)(*args, **kwargs)), errors)
-            except Exception as exc:
-                reply = ("err", str(exc), errors)
-        elif kind == "probe":
-            run_posts(msg[1], errors)
-            reply = ("ok", probe(), errors)
-        else:                                       # "quit"
-            run_posts(msg[1], errors)
-            try:
+        outputs: list[Any] = []
+        run_posts(msg[1], errors, outputs)
+        try:
+            if kind == "step":
+                try:
+                    libsumo.simulationStep()
+                except Exception as exc:
+                    raise RemoteError(f"SUMO step failed: {exc}") from None
+                reply: tuple = ("ok", probe())
+            elif kind == "call":
+                _, _, name, args, kwargs = msg
+                reply = ("ok", _plain(resolve(name)(*args, **kwargs)))
+            elif kind == "host":
+                host(*msg[2:])
+                reply = ("ok", None)
+            elif kind == "fetch":
+                reply = ("ok", hosted[msg[2]])
+            elif kind == "probe":
+                reply = ("ok", probe())
+            else:                                   # "quit"
                 if libsumo.simulation.isLoaded():
                     libsumo.close()
-                reply = ("ok", None, errors)
-            except Exception as exc:
-                reply = ("err", f"SUMO failed to close: {exc}", errors)
-            send(_encode(reply))
+                reply = ("ok", None)
+        except Exception as exc:
+            reply = ("err", str(exc) if kind != "quit" else f"SUMO failed to close: {exc}")
+        try:
+            send(_encode((*reply, errors, outputs)))
+        except OSError:                             # the parent is gone
+            if libsumo.simulation.isLoaded():
+                libsumo.close()
             return
-        send(_encode(reply))
+        if kind == "quit":
+            return
 
 
 class _Domain:
@@ -297,6 +319,9 @@ class RemoteLibsumo:
         self._gone = False                  # the child found dead
         #: called with each step's Probe when its reply is collected
         self.on_probe: Callable[[Probe], None] | None = None
+        #: called with the results of the queued calls of hosted objects (``@key.method``),
+        #: in order, as each answer comes
+        self.on_output: Callable[[list[Any]], None] | None = None
         #: calls since the last `step_async` that may have changed SUMO's state (any but
         #: libsumo's readers: get..., is..., convert..., find...)
         self.changes = 0
@@ -308,6 +333,11 @@ class RemoteLibsumo:
         d = _Domain(self, domain)
         setattr(self, domain, d)
         return d
+
+    @property
+    def running(self) -> bool:
+        """Return True until closed or found dead."""
+        return not self._closed and not self._gone
 
     def start(self, cmd: Sequence[str]) -> None:
         """Start SUMO in the child with command line `cmd`."""
@@ -344,6 +374,23 @@ class RemoteLibsumo:
             append((name, args))
 
         return post
+
+    def host(self, key: str, target: str, **kwargs: Any) -> None:
+        """Make an object in the child, ``module:Class`` called with `kwargs`, known as
+        `key`: queued calls ``@key.method`` (`poster`) run its methods there, and their
+        results come back through `on_output`; `fetch` returns it."""
+        self._sync(("host", self._take_posts(), key, target, kwargs))
+
+    def fetch(self, key: str) -> Any:
+        """Return (a copy of) the hosted object `key` as it is now."""
+        return self._sync(("fetch", self._take_posts(), key))
+
+    def _sync(self, msg: tuple) -> Any:
+        self.changes += 1
+        self._send(msg)
+        while self.flights:
+            self._collect()
+        return self._reply()
 
     def call(self, name: str, *args: Any, **kwargs: Any) -> Any:
         """Run libsumo's `name` (e.g. ``vehicle.getIDList``) in the child; return its result."""
@@ -403,7 +450,7 @@ class RemoteLibsumo:
 
     def _reply(self, step: bool = False) -> Any:
         try:
-            status, value, errors = _decode(self._chan.recv())
+            status, value, errors, outputs = _decode(self._chan.recv())
         except (EOFError, OSError) as exc:
             self._gone = True
             code = self._proc.poll()
@@ -411,6 +458,8 @@ class RemoteLibsumo:
                                   ) from exc
         if errors:
             raise SimulationError(errors[0])
+        if outputs and self.on_output is not None:
+            self.on_output(outputs)
         if status != "ok":
             raise (SimulationError if step else RemoteError)(value)
         return value

@@ -635,6 +635,11 @@ class SumoPort:
             raise SimulationError(f"unknown controlled car {car_id!r}")
         self._drop(car_id)
 
+    def sidecar(self) -> RemoteLibsumo | None:
+        """Return SUMO's child process (`SumoSimulation`'s `process`), where work that only
+        watches the run may go beside SUMO's step (`RemoteLibsumo.host`); None in-process."""
+        return self.simulation._remote
+
     def controlled_cars(self) -> tuple[str, ...]:
         """Return the ids of the controlled cars, sorted."""
         return tuple(sorted(self._cars))

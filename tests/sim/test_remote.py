@@ -183,3 +183,84 @@ def test_a_scenario_runs_the_same_with_sumo_in_a_child_process(tmp_path, block):
     assert fcd[0][fcd[0].index("<timestep"):] == fcd[1][fcd[1].index("<timestep"):]
     summary = json.loads((b / "summary.json").read_text())
     assert math.isclose(summary["run"]["sim_time"], 60.0)
+
+
+class _Straight:
+    """A scripted car: drives along +x or -x at constant speed from (x0, y0), logging a
+    "tick" event every second (so that other events sit around the collision's)."""
+
+    def __init__(self, car_id: str, x0: float, y0: float, v: float) -> None:
+        self.car_id, self.v = car_id, v
+        self.state = np.array([x0, y0, 0.0 if v >= 0 else math.pi, 0.0])
+
+    def view(self, t: float):
+        from courteous.sensors import CarView
+
+        x, y, th = self.state[:3].tolist()
+        return CarView(self.car_id, x, y, th, abs(self.v))
+
+    def act(self, t: float, world, dt: float):
+        from courteous.cosim import Command
+
+        self.state[0] += self.v * dt
+        events = [("tick", {"x": round(float(self.state[0]), 3)})] if round(t / dt) % 20 == 0 \
+            else []
+        return Command(v=abs(self.v), events=events)
+
+    def outputs(self):
+        return (False, False, False, None)
+
+
+def _crash(tmp_path, block, process: bool, steps: int):
+    """Two scripted cars driven head-on into each other on a ring lane, then through."""
+    from courteous.cosim import Cosim
+    from courteous.runlog import RunLog
+
+    port = _port(block, process)
+    d = tmp_path / ("process" if process else "inproc")
+    cs = Cosim(port, {}, log=RunLog(d))
+    cs.add(_Straight("a", 0.0, 300.0, 4.0))
+    cs.add(_Straight("b", 40.0, 300.0, -4.0))
+    cs.add(_Straight("c", 0.0, 320.0, 4.0), at=1.0)
+    try:
+        for _ in range(steps):
+            cs.step()
+        return cs, d
+    finally:
+        if steps >= 200:
+            cs.close()
+        else:
+            cs.release_events()
+        port.close()
+
+
+def test_collisions_beside_sumo_are_logged_as_in_process(tmp_path, block):
+    """The safety monitor in SUMO's child process finds the same collision as in-process,
+    and its events land in the same place in events.jsonl (between the cars' own events),
+    byte for byte; the summary's collision figures agree."""
+    out = {p: _crash(tmp_path, block, p, 200) for p in (False, True)}
+    (cs0, d0), (cs1, d1) = out[False], out[True]
+    events = (d0 / "events.jsonl").read_text()
+    assert (d1 / "events.jsonl").read_text() == events
+    types = [json.loads(line)["type"] for line in events.splitlines()]
+    assert types.count("collision") == 1 and types.index("collision") > types.index("tick")
+    assert types[-1] == "tick"
+    s0, s1 = (json.loads((d / "summary.json").read_text())["run"] for d in (d0, d1))
+    assert s0["collisions"] == s1["collisions"] == 1
+    assert s0["max_depth"] == s1["max_depth"] > 1.0
+    assert s0["min_clearance"] == s1["min_clearance"] < 0.0
+    # the monitor itself, taken from the child at the end, is the in-process one's twin
+    (c0,), (c1,) = cs0.safety.collisions, cs1.safety.collisions
+    assert (c1.a, c1.b, c1.t_start, c1.t_end, c1.max_depth) == (
+        c0.a, c0.b, c0.t_start, c0.t_end, c0.max_depth)
+    assert cs1.safety.car_min_clearance == cs0.safety.car_min_clearance
+
+
+def test_a_run_ended_early_writes_the_events_it_holds(tmp_path, block):
+    """Ended without `close` (as on an error), the events held for the monitor's verdicts
+    are still written: every event the cars logged is in the file."""
+    _cs, d = _crash(tmp_path, block, True, 61)
+    ticks = [e for e in map(json.loads, (d / "events.jsonl").read_text().splitlines())
+             if e["type"] == "tick"]
+    # steps 0, 20, 40, 60 (t = 0, 1, 2, 3 s): a and b each, and c from t = 1 s
+    assert len(ticks) == 4 + 4 + 3
