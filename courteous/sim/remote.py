@@ -35,6 +35,7 @@ import subprocess
 import sys
 import time
 import types
+import weakref
 from collections import deque
 from collections.abc import Callable, Sequence
 from typing import Any, NamedTuple
@@ -310,6 +311,8 @@ class RemoteLibsumo:
         os.close(down_r)
         os.close(up_w)
         self._chan = _Channel(up_r, down_w, WAIT_SPIN_S)
+        # dropped without close(): the pipes close, so the child sees the end and quits
+        weakref.finalize(self, self._chan.close)
         self._last: Probe | None = None     # the last probe received
         self._posts: list[tuple[str, tuple]] = []
         #: the steps sent whose replies are not collected yet, oldest first: True for each
