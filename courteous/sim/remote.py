@@ -121,12 +121,15 @@ class _Channel:
                 return
 
     def close(self) -> None:
-        """Close both pipe ends (idempotent)."""
-        for fd in (self.rfd, self.wfd):
-            try:
-                os.close(fd)
-            except OSError:
-                pass
+        """Close both pipe ends (idempotent: a closed descriptor's number may be another
+        file's by now)."""
+        fds, self.rfd, self.wfd = (self.rfd, self.wfd), -1, -1
+        for fd in fds:
+            if fd >= 0:
+                try:
+                    os.close(fd)
+                except OSError:
+                    pass
 
 
 def two_cores() -> bool:

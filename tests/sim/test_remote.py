@@ -264,3 +264,31 @@ def test_a_run_ended_early_writes_the_events_it_holds(tmp_path, block):
              if e["type"] == "tick"]
     # steps 0, 20, 40, 60 (t = 0, 1, 2, 3 s): a and b each, and c from t = 1 s
     assert len(ticks) == 4 + 4 + 3
+
+
+def test_a_dropped_child_quits_and_closing_twice_closes_nothing_else(block, tmp_path):
+    """Dropped without close, the child process quits (its pipes close); after close,
+    dropping closes no descriptor again (its number may be another file's by then)."""
+    import gc
+    import os
+
+    port = _port(block, True)
+    port.step()
+    proc = port.simulation._remote._proc
+    del port
+    gc.collect()
+    assert proc.wait(timeout=10) is not None
+    port = _port(block, True)
+    port.step()
+    chan = port.simulation._remote._chan
+    old = {chan.rfd, chan.wfd}
+    port.close()
+    files = []                          # open files until one reuses a pipe's number
+    while len(files) < 64 and not (files and files[-1].fileno() in old):
+        files.append(open(tmp_path / f"f{len(files)}.txt", "w"))  # noqa: SIM115
+    assert files[-1].fileno() in old
+    del port, chan
+    gc.collect()
+    for f in files:
+        os.fstat(f.fileno())            # none of them closed behind its back
+        f.close()
