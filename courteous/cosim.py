@@ -489,6 +489,13 @@ class Cosim:
     sim: a `Simulator`; lanes / spaces: the geometry sensors use; light_lanes: lane id ->
     simulator lane id whose light governs it (default: lanes with a stop line, same id);
     log: a `RunLog` (None: nothing written); config: `CosimConfig`.
+
+    When the simulator has a `sidecar` (SUMO in a child process, `SumoPort.sidecar`), the
+    safety monitor runs there, beside SUMO's step: each step's bodies go with its writes,
+    and its verdict comes back with SUMO's answer one or two steps later. The events from
+    a step on wait until its verdict is in, so that the collisions take their places and
+    events.jsonl is the same as with the monitor here; `safety` then is a copy of the
+    child's monitor, taken when asked.
     """
 
     def __init__(self, sim: Simulator, lanes: Mapping[str, LaneView],

@@ -7,7 +7,9 @@ traffic-light states, usable as a context manager. `SumoPort` implements the sim
 `SumoPort`), poses converted between the world frame (rear axle, radians CCW from +x) and
 SUMO's (front bumper, navigational degrees) here and nowhere else. Headless runs use libsumo
 (0.3-0.6 us per call); `gui=True` runs sumo-gui through TraCI instead (same API, a socket),
-since the libsumo wheel has no GUI.
+since the libsumo wheel has no GUI; `process=True` runs libsumo in a child process
+(`courteous.sim.remote`), where the moveToXY writes and SUMO's step run on another core,
+queued, while the caller goes on (`SumoPort.sidecar` lets other watching work go there).
 
 libsumo holds one simulation per process: starting a second one while another is loaded raises
 SimulationError (a closed simulation can be followed by a new one in the same process; sweeps
@@ -55,12 +57,14 @@ class SumoSimulation:
     process, `courteous.sim.remote`, so that SUMO's step runs on another core while the
     caller works; `step` then returns at once).
 
-    With `process`, what is read between a step and SUMO's answer to it is predicted from
-    SUMO's state after the step before, and only where that step cannot change it: the
-    time (one step length later), a light's state (while its next switch is later), the
-    number of vehicles (while no vehicle waits to depart, and no call was made since that
-    step that could add one). Everything else waits for SUMO. Each prediction is checked
-    against SUMO's answer when it comes (SimulationError if they differ).
+    With `process`, up to two steps are in flight (sent, not yet answered). What is read
+    meanwhile is predicted from SUMO's last answered state, and only where the steps in
+    flight cannot change it: the time (one step length per step), a light's state (while
+    its next switch, as SUMO gives it, lies beyond them), whether exactly n vehicles are in
+    the net (while no vehicle waits to depart; `has_vehicles`); and only when no call since
+    that state could have changed it (any but libsumo's readers). Everything else waits for
+    SUMO. Each prediction is checked against SUMO's answer when it comes (SimulationError
+    if they differ).
     """
 
     def __init__(
