@@ -3,21 +3,26 @@
 `RemoteLibsumo` stands in for the libsumo module (`api.vehicle.getIDCount()`,
 `api.simulation.getTime()`, ...): every such call runs in the child process, synchronously,
 and returns its result (SUMO's own objects, e.g. a route stage, come back as
-`types.SimpleNamespace` of their fields). Two more entry points keep the step loop from
-waiting on the child:
+`types.SimpleNamespace` of their fields). More entry points keep the step loop from waiting
+on the child:
 
-- `post(name, args)` queues a call whose result is not needed (moveToXY, setSignals); the
-  queue travels with the next message, in order, so SUMO sees the same calls in the same
-  order as in-process;
-- `step_async()` sends the queue and SUMO's step, and returns at once. The child steps, then
-  answers with a `Probe` of the new state (time, vehicle counts, every light's state and
-  its next switch time); the reply is collected when the next step is sent, or earlier
-  when a synchronous call needs the child.
+- `poster(name)` gives a function that queues a call whose result is not needed
+  (moveToXY, setSignals); the queue travels with the next message, in order, so SUMO sees
+  the same calls in the same order as in-process;
+- `step_async()` sends the queue and SUMO's step, and returns at once, with up to `depth`
+  (2) steps in flight. The child steps, then answers with a `Probe` of the new state
+  (time, vehicle counts, every light's state and its next switch time; only the time when
+  nothing else changed); the answers are taken, oldest first, as later steps are sent, or
+  all at once when a synchronous call needs the child;
+- `host(key, "module:Class", **kwargs)` makes an object in the child (the safety monitor,
+  which only watches the run): queued calls ``@key.method`` run its methods there, beside
+  SUMO's step, their results come back with the answers (`on_output`), and `fetch(key)`
+  returns a copy of it.
 
-What the caller reads between a step and its reply (time, the lights, whether any vehicle
-but its own runs) is predicted from the previous probe by `SumoSimulation` only where the
-step cannot change it, and checked against the reply when it comes (`Probe`); an error of a
-queued call is raised, as SimulationError, when the reply comes.
+What the caller reads between a step and its answer (time, the lights, whether any vehicle
+but its own runs) is predicted from the last probe by `SumoSimulation` only where the steps
+in flight cannot change it, and checked against the answers when they come; an error of a
+queued call is raised, as SimulationError, when its answer comes.
 
 Between messages the child blocks on its pipe: a child spinning there slowed the caller's
 own work on this machine more than waking it costs (with two steps in flight, the caller
@@ -391,18 +396,16 @@ class RemoteLibsumo:
         """Return (a copy of) the hosted object `key` as it is now."""
         return self._sync(("fetch", self._take_posts(), key))
 
-    def _sync(self, msg: tuple) -> Any:
-        self.changes += 1
-        self._send(msg)
-        while self.flights:
-            self._collect()
-        return self._reply()
-
     def call(self, name: str, *args: Any, **kwargs: Any) -> Any:
         """Run libsumo's `name` (e.g. ``vehicle.getIDList``) in the child; return its result."""
         if not name.rpartition(".")[2].startswith(_READERS):
             self.changes += 1
-        self._send(("call", self._take_posts(), name, args, kwargs))
+        return self._sync(("call", self._take_posts(), name, args, kwargs))
+
+    def _sync(self, msg: tuple) -> Any:
+        """Send `msg`, take the answers of the steps in flight, then `msg`'s; return its value.
+        (Hosting and fetching leave SUMO as it is: not counted in `changes`.)"""
+        self._send(msg)
         while self.flights:
             self._collect()
         return self._reply()
