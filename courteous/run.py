@@ -260,7 +260,9 @@ def run_scenario(args: argparse.Namespace, block: Block, run_dir: Path) -> list[
 
 
 def main(argv: list[str] | None = None) -> int:
-    """Run the command line; return the exit code (0 ok, 2 user mistake, 1 simulator failure)."""
+    """Run the command line; return the exit code (0 ok, 2 user mistake, 1 simulator failure,
+    130 interrupted by Ctrl-C)."""
+    run_dir = None
     try:
         args = parse_args(argv)
         if args.gui and not has_display():
@@ -282,6 +284,10 @@ def main(argv: list[str] | None = None) -> int:
     except CourteousError as exc:
         print(f"{PROG}: {exc}", file=sys.stderr)
         return 2
+    except KeyboardInterrupt:
+        where = f": what was done so far is in {run_dir}" if run_dir is not None else ""
+        print(f"{PROG}: interrupted{where}", file=sys.stderr)
+        return 130
     print(f"{PROG}: wrote {path} ({summary['arrived']}/{summary['inserted']} cars arrived "
           f"in {summary['sim_time']:g} s simulated, {summary['wall_time']:g} s wall)")
     return 0

@@ -140,3 +140,37 @@ def test_adapter_guards_second_simulation_and_reports_lights():
     assert not sim.running
     with pytest.raises(SimulationError, match="not started"):
         sim.step()
+
+
+@pytest.mark.sumo
+def test_ctrl_c_ends_a_run_with_one_line_and_keeps_its_outputs(tmp_path):
+    """Ctrl-C (SIGINT to the process group, as a terminal sends it) during the scenario:
+    exit 130 with one line naming the run folder; the events so far are written, and SUMO
+    (in its child process, which leaves Ctrl-C to the parent) closed its fcd output."""
+    import os
+    import signal
+    import time
+
+    handler = signal.signal(signal.SIGINT, signal.SIG_DFL)   # the child gets Python's own
+    try:
+        p = subprocess.Popen([sys.executable, "-m", "courteous.run", "--net", str(NET),
+                              "--out", str(tmp_path)], start_new_session=True,
+                             stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    finally:
+        signal.signal(signal.SIGINT, handler)
+    deadline = time.monotonic() + 120
+    events = None
+    while time.monotonic() < deadline and p.poll() is None:
+        found = list(tmp_path.glob("*/events.jsonl"))
+        if found and found[0].stat().st_size > 20_000:
+            events = found[0]
+            break
+        time.sleep(0.05)
+    assert events is not None and p.poll() is None, "the run ended before it was interrupted"
+    os.killpg(p.pid, signal.SIGINT)
+    _out, err = p.communicate(timeout=60)
+    assert p.returncode == 130
+    assert err.strip().splitlines() == [
+        f"python -m courteous.run: interrupted: what was done so far is in {events.parent}"]
+    assert len(events.read_text().splitlines()) > 50
+    assert (events.parent / "fcd.xml").read_text().rstrip().endswith("</fcd-export>")

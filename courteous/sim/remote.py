@@ -475,6 +475,11 @@ class RemoteLibsumo:
 
 
 if __name__ == "__main__":  # pragma: no cover - the child process
+    import signal
+
     from courteous.sim import remote as _this  # the module's own objects, not __main__'s
+
+    # Ctrl-C goes to the whole process group: the parent handles it and closes the child
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
 
     _this._serve(_this._Channel(int(sys.argv[1]), int(sys.argv[2]), SPIN_S))
