@@ -43,6 +43,7 @@ import types
 import weakref
 from collections import deque
 from collections.abc import Callable, Sequence
+from pathlib import Path
 from typing import Any, NamedTuple
 
 from courteous.errors import SimulationError
@@ -308,10 +309,14 @@ class RemoteLibsumo:
         self.depth = int(depth)
         down_r, down_w = os.pipe()          # parent -> child
         up_r, up_w = os.pipe()              # child -> parent
+        # the child imports this very courteous (the same code on both ends of the pipes)
+        home = str(Path(__file__).resolve().parents[2])
+        env = dict(os.environ)
+        env["PYTHONPATH"] = os.pathsep.join(p for p in (home, env.get("PYTHONPATH")) if p)
         try:
             self._proc = subprocess.Popen(
                 [sys.executable, "-m", "courteous.sim.remote", str(down_r), str(up_w)],
-                pass_fds=(down_r, up_w), stdin=subprocess.DEVNULL)
+                pass_fds=(down_r, up_w), stdin=subprocess.DEVNULL, env=env)
         except OSError as exc:
             for fd in (down_r, down_w, up_r, up_w):
                 os.close(fd)

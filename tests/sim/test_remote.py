@@ -292,3 +292,35 @@ def test_a_dropped_child_quits_and_closing_twice_closes_nothing_else(block, tmp_
     for f in files:
         os.fstat(f.fileno())            # none of them closed behind its back
         f.close()
+
+
+def test_the_child_runs_this_very_courteous(tmp_path):
+    """The child imports the courteous its parent runs, not another copy on its path: a
+    parent running a copy of the package (put first on sys.path, not installed) gets a
+    child whose `courteous` module, hosted there, tells the copy's file."""
+    import shutil
+    import subprocess
+    import sys
+
+    shutil.copytree(REPO / "courteous", tmp_path / "courteous",
+                    ignore=shutil.ignore_patterns("__pycache__"))
+    script = f"""
+import sys
+sys.path.insert(0, {str(tmp_path)!r})
+import courteous
+from courteous.sim.remote import RemoteLibsumo
+remote = RemoteLibsumo()
+got = []
+remote.on_output = got.extend
+remote.host("pkg", "importlib:import_module", name="courteous")
+remote.poster("@pkg.__getattribute__")("__file__")
+remote.simulation.isLoaded()
+remote.close()
+print(courteous.__file__)
+print(got[0])
+"""
+    out = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True,
+                         timeout=60, cwd=tmp_path.parent)
+    assert out.returncode == 0, out.stderr
+    parent, child = out.stdout.split()
+    assert parent == child == str(tmp_path / "courteous" / "__init__.py")
