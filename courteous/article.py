@@ -82,10 +82,10 @@ def run(net: str | Path, demand: Any, duration: float, out_dir: str | Path, *,
     leaving any more and none is still to come; fcd_period [s]: sampling period of SUMO's
     own fcd.xml (SUMO's ``--device.fcd.period``; 0: every step; from the first period on, not
     t = 0), which costs SUMO time per record (our trajectories.npz has every step
-    regardless); sumo_process: run SUMO in a child process, so that its step and the
-    moveToXY writes run on a second core while the cars decide (`SumoSimulation`'s
-    `process`; the same calls, in the same order: the same results); None: when this
-    process may use two cores or more.
+    regardless); sumo_process: run SUMO in a child process, so that its step, the
+    moveToXY writes and the safety monitor run on a second core while the cars decide
+    (`SumoSimulation`'s `process`; the same calls in the same order, the same outputs);
+    None: when this process may use two cores or more.
     """
     from courteous.controllers import load_controller
     from courteous.cosim import (

@@ -15,8 +15,8 @@ parked and up to 11 moving):
   automaton, tube-policy control, Ackermann step, moveToXY, run-log buffering, safety
   monitor, deadlock watchdog);
 - ``cosim-process``: the same loop with SUMO in a child process (`SumoSimulation`'s
-  `process`, the default of `courteous.run` on two cores): moveToXY and SUMO's step run on
-  the second core; its CPU time adds the child's (Linux's /proc);
+  `process`, the default of `courteous.run` on two cores): moveToXY, SUMO's step and the
+  safety monitor run on the second core; its CPU time adds the child's (Linux's /proc);
 - ``fake``: the same courteous loop over the pure-Python fake simulator (no SUMO).
 
 Prints steps/s of each and the ratios cosim / sumo and cosim-process / sumo, by wall clock
@@ -124,10 +124,12 @@ def _phase_us(cs, before: dict[str, float], steps: int) -> dict[str, float]:
 def _child_cpu(port) -> float:
     """Return the CPU time [s] SUMO's child process has used so far (0 in-process or where
     /proc is missing)."""
-    remote = getattr(port.simulation, "_remote", None)
+    remote = port.sidecar()
+    if remote is None:
+        return 0.0
     try:
-        fields = Path(f"/proc/{remote._proc.pid}/stat").read_text().rsplit(")", 1)[1].split()
-    except (AttributeError, OSError):
+        fields = Path(f"/proc/{remote.pid}/stat").read_text().rsplit(")", 1)[1].split()
+    except OSError:
         return 0.0
     return (int(fields[11]) + int(fields[12])) / os.sysconf("SC_CLK_TCK")
 

@@ -351,6 +351,11 @@ class RemoteLibsumo:
         return d
 
     @property
+    def pid(self) -> int:
+        """Return the child's process id."""
+        return self._proc.pid
+
+    @property
     def running(self) -> bool:
         """Return True until closed or found dead."""
         return not self._closed and not self._gone
