@@ -139,7 +139,10 @@ class _Channel:
 
 
 def two_cores() -> bool:
-    """Return True when this process may run on two CPU cores or more."""
+    """Return True when this process may run on two CPU cores or more, on a POSIX system
+    (the child's pipes need one)."""
+    if os.name != "posix":                  # pragma: no cover - not on this project's OS
+        return False
     try:
         return len(os.sched_getaffinity(0)) >= 2
     except AttributeError:                  # pragma: no cover - no affinity on this OS
@@ -306,6 +309,9 @@ class RemoteLibsumo:
     def __init__(self, depth: int = 2) -> None:
         if depth < 1:
             raise ValueError(f"depth must be >= 1, got {depth}")
+        if os.name != "posix":              # pragma: no cover - not on this project's OS
+            raise SimulationError("SUMO in a child process needs a POSIX system: run it "
+                                  "in-process")
         self.depth = int(depth)
         down_r, down_w = os.pipe()          # parent -> child
         up_r, up_w = os.pipe()              # child -> parent

@@ -154,6 +154,7 @@ class SumoSimulation:
             remote.close()
             raise SimulationError(f"SUMO failed to start on {self.net_path}: {exc}") from exc
         remote.on_probe = self._check
+        self._said.clear()
         self._remote = remote
         self._api = remote                  # type: ignore[assignment]
         self._probe = remote.probe()
