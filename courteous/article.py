@@ -126,6 +126,7 @@ def run(net: str | Path, demand: Any, duration: float, out_dir: str | Path, *,
     lanes, spaces, light_lanes = views_from_block(block)
     infos, junction_lanes = policy_views(pset)
     lanes.update(junction_lanes)
+    sidecar = None
     if simulator == "sumo":
         from courteous.sim.remote import two_cores
         from courteous.sim.sumo import SumoPort, SumoSimulation
@@ -147,6 +148,7 @@ def run(net: str | Path, demand: Any, duration: float, out_dir: str | Path, *,
                                           "--collision.action", "none"],
                               process=two_cores() if sumo_process is None else sumo_process)
         sim = SumoPort(sumo, lots=lots)
+        sidecar = sim.sidecar()
     else:
         sim = fake_simulator(block)
     demand.to_json(out / "demand.json")
@@ -195,6 +197,8 @@ def run(net: str | Path, demand: Any, duration: float, out_dir: str | Path, *,
         "sim_time_s": round(sim_time, 3),
         "real_time_factor": round(sim_time / loop_wall, 2) if loop_wall > 0 else None,
         "steps_per_s": round(sim_time / STEP_LENGTH / loop_wall, 1) if loop_wall > 0 else None,
+        # SUMO (and the safety monitor) in a child process, on another core
+        "sumo_process": sidecar is not None,
     }
     summary["scenario"] = {"simulator": simulator, "seed": seed, "duration": duration,
                            "net": str(net), "parkers": len(demand.parkers),

@@ -9,6 +9,7 @@ import pytest
 from courteous import run
 from courteous.runlog import read_events
 from courteous.scenario import Demand
+from courteous.sim.remote import two_cores
 
 NET = Path(__file__).resolve().parents[1] / "sumo_net" / "block.net.xml"
 
@@ -37,6 +38,8 @@ def test_scenario_run_writes_every_output(tmp_path, capsys, simulator) -> None:
     s = json.loads((d / "summary.json").read_text())
     assert s["run"]["collisions"] == 0 and s["run"]["errors"] == 0
     assert s["timing"]["real_time_factor"] > 0
+    # SUMO in its child process wherever two cores are free (the fake has none)
+    assert s["timing"]["sumo_process"] is (simulator == "sumo" and two_cores())
     assert s["figures"]["n_parkers"] == 2 and s["figures"]["n_leavers"] == 1
     # every parker entered at its demand time, from its entry
     enters = {e["car"]: e for e in read_events(d) if e["type"] == "enter"}
