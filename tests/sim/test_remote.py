@@ -91,7 +91,6 @@ def test_steady_steps_wait_for_nothing(block, monkeypatch):
     try:
         monkeypatch.setattr(remote.RemoteLibsumo, "call", counted)
         _drive(port, block, 2000)
-        switches = len({(t, s) for t, s in calls})
     finally:
         port.close()
     names = {n for _t, n in calls}
@@ -102,7 +101,9 @@ def test_steady_steps_wait_for_nothing(block, monkeypatch):
                      "vehicle.getLaneID"}
     reads = [c for c in calls if c[1] == "trafficlight.getRedYellowGreenState"]
     # 4 lights, a switch every few seconds: a few dozen reads in 100 s, not 2,000 x 8
-    assert 0 < len(reads) < 200 and switches < 400
+    assert 0 < len(reads) < 100
+    # the steps that waited for SUMO at all: the car's insertion, and around the switches
+    assert len({t for t, _n in calls}) < 100
 
 
 def test_a_wrong_prediction_is_an_error(block):
