@@ -228,6 +228,10 @@ def _serve(chan: _Channel) -> None:  # pragma: no cover - runs in the child proc
         last, sent[0] = sent[0], p
         return p[0] if last[1:] == p[1:] else p
 
+    def close_sumo() -> None:
+        if libsumo.simulation.isLoaded():
+            libsumo.close()
+
     def host(key: str, target: str, kwargs: dict) -> None:
         module, _, attr = target.partition(":")
         hosted[key] = getattr(importlib.import_module(module), attr)(**kwargs)
@@ -239,8 +243,7 @@ def _serve(chan: _Channel) -> None:  # pragma: no cover - runs in the child proc
         try:
             msg = _decode(recv())
         except EOFError:                            # the parent is gone
-            if libsumo.simulation.isLoaded():
-                libsumo.close()
+            close_sumo()
             return
         kind = msg[0]
         errors: list[str] = []
@@ -264,16 +267,14 @@ def _serve(chan: _Channel) -> None:  # pragma: no cover - runs in the child proc
             elif kind == "probe":
                 reply = ("ok", probe())
             else:                                   # "quit"
-                if libsumo.simulation.isLoaded():
-                    libsumo.close()
+                close_sumo()
                 reply = ("ok", None)
         except Exception as exc:
             reply = ("err", str(exc) if kind != "quit" else f"SUMO failed to close: {exc}")
         try:
             send(_encode((*reply, errors, outputs)))
         except OSError:                             # the parent is gone
-            if libsumo.simulation.isLoaded():
-                libsumo.close()
+            close_sumo()
             return
         if kind == "quit":
             return
@@ -292,6 +293,7 @@ class _Domain:
             return owner.call(name, *args, **kwargs)
 
         call.__name__ = fn
+        setattr(self, fn, call)                 # made once per function
         return call
 
 

@@ -38,6 +38,24 @@ def _port(block, process: bool):
                                    process=process))
 
 
+@pytest.fixture()
+def child(block):
+    """A port on SUMO in a child process, stepped once, closed after the test."""
+    port = _port(block, True)
+    port.step()
+    yield port
+    port.close()
+
+
+def _fails_within_steps(port, match: str, steps: int = 3) -> None:
+    """Assert that stepping `port` (and reading its time) raises SimulationError `match`
+    within `steps` steps (an answer comes up to two steps late)."""
+    with pytest.raises(SimulationError, match=match):
+        for _ in range(steps):
+            port.step()
+            port.time()
+
+
 def _drive(port, block, steps: int) -> list[tuple]:
     """Drive one car along a ring lane for `steps` steps, reading what the co-simulation
     reads each step; return what it read."""
@@ -106,45 +124,24 @@ def test_steady_steps_wait_for_nothing(block, monkeypatch):
     assert len({t for t, _n in calls}) < 100
 
 
-def test_a_wrong_prediction_is_an_error(block):
+def test_a_wrong_prediction_is_an_error(child):
     """The predictions are checked: one made wrong on purpose raises when SUMO answers."""
-    port = _port(block, True)
-    try:
-        for _ in range(5):
-            port.step()
-        port.time()
-        port.simulation._said[-1]["time"] = 123.0
-        with pytest.raises(SimulationError, match="predicted"):
-            for _ in range(3):
-                port.step()
-    finally:
-        port.close()
+    for _ in range(4):
+        child.step()
+    child.time()
+    child.simulation._said[-1]["time"] = 123.0
+    _fails_within_steps(child, "predicted")
 
 
-def test_a_failed_queued_call_is_reported_with_the_next_answer(block):
-    port = _port(block, True)
-    try:
-        port.step()
-        port._move_to_xy("nobody", "", -1, 0.0, 0.0, 0.0, 2, 5.0)
-        with pytest.raises(SimulationError, match=r"moveToXY\('nobody',\) failed"):
-            for _ in range(3):
-                port.step()
-    finally:
-        port.close()
+def test_a_failed_queued_call_is_reported_with_the_next_answer(child):
+    child._move_to_xy("nobody", "", -1, 0.0, 0.0, 0.0, 2, 5.0)
+    _fails_within_steps(child, r"moveToXY\('nobody',\) failed")
 
 
-def test_the_child_dying_is_a_one_line_simulation_error(block):
-    port = _port(block, True)
-    try:
-        port.step()
-        port.simulation._remote._proc.kill()
-        port.simulation._remote._proc.wait()
-        with pytest.raises(SimulationError, match="SUMO's process"):
-            for _ in range(3):
-                port.step()
-                port.time()
-    finally:
-        port.close()
+def test_the_child_dying_is_a_one_line_simulation_error(child):
+    child.sidecar()._proc.kill()
+    child.sidecar()._proc.wait()
+    _fails_within_steps(child, "SUMO's process")
 
 
 def test_sumo_refusing_to_start_is_reported(tmp_path):
