@@ -579,9 +579,8 @@ class Cosim:
         unchecked steps' collisions left out: their verdicts will not come)."""
         held, log = self._held, self.log
         n = len(held) if all_ or None not in held else held.index(None)
-        for ev in held[:n]:
-            if ev is not None and log:
-                log.event(ev[0], ev[1], ev[2], **ev[3])
+        if log:
+            log.events(ev for ev in held[:n] if ev is not None)
         del held[:n]
 
     # -- population ---------------------------------------------------------------------------
@@ -798,14 +797,20 @@ class Cosim:
             body_new.append((x, y, th))
         if replan:
             self._layout = None
-        if body_at:
+        if len(body_at) <= 4:               # a few rows one by one beat a fancy assignment
+            for k, pose in zip(body_at, body_new, strict=True):
+                bodies[k, :3] = pose
+        else:
             bodies[body_at, :3] = body_new
         if rows is not None:
-            if row_at:
+            if len(row_at) <= 4:
+                for k, row in zip(row_at, row_new, strict=True):
+                    rows[k] = row
+            else:
                 rows[row_at] = row_new
             if drop_rows:
                 rows = np.delete(rows, drop_rows, axis=0)
-            log.record_rows(rows)
+            log.record_rows(rows, copy=False)
         ids = lay.body_ids
         if drop_bodies:
             gone = set(drop_bodies)

@@ -68,6 +68,8 @@ class RunLog:
         self._n_rows = 0                         # rows buffered
         self._n_chunks = 0
         self._events = open(self.dir / "events.jsonl", "a", encoding="utf-8")
+        # = json.dumps(..., default=_jsonable, separators=(",", ":")), made once
+        self._encode = json.JSONEncoder(default=_jsonable, separators=(",", ":")).encode
         self.n_events = 0
         self.closed = False
 
@@ -75,10 +77,22 @@ class RunLog:
     def event(self, t: float, car: str, type: str, **fields) -> dict:
         """Append one event line and flush it to disk; return the event dict."""
         ev = {"t": round(float(t), 6), "car": car, "type": type, **fields}
-        self._events.write(json.dumps(ev, default=_jsonable, separators=(",", ":")) + "\n")
+        self._events.write(self._encode(ev) + "\n")
         self._events.flush()
         self.n_events += 1
         return ev
+
+    def events(self, items: Iterable[tuple[float, str, str, dict]]) -> int:
+        """Append the events (t [s], car, type, fields) of `items` as `event` does, in one
+        write and one flush; return how many."""
+        enc = self._encode
+        lines = [enc({"t": round(float(t), 6), "car": car, "type": type, **fields}) + "\n"
+                 for t, car, type, fields in items]
+        if lines:
+            self._events.write("".join(lines))
+            self._events.flush()
+            self.n_events += len(lines)
+        return len(lines)
 
     # -- trajectories --------------------------------------------------------------------
     def _index(self, table: dict[str, int], ids: list[str], key: str) -> int:
@@ -108,15 +122,17 @@ class RunLog:
         if self._n_rows >= self.chunk_rows:
             self._write_full()
 
-    def record_rows(self, rows: np.ndarray) -> None:
+    def record_rows(self, rows: np.ndarray, copy: bool = True) -> None:
         """Buffer a block of trajectory rows (after those buffered so far), e.g. one step of
         many cars at once; write chunks when full.
 
         rows: shape (n, len(COLUMNS)), the columns in `COLUMNS` order as numbers: car and
         policy as indices (`car_index`, `policy_index`; -1: no policy), the flags as 0 / 1.
         Each column is stored in its file dtype, as `record` would store the same values.
+        copy=False: a float64 array of the caller's that it will not change again is kept
+        as it is (no copy).
         """
-        block = np.array(rows, dtype=np.float64)
+        block = np.array(rows, dtype=np.float64, copy=copy or None)
         if block.ndim != 2 or block.shape[1] != len(COLUMNS):
             raise ValueError(f"rows must have shape (n, {len(COLUMNS)}), got {block.shape}")
         if not len(block):

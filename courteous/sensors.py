@@ -120,6 +120,9 @@ class Polyline:
         self._ux, self._uy = self.u[:, 0].copy(), self.u[:, 1].copy()
         self.memo: dict[tuple[float, float], float] = {}   # fixed point -> s (see _s_of)
         self.car_memo: dict[int, tuple] = {}   # parked car view id -> (view, projection, clear)
+        #: corridor half-width -> (standing layout, table rows of its cars not clear of
+        #: this path at that half-width), see `_Ctx.maybe_in_band`
+        self.layout_memo: dict[float, tuple] = {}
         self._cum_list = self.cum.tolist()
         self._pts_list = [tuple(q) for q in p.tolist()]
         self._ux_list, self._uy_list = self._ux.tolist(), self._uy.tolist()
@@ -161,8 +164,8 @@ class Polyline:
 
     def heading_at(self, s: float) -> float:
         """Return the heading [rad] of the segment at arc length s [m]."""
-        k = int(np.searchsorted(self.cum, s, side="right")) - 1
-        return float(self.headings[min(max(k, 0), len(self.u) - 1)])
+        k = bisect_right(self._cum_list, s) - 1        # = np.searchsorted(..., "right") - 1
+        return self._hd_list[min(max(k, 0), len(self._hd_list) - 1)]
 
     def headings_at(self, s: np.ndarray) -> np.ndarray:
         """Return the headings [rad] of the segments at arc lengths s [m] (vectorised; a
@@ -526,6 +529,7 @@ def _cars_table_standing(world: WorldView) -> tuple[list[str], np.ndarray, np.nd
     world.cache["_pos"] = pos
     world.cache["_mv"] = mv                     # the mover rows, and 0..M-1
     world.cache["_standing_holders"] = holders
+    world.cache["_layout"] = hit
     return arr
 
 
@@ -656,6 +660,48 @@ class _Ctx:
         x, y, _, reach, speed = self.vis_xy
         d = np.hypot(x - cx, y - cy)
         return _nonzero(d <= r + speed * predict + reach).tolist()
+
+    def maybe_in_band(self, half: float) -> list[int]:
+        """Return the visible cars (indices into `vis`, in order) that `parked_clear` does
+        not rule out at half-width `half` [m]: the moving ones and the parked ones with an
+        outline sample within `half` of my path. With a standing layout (its parked cars
+        the same objects step after step) the parked ones not clear are found once per
+        layout and path, from one projection of all of them (projection is per point: the
+        values of `parked_clear`)."""
+        layout = self.world.cache.get("_layout")
+        if layout is None:
+            return [i for i in range(len(self.vis)) if not self.parked_clear(i, half)]
+        memo = self.path.layout_memo
+        got = memo.get(half)
+        if got is None or got[0] is not layout:
+            cars = list(layout[0].values())
+            rows: frozenset[int] = frozenset()
+            if cars:
+                _, lat = self.path.project(np.concatenate([c.samples for c in cars]))
+                far = np.abs(lat.reshape(-1, 16)).min(axis=1) > half + 1e-9
+                pos = layout[6]
+                rows = frozenset(pos[c.id] for c, f in zip(cars, far.tolist(), strict=True)
+                                 if not f)
+            got = memo[half] = (layout, rows)
+        rows = got[1]
+        if not rows:
+            return self.mover_idx
+        table_rows = _cars_table(self.world)[2]
+        return [i for i, k in enumerate(self.vis_idx.tolist())
+                if table_rows[k] >= 0 or k in rows]
+
+    def near(self, idx: Sequence[int], cx: float, cy: float, r: float,
+             predict: float) -> list[int]:
+        """Return those of the visible cars idx (indices into `vis`) that `near_circle`
+        keeps: rear axle within r + |v| predict + the body's reach radius of (cx, cy) [m]
+        (a conservative circle test; one car at a time)."""
+        vis, hypot = self.vis, math.hypot
+        out = []
+        for i in idx:
+            x, y, _, reach, speed = vis[i].table_row
+            if hypot(x - cx, y - cy) <= r + speed * predict + reach:
+                out.append(i)
+        return out
 
     @cached_property
     def vis_xy(self) -> np.ndarray:
@@ -882,12 +928,14 @@ def ahead(me: CarView, world: WorldView, params: SensorParams = SensorParams()) 
     keep = params.safe_gap + extra
     reach = min(ctx.path.length - 1e-6, ctx.s_front + params.cross_range + extra)
     # only cars that can reach the band [s_front, max(reach, s_front + keep)] of my
-    # corridor matter (every band point lies in this circle: arc length bounds the chord)
+    # corridor matter (every band point lies in this circle: arc length bounds the chord),
+    # and no parked car that lies clear of my corridor
+    some = ctx.maybe_in_band(ctx.corridor_half)
+    if not some:
+        return NO_HAZARD
     a, b = ctx.s_front, max(reach, ctx.s_front + keep)
     mx, my = ctx.path.point_at_1(0.5 * (a + b))
-    cand = [i for i in ctx.near_circle(mx, my, 0.5 * (b - a) + ctx.corridor_half + 1e-6,
-                                       params.predict)
-            if not ctx.parked_clear(i, ctx.corridor_half)]
+    cand = ctx.near(some, mx, my, 0.5 * (b - a) + ctx.corridor_half + 1e-6, params.predict)
     if not cand:
         return NO_HAZARD
     s_out, lat_out, s_ref, _ = ctx.project_some(cand)

@@ -27,6 +27,22 @@ def test_events_are_on_disk_before_close(tmp_path):
                    "depth": 0.25}]
 
 
+def test_a_batch_of_events_writes_the_lines_of_one_event_each(tmp_path):
+    """`events` (one write and flush) writes the same bytes as `event` one at a time, and
+    counts them; an empty batch writes nothing."""
+    evs = [(0.1, "a", "enter", {"entry": "N_entry"}),
+           (0.30000000001, "b", "collision", {"cars": ("a", "b"), "depth": np.float64(0.25)}),
+           (2.0, "a", "hazard_on", {"cause": "red_light", "other": None})]
+    one, many = RunLog(tmp_path / "one"), RunLog(tmp_path / "many")
+    for t, car, typ, fields in evs:
+        one.event(t, car, typ, **fields)
+    assert many.events(iter(evs)) == 3 and many.events([]) == 0
+    assert many.n_events == one.n_events == 3
+    assert ((tmp_path / "many" / "events.jsonl").read_bytes()
+            == (tmp_path / "one" / "events.jsonl").read_bytes())
+    assert read_events(tmp_path / "many")[1]["t"] == 0.3      # before close: flushed
+
+
 def test_torn_last_event_line_is_skipped(tmp_path):
     log = RunLog(tmp_path / "r")
     log.event(1.0, "a", "parked", space="P_N_in_0")

@@ -586,6 +586,34 @@ def test_standing_cars_table_equals_the_table_built_from_scratch():
 
 
 
+def test_cars_maybe_in_my_corridor_are_those_parked_clear_does_not_rule_out():
+    """With a standing layout, the visible cars that may be in my corridor band (moving
+    ones, and parked ones with an outline sample within the half-width of my path) are found
+    once per layout and path: they are the cars `parked_clear` does not rule out, for
+    parked cars near, on and far from my lane, at several half-widths, as the layout
+    changes."""
+    from courteous.sensors import _ctx
+
+    rng = random.Random(7)
+    for trial in range(30):
+        parked = {}
+        for k in range(12):
+            y = rng.choice((-4.0, -3.2, -2.6, -1.5, 0.0, 2.7, 3.5))
+            parked[f"p{k:02d}"] = CarView(f"p{k:02d}", rng.uniform(0.0, 90.0), y,
+                                          rng.uniform(-0.3, 0.3), mode="parked")
+        me = CarView("me", rng.uniform(5.0, 40.0), rng.uniform(-0.5, 0.5), 0.0, v=2.0,
+                     route=("E",), mode="search")
+        movers = {"me": me, "m": CarView("m", me.x + 8.0, 0.2, 0.0, v=1.0, route=("E",))}
+        cars = {**parked, **movers}
+        w = WorldView(0.05 * trial, cars, LANES, SPACES, standing=parked)
+        ctx = _ctx(me, w, SensorParams())
+        for half in (0.5, 1.3, 2.5):
+            want = [i for i in range(len(ctx.vis)) if not ctx.parked_clear(i, half)]
+            assert ctx.maybe_in_band(half) == want
+            plain = _ctx(me, WorldView(0.0, cars, LANES, SPACES), SensorParams())
+            assert plain.maybe_in_band(half) == want     # no layout: one car at a time
+
+
 def test_space_holders_kept_for_standing_cars_equal_those_of_every_car():
     """The spaces' holders (cars in, parking into or leaving a space) come from the standing
     cars kept over steps plus the other cars: each space free or held as found from every
