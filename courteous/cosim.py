@@ -284,11 +284,10 @@ class AutomatonController:
             return cached[2]
         inf = self._info()
         p = self.vehicle
-        v = CarView(self.car_id, x, y, th, self.v, p.length, p.width, p.rear_overhang,
-                       signal_l=bool(d and d.signal_l), signal_r=bool(d and d.signal_r),
-                       stop=bool(d is None or d.stop), reversing=self.v < -1e-3,
-                       mode=self.mode(), route=self.planned_route(), space=inf.space,
-                       since=self.since)
+        v = CarView.make(self.car_id, x, y, th, self.v, p.length, p.width, p.rear_overhang,
+                         bool(d and d.signal_l), bool(d and d.signal_r),
+                         bool(d is None or d.stop), self.v < -1e-3, self.mode(),
+                         self.planned_route(), None, inf.space, None, self.since)
         self._view = (key, d, v)
         return v
 
@@ -674,8 +673,9 @@ class Cosim:
         for cid, c in lay.active:
             cars[cid] = c.view(t)
         for cid, o in self.sim.other_cars().items():
-            cars[cid] = CarView(cid, o.x, o.y, o.theta, o.v, o.length, o.width,
-                                o.rear_overhang, o.signal_l, o.signal_r, mode="other")
+            cars[cid] = CarView.make(cid, o.x, o.y, o.theta, o.v, o.length, o.width,
+                                     o.rear_overhang, o.signal_l, o.signal_r, False, False,
+                                     "other", (), None, None, None, 0.0)
         return WorldView(t, cars, self.lanes, self.spaces, RedLanes(self.sim, self.light_lanes),
                          standing=lay.standing_views)
 

@@ -343,6 +343,24 @@ class CarView:
         if self.mode not in MODES:
             raise ValueError(f"mode must be one of {MODES}, got {self.mode!r}")
 
+    @classmethod
+    def make(cls, id: str, x: float, y: float, theta: float, v: float, length: float,
+             width: float, rear_overhang: float, signal_l: bool, signal_r: bool, stop: bool,
+             reversing: bool, mode: str, route: tuple[str, ...], s: float | None,
+             space: str | None, target_space: str | None, since: float) -> CarView:
+        """Return ``CarView(...)`` of every field, in order (units as in the class): the
+        same view, made without the frozen dataclass's one setattr per field (the step loop
+        makes one per moving car and step)."""
+        if mode not in MODES:
+            raise ValueError(f"mode must be one of {MODES}, got {mode!r}")
+        view = object.__new__(cls)
+        view.__dict__.update(
+            id=id, x=x, y=y, theta=theta, v=v, length=length, width=width,
+            rear_overhang=rear_overhang, signal_l=signal_l, signal_r=signal_r, stop=stop,
+            reversing=reversing, mode=mode, route=route, s=s, space=space,
+            target_space=target_space, since=since)
+        return view
+
     @cached_property
     def body(self) -> Polygon:
         """Return the body rectangle (same box as `courteous.vehicle.body_polygon`)."""
@@ -593,8 +611,6 @@ class _Ctx:
     def __init__(self, me: CarView, world: WorldView, params: SensorParams) -> None:
         self.me, self.world, self.params = me, world, params
         self.vis_idx = _visible_idx(me, world, params)
-        ids = _cars_table(world)[0]
-        self.vis = [world.cars[ids[i]] for i in self.vis_idx.tolist()]
         self.path: Polyline | None = None
         self.spans: tuple[tuple[str, float, float], ...] = ()
         self.s_ref = self.s_front = 0.0
@@ -628,9 +644,18 @@ class _Ctx:
         self.s_front = s_me + front
 
     @cached_property
+    def vis(self) -> list[CarView]:
+        """Return the visible cars, in table (id) order."""
+        ids, cars = _cars_table(self.world)[0], self.world.cars
+        return [cars[ids[i]] for i in self.vis_idx.tolist()]
+
+    @cached_property
     def movers(self) -> list[CarView]:
         """Return the visible cars that are not parked (most conditions look at these)."""
-        return [self.vis[i] for i in self.mover_idx]
+        if "vis" in self.__dict__:
+            return [self.vis[i] for i in self.mover_idx]
+        ids, cars, vi = _cars_table(self.world)[0], self.world.cars, self.vis_idx
+        return [cars[ids[vi[i]]] for i in self.mover_idx]
 
     @cached_property
     def mover_idx(self) -> list[int]:
@@ -919,7 +944,7 @@ def ahead(me: CarView, world: WorldView, params: SensorParams = SensorParams()) 
     it).
     """
     ctx = _ctx(me, world, params)
-    if ctx.path is None or me.is_reversing or not ctx.vis:
+    if ctx.path is None or me.is_reversing or not len(ctx.vis_idx):
         return NO_HAZARD
     if me.mode in ("park", "leave") and not _on_lane(ctx) and not (
             me.mode == "leave" and _committed(me, world)):

@@ -586,6 +586,27 @@ def test_standing_cars_table_equals_the_table_built_from_scratch():
 
 
 
+def test_a_view_made_fast_is_the_view_of_the_dataclass():
+    """`CarView.make` (every field, in order) gives a view equal to the dataclass's, field
+    by field and in its derived values, and refuses an unknown mode the same way."""
+    from dataclasses import astuple, fields
+
+    rng = random.Random(3)
+    for _ in range(20):
+        args = ("c", rng.uniform(-50, 50), rng.uniform(-50, 50), rng.uniform(-PI, PI),
+                rng.uniform(-2, 8), 5.1, 2.0, 1.1, rng.random() < 0.5, rng.random() < 0.5,
+                rng.random() < 0.5, rng.random() < 0.5,
+                rng.choice(("search", "drive", "park", "leave", "parked", "other")),
+                ("E", "W")[:rng.randrange(3)], rng.choice((None, 3.5)),
+                rng.choice((None, "P_E_0")), rng.choice((None, "P_W_1")), rng.uniform(0, 9))
+        fast, slow = CarView.make(*args), CarView(*args)
+        assert fast == slow and astuple(fast) == args and len(args) == len(fields(CarView))
+        assert np.array_equal(fast.samples, slow.samples) and fast.table_row == slow.table_row
+        assert fast.is_reversing == slow.is_reversing
+    with pytest.raises(ValueError, match="mode must be one of"):
+        CarView.make(*args[:12], "flying", *args[13:])
+
+
 def test_cars_maybe_in_my_corridor_are_those_parked_clear_does_not_rule_out():
     """With a standing layout, the visible cars that may be in my corridor band (moving
     ones, and parked ones with an outline sample within the half-width of my path) are found
