@@ -1048,10 +1048,11 @@ def policy_views(pset, samples: int = 9) -> tuple[dict[str, PolicyInfo], dict[st
 def _composite_control_1(pol: CompositePolicy, states: np.ndarray
                          ) -> tuple[np.ndarray, np.ndarray]:
     """Return `CompositePolicy.control` of one state (1, 4): its active cell (the last
-    containing one) on the cell's plain-float path; (0, 0) outside every cell."""
-    poses = states[:, :3]
+    containing one, by the executive's own test of a cell, `_contains_1`) on the cell's
+    plain-float path; (0, 0) outside every cell."""
+    x, y, th = states[0, :3].tolist()
     for cell in reversed(pol.cells):
-        if bool(cell.contains(poses)[0]):
+        if _contains_1(cell, x, y, th):
             return cell.control(states)
     return np.zeros(1), np.zeros(1)
 
