@@ -15,6 +15,7 @@ nothing already finished.
 
 from __future__ import annotations
 
+import gc
 import json
 import math
 import time
@@ -160,6 +161,9 @@ def run(net: str | Path, demand: Any, duration: float, out_dir: str | Path, *,
         from tqdm import tqdm
 
         bar = tqdm(total=round(duration), unit="s sim", desc="courteous", leave=False)
+    # the network, policies and automata live for the whole run: out of the cyclic
+    # collector's way (its full passes would walk them again and again), not collected
+    gc.freeze()
     loop0 = time.perf_counter()
     try:
         t = sim.time()
@@ -179,6 +183,7 @@ def run(net: str | Path, demand: Any, duration: float, out_dir: str | Path, *,
         summary = cs.close()
         sim_time = float(sim.time())
     finally:
+        gc.unfreeze()
         if bar is not None:
             bar.close()
         cs.release_events()                 # an error: what is known, before SUMO goes
