@@ -14,17 +14,37 @@ def _bench(*args: str) -> subprocess.CompletedProcess:
                           capture_output=True, text=True, check=False, timeout=300)
 
 
+def test_the_middle_run_is_the_median_one_of_an_odd_number_the_upper_of_an_even():
+    from courteous.benches.cosim import middle_run
+
+    rows = [{"cars": 5, "mode": "sumo", "steps_per_s": v, "round": k}
+            for k, v in enumerate((30.0, 10.0, 20.0, 40.0))]
+    rows += [{"cars": 9, "mode": "sumo", "steps_per_s": 1.0, "round": 0}]
+    assert middle_run(rows, 5, "sumo", "steps_per_s")["round"] == 0      # 30 of 10..40
+    assert middle_run(rows[:3], 5, "sumo", "steps_per_s")["round"] == 2  # 20 of 10, 20, 30
+    assert middle_run(rows, 9, "sumo", "steps_per_s")["steps_per_s"] == 1.0
+
+
 @pytest.mark.sumo
 def test_cosim_bench_prints_its_json_and_where_a_step_goes(tmp_path):
-    p = _bench("cosim", "--cars", "3", "--steps", "20", "--out", str(tmp_path))
+    p = _bench("cosim", "--cars", "3", "--steps", "20", "--repeat", "2", "--out",
+               str(tmp_path))
     assert p.returncode == 0, p.stderr
-    rows = json.loads((tmp_path / "cosim_bench.json").read_text())
-    r = {row["mode"]: row for row in rows}
-    assert set(r) == {"sumo", "cosim", "cosim-process", "fake"}
-    assert all(row["cars"] == 3 and row["steps"] == 20 for row in rows)
-    assert r["cosim"]["collisions"] == r["fake"]["collisions"] == 0
-    assert r["cosim-process"]["collisions"] == 0
+    every = json.loads((tmp_path / "cosim_bench.json").read_text())
+    assert sorted((row["round"], row["mode"]) for row in every) == sorted(
+        (k, m) for k in (0, 1) for m in ("sumo", "cosim", "cosim-process", "fake"))
+    assert all(row["cars"] == 3 and row["steps"] == 20 for row in every)
+    assert all(row.get("collisions", 0) == 0 for row in every)
+    # the table shows each mode's faster run of the two (the upper middle of an even number)
+    r = {m: max((row for row in every if row["mode"] == m), key=lambda row: row["steps_per_s"])
+         for m in ("sumo", "cosim", "cosim-process", "fake")}
     lines = p.stdout.splitlines()
+    rounds = lines[lines.index("-- each round's cosim / sumo and process / sumo (wall clock)")
+                   + 1].split()
+    by = {(row["round"], row["mode"]): row["steps_per_s"] for row in every}
+    assert int(rounds[0]) == 3 and [float(v) for v in rounds[1:] if v != "/"] == pytest.approx(
+        [by[k, m] / by[k, "sumo"] for k in (0, 1) for m in ("cosim", "cosim-process")],
+        abs=6e-4)
     # the wall-clock row: the steps/s of each mode and the ratios cosim / sumo and
     # cosim-process / sumo
     wall = lines[lines.index("-- wall clock") + 1].split()
@@ -55,6 +75,7 @@ def test_cosim_bench_prints_its_json_and_where_a_step_goes(tmp_path):
     (("cosim", "--cars", "x"), "--cars must be integers"),
     (("cosim", "--cars", "0"), "--cars needs positive counts"),
     (("cosim", "--parked", "-1"), "--parked must be >= 0"),
+    (("cosim", "--repeat", "0"), "--repeat must be >= 1"),
     (("nope",), "unknown benchmark 'nope'"),
 ])
 def test_bad_bench_arguments_exit_2_with_one_line(args, says):

@@ -1,6 +1,7 @@
 """Benchmark: co-simulation step rate vs plain SUMO stepping with moveToXY.
 
-``python -m courteous.bench cosim [--cars 10,50,200] [--parked P] [--steps N] [--out DIR]``
+``python -m courteous.bench cosim [--cars 10,50,200] [--parked P] [--steps N] [--repeat R]
+[--out DIR]``
 
 For each car count N, four runs, each in its own process (libsumo: one simulation per
 process), on the block network with the N cars driven on straight parallel lanes laid out
@@ -19,11 +20,17 @@ parked and up to 11 moving):
   safety monitor run on the second core; its CPU time adds the child's (Linux's /proc);
 - ``fake``: the same courteous loop over the pure-Python fake simulator (no SUMO).
 
+The four runs are repeated R times (default 3), in rounds (sumo, cosim, cosim-process,
+fake, then again), so that a change of the machine's speed over a minute meets every mode
+alike; each figure printed is that of the mode's middle run of the R (by the figure's own
+measure; of an even number, the faster of the two middle ones), and each round's ratios
+are listed too.
+
 Prints steps/s of each and the ratios cosim / sumo and cosim-process / sumo, by wall clock
 and by CPU time (steadier on a shared machine), then where a courteous step goes: its wall time per
 phase of the loop (sensing, decisions, control, writing, SUMO's step, the rest), per car and
-step against plain SUMO's, and writes ``cosim_bench.json`` in --out. Figures are
-for whatever machine runs it: compare within one run only.
+step against plain SUMO's, and writes ``cosim_bench.json`` (every run, with its round) in
+--out. Figures are for whatever machine runs it: compare within one run only.
 """
 
 from __future__ import annotations
@@ -46,6 +53,7 @@ CELL = 12.0         # [m] cell spacing along a lane
 N_CELLS = 34        # cells per lane (about 410 m)
 PARKED_GAP = 6.5    # [m] between parked cars
 PARKED_Y = Y0 - 6.0  # [m] the parked row, south of the first lane
+MODES = ("sumo", "cosim", "cosim-process", "fake")
 
 
 def _net() -> Path:
@@ -194,6 +202,14 @@ def run_one(mode: str, n_cars: int, steps: int, n_parked: int = 0) -> dict:
             "steps_per_s": steps / wall, "cpu": cpu, "cpu_steps_per_s": steps / cpu, **extra}
 
 
+def middle_run(rows: list[dict], cars: int, mode: str, key: str) -> dict:
+    """Return the run of `mode` with `cars` cars whose figure `key` is the middle one of
+    its runs (of an even number, the larger of the two middle ones)."""
+    runs = sorted((r for r in rows if r["cars"] == cars and r["mode"] == mode),
+                  key=lambda r: r[key])
+    return runs[len(runs) // 2]
+
+
 def _parse(argv: list[str] | None) -> argparse.Namespace:
     p = argparse.ArgumentParser(prog="python -m courteous.bench cosim",
                                 description=__doc__.split("\n")[0])
@@ -202,6 +218,9 @@ def _parse(argv: list[str] | None) -> argparse.Namespace:
                    help="parked cars standing beside the lanes in every run (default 0)")
     p.add_argument("--steps", type=int, default=0,
                    help="timed steps per run (default: 4000 / cars, at least 20)")
+    p.add_argument("--repeat", type=int, default=3,
+                   help="rounds of the four runs per car count (default 3); the middle run "
+                        "of each mode is shown")
     p.add_argument("--out", default="runs/bench", help="directory for cosim_bench.json")
     p.add_argument("--one", nargs=2, metavar=("MODE", "CARS"), help=argparse.SUPPRESS)
     return p.parse_args(argv)
@@ -226,37 +245,51 @@ def main(argv: list[str] | None = None) -> int:
     if args.parked < 0:
         print("courteous.bench cosim: --parked must be >= 0", file=sys.stderr)
         return 2
+    if args.repeat < 1:
+        print("courteous.bench cosim: --repeat must be >= 1", file=sys.stderr)
+        return 2
     rows = []
     for n in counts:
         steps = args.steps or max(20, 4000 // n)
-        for mode in ("sumo", "cosim", "cosim-process", "fake"):
-            proc = subprocess.run(
-                [sys.executable, "-m", "courteous.bench", "cosim", "--one", mode, str(n),
-                 "--steps", str(steps), "--parked", str(args.parked)], capture_output=True,
-                text=True, check=False)
-            if proc.returncode != 0:
-                print(f"courteous.bench cosim: {mode} with {n} cars failed:\n{proc.stderr}",
-                      file=sys.stderr)
-                return 1
-            rows.append(json.loads(proc.stdout.strip().splitlines()[-1]))
+        for rnd in range(args.repeat):
+            for mode in MODES:
+                proc = subprocess.run(
+                    [sys.executable, "-m", "courteous.bench", "cosim", "--one", mode, str(n),
+                     "--steps", str(steps), "--parked", str(args.parked)],
+                    capture_output=True, text=True, check=False)
+                if proc.returncode != 0:
+                    print(f"courteous.bench cosim: {mode} with {n} cars failed:\n"
+                          f"{proc.stderr}", file=sys.stderr)
+                    return 1
+                rows.append({**json.loads(proc.stdout.strip().splitlines()[-1]),
+                             "round": rnd})
     print(f"{'cars':>5} {'steps':>6} {'sumo+moveToXY':>14} {'courteous/SUMO':>15} "
           f"{'SUMO-process':>13} {'courteous/fake':>15} {'cosim/sumo':>11} "
-          f"{'process/sumo':>13}   [steps/s; {args.parked} parked]")
+          f"{'process/sumo':>13}   [steps/s; {args.parked} parked; middle of "
+          f"{args.repeat} runs each]")
     for key, label in (("steps_per_s", "wall clock"), ("cpu_steps_per_s", "CPU time")):
         print(f"-- {label}")
         for n in counts:
-            r = {row["mode"]: row for row in rows if row["cars"] == n}
+            r = {m: middle_run(rows, n, m, key) for m in MODES}
             print(f"{n:>5} {r['sumo']['steps']:>6} {r['sumo'][key]:>14.1f} "
                   f"{r['cosim'][key]:>15.1f} {r['cosim-process'][key]:>13.1f} "
                   f"{r['fake'][key]:>15.1f} {r['cosim'][key] / r['sumo'][key]:>11.3f} "
                   f"{r['cosim-process'][key] / r['sumo'][key]:>13.3f}")
-    print("-- where a step goes (wall clock, courteous over SUMO) [µs per step]; the same per"
-          " car and step, and plain SUMO's")
+    if args.repeat > 1:
+        print("-- each round's cosim / sumo and process / sumo (wall clock)")
+        for n in counts:
+            by = {(row["round"], row["mode"]): row for row in rows if row["cars"] == n}
+            print(f"{n:>5}  " + "  ".join(
+                f"{by[k, 'cosim']['steps_per_s'] / by[k, 'sumo']['steps_per_s']:.3f} / "
+                f"{by[k, 'cosim-process']['steps_per_s'] / by[k, 'sumo']['steps_per_s']:.3f}"
+                for k in range(args.repeat)))
+    print("-- where a step goes (wall clock, courteous over SUMO, its middle run) [µs per "
+          "step]; the same per car and step, and plain SUMO's")
     phases = tuple(next(r for r in rows if r["mode"] == "cosim")["phase_us"])
     print(f"{'cars':>5} " + " ".join(f"{k:>9}" for k in phases)
           + f" {'per car':>9} {'SUMO/car':>9}")
     for n in counts:
-        r = {row["mode"]: row for row in rows if row["cars"] == n}
+        r = {m: middle_run(rows, n, m, "steps_per_s") for m in MODES}
         ph = r["cosim"]["phase_us"]
         print(f"{n:>5} " + " ".join(f"{ph[k]:>9.1f}" for k in phases)
               + f" {1e6 / r['cosim']['steps_per_s'] / n:>9.1f}"
