@@ -676,16 +676,6 @@ class _Ctx:
             return z, z, np.zeros(0), np.zeros(0)
         return self.project_some(range(len(self.vis)))
 
-    def near_circle(self, cx: float, cy: float, r: float, predict: float) -> list[int]:
-        """Return the visible cars (indices into `vis`) whose body, swept `predict` [s]
-        ahead at its speed, may reach within r [m] of (cx, cy) [m]: rear axle within
-        r + |v| predict + the body's reach radius (a conservative circle test)."""
-        if not len(self.vis_idx):
-            return []
-        x, y, _, reach, speed = self.vis_xy
-        d = np.hypot(x - cx, y - cy)
-        return _nonzero(d <= r + speed * predict + reach).tolist()
-
     def maybe_in_band(self, half: float) -> list[int]:
         """Return the visible cars (indices into `vis`, in order) that `parked_clear` does
         not rule out at half-width `half` [m]: the moving ones and the parked ones with an
@@ -717,9 +707,10 @@ class _Ctx:
 
     def near(self, idx: Sequence[int], cx: float, cy: float, r: float,
              predict: float) -> list[int]:
-        """Return those of the visible cars idx (indices into `vis`) that `near_circle`
-        keeps: rear axle within r + |v| predict + the body's reach radius of (cx, cy) [m]
-        (a conservative circle test; one car at a time)."""
+        """Return those of the visible cars idx (indices into `vis`, in order) whose body,
+        swept `predict` [s] ahead at its speed, may reach within r [m] of (cx, cy) [m]: rear
+        axle within r + |v| predict + the body's reach radius (a conservative circle
+        test)."""
         vis, hypot = self.vis, math.hypot
         out = []
         for i in idx:
@@ -727,12 +718,6 @@ class _Ctx:
             if hypot(x - cx, y - cy) <= r + speed * predict + reach:
                 out.append(i)
         return out
-
-    @cached_property
-    def vis_xy(self) -> np.ndarray:
-        """Return the visible cars' table columns (x, y, length, reach radius, |v|),
-        shape (5, V) [m, m, m, m, m/s]."""
-        return _cars_table(self.world)[1][self.vis_idx].T
 
     def project_some(self, idx: Sequence[int]
                      ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
