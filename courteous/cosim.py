@@ -604,7 +604,8 @@ class Cosim:
             self.controllers[c.car_id] = c
             if not isinstance(c, ParkedController):
                 self.stats.setdefault(c.car_id, {"distance": 0.0, "hazard_time": 0.0,
-                                                 "stop_time": 0.0, "errors": 0})
+                                                 "stop_time": 0.0, "errors": 0,
+                                                 "stop_time_by_cause": {}})
             if p.event and self.log:
                 self._event(t, c.car_id, p.event, **p.fields)
 
@@ -715,6 +716,9 @@ class Cosim:
             if abs(cmd.v) <= 0.1:
                 stopped.add(cid)
                 st["stop_time"] += dt
+                by = st["stop_time_by_cause"]
+                cause = _stop_cause(cmd, c)
+                by[cause] = by.get(cause, 0.0) + dt
             if cmd.finished == "parked":
                 st["parked"] = round(t + dt, 6)
                 self.controllers[cid] = ParkedController(cid, c.state.copy(),
@@ -915,7 +919,9 @@ class Cosim:
         mc = saf.min_clearance
         cars = {}
         for cid, st in sorted(self.stats.items()):
-            row = {k: (round(v, 3) if isinstance(v, float) else v) for k, v in st.items()}
+            row = {k: (round(v, 3) if isinstance(v, float) else
+                       {a: round(b, 3) for a, b in sorted(v.items())} if isinstance(v, dict)
+                       else v) for k, v in st.items()}
             c = saf.car_min_clearance.get(cid, math.inf)
             row["min_clearance"] = round(c, 4) if math.isfinite(c) else None
             row["collisions"] = sum(cid in (k.a, k.b) for k in saf.collisions)
@@ -1043,6 +1049,17 @@ def policy_views(pset, samples: int = 9) -> tuple[dict[str, PolicyInfo], dict[st
                                   junction=True)
             infos[pid] = PolicyInfo(route=(pid,))
     return infos, lanes
+
+
+def _stop_cause(cmd: Command, c: Controller) -> str:
+    """Return why a car stands this step (|v| <= 0.1 m/s): the cause of its first hazard,
+    ``error`` (its executive's error flag halts it), or ``no_hazard`` (its own halts: the
+    tube policy steering at standstill until its steering angle is within its margin, as
+    at a manoeuvre's reversal points; a car waiting to start)."""
+    if cmd.hazards:
+        return str(cmd.hazards[0].cause)
+    d = getattr(c, "decision", None)
+    return "error" if d is not None and d.error else "no_hazard"
 
 
 def _composite_control_1(pol: CompositePolicy, states: np.ndarray

@@ -254,7 +254,10 @@ def format_summary(summary: Mapping, cars: Iterable[str] | None = None) -> str:
         lines.append(f"{k:>24}: {_fmt(v)}")
     per_car = summary.get("cars", {})
     if per_car:
-        keys = sorted({k for row in per_car.values() for k in row})
+        every = {k for row in per_car.values() for k in row}
+        nested = sorted(k for k in every if any(isinstance(row.get(k), Mapping)
+                                                for row in per_car.values()))
+        keys = sorted(every - set(nested))
         names = list(cars) if cars is not None else sorted(per_car)
         w = max([3] + [len(n) for n in names])
         lines.append("")
@@ -262,6 +265,11 @@ def format_summary(summary: Mapping, cars: Iterable[str] | None = None) -> str:
         for n in names:
             row = per_car.get(n, {})
             lines.append(f"{n:<{w}}  " + "  ".join(f"{_fmt(row.get(k, '')):>12}" for k in keys))
+        for k in nested:                # one line per car (e.g. stop time by cause [s])
+            lines.append("")
+            lines.append(f"{k}:")
+            for n in names:
+                lines.append(f"{n:<{w}}  {_fmt(per_car.get(n, {}).get(k, {}))}")
     return "\n".join(lines)
 
 

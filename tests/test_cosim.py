@@ -101,7 +101,14 @@ def test_single_car_stops_at_red_light_then_exits(tmp_path, policies):
     assert "a" not in sim.controlled_cars()       # removed at its exit
     assert summary["run"]["exited"] == 1 and summary["run"]["collisions"] == 0
     # front reaches the 3 m stop window (x = 53) at 52 m / 5 m/s = 10.4 s; red until 20 s
-    assert summary["cars"]["a"]["hazard_time"] == pytest.approx(20.0 - 10.4, abs=0.3)
+    a = summary["cars"]["a"]
+    assert a["hazard_time"] == pytest.approx(20.0 - 10.4, abs=0.3)
+    # it stands there all that time (the policy's speed drops at once), for the red light;
+    # the stop times by cause add up to the stop time
+    by = a["stop_time_by_cause"]
+    assert by["red_light"] == pytest.approx(20.0 - 10.4, abs=0.3)
+    assert set(by) <= {"red_light", "no_hazard"}
+    assert sum(by.values()) == pytest.approx(a["stop_time"], abs=1e-6)
 
 
 def test_follower_keeps_safe_distance_and_nobody_collides(tmp_path, policies):

@@ -78,6 +78,20 @@ def test_close_merges_columns_and_writes_summary(tmp_path):
     log.close()                               # idempotent
 
 
+def test_console_table_lists_a_per_car_mapping_below_the_table():
+    """A per-car field that is a mapping (stop time by cause) is listed below the table, one
+    line per car, not as a column."""
+    s = {"run": {"steps": 3}, "cars": {
+        "a": {"stop_time": 2.0, "stop_time_by_cause": {"red_light": 1.5, "no_hazard": 0.5}},
+        "b": {"stop_time": 0.0, "stop_time_by_cause": {}}}}
+    lines = format_summary(s).splitlines()
+    head = next(line for line in lines if line.startswith("car"))
+    assert head.split() == ["car", "stop_time"]
+    k = lines.index("stop_time_by_cause:")
+    assert lines[k + 1].split() == ["a", "red_light", "1.50", "no_hazard", "0.50"]
+    assert lines[k + 2].split() == ["b"]
+
+
 def test_console_table_lists_every_car():
     s = {"run": {"collisions": 0, "min_clearance": 0.41},
          "cars": {"a": {"parked": True}, "b": {"parked": False}}}
