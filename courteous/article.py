@@ -162,8 +162,11 @@ def run(net: str | Path, demand: Any, duration: float, out_dir: str | Path, *,
 
         bar = tqdm(total=round(duration), unit="s sim", desc="courteous", leave=False)
     # the network, policies and automata live for the whole run: out of the cyclic
-    # collector's way (its full passes would walk them again and again), not collected
-    gc.freeze()
+    # collector's way (its full passes would walk them again and again), not collected;
+    # left alone when the caller froze objects of its own
+    freeze = gc.get_freeze_count() == 0
+    if freeze:
+        gc.freeze()
     loop0 = time.perf_counter()
     try:
         t = sim.time()
@@ -183,7 +186,8 @@ def run(net: str | Path, demand: Any, duration: float, out_dir: str | Path, *,
         summary = cs.close()
         sim_time = float(sim.time())
     finally:
-        gc.unfreeze()
+        if freeze:
+            gc.unfreeze()
         if bar is not None:
             bar.close()
         cs.release_events()                 # an error: what is known, before SUMO goes

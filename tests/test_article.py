@@ -129,3 +129,25 @@ def test_fcd_period_must_be_a_number_of_seconds(tmp_path) -> None:
 
     with pytest.raises(ConfigError, match="fcd_period"):
         article.run(NET, Demand(0, (), (), (), ()), 10.0, tmp_path / "r", fcd_period=-1.0)
+
+
+def test_a_run_leaves_the_collector_as_it_found_it(tmp_path) -> None:
+    """The run freezes its long-lived objects out of the cyclic collector for the loop
+    and unfreezes them after; a caller's own frozen objects stay frozen (the run does
+    not touch them)."""
+    import gc
+
+    from courteous import article
+
+    assert gc.get_freeze_count() == 0
+    article.run(NET, Demand(0, (), (), (), ()), 1.0, tmp_path / "a", simulator="fake")
+    assert gc.get_freeze_count() == 0
+    gc.freeze()
+    try:
+        mine = gc.get_freeze_count()
+        article.run(NET, Demand(0, (), (), (), ()), 1.0, tmp_path / "b", simulator="fake")
+        # not unfrozen (0), not frozen again (the run's objects added); some of mine may
+        # have gone by reference counting meanwhile
+        assert 0 < gc.get_freeze_count() <= mine
+    finally:
+        gc.unfreeze()
