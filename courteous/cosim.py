@@ -477,6 +477,17 @@ class _Layout:
     body_ids: tuple[str, ...]                   # the cars of `bodies`, in order
 
 
+def _put_rows(dst: np.ndarray, at: Sequence[int], new: Sequence[tuple],
+              cols: slice = slice(None)) -> None:
+    """Set rows `at` of `dst` (columns `cols`) to `new`, in place: a few one by one (they
+    beat numpy's fancy assignment), more at once."""
+    if len(at) <= 4:
+        for k, row in zip(at, new, strict=True):
+            dst[k, cols] = row
+    else:
+        dst[list(at), cols] = new
+
+
 def _states_bytes(controllers: Sequence[Controller]) -> bytes:
     """Return the bytes of the controllers' states, one after the other."""
     return b"".join([c.state.tobytes() for c in controllers])
@@ -801,17 +812,9 @@ class Cosim:
             body_new.append((x, y, th))
         if replan:
             self._layout = None
-        if len(body_at) <= 4:               # a few rows one by one beat a fancy assignment
-            for k, pose in zip(body_at, body_new, strict=True):
-                bodies[k, :3] = pose
-        else:
-            bodies[body_at, :3] = body_new
+        _put_rows(bodies, body_at, body_new, slice(0, 3))
         if rows is not None:
-            if len(row_at) <= 4:
-                for k, row in zip(row_at, row_new, strict=True):
-                    rows[k] = row
-            else:
-                rows[row_at] = row_new
+            _put_rows(rows, row_at, row_new)
             if drop_rows:
                 rows = np.delete(rows, drop_rows, axis=0)
             log.record_rows(rows, copy=False)

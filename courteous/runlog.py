@@ -40,6 +40,11 @@ def _jsonable(o):
     raise TypeError(f"not JSON-serialisable: {type(o).__name__}")
 
 
+def _event_dict(t: float, car: str, type: str, fields: Mapping) -> dict:
+    """Return one event as its line's dict: time [s] (rounded to 1 µs), car, type, fields."""
+    return {"t": round(float(t), 6), "car": car, "type": type, **fields}
+
+
 def _atomic_write_bytes(path: Path, write) -> None:
     tmp = path.with_name(path.name + ".tmp")
     with open(tmp, "wb") as f:
@@ -76,7 +81,7 @@ class RunLog:
     # -- events --------------------------------------------------------------------------
     def event(self, t: float, car: str, type: str, **fields) -> dict:
         """Append one event line and flush it to disk; return the event dict."""
-        ev = {"t": round(float(t), 6), "car": car, "type": type, **fields}
+        ev = _event_dict(t, car, type, fields)
         self._events.write(self._encode(ev) + "\n")
         self._events.flush()
         self.n_events += 1
@@ -86,8 +91,7 @@ class RunLog:
         """Append the events (t [s], car, type, fields) of `items` as `event` does, in one
         write and one flush; return how many."""
         enc = self._encode
-        lines = [enc({"t": round(float(t), 6), "car": car, "type": type, **fields}) + "\n"
-                 for t, car, type, fields in items]
+        lines = [enc(_event_dict(*item)) + "\n" for item in items]
         if lines:
             self._events.write("".join(lines))
             self._events.flush()

@@ -652,8 +652,6 @@ class _Ctx:
     @cached_property
     def movers(self) -> list[CarView]:
         """Return the visible cars that are not parked (most conditions look at these)."""
-        if "vis" in self.__dict__:
-            return [self.vis[i] for i in self.mover_idx]
         ids, cars, vi = _cars_table(self.world)[0], self.world.cars, self.vis_idx
         return [cars[ids[vi[i]]] for i in self.mover_idx]
 
