@@ -86,7 +86,10 @@ def run(net: str | Path, demand: Any, duration: float, out_dir: str | Path, *,
     regardless); sumo_process: run SUMO in a child process, so that its step, the
     moveToXY writes and the safety monitor run on a second core while the cars decide
     (`SumoSimulation`'s `process`; the same calls in the same order, the same outputs);
-    None: when this process may use two cores or more.
+    None: when this process may use two cores or more and other processes keep no more
+    than `courteous.sim.remote.OTHERS_BUSY_MAX` of a core busy during the set-up
+    (`CpuProbe`; beside a busy process the child's pipes wait on the scheduler; the load is
+    in the summary's ``timing.others_busy_cores``).
     """
     from courteous.controllers import load_controller
     from courteous.cosim import (
@@ -110,6 +113,11 @@ def run(net: str | Path, demand: Any, duration: float, out_dir: str | Path, *,
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
     wall0 = time.perf_counter()
+    probe = None
+    if simulator == "sumo" and sumo_process is None:
+        from courteous.sim.remote import CpuProbe
+
+        probe = CpuProbe().start()          # the other processes' load over the set-up
     cache = Path(cache_dir) if cache_dir is not None else REPO / "runs" / "cache"
     park_aut, pset = load_controller(SPECS / "parking.spec", net, cache_dir=cache)
     block = pset.block
@@ -129,7 +137,6 @@ def run(net: str | Path, demand: Any, duration: float, out_dir: str | Path, *,
     lanes.update(junction_lanes)
     sidecar = None
     if simulator == "sumo":
-        from courteous.sim.remote import two_cores
         from courteous.sim.sumo import SumoPort, SumoSimulation
 
         lots, lots_path = lots_for_block(block, out)
@@ -147,7 +154,7 @@ def run(net: str | Path, demand: Any, duration: float, out_dir: str | Path, *,
                                           repr(max(float(fcd_period), STEP_LENGTH)),
                                           "--time-to-teleport", "-1",
                                           "--collision.action", "none"],
-                              process=two_cores() if sumo_process is None else sumo_process)
+                              process=probe.choose() if probe is not None else sumo_process)
         sim = SumoPort(sumo, lots=lots)
         sidecar = sim.sidecar()
     else:
@@ -208,6 +215,11 @@ def run(net: str | Path, demand: Any, duration: float, out_dir: str | Path, *,
         "steps_per_s": round(sim_time / STEP_LENGTH / loop_wall, 1) if loop_wall > 0 else None,
         # SUMO (and the safety monitor) in a child process, on another core
         "sumo_process": sidecar is not None,
+        # chosen by the load other processes put on the CPUs during the set-up [cores]
+        # (None: given by the caller, or not measured)
+        "others_busy_cores": (round(probe.busy_others, 2)
+                              if probe is not None and probe.busy_others is not None
+                              else None),
     }
     summary["scenario"] = {"simulator": simulator, "seed": seed, "duration": duration,
                            "net": str(net), "parkers": len(demand.parkers),

@@ -98,7 +98,8 @@ def parse_args(argv: list[str] | None) -> argparse.Namespace:
                         "step); trajectories.npz has every step")
     p.add_argument("--sumo-process", action=argparse.BooleanOptionalAction, default=None,
                    help="run SUMO in a child process, stepping on a second core while the "
-                        "cars decide (default: when two cores are free to this process)")
+                        "cars decide (default: when this process may use two cores and other "
+                        "processes keep them free during the set-up)")
     p.add_argument("--skeleton", action="store_true",
                    help="plain SUMO with SUMO-driven cars instead of the scenario")
     p.add_argument("--cars", default=str(DEFAULT_CARS),

@@ -2,6 +2,7 @@
 
 import json
 import math
+import os
 from pathlib import Path
 
 import pytest
@@ -9,7 +10,7 @@ import pytest
 from courteous import run
 from courteous.runlog import read_events
 from courteous.scenario import Demand
-from courteous.sim.remote import two_cores
+from courteous.sim.remote import child_pays
 
 NET = Path(__file__).resolve().parents[1] / "sumo_net" / "block.net.xml"
 
@@ -38,8 +39,14 @@ def test_scenario_run_writes_every_output(tmp_path, capsys, simulator) -> None:
     s = json.loads((d / "summary.json").read_text())
     assert s["run"]["collisions"] == 0 and s["run"]["errors"] == 0
     assert s["timing"]["real_time_factor"] > 0
-    # SUMO in its child process wherever two cores are free (the fake has none)
-    assert s["timing"]["sumo_process"] is (simulator == "sumo" and two_cores())
+    # SUMO in its child process wherever two cores are free of other processes' load, as
+    # measured over the set-up (the fake has none)
+    busy, cores = s["timing"]["others_busy_cores"], len(os.sched_getaffinity(0))
+    if simulator == "fake":
+        assert busy is None and s["timing"]["sumo_process"] is False
+    else:
+        assert (busy is not None) is (cores >= 2 and os.path.exists("/proc/stat"))
+        assert s["timing"]["sumo_process"] is child_pays(cores, busy)
     assert s["figures"]["n_parkers"] == 2 and s["figures"]["n_leavers"] == 1
     # every parker entered at its demand time, from its entry
     enters = {e["car"]: e for e in read_events(d) if e["type"] == "enter"}

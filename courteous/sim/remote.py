@@ -138,15 +138,116 @@ class _Channel:
                     pass
 
 
-def two_cores() -> bool:
-    """Return True when this process may run on two CPU cores or more, on a POSIX system
-    (the child's pipes need one)."""
-    if os.name != "posix":                  # pragma: no cover - not on this project's OS
-        return False
+#: SUMO's child is chosen only while other processes keep at most this many cores [cores]
+#: busy beside this one, on two cores (on n cores: n - 2 + this): on this machine, seed 0 of
+#: `python -m courteous.run` beside a process spinning half of one core ran at 37-40x with
+#: the child against 43-51x without; beside none, the child is the faster by about 1.3x
+OTHERS_BUSY_MAX = 0.25
+#: the shortest window [s] over which `CpuProbe` measures the other processes' load
+PROBE_MIN_S = 0.15
+
+
+class CpuSample(NamedTuple):
+    """One reading of the CPUs this process may use: their busy and total time (Linux's
+    /proc/stat, clock ticks; steal counts as busy), this process's own CPU time [s] and the
+    wall clock [s]."""
+
+    busy_ticks: int
+    total_ticks: int
+    self_cpu_s: float
+    wall_s: float
+
+
+def _allowed_cpus() -> set[int] | None:
     try:
-        return len(os.sched_getaffinity(0)) >= 2
+        return set(os.sched_getaffinity(0))
     except AttributeError:                  # pragma: no cover - no affinity on this OS
-        return (os.cpu_count() or 1) >= 2
+        return None
+
+
+def cpu_sample(stat_text: str | None = None, cpus: set[int] | None = None) -> CpuSample | None:
+    """Return a `CpuSample` now (None where /proc/stat cannot be read or parsed).
+
+    stat_text: /proc/stat's text (default: read it); cpus: the CPU numbers to count
+    (default: this process's affinity; all of /proc/stat's ``cpuN`` lines if unknown).
+    """
+    wall, own = time.perf_counter(), time.process_time()
+    if stat_text is None:
+        try:
+            stat_text = Path("/proc/stat").read_text()
+        except OSError:
+            return None
+    if cpus is None:
+        cpus = _allowed_cpus()
+    busy = total = 0
+    seen = False
+    for line in stat_text.splitlines():
+        name, _, rest = line.partition(" ")
+        if not name.startswith("cpu") or not name[3:].isdigit():
+            continue
+        if cpus is not None and int(name[3:]) not in cpus:
+            continue
+        try:
+            f = [int(v) for v in rest.split()]
+        except ValueError:
+            return None
+        if len(f) < 4:
+            return None
+        t = sum(f[:8])                      # user nice system idle iowait irq softirq steal
+        busy += t - f[3] - (f[4] if len(f) > 4 else 0)
+        total += t
+        seen = True
+    return CpuSample(busy, total, own, wall) if seen else None
+
+
+def others_busy(a: CpuSample, b: CpuSample, hz: float | None = None) -> float | None:
+    """Return how many cores [cores] processes other than this one kept busy between two
+    samples (from the CPUs' busy time less this process's own), or None when the window is
+    empty."""
+    wall = b.wall_s - a.wall_s
+    if wall <= 0 or b.total_ticks <= a.total_ticks:
+        return None
+    hz = hz or os.sysconf("SC_CLK_TCK")
+    busy_s = (b.busy_ticks - a.busy_ticks) / hz
+    return max(0.0, (busy_s - (b.self_cpu_s - a.self_cpu_s)) / wall)
+
+
+def child_pays(cores: int, busy_others: float | None) -> bool:
+    """Return whether SUMO's child process is expected to speed the loop up: this process
+    may use two cores or more and, with the others' load `busy_others` [cores] (None:
+    unknown, taken as none), two of them are free (within `OTHERS_BUSY_MAX`)."""
+    if os.name != "posix" or cores < 2:
+        return False
+    return (busy_others or 0.0) <= cores - 2 + OTHERS_BUSY_MAX
+
+
+class CpuProbe:
+    """Measure the other processes' CPU load over a window of this process's own work (the
+    run's set-up), to choose whether SUMO gets a child process: `start()`, then `choose()`
+    at the end of the window (it waits until `PROBE_MIN_S` have passed)."""
+
+    def __init__(self) -> None:
+        self.first: CpuSample | None = None
+        self.busy_others: float | None = None
+
+    def start(self) -> CpuProbe:
+        """Take the window's first sample; return self."""
+        self.first = cpu_sample()
+        return self
+
+    def choose(self) -> bool:
+        """Return `child_pays` for this process's cores and the load measured since
+        `start` (the load unknown without /proc/stat: by the cores alone)."""
+        cpus = _allowed_cpus()
+        cores = len(cpus) if cpus is not None else (os.cpu_count() or 1)
+        if self.first is not None and cores >= 2:
+            left = PROBE_MIN_S - (time.perf_counter() - self.first.wall_s)
+            if left > 0:
+                time.sleep(left)
+            last = cpu_sample()
+            if last is not None:
+                self.busy_others = others_busy(self.first, last)
+        return child_pays(cores, self.busy_others)
 
 
 class RemoteError(Exception):
