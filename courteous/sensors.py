@@ -128,6 +128,9 @@ class Polyline:
         self._ux_list, self._uy_list = self._ux.tolist(), self._uy.tolist()
         self._len_list = self.seg_len.tolist()
         self._hd_list = self.headings.tolist()
+        #: per segment (start x, start y, unit x, unit y, length), for `project_1`
+        self._segs = list(zip(self._px.tolist(), self._py.tolist(), self._ux_list,
+                              self._uy_list, self._len_list, strict=True))
 
     def project(self, q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """Return arc length s [m] of the closest point and signed distance (left +) [m]."""
@@ -149,12 +152,16 @@ class Polyline:
         """Return `project` of one point (x, y) [m] as plain floats (same arithmetic)."""
         best_d2 = math.inf
         best = (0, 0.0, 0.0, 0.0)
-        for k, (px, py) in enumerate(self._pts_list[:-1]):
-            ux, uy = self._ux_list[k], self._uy_list[k]
-            dx, dy = x - px, y - py
+        for k, (px, py, ux, uy, ln) in enumerate(self._segs):
+            dx = x - px
+            dy = y - py
             t = dx * ux + dy * uy
-            t = min(max(t, 0.0), self._len_list[k])
-            cx, cy = dx - t * ux, dy - t * uy
+            if t < 0.0:                     # = min(max(t, 0), ln), without the calls
+                t = 0.0
+            elif t > ln:
+                t = ln
+            cx = dx - t * ux
+            cy = dy - t * uy
             d2 = cx * cx + cy * cy
             if d2 < best_d2:
                 best_d2, best = d2, (k, t, dx, dy)
