@@ -54,6 +54,19 @@ def test_cosim_bench_prints_its_json_and_where_a_step_goes(tmp_path):
     for col, mode in ((6, "cosim"), (7, "cosim-process")):
         assert float(wall[col]) == pytest.approx(
             r[mode]["steps_per_s"] / r["sumo"]["steps_per_s"], abs=6e-4)
+    # the overhead: plain SUMO's steps/s over courteous's (in and beside SUMO), by wall
+    # clock and CPU time, each of the modes' middle run, and whether one meets the target
+    head = next(k for k, line in enumerate(lines) if line.startswith("-- overhead"))
+    over = lines[head + 2].split()
+    cpu = {m: max((row for row in every if row["mode"] == m),
+                  key=lambda row: row["cpu_steps_per_s"]) for m in ("sumo", "cosim",
+                                                                     "cosim-process")}
+    want = [r["sumo"]["steps_per_s"] / r[m]["steps_per_s"] for m in ("cosim", "cosim-process")]
+    want += [cpu["sumo"]["cpu_steps_per_s"] / cpu[m]["cpu_steps_per_s"]
+             for m in ("cosim", "cosim-process")]
+    assert int(over[0]) == 3
+    assert [float(v.rstrip("x")) for v in over[1:5]] == pytest.approx(want, abs=0.06)
+    assert " ".join(over[5:]) == ("met" if min(want) <= 3.0 else "not met")
     # the phases split the timed steps' wall time (the loop around them adds little)
     ph = r["cosim"]["phase_us"]
     assert set(ph) == {"sense", "decide", "control", "write", "simulator", "other"}

@@ -27,10 +27,12 @@ measure; of an even number, the faster of the two middle ones), and each round's
 are listed too.
 
 Prints steps/s of each and the ratios cosim / sumo and cosim-process / sumo, by wall clock
-and by CPU time (steadier on a shared machine), then where a courteous step goes: its wall time per
-phase of the loop (sensing, decisions, control, writing, SUMO's step, the rest), per car and
-step against plain SUMO's, and writes ``cosim_bench.json`` (every run, with its round) in
---out. Figures are for whatever machine runs it: compare within one run only.
+and by CPU time (steadier on a shared machine), the overhead (plain SUMO's steps/s over
+courteous's, in and beside SUMO, against the target of at most 3x), then where a
+courteous step goes: its wall time per phase of the loop (sensing, decisions, control,
+writing, SUMO's step, the rest), per car and step against plain SUMO's, and writes
+``cosim_bench.json`` (every run, with its round) in --out. Figures are for whatever
+machine runs it: compare within one run only.
 """
 
 from __future__ import annotations
@@ -54,6 +56,8 @@ N_CELLS = 34        # cells per lane (about 410 m)
 PARKED_GAP = 6.5    # [m] between parked cars
 PARKED_Y = Y0 - 6.0  # [m] the parked row, south of the first lane
 MODES = ("sumo", "cosim", "cosim-process", "fake")
+#: the co-simulation's target: at most this many times slower than plain SUMO (issue 7)
+TARGET_OVERHEAD = 3.0
 
 
 def _net() -> Path:
@@ -275,6 +279,16 @@ def main(argv: list[str] | None = None) -> int:
                   f"{r['cosim'][key]:>15.1f} {r['cosim-process'][key]:>13.1f} "
                   f"{r['fake'][key]:>15.1f} {r['cosim'][key] / r['sumo'][key]:>11.3f} "
                   f"{r['cosim-process'][key] / r['sumo'][key]:>13.3f}")
+    print(f"-- overhead: plain SUMO's steps/s over courteous's, middle runs (target <= "
+          f"{TARGET_OVERHEAD:g}x)")
+    print(f"{'cars':>5} {'wall':>8} {'process':>8} {'CPU':>8} {'process':>8}   verdict")
+    for n in counts:
+        over = []
+        for key in ("steps_per_s", "cpu_steps_per_s"):
+            r = {m: middle_run(rows, n, m, key) for m in ("sumo", "cosim", "cosim-process")}
+            over += [r["sumo"][key] / r[m][key] for m in ("cosim", "cosim-process")]
+        verdict = "met" if min(over) <= TARGET_OVERHEAD else "not met"
+        print(f"{n:>5} " + " ".join(f"{o:>7.1f}x" for o in over) + f"   {verdict}")
     if args.repeat > 1:
         print("-- each round's cosim / sumo and process / sumo (wall clock)")
         for n in counts:
