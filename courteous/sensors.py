@@ -1462,11 +1462,30 @@ def first_hazard(me: CarView, world: WorldView,
     return [h] if h.value else []
 
 
+#: the conditions that look at moving cars only (`_Ctx.movers`, or `_Ctx.mover_idx`): each
+#: returns NO_HAZARD when I see no moving car (the red light and the parked cars in my
+#: corridor, `ahead`, remain)
+_NEEDS_MOVERS = frozenset({parking_conflict, passing, oncoming, space_leaving, parking_ahead,
+                           yield_turn})
+#: (CONDITIONS, those of them not in _NEEDS_MOVERS), made again when CONDITIONS changes
+_ALONE: list[tuple] = [((), ())]
+
+
 def hazard(me: CarView, world: WorldView, params: SensorParams = SensorParams()) -> Hazard:
-    """Return the `hazard` input of `me`: the first condition that holds, with its cause."""
+    """Return the `hazard` input of `me`: the first condition that holds, with its cause.
+
+    When I see no moving car, only the conditions that can hold without one are asked
+    (`_NEEDS_MOVERS`): the same answer, since every other one returns NO_HAZARD then.
+    """
     if me.mode in ("parked", "other"):
         return NO_HAZARD
-    for cond in CONDITIONS:
+    conds = CONDITIONS
+    if not _ctx(me, world, params).mover_idx:
+        alone = _ALONE[0]
+        if alone[0] is not conds:
+            alone = _ALONE[0] = (conds, tuple(c for c in conds if c not in _NEEDS_MOVERS))
+        conds = alone[1]
+    for cond in conds:
         h = cond(me, world, params)
         if h.value:
             return h

@@ -453,6 +453,83 @@ def test_random_pairs_never_wait_for_each_other():
     assert n_waits > 30          # the sample does exercise the conditions
 
 
+def _first_of_all(me, w, params=None):
+    """The hazard as the first of every condition, each asked (no shortcut)."""
+    from courteous.sensors import CONDITIONS, NO_HAZARD
+
+    params = SensorParams() if params is None else params
+    if me.mode in ("parked", "other"):
+        return NO_HAZARD
+    return next((h for h in (c(me, w, params) for c in CONDITIONS) if h.value), NO_HAZARD)
+
+
+def test_without_a_visible_moving_car_the_mover_conditions_all_say_no():
+    """The conditions `hazard` skips when I see no moving car return NO_HAZARD then, in
+    every mode, beside parked cars, in and before intersections, at red and green lights,
+    signalling or not; and `hazard` answers as the first of every condition does (the red
+    light and the parked cars in my corridor still count)."""
+    from courteous.sensors import _NEEDS_MOVERS, NO_HAZARD
+
+    rng = random.Random(11)
+    causes = set()
+    for _ in range(400):
+        lane = rng.choice(["E", "W", "A", "J", "T"])
+        x0, y0 = LANES[lane].poly.point_at_1(rng.uniform(0.0, LANES[lane].poly.length))
+        th = LANES[lane].poly.heading_at(0.0) + rng.gauss(0.0, 0.2)
+        mode = rng.choice(["drive", "search", "park", "leave"])
+        space = rng.choice(list(SPACES)) if mode in ("park", "leave") else None
+        route = {"A": ("A", "J"), "J": ("J",), "T": ("T", "E")}.get(lane, (lane,))
+        me = CarView("me", x0 + rng.gauss(0, 0.3), y0 + rng.gauss(0, 0.3), th,
+                     v=rng.choice([0.0, 2.0, -0.5]), signal_l=rng.random() < 0.3,
+                     stop=rng.random() < 0.3, mode=mode, route=route, space=space,
+                     since=rng.choice([0.0, 1.0]))
+        others = [parked(f"p{k}", k, rng.choice(["E", "W"])) for k in range(rng.randrange(4))]
+        if rng.random() < 0.3:              # a car standing on my lane just ahead
+            d = rng.uniform(4.0, 9.0)
+            others.append(CarView("s", me.x + d * math.cos(th), me.y + d * math.sin(th), th,
+                                  mode="parked"))
+        # a moving car out of my sensing range
+        far = CarView("far", x0 + 300.0, y0, 0.0, v=3.0, mode="drive", route=("E",),
+                      signal_l=True)
+        w = world(me, *{c.id: c for c in others}.values(), far,
+                  red=("A",) if rng.random() < 0.5 else ())
+        for cond in _NEEDS_MOVERS:
+            assert cond(me, w, SensorParams()) == NO_HAZARD, (cond.__name__, me)
+        got, want = hazard(me, w), _first_of_all(me, w)
+        assert got == want, (me, got, want)
+        causes.add(got.cause)
+    assert {"red_light", "safe_distance"} <= causes     # the sample reaches both
+
+
+def test_the_shortcut_answers_as_every_condition_along_a_block_run(tmp_path, monkeypatch):
+    """Along a run of the article's scenario on the fake world, `hazard` answers as the
+    first of every condition for every car and step, with and without moving cars in
+    sight."""
+    from pathlib import Path
+
+    from courteous import article, sensors
+    from courteous.scenario import make_demand
+    from courteous.sim.net import read_block
+
+    net = Path(__file__).resolve().parents[1] / "sumo_net" / "block.net.xml"
+    seen = {"alone": 0, "with movers": 0}
+    orig = sensors.hazard
+
+    def checked(me, w, params=None):
+        params = SensorParams() if params is None else params
+        got = orig(me, w, params)
+        if me.mode not in ("parked", "other"):
+            seen["with movers" if sensors._ctx(me, w, params).mover_idx else "alone"] += 1
+            assert got == _first_of_all(me, w, params), (w.t, me.id)
+        return got
+
+    monkeypatch.setattr(sensors, "hazard", checked)
+    demand = make_demand(read_block(net), n_parkers=3, n_leavers=1, seed=3,
+                         arrival_window=(0.0, 20.0))
+    article.run(net, demand, 60.0, tmp_path, simulator="fake", seed=3)
+    assert seen["alone"] > 100 and seen["with movers"] > 100, seen
+
+
 def test_polyline_projection_closed_form():
     import numpy as np
 
