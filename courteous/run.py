@@ -229,6 +229,17 @@ def simulate(
     }
 
 
+def _where_sumo(timing: dict, simulator: str) -> str:
+    """Return where SUMO ran, and the other processes' load that chose it, for the
+    console line of a run (empty for the fake world)."""
+    if simulator != "sumo":
+        return ""
+    where = "SUMO in a child process" if timing.get("sumo_process") else "SUMO in-process"
+    busy = timing.get("others_busy_cores")
+    return f" ({where}" + ("" if busy is None else f"; other processes {busy:.2f} cores busy") \
+        + ")"
+
+
 def run_scenario(args: argparse.Namespace, block: Block, run_dir: Path) -> list[dict]:
     """Run the article's scenario for each seed of `args` into `run_dir`; return summaries."""
     from courteous import article
@@ -256,7 +267,8 @@ def run_scenario(args: argparse.Namespace, block: Block, run_dir: Path) -> list[
               f"{f['n_leavers'] - f['leavers_not_out']:.0f}/{f['n_leavers']:.0f}, "
               f"collisions {r['collisions']}, deadlocks {r['deadlocks']}, errors "
               f"{r['errors']}, min clearance {r['min_clearance']} m, "
-              f"{tm['sim_time_s']:g} s simulated, real-time factor {tm['real_time_factor']}x")
+              f"{tm['sim_time_s']:g} s simulated, real-time factor {tm['real_time_factor']}x"
+              f"{_where_sumo(tm, args.simulator)}")
     return summaries
 
 

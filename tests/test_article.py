@@ -53,7 +53,14 @@ def test_scenario_run_writes_every_output(tmp_path, capsys, simulator) -> None:
     for a in demand.parkers:
         assert enters[a.car_id]["t"] == pytest.approx(a.time, abs=0.051)
         assert enters[a.car_id]["entry"] == a.entry
-    assert "real-time factor" in capsys.readouterr().out
+    line = next(ln for ln in capsys.readouterr().out.splitlines() if "real-time factor" in ln)
+    if simulator == "sumo":         # where SUMO ran, and the load that chose it
+        where = "in a child process" if s["timing"]["sumo_process"] else "in-process"
+        assert f"(SUMO {where}" in line
+        if busy is not None:
+            assert f"other processes {busy:.2f} cores busy)" in line
+    else:
+        assert "SUMO" not in line
 
 
 @pytest.mark.parametrize("argv, word", [
