@@ -50,7 +50,14 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from courteous.errors import CourteousError, SpecError, SynthesisError, VerificationError
+from courteous.errors import (
+    CourteousError,
+    SpecError,
+    SynthesisError,
+    VerificationError,
+    output_dir,
+    output_file,
+)
 from courteous.gr1.automaton import Automaton
 from courteous.gr1.formula import Spec
 
@@ -668,6 +675,10 @@ def main(argv: list[str] | None = None) -> int:
     args = ap.parse_args(argv)
     prog = ap.prog
     try:
+        if args.out:
+            output_file("--out", args.out)          # before the work, not after it
+        if not args.no_cache:
+            output_dir("--cache-dir", args.cache_dir)
         t0 = time.process_time()
         policy_set, block = deploy_block(args.net)
         t_deploy = time.process_time() - t0

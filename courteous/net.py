@@ -79,7 +79,7 @@ import sys
 import tempfile
 from pathlib import Path
 
-from courteous.errors import CourteousError, NetworkError
+from courteous.errors import CourteousError, NetworkError, output_dir, output_file
 
 LANE_WIDTH = 3.0  # [m] every driving lane
 PARKING_WIDTH = 2.4  # [m] parking strip / space width
@@ -364,10 +364,13 @@ def main(argv: list[str] | None = None) -> int:
     args = parser.parse_args(argv)
     try:
         if args.cmd == "build":
+            if args.out_dir is not None:
+                output_dir("--out-dir", args.out_dir)
             paths = build(args.src, args.out_dir)
             for kind, path in paths.items():
                 print(f"wrote {kind}: {path}")
         else:
+            output_file("--out", args.out)
             print(f"wrote {draw(args.net, args.out)}")
     except CourteousError as exc:
         print(f"{parser.prog}: {exc}", file=sys.stderr)

@@ -29,7 +29,7 @@ from dataclasses import asdict, dataclass
 from datetime import UTC, datetime
 from pathlib import Path
 
-from courteous.errors import ConfigError, CourteousError, SimulationError
+from courteous.errors import ConfigError, CourteousError, SimulationError, output_dir
 from courteous.net import write_atomic
 from courteous.sim.net import Block, read_block
 from courteous.sim.sumo import SumoSimulation, has_display
@@ -160,7 +160,7 @@ def plan_cars(block: Block, n: int, seed: int, spacing: float = DEPART_SPACING) 
 def make_run_dir(root: Path) -> Path:
     """Create and return a fresh `root/<UTC timestamp>[-k]` directory."""
     stamp = datetime.now(UTC).strftime("%Y%m%d-%H%M%S")
-    root.mkdir(parents=True, exist_ok=True)
+    output_dir("--out", root)
     for k in range(1000):
         path = root / (stamp if k == 0 else f"{stamp}-{k}")
         try:
@@ -168,6 +168,9 @@ def make_run_dir(root: Path) -> Path:
             return path
         except FileExistsError:
             continue
+        except OSError as exc:
+            raise ConfigError(f"--out: cannot create a run directory under {root}: "
+                              f"{exc.strerror or exc}") from None
     raise ConfigError(f"--out: cannot create a run directory under {root}")
 
 
@@ -281,6 +284,8 @@ def main(argv: list[str] | None = None) -> int:
         if args.gui and not has_display():
             raise ConfigError("--gui needs a display, but DISPLAY is not set (run without --gui)")
         block = read_block(args.net)
+        if args.cache_dir is not None:
+            output_dir("--cache-dir", args.cache_dir)
         run_dir = make_run_dir(args.out)
         if not args.skeleton:
             run_scenario(args, block, run_dir)

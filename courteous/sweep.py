@@ -42,7 +42,7 @@ from dataclasses import asdict, dataclass
 from pathlib import Path
 from typing import Any
 
-from courteous.errors import ConfigError, CourteousError, SimulationError
+from courteous.errors import ConfigError, CourteousError, SimulationError, output_dir
 from courteous.metrics import FIGURES, CarOutcome, outcome_to_dict, summarize
 
 PROG = "courteous.sweep"
@@ -495,6 +495,8 @@ def main(argv: list[str] | None = None) -> int:
             pa = build_plot_parser().parse_args(args_list[1:])
             from courteous.plots import plot_results
 
+            if pa.out:
+                output_dir("--out", pa.out)
             written = plot_results(pa.results, pa.out or None)
             for path in written:
                 print(path)
@@ -511,6 +513,7 @@ def main(argv: list[str] | None = None) -> int:
         specs = make_specs(args.models, args.occupancy, seeds, **settings)
         digest = _digest(repr(sorted(s.key() for s in specs)))[:8]
         out = args.out or str(Path("runs") / f"sweep-{digest}")
+        output_dir("--out", out)
         t0 = time.perf_counter()
         rows = run_sweep(specs, out, workers=args.workers, resume=args.resume,
                          scheduler=args.scheduler, progress=not args.no_progress)

@@ -46,7 +46,7 @@ import sys
 import time
 from pathlib import Path
 
-from courteous.errors import ConfigError
+from courteous.errors import ConfigError, CourteousError, output_dir
 
 CARS_PER_LANE = 10
 LANE_GAP = 4.0      # [m] between the benchmark's parallel lanes
@@ -252,6 +252,11 @@ def main(argv: list[str] | None = None) -> int:
     if args.repeat < 1:
         print("courteous.bench cosim: --repeat must be >= 1", file=sys.stderr)
         return 2
+    try:
+        out = output_dir("--out", args.out)         # before the runs, not after them
+    except CourteousError as exc:
+        print(f"courteous.bench cosim: {exc}", file=sys.stderr)
+        return 2
     rows = []
     for n in counts:
         steps = args.steps or max(20, 4000 // n)
@@ -308,8 +313,6 @@ def main(argv: list[str] | None = None) -> int:
         print(f"{n:>5} " + " ".join(f"{ph[k]:>9.1f}" for k in phases)
               + f" {1e6 / r['cosim']['steps_per_s'] / n:>9.1f}"
               f" {1e6 / r['sumo']['steps_per_s'] / n:>9.1f}")
-    out = Path(args.out)
-    out.mkdir(parents=True, exist_ok=True)
     (out / "cosim_bench.json").write_text(json.dumps(rows, indent=1))
     return 0
 
