@@ -232,6 +232,12 @@ def simulate(
     }
 
 
+def _clearance(value: float | None) -> str:
+    """Return the smallest body clearance [m] for the console (none: no two cars came
+    near each other)."""
+    return "none (no two cars near)" if value is None else f"{value} m"
+
+
 def _where_sumo(timing: dict, simulator: str) -> str:
     """Return where SUMO ran, and the other processes' load that chose it, for the
     console line of a run (empty for the fake world)."""
@@ -257,6 +263,10 @@ def run_scenario(args: argparse.Namespace, block: Block, run_dir: Path) -> list[
         demand = make_demand(block, occupancy=args.occupancy, n_parkers=args.parkers,
                              n_leavers=args.leavers, seed=seed,
                              arrival_window=(0.0, args.window))
+        if len(demand.leavers) < args.leavers:
+            print(f"{PROG}: note: seed {seed}: {len(demand.leavers)} leavers, not "
+                  f"{args.leavers}: only {len(demand.occupied)} spaces are occupied at "
+                  f"--occupancy {args.occupancy:g}", file=sys.stderr)
         s = article.run(block.net_path, demand, args.duration, out, simulator=args.simulator,
                         seed=seed, snapshot_every=args.snapshot_every,
                         snapshot_at=args.snapshot_at, cache_dir=args.cache_dir,
@@ -269,7 +279,7 @@ def run_scenario(args: argparse.Namespace, block: Block, run_dir: Path) -> list[
         print(f"seed {seed}: parked {f['n_parked']:.0f}/{f['n_parkers']:.0f}, leavers out "
               f"{f['n_leavers'] - f['leavers_not_out']:.0f}/{f['n_leavers']:.0f}, "
               f"collisions {r['collisions']}, deadlocks {r['deadlocks']}, errors "
-              f"{r['errors']}, min clearance {r['min_clearance']} m, "
+              f"{r['errors']}, min clearance {_clearance(r['min_clearance'])}, "
               f"{tm['sim_time_s']:g} s simulated, real-time factor {tm['real_time_factor']}x"
               f"{_where_sumo(tm, args.simulator)}")
     return summaries

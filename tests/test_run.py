@@ -174,3 +174,19 @@ def test_ctrl_c_ends_a_run_with_one_line_and_keeps_its_outputs(tmp_path):
         f"python -m courteous.run: interrupted: what was done so far is in {events.parent}"]
     assert len(events.read_text().splitlines()) > 50
     assert (events.parent / "fcd.xml").read_text().rstrip().endswith("</fcd-export>")
+
+
+def test_fewer_leavers_than_asked_is_noted_and_no_clearance_is_said_in_words(tmp_path,
+                                                                               capsys):
+    """Asking for more leavers than spaces are occupied gives a note naming both counts
+    (the run goes on with what there is); a run where no two cars came near says so instead
+    of printing None."""
+    rc = run.main(["--net", str(NET), "--simulator", "fake", "--occupancy", "0",
+                   "--parkers", "1", "--leavers", "2", "--duration", "2",
+                   "--out", str(tmp_path)])
+    out = capsys.readouterr()
+    assert rc == 0, out.err
+    assert ("python -m courteous.run: note: seed 0: 0 leavers, not 2: only 0 spaces are "
+            "occupied at --occupancy 0") in out.err.splitlines()
+    line = next(ln for ln in out.out.splitlines() if ln.startswith("seed 0:"))
+    assert "leavers out 0/0" in line and "min clearance none (no two cars near)," in line
