@@ -257,16 +257,28 @@ def read_results(path: str | Path) -> list[dict[str, Any]]:
         raise ConfigError(f"results file not found: {p}")
     rows: dict[str, dict[str, Any]] = {}
     with p.open(newline="") as f:
-        for raw in csv.DictReader(f):
+        reader = csv.DictReader(f)
+        if reader.fieldnames is None:
+            return []                       # empty: a sweep stopped before its first row
+        missing = [k for k in ("key", "model", "occupancy", "seed", "status")
+                   if k not in (reader.fieldnames or ())]
+        if missing:
+            raise ConfigError(f"{p}:1: not a sweep results file (its header lacks "
+                              f"{', '.join(missing)})")
+        for raw in reader:
             if raw.get("key") is None or None in raw.values():
                 continue  # a torn line
             row: dict[str, Any] = dict(raw)
-            for k in FIGURES:
-                row[k] = float(raw[k]) if raw.get(k) not in (None, "") else math.nan
-            for k in ("occupancy", "duration", "window", "wall_time"):
-                row[k] = float(raw[k]) if raw.get(k) not in (None, "") else math.nan
-            for k in ("seed", "parkers", "leavers", "through"):
-                row[k] = int(raw[k])
+            try:
+                for k in FIGURES:
+                    row[k] = float(raw[k]) if raw.get(k) not in (None, "") else math.nan
+                for k in ("occupancy", "duration", "window", "wall_time"):
+                    row[k] = float(raw[k]) if raw.get(k) not in (None, "") else math.nan
+                for k in ("seed", "parkers", "leavers", "through"):
+                    row[k] = int(raw[k])
+            except (KeyError, ValueError) as exc:
+                raise ConfigError(f"{p}:{reader.line_num}: malformed results row: "
+                                  f"{exc}") from None
             rows[row["key"]] = row
     return list(rows.values())
 

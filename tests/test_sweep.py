@@ -155,3 +155,23 @@ def test_dask_cluster_gives_the_same_results(tmp_path) -> None:
 
 def test_figures_and_columns_agree() -> None:
     assert set(FIGURES) <= set(COLUMNS)
+
+
+def test_a_file_that_is_not_a_results_file_is_one_line_naming_it(tmp_path, capsys) -> None:
+    """`plot` (and a resume) of a file that is not a sweep's results: a one-line error
+    with the file and line, exit 2, nothing written; an empty file has no rows."""
+    notes = tmp_path / "notes.csv"
+    notes.write_text("# a title\nsome text\n")
+    assert main(["plot", str(notes), "--out", str(tmp_path / "p")]) == 2
+    assert capsys.readouterr().err.strip() == (
+        f"courteous.sweep: {notes}:1: not a sweep results file (its header lacks key, model, "
+        "occupancy, seed, status)")
+    bad = tmp_path / "bad.csv"
+    bad.write_text("key,model,occupancy,seed,status,parkers,leavers,through\n"
+                   "k,dummy,0.5,abc,ok,1,1,0\n")
+    assert main(["plot", str(bad), "--out", str(tmp_path / "p")]) == 2
+    err = capsys.readouterr().err.strip()
+    assert err.startswith(f"courteous.sweep: {bad}:2: malformed results row: ") and "'abc'" in err
+    assert not (tmp_path / "p" / "table.md").exists()
+    (tmp_path / "empty.csv").write_text("")
+    assert read_results(tmp_path / "empty.csv") == []
