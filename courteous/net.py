@@ -77,6 +77,7 @@ import re
 import subprocess
 import sys
 import tempfile
+import xml.etree.ElementTree as ET
 from pathlib import Path
 
 from courteous.errors import CourteousError, NetworkError, output_dir, output_file
@@ -152,11 +153,36 @@ def strip_header(net_xml: str) -> str:
     return out if n else net_xml
 
 
+_NC_ERROR = re.compile(r"^Error: (?P<msg>.+?)\s*\n\s*In file '(?P<file>[^']+)'\s*\n"
+                       r"\s*At line/column (?P<line>\d+)/(?P<col>\d+)", re.MULTILINE)
+
+
+def netconvert_error(output: str, source_dir: Path) -> NetworkError:
+    """Return the NetworkError of a failed netconvert run: its first error with the source
+    file, line and column where netconvert names them (a malformed plain-XML file), else its
+    last line, on the configuration file."""
+    m = _NC_ERROR.search(output)
+    if m:
+        return NetworkError(f"netconvert: {m['msg']}", str(source_dir / m["file"]),
+                            int(m["line"]), int(m["col"]))
+    first = next((ln for ln in output.splitlines() if ln.startswith("Error: ")), None)
+    tail = output.strip().splitlines()[-1:] or ["no output"]
+    why = first[len("Error: "):] if first else tail[0]
+    return NetworkError(f"netconvert failed: {why}", str(source_dir / CONFIG_NAME))
+
+
 def run_netconvert(source_dir: Path, net_path: Path) -> None:
     """Run netconvert on `source_dir/block.netccfg`, writing `net_path`; NetworkError on failure."""
     for name in SOURCE_NAMES:
-        if not (source_dir / name).is_file():
-            raise NetworkError("network source file not found", str(source_dir / name))
+        path = source_dir / name
+        if not path.is_file():
+            raise NetworkError("network source file not found", str(path))
+        try:                    # well-formed? (the parser's own place of the fault)
+            ET.parse(path)
+        except ET.ParseError as exc:
+            line, col = exc.position
+            raise NetworkError(f"malformed XML: {str(exc).split(':')[0]}", str(path), line,
+                               col + 1) from None
     net_path.parent.mkdir(parents=True, exist_ok=True)
     raw = net_path.with_name(net_path.name + ".raw")
     env = dict(os.environ)
@@ -171,8 +197,7 @@ def run_netconvert(source_dir: Path, net_path: Path) -> None:
     proc = subprocess.run(cmd, capture_output=True, text=True, env=env, check=False)
     if proc.returncode != 0 or not raw.is_file():
         raw.unlink(missing_ok=True)
-        tail = (proc.stderr or proc.stdout).strip().splitlines()[-1:] or ["no output"]
-        raise NetworkError(f"netconvert failed: {tail[0]}", str(source_dir / CONFIG_NAME))
+        raise netconvert_error(proc.stderr or proc.stdout, source_dir)
     text = raw.read_text(encoding="utf-8")
     raw.unlink()
     write_atomic(net_path, strip_header(text))

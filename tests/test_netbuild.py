@@ -108,3 +108,38 @@ def test_build_cli_missing_sources_is_one_line_exit_2(tmp_path, capsys):
     assert rc == 2
     assert err.count("\n") == 1 and "block.nod.xml" in err
     assert err.startswith("python -m courteous.net: ")
+
+
+def test_a_malformed_source_file_is_named_with_its_line(tmp_path, capsys):
+    """A source file that is not well-formed XML is named with the line and column of the
+    fault, before netconvert runs."""
+    import shutil
+
+    src = tmp_path / "src"
+    shutil.copytree(NET_DIR, src, ignore=shutil.ignore_patterns("*.png"))
+    nod = src / "block.nod.xml"
+    lines = nod.read_text().splitlines()
+    assert lines[6].strip() == "<!-- signalised corners -->"
+    lines[6] = "    <!-- broken -- comment -->"
+    nod.write_text("\n".join(lines) + "\n")
+    rc = netbuild.main(["build", "--src", str(src), "--out-dir", str(tmp_path / "out")])
+    err = capsys.readouterr().err.strip()
+    assert rc == 2 and err.count("\n") == 0
+    assert err == (f"python -m courteous.net: {nod}:7:19: malformed XML: not well-formed "
+                   "(invalid token)")
+
+
+def test_netconvert_errors_parsed_with_and_without_a_place(tmp_path):
+    """netconvert's own errors: its first, in the file it names at its line and column, or
+    on the configuration with netconvert's reason."""
+    out = ("Warning: Environment variable SUMO_HOME is not set properly\n"
+           "Error: '--' sequence is illegal in comment\n In file 'block.nod.xml'\n"
+           " At line/column 8/10.\n\nError: No nodes loaded.\nQuitting (on error).\n")
+    e = netbuild.netconvert_error(out, tmp_path)
+    assert (e.path, e.line, e.column) == (str(tmp_path / "block.nod.xml"), 8, 10)
+    assert str(e).endswith(":8:10: netconvert: '--' sequence is illegal in comment")
+    e = netbuild.netconvert_error("Error: Edge's 'N_in_0' from-node 'nope' is not known.\n"
+                                  "Quitting (on error).\n", tmp_path)
+    assert e.path == str(tmp_path / netbuild.CONFIG_NAME) and e.line is None
+    assert e.reason == "netconvert failed: Edge's 'N_in_0' from-node 'nope' is not known."
+    assert netbuild.netconvert_error("", tmp_path).reason == "netconvert failed: no output"
