@@ -27,6 +27,7 @@ def _cases(blocked: Path, tmp_path: Path):
     from courteous import controllers, net, run, sweep, synth
     from courteous.benches import cosim as bench_cosim
     from courteous.benches import sweep as bench_sweep
+    from courteous.policy import __main__ as policy_cli
 
     under = str(blocked / "sub")
     results = str(ROOT / "runs" / "readme" / "sweep-results.csv")
@@ -44,13 +45,17 @@ def _cases(blocked: Path, tmp_path: Path):
         (bench_sweep.main, ["--out", under], "--out"),
         (net.main, ["draw", "--out", str(blocked / "x.png")], "--out"),
         (net.main, ["build", "--out-dir", under], "--out-dir"),
+        (policy_cli.main, ["verify", "--cells", "flow", "--out", under], "--out"),
+        (policy_cli.main, ["deploy", "--net", NET, "--picture", str(blocked / "p.png")],
+         "--picture"),
+        (policy_cli.main, ["deploy", "--net", NET, "--zoom", str(tmp_path)], "--zoom"),
     ]
 
 
-@pytest.mark.parametrize("k", range(13))
+@pytest.mark.parametrize("k", range(16))
 def test_a_bad_output_path_is_one_line_naming_its_argument(k, blocked, tmp_path, capsys):
     cases = _cases(blocked, tmp_path)
-    assert len(cases) == 13
+    assert len(cases) == 16
     main, argv, arg = cases[k]
     assert main(argv) == 2
     err = capsys.readouterr().err.strip().splitlines()
