@@ -90,6 +90,10 @@ def test_cosim_bench_prints_its_json_and_where_a_step_goes(tmp_path):
     (("cosim", "--parked", "-1"), "--parked must be >= 0"),
     (("cosim", "--repeat", "0"), "--repeat must be >= 1"),
     (("nope",), "unknown benchmark 'nope'"),
+    (("synth", "--repeat", "0"), "--repeat must be >= 1, got 0"),
+    (("synth", "--rings", "0"), "--rings must be >= 1, got 0"),
+    (("synth", "--ring-length", "0"), "--ring-length must be >= 1, got 0"),
+    (("synth", "--goals", "0"), "--goals must be >= 1, got 0"),
 ])
 def test_bad_bench_arguments_exit_2_with_one_line(args, says):
     p = _bench(*args)

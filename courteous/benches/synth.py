@@ -19,6 +19,7 @@ from __future__ import annotations
 
 import argparse
 import statistics
+import sys
 import time
 
 import networkx as nx
@@ -252,7 +253,8 @@ def _median(runs: list[dict], key: str) -> float:
 
 
 def main(argv: list[str] | None = None) -> int:
-    """Run the benchmark and print both tools' figures and their ratio; return 0."""
+    """Run the benchmark and print both tools' figures and their ratio; return 0 (2 on a bad
+    argument)."""
     ap = argparse.ArgumentParser(prog="courteous.bench synth", description=__doc__.split(
         "\n\n")[0])
     ap.add_argument("--repeat", type=int, default=3, help="runs per tool (median; default 3)")
@@ -263,6 +265,13 @@ def main(argv: list[str] | None = None) -> int:
                     help="also time omega's enumeration of its transducer (slow)")
     ap.add_argument("--no-omega", action="store_true", help="time our solver only")
     args = ap.parse_args(argv)
+    for name, value, least in (("--repeat", args.repeat, 1), ("--rings", args.rings, 1),
+                               ("--ring-length", args.ring_length, 1),
+                               ("--goals", args.goals, 1)):
+        if value < least:
+            print(f"courteous.bench synth: {name} must be >= {least}, got {value}",
+                  file=sys.stderr)
+            return 2
     g = road_graph(args.rings, args.ring_length)
     spec = parking_spec(g, visit_goals(g, args.goals))
     print(f"parking-like spec: {g.number_of_nodes()} policies, {g.number_of_edges()} edges, "
