@@ -221,6 +221,8 @@ def run(net: str | Path, demand: Any, duration: float, out_dir: str | Path, *,
                               if probe is not None and probe.busy_others is not None
                               else None),
     }
+    # the snapshots asked for and not taken: the run ended first (every car done)
+    summary["snapshots"] = {"not_reached": shots}
     summary["scenario"] = {"simulator": simulator, "seed": seed, "duration": duration,
                            "net": str(net), "parkers": len(demand.parkers),
                            "leavers": len(demand.leavers), "occupied": len(demand.occupied)}

@@ -130,6 +130,10 @@ def parse_args(argv: list[str] | None) -> argparse.Namespace:
                           f"{args.snapshot_at!r}") from None
     if any(not math.isfinite(t) or t < 0 for t in args.snapshot_at):
         raise ConfigError(f"--snapshot-at times must be >= 0, got {args.snapshot_at!r}")
+    late = [t for t in args.snapshot_at if t > args.duration]
+    if late:
+        raise ConfigError(f"--snapshot-at {', '.join(f'{t:g}' for t in late)} s: after "
+                          f"--duration {args.duration:g} s")
     if args.gui and args.simulator != "sumo":
         raise ConfigError("--gui needs --simulator sumo")
     args.net = Path(args.net)
@@ -273,6 +277,11 @@ def run_scenario(args: argparse.Namespace, block: Block, run_dir: Path) -> list[
                         progress=sys.stderr.isatty(), sumo_process=args.sumo_process,
                         **fcd)
         summaries.append(s)
+        missed = s.get("snapshots", {}).get("not_reached", [])
+        if missed:
+            print(f"{PROG}: note: seed {seed}: no snapshot at "
+                  f"{', '.join(f'{t:g}' for t in missed)} s: the run ended at "
+                  f"{s['timing']['sim_time_s']:g} s, every car done", file=sys.stderr)
         if args.seeds == 1:
             print(format_summary(s))
         r, f, tm = s["run"], s["figures"], s["timing"]

@@ -190,3 +190,27 @@ def test_fewer_leavers_than_asked_is_noted_and_no_clearance_is_said_in_words(tmp
             "occupied at --occupancy 0") in out.err.splitlines()
     line = next(ln for ln in out.out.splitlines() if ln.startswith("seed 0:"))
     assert "leavers out 0/0" in line and "min clearance none (no two cars near)," in line
+
+
+def test_snapshots_after_the_horizon_or_after_the_end_are_said(tmp_path, capsys):
+    """A snapshot time after --duration is a one-line error; one the run does not reach
+    (every car done before it) is noted, and listed in summary.json."""
+    assert run.main(["--net", str(NET), "--simulator", "fake", "--duration", "5",
+                     "--snapshot-at", "2,9", "--out", str(tmp_path)]) == 2
+    assert capsys.readouterr().err.strip() == (
+        "python -m courteous.run: --snapshot-at 9 s: after --duration 5 s")
+    # no car at all: the run ends at its first check for the end (article.CHECK_EVERY)
+    from courteous.article import CHECK_EVERY
+
+    at = CHECK_EVERY + 2.0
+    rc = run.main(["--net", str(NET), "--simulator", "fake", "--parkers", "0", "--leavers",
+                   "0", "--duration", str(3 * CHECK_EVERY), "--snapshot-at", f"{at:g}",
+                   "--out", str(tmp_path)])
+    out = capsys.readouterr()
+    assert rc == 0, out.err
+    assert (f"note: seed 0: no snapshot at {at:g} s: the run ended at {CHECK_EVERY:g} s, "
+            "every car done") in out.err
+    (run_dir,) = [p for p in tmp_path.iterdir() if p.is_dir()]
+    assert json.loads((run_dir / "summary.json").read_text())["snapshots"] == {
+        "not_reached": [at]}
+    assert not list(run_dir.glob("snapshot-*.png"))
