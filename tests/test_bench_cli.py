@@ -31,6 +31,10 @@ def test_cosim_bench_prints_its_json_and_where_a_step_goes(tmp_path):
                str(tmp_path))
     assert p.returncode == 0, p.stderr
     every = json.loads((tmp_path / "cosim_bench.json").read_text())
+    png = tmp_path / "cosim_bench.png"          # the picture, named on the last line
+    assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n" and png.stat().st_size > 10_000
+    assert p.stdout.strip().splitlines()[-1] == (
+        f"wrote {tmp_path / 'cosim_bench.json'} and {png}")
     assert sorted((row["round"], row["mode"]) for row in every) == sorted(
         (k, m) for k in (0, 1) for m in ("sumo", "cosim", "cosim-process", "fake"))
     assert all(row["cars"] == 3 and row["steps"] == 20 for row in every)

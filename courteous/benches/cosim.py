@@ -31,7 +31,8 @@ and by CPU time (steadier on a shared machine), the overhead (plain SUMO's steps
 courteous's, in and beside SUMO, against the target of at most 3x), then where a
 courteous step goes: its wall time per phase of the loop (sensing, decisions, control,
 writing, SUMO's step, the rest), per car and step against plain SUMO's, and writes
-``cosim_bench.json`` (every run, with its round) in --out. Figures are for whatever
+``cosim_bench.json`` (every run, with its round) and ``cosim_bench.png`` (steps/s against
+cars per mode, with the band the 3x target allows) in --out. Figures are for whatever
 machine runs it: compare within one run only.
 """
 
@@ -214,6 +215,45 @@ def middle_run(rows: list[dict], cars: int, mode: str, key: str) -> dict:
     return runs[len(runs) // 2]
 
 
+#: the modes' labels and colours in the benchmark's picture
+_LOOK = {"sumo": ("plain SUMO + moveToXY (the peer)", "tab:blue"),
+         "cosim": ("courteous, SUMO in-process", "tab:green"),
+         "cosim-process": ("courteous, SUMO in a child process", "tab:olive"),
+         "fake": ("courteous, fake world (no SUMO)", "tab:gray")}
+
+
+def plot_bench(rows: list[dict], path: Path) -> Path:
+    """Draw steps/s (wall clock, each mode's middle run) against the number of cars, with
+    the band the 3x target allows below plain SUMO, to a PNG at `path`; return it."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    counts = sorted({r["cars"] for r in rows})
+    fig, ax = plt.subplots(figsize=(6.4, 4.2))
+    for mode in MODES:
+        label, colour = _LOOK[mode]
+        ys = [middle_run(rows, n, mode, "steps_per_s")["steps_per_s"] for n in counts]
+        ax.plot(counts, ys, marker="o", label=label, color=colour, gid=mode)
+        if mode == "sumo":
+            ax.fill_between(counts, [y / TARGET_OVERHEAD for y in ys], ys, color=colour,
+                            alpha=0.12, linewidth=0,
+                            label=f"within {TARGET_OVERHEAD:g}x of plain SUMO (the target)")
+    ax.set_xscale("log")
+    ax.set_yscale("log")
+    ax.set_xticks(counts, [str(n) for n in counts])
+    ax.set_xlabel("cars driven (every one moved by moveToXY every step)")
+    ax.set_ylabel("steps/s (wall clock, middle run)")
+    ax.set_title("python -m courteous.bench cosim: step rate against plain SUMO", fontsize=10)
+    ax.grid(alpha=0.3, which="both")
+    ax.legend(fontsize=8)
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    return path
+
+
 def _parse(argv: list[str] | None) -> argparse.Namespace:
     p = argparse.ArgumentParser(prog="python -m courteous.bench cosim",
                                 description=__doc__.split("\n")[0])
@@ -314,6 +354,7 @@ def main(argv: list[str] | None = None) -> int:
               + f" {1e6 / r['cosim']['steps_per_s'] / n:>9.1f}"
               f" {1e6 / r['sumo']['steps_per_s'] / n:>9.1f}")
     (out / "cosim_bench.json").write_text(json.dumps(rows, indent=1))
+    print(f"wrote {out / 'cosim_bench.json'} and {plot_bench(rows, out / 'cosim_bench.png')}")
     return 0
 
 
