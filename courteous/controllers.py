@@ -55,8 +55,8 @@ from courteous.errors import (
     SpecError,
     SynthesisError,
     VerificationError,
-    output_dir,
-    output_file,
+    check_output_file,
+    make_output_dir,
 )
 from courteous.gr1.automaton import Automaton
 from courteous.gr1.formula import Spec
@@ -676,9 +676,9 @@ def main(argv: list[str] | None = None) -> int:
     prog = ap.prog
     try:
         if args.out:
-            output_file("--out", args.out)          # before the work, not after it
+            check_output_file("--out", args.out)          # before the work, not after it
         if not args.no_cache:
-            output_dir("--cache-dir", args.cache_dir)
+            make_output_dir("--cache-dir", args.cache_dir)
         t0 = time.process_time()
         policy_set, block = deploy_block(args.net)
         t_deploy = time.process_time() - t0

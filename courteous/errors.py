@@ -2,8 +2,8 @@
 
 User mistakes (a malformed spec, a missing network file, an unknown policy, a bad CLI
 argument) raise one of these; the command-line entry points turn them into a one-line message
-and a non-zero exit code, never a traceback. `output_dir` and `output_file` check an output
-path of the command line before the work starts.
+and a non-zero exit code, never a traceback. `make_output_dir` and `check_output_file` check
+an output path of the command line before the work starts.
 """
 
 from __future__ import annotations
@@ -72,7 +72,7 @@ class ConfigError(CourteousError, ValueError):
     """A bad command-line argument or run configuration; the message names the argument."""
 
 
-def output_dir(arg: str, path: str | Path) -> Path:
+def make_output_dir(arg: str, path: str | Path) -> Path:
     """Create the output directory of command-line argument `arg` (with its parents) if it is
     missing and return it; ConfigError naming `arg` when that fails (a file in its place, a
     path that cannot be made), so that a bad path fails before the work, in one line."""
@@ -88,14 +88,14 @@ def output_dir(arg: str, path: str | Path) -> Path:
     return p
 
 
-def output_file(arg: str, path: str | Path) -> Path:
+def check_output_file(arg: str, path: str | Path) -> Path:
     """Check, before the work, that the output file of command-line argument `arg` can be
-    written: no directory in its place, its directory made if missing (`output_dir`) and
+    written: no directory in its place, its directory made if missing (`make_output_dir`) and
     writable; return the path; ConfigError naming `arg` otherwise."""
     p = Path(path)
     if p.is_dir():
         raise ConfigError(f"{arg}: {p} is a directory")
-    parent = output_dir(arg, p.parent)
+    parent = make_output_dir(arg, p.parent)
     if not os.access(parent, os.W_OK):
         raise ConfigError(f"{arg}: cannot write in {parent}")
     return p

@@ -80,7 +80,7 @@ import tempfile
 import xml.etree.ElementTree as ET
 from pathlib import Path
 
-from courteous.errors import CourteousError, NetworkError, output_dir, output_file
+from courteous.errors import CourteousError, NetworkError, check_output_file, make_output_dir
 
 LANE_WIDTH = 3.0  # [m] every driving lane
 PARKING_WIDTH = 2.4  # [m] parking strip / space width
@@ -157,7 +157,7 @@ _NC_ERROR = re.compile(r"^Error: (?P<msg>.+?)\s*\n\s*In file '(?P<file>[^']+)'\s
                        r"\s*At line/column (?P<line>\d+)/(?P<col>\d+)", re.MULTILINE)
 
 
-def netconvert_error(output: str, source_dir: Path) -> NetworkError:
+def parse_netconvert_error(output: str, source_dir: Path) -> NetworkError:
     """Return the NetworkError of a failed netconvert run: its first error with the source
     file, line and column where netconvert names them (a malformed plain-XML file), else its
     last line, on the configuration file."""
@@ -197,7 +197,7 @@ def run_netconvert(source_dir: Path, net_path: Path) -> None:
     proc = subprocess.run(cmd, capture_output=True, text=True, env=env, check=False)
     if proc.returncode != 0 or not raw.is_file():
         raw.unlink(missing_ok=True)
-        raise netconvert_error(proc.stderr or proc.stdout, source_dir)
+        raise parse_netconvert_error(proc.stderr or proc.stdout, source_dir)
     text = raw.read_text(encoding="utf-8")
     raw.unlink()
     write_atomic(net_path, strip_header(text))
@@ -390,12 +390,12 @@ def main(argv: list[str] | None = None) -> int:
     try:
         if args.cmd == "build":
             if args.out_dir is not None:
-                output_dir("--out-dir", args.out_dir)
+                make_output_dir("--out-dir", args.out_dir)
             paths = build(args.src, args.out_dir)
             for kind, path in paths.items():
                 print(f"wrote {kind}: {path}")
         else:
-            output_file("--out", args.out)
+            check_output_file("--out", args.out)
             print(f"wrote {draw(args.net, args.out)}")
     except CourteousError as exc:
         print(f"{parser.prog}: {exc}", file=sys.stderr)

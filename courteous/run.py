@@ -29,7 +29,7 @@ from dataclasses import asdict, dataclass
 from datetime import UTC, datetime
 from pathlib import Path
 
-from courteous.errors import ConfigError, CourteousError, SimulationError, output_dir
+from courteous.errors import ConfigError, CourteousError, SimulationError, make_output_dir
 from courteous.net import write_atomic
 from courteous.sim.net import Block, read_block
 from courteous.sim.sumo import SumoSimulation, has_display
@@ -164,7 +164,7 @@ def plan_cars(block: Block, n: int, seed: int, spacing: float = DEPART_SPACING) 
 def make_run_dir(root: Path) -> Path:
     """Create and return a fresh `root/<UTC timestamp>[-k]` directory."""
     stamp = datetime.now(UTC).strftime("%Y%m%d-%H%M%S")
-    output_dir("--out", root)
+    make_output_dir("--out", root)
     for k in range(1000):
         path = root / (stamp if k == 0 else f"{stamp}-{k}")
         try:
@@ -304,7 +304,7 @@ def main(argv: list[str] | None = None) -> int:
             raise ConfigError("--gui needs a display, but DISPLAY is not set (run without --gui)")
         block = read_block(args.net)
         if args.cache_dir is not None:
-            output_dir("--cache-dir", args.cache_dir)
+            make_output_dir("--cache-dir", args.cache_dir)
         run_dir = make_run_dir(args.out)
         if not args.skeleton:
             run_scenario(args, block, run_dir)

@@ -42,7 +42,7 @@ from dataclasses import asdict, dataclass
 from pathlib import Path
 from typing import Any
 
-from courteous.errors import ConfigError, CourteousError, SimulationError, output_dir
+from courteous.errors import ConfigError, CourteousError, SimulationError, make_output_dir
 from courteous.metrics import FIGURES, CarOutcome, outcome_to_dict, summarize
 
 PROG = "courteous.sweep"
@@ -508,7 +508,7 @@ def main(argv: list[str] | None = None) -> int:
             from courteous.plots import plot_results
 
             if pa.out:
-                output_dir("--out", pa.out)
+                make_output_dir("--out", pa.out)
             written = plot_results(pa.results, pa.out or None)
             for path in written:
                 print(path)
@@ -525,7 +525,7 @@ def main(argv: list[str] | None = None) -> int:
         specs = make_specs(args.models, args.occupancy, seeds, **settings)
         digest = _digest(repr(sorted(s.key() for s in specs)))[:8]
         out = args.out or str(Path("runs") / f"sweep-{digest}")
-        output_dir("--out", out)
+        make_output_dir("--out", out)
         t0 = time.perf_counter()
         rows = run_sweep(specs, out, workers=args.workers, resume=args.resume,
                          scheduler=args.scheduler, progress=not args.no_progress)

@@ -8,7 +8,7 @@ from pathlib import Path
 
 import pytest
 
-from courteous.errors import ConfigError, output_dir, output_file
+from courteous.errors import ConfigError, check_output_file, make_output_dir
 
 ROOT = Path(__file__).resolve().parents[1]
 NET = str(ROOT / "sumo_net" / "block.net.xml")
@@ -65,18 +65,18 @@ def test_a_bad_output_path_is_one_line_naming_its_argument(k, blocked, tmp_path,
 
 
 def test_output_dir_makes_missing_parents_and_output_file_checks_its_place(tmp_path):
-    d = output_dir("--out", tmp_path / "a" / "b")
+    d = make_output_dir("--out", tmp_path / "a" / "b")
     assert d.is_dir() and d == tmp_path / "a" / "b"
-    assert output_dir("--out", d) == d                       # already there: fine
-    f = output_file("--out", tmp_path / "c" / "x.json")
+    assert make_output_dir("--out", d) == d                       # already there: fine
+    f = check_output_file("--out", tmp_path / "c" / "x.json")
     assert f.parent.is_dir() and not f.exists()              # only its directory is made
     (tmp_path / "file").write_text("")
     with pytest.raises(ConfigError, match="^--out: cannot create directory .*file.*"):
-        output_dir("--out", tmp_path / "file")
+        make_output_dir("--out", tmp_path / "file")
     with pytest.raises(ConfigError, match="^--dot: .* is a directory$"):
-        output_file("--dot", tmp_path)
+        check_output_file("--dot", tmp_path)
     if os.geteuid() != 0:                   # root writes anywhere
         ro = tmp_path / "ro"
         ro.mkdir(mode=0o500)
         with pytest.raises(ConfigError, match="^--out: cannot write in"):
-            output_file("--out", ro / "x.json")
+            check_output_file("--out", ro / "x.json")

@@ -135,11 +135,11 @@ def test_netconvert_errors_parsed_with_and_without_a_place(tmp_path):
     out = ("Warning: Environment variable SUMO_HOME is not set properly\n"
            "Error: '--' sequence is illegal in comment\n In file 'block.nod.xml'\n"
            " At line/column 8/10.\n\nError: No nodes loaded.\nQuitting (on error).\n")
-    e = netbuild.netconvert_error(out, tmp_path)
+    e = netbuild.parse_netconvert_error(out, tmp_path)
     assert (e.path, e.line, e.column) == (str(tmp_path / "block.nod.xml"), 8, 10)
     assert str(e).endswith(":8:10: netconvert: '--' sequence is illegal in comment")
-    e = netbuild.netconvert_error("Error: Edge's 'N_in_0' from-node 'nope' is not known.\n"
+    e = netbuild.parse_netconvert_error("Error: Edge's 'N_in_0' from-node 'nope' is not known.\n"
                                   "Quitting (on error).\n", tmp_path)
     assert e.path == str(tmp_path / netbuild.CONFIG_NAME) and e.line is None
     assert e.reason == "netconvert failed: Edge's 'N_in_0' from-node 'nope' is not known."
-    assert netbuild.netconvert_error("", tmp_path).reason == "netconvert failed: no output"
+    assert netbuild.parse_netconvert_error("", tmp_path).reason == "netconvert failed: no output"

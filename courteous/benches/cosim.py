@@ -47,7 +47,7 @@ import sys
 import time
 from pathlib import Path
 
-from courteous.errors import ConfigError, CourteousError, output_dir
+from courteous.errors import ConfigError, CourteousError, make_output_dir
 
 CARS_PER_LANE = 10
 LANE_GAP = 4.0      # [m] between the benchmark's parallel lanes
@@ -293,7 +293,7 @@ def main(argv: list[str] | None = None) -> int:
         print("courteous.bench cosim: --repeat must be >= 1", file=sys.stderr)
         return 2
     try:
-        out = output_dir("--out", args.out)         # before the runs, not after them
+        out = make_output_dir("--out", args.out)         # before the runs, not after them
     except CourteousError as exc:
         print(f"courteous.bench cosim: {exc}", file=sys.stderr)
         return 2

@@ -16,7 +16,7 @@ import sys
 import time
 from pathlib import Path
 
-from courteous.errors import CourteousError, output_dir
+from courteous.errors import CourteousError, make_output_dir
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -32,7 +32,7 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--out", default="runs/bench-sweep")
     args = p.parse_args(argv)
     try:
-        output_dir("--out", args.out)
+        make_output_dir("--out", args.out)
         needs_net = any(sweep.MODELS[m][1] for m in args.model)
         if needs_net and not Path(args.net).is_file():
             print(f"courteous.bench sweep: argument --net: not found: {args.net}",

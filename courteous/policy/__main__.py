@@ -16,7 +16,7 @@ import sys
 import time
 from pathlib import Path
 
-from courteous.errors import ConfigError, CourteousError, output_dir
+from courteous.errors import ConfigError, CourteousError, make_output_dir
 
 PROG = "python -m courteous.policy"
 SUBCOMMANDS = {
@@ -100,7 +100,7 @@ def _verify(args: argparse.Namespace) -> int:
             raise ConfigError(f"--cells: unknown template(s) {', '.join(unknown)}; "
                               f"valid: {', '.join(cache)}")
         names = wanted
-    out = output_dir("--out", args.out or Path("runs")
+    out = make_output_dir("--out", args.out or Path("runs")
                      / f"policy-verify-{time.strftime('%Y%m%d-%H%M%S')}")
     composites = [] if args.cells else [C.parking_composite(), C.leaving_composite()]
     bar = tqdm(total=len(names) + len(composites), desc="verify", unit="cell",

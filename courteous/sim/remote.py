@@ -165,7 +165,7 @@ def _allowed_cpus() -> set[int] | None:
         return None
 
 
-def cpu_sample(stat_text: str | None = None, cpus: set[int] | None = None) -> CpuSample | None:
+def read_cpu_sample(stat_text: str | None = None, cpus: set[int] | None = None) -> CpuSample | None:
     """Return a `CpuSample` now (None where /proc/stat cannot be read or parsed).
 
     stat_text: /proc/stat's text (default: read it); cpus: the CPU numbers to count
@@ -200,7 +200,7 @@ def cpu_sample(stat_text: str | None = None, cpus: set[int] | None = None) -> Cp
     return CpuSample(busy, total, own, wall) if seen else None
 
 
-def others_busy(a: CpuSample, b: CpuSample, hz: float | None = None) -> float | None:
+def measure_others_load(a: CpuSample, b: CpuSample, hz: float | None = None) -> float | None:
     """Return how many cores [cores] processes other than this one kept busy between two
     samples (from the CPUs' busy time less this process's own), or None when the window is
     empty."""
@@ -232,7 +232,7 @@ class CpuProbe:
 
     def start(self) -> CpuProbe:
         """Take the window's first sample; return self."""
-        self.first = cpu_sample()
+        self.first = read_cpu_sample()
         return self
 
     def choose(self) -> bool:
@@ -244,9 +244,9 @@ class CpuProbe:
             left = PROBE_MIN_S - (time.perf_counter() - self.first.wall_s)
             if left > 0:
                 time.sleep(left)
-            last = cpu_sample()
+            last = read_cpu_sample()
             if last is not None:
-                self.busy_others = others_busy(self.first, last)
+                self.busy_others = measure_others_load(self.first, last)
         return child_pays(cores, self.busy_others)
 
 

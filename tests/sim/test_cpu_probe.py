@@ -14,8 +14,8 @@ from courteous.sim.remote import (
     CpuProbe,
     CpuSample,
     child_pays,
-    cpu_sample,
-    others_busy,
+    measure_others_load,
+    read_cpu_sample,
 )
 
 STAT = """cpu  500 0 100 1000 10 0 5 20 0 0
@@ -27,27 +27,27 @@ ctxt 999
 
 
 def test_a_sample_counts_busy_time_with_steal_and_without_idle_or_iowait() -> None:
-    s = cpu_sample(STAT, cpus={0, 1})
+    s = read_cpu_sample(STAT, cpus={0, 1})
     assert s is not None
     # cpu0: 300 + 60 + 3 + 12 = 375 busy of 780; cpu1: 200 + 40 + 2 + 8 = 250 of 855
     assert (s.busy_ticks, s.total_ticks) == (375 + 250, 780 + 855)
-    one = cpu_sample(STAT, cpus={1})
+    one = read_cpu_sample(STAT, cpus={1})
     assert one is not None and (one.busy_ticks, one.total_ticks) == (250, 855)
 
 
 def test_an_unreadable_stat_gives_no_sample() -> None:
-    assert cpu_sample("intr 1\n", cpus={0}) is None
-    assert cpu_sample("cpu0 1 2 x 4\n", cpus={0}) is None
-    assert cpu_sample(STAT, cpus={7}) is None
+    assert read_cpu_sample("intr 1\n", cpus={0}) is None
+    assert read_cpu_sample("cpu0 1 2 x 4\n", cpus={0}) is None
+    assert read_cpu_sample(STAT, cpus={7}) is None
 
 
 def test_the_others_load_is_the_busy_time_less_this_processes_own() -> None:
     a = CpuSample(1000, 5000, 2.0, 10.0)
     # 0.5 s of wall, 80 busy ticks at 100 Hz = 0.8 core-seconds, 0.3 s of them ours
     b = CpuSample(1080, 5100, 2.3, 10.5)
-    assert others_busy(a, b, hz=100) == pytest.approx(1.0)
-    assert others_busy(a, CpuSample(1010, 5100, 2.3, 10.5), hz=100) == 0.0   # never < 0
-    assert others_busy(a, a, hz=100) is None                                  # no window
+    assert measure_others_load(a, b, hz=100) == pytest.approx(1.0)
+    assert measure_others_load(a, CpuSample(1010, 5100, 2.3, 10.5), hz=100) == 0.0   # never < 0
+    assert measure_others_load(a, a, hz=100) is None                                  # no window
 
 
 def test_the_child_is_chosen_only_with_two_free_cores() -> None:
