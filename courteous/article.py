@@ -217,8 +217,8 @@ def run(net: str | Path, demand: Any, duration: float, out_dir: str | Path, *,
         "sumo_process": sidecar is not None,
         # chosen by the load other processes put on the CPUs during the set-up [cores]
         # (None: given by the caller, or not measured)
-        "others_busy_cores": (round(probe.busy_others, 2)
-                              if probe is not None and probe.busy_others is not None
+        "others_busy_cores": (round(probe.others_busy_cores, 2)
+                              if probe is not None and probe.others_busy_cores is not None
                               else None),
     }
     # the snapshots asked for and not taken: the run ended first (every car done)

@@ -55,7 +55,7 @@ from courteous.errors import (
     SpecError,
     SynthesisError,
     VerificationError,
-    check_output_file,
+    check_output_files,
     make_output_dir,
 )
 from courteous.gr1.automaton import Automaton
@@ -675,8 +675,7 @@ def main(argv: list[str] | None = None) -> int:
     args = ap.parse_args(argv)
     prog = ap.prog
     try:
-        if args.out:
-            check_output_file("--out", args.out)          # before the work, not after it
+        check_output_files(("--out", args.out))         # before the work, not after it
         if not args.no_cache:
             make_output_dir("--cache-dir", args.cache_dir)
         t0 = time.process_time()

@@ -99,3 +99,11 @@ def check_output_file(arg: str, path: str | Path) -> Path:
     if not os.access(parent, os.W_OK):
         raise ConfigError(f"{arg}: cannot write in {parent}")
     return p
+
+
+def check_output_files(*given: tuple[str, str | Path | None]) -> None:
+    """`check_output_file` each (argument, path) pair whose path was given (not None or
+    empty)."""
+    for arg, path in given:
+        if path:
+            check_output_file(arg, path)

@@ -1467,8 +1467,12 @@ def first_hazard(me: CarView, world: WorldView,
 #: corridor, `ahead`, remain)
 _NEEDS_MOVERS = frozenset({parking_conflict, passing, oncoming, space_leaving, parking_ahead,
                            yield_turn})
-#: (CONDITIONS, those of them not in _NEEDS_MOVERS), made again when CONDITIONS changes
-_ALONE: list[tuple] = [((), ())]
+
+
+@lru_cache(maxsize=8)
+def _without_movers(conds: tuple) -> tuple:
+    """Return those of the conditions `conds` not in `_NEEDS_MOVERS`, in order."""
+    return tuple(c for c in conds if c not in _NEEDS_MOVERS)
 
 
 def hazard(me: CarView, world: WorldView, params: SensorParams = SensorParams()) -> Hazard:
@@ -1481,10 +1485,7 @@ def hazard(me: CarView, world: WorldView, params: SensorParams = SensorParams())
         return NO_HAZARD
     conds = CONDITIONS
     if not _ctx(me, world, params).mover_idx:
-        alone = _ALONE[0]
-        if alone[0] is not conds:
-            alone = _ALONE[0] = (conds, tuple(c for c in conds if c not in _NEEDS_MOVERS))
-        conds = alone[1]
+        conds = _without_movers(conds)
     for cond in conds:
         h = cond(me, world, params)
         if h.value:

@@ -261,7 +261,7 @@ def read_results(path: str | Path) -> list[dict[str, Any]]:
         if reader.fieldnames is None:
             return []                       # empty: a sweep stopped before its first row
         missing = [k for k in ("key", "model", "occupancy", "seed", "status")
-                   if k not in (reader.fieldnames or ())]
+                   if k not in reader.fieldnames]
         if missing:
             raise ConfigError(f"{p}:1: not a sweep results file (its header lacks "
                               f"{', '.join(missing)})")

@@ -25,7 +25,7 @@ import sys
 import time
 from pathlib import Path
 
-from courteous.errors import CourteousError, SynthesisError, VerificationError, check_output_file
+from courteous.errors import CourteousError, SynthesisError, VerificationError, check_output_files
 from courteous.gr1.formula import Spec
 
 PROG = "courteous.synth"
@@ -89,10 +89,8 @@ def main(argv: list[str] | None = None) -> int:
 
     t0 = time.process_time()
     try:
-        for arg, path in (("--out", args.out), ("--dot", args.dot),
-                          ("--emit-slugsin", args.emit_slugsin)):
-            if path:
-                check_output_file(arg, path)          # before the work, not after it
+        check_output_files(("--out", args.out), ("--dot", args.dot),   # before the work
+                           ("--emit-slugsin", args.emit_slugsin))
         spec = read_any(args.spec)
         if args.emit_slugsin:
             from courteous.gr1.slugsin import write_slugsin

@@ -62,7 +62,7 @@ from pathlib import Path
 import networkx as nx
 import numpy as np
 
-from courteous.errors import CourteousError, NetworkError, PolicyError, check_output_file
+from courteous.errors import CourteousError, NetworkError, PolicyError, check_output_files
 from courteous.policy.cache import PolicyCache, build_cache, exit_junction
 from courteous.policy.tube import CompositePolicy, TubePolicy
 from courteous.sim.net import Block, Space, read_block
@@ -600,9 +600,7 @@ def main(argv: list[str] | None = None) -> int:
                         help="skip the swept-footprint collision check")
     args = parser.parse_args(argv)
     try:
-        for arg, path in (("--picture", args.picture), ("--zoom", args.zoom)):
-            if path is not None:
-                check_output_file(arg, path)          # before the work, not after it
+        check_output_files(("--picture", args.picture), ("--zoom", args.zoom))  # before the work
         t0 = time.perf_counter()
         block = read_block(args.net, args.parking)
         t_read = time.perf_counter() - t0

@@ -212,13 +212,13 @@ def measure_others_load(a: CpuSample, b: CpuSample, hz: float | None = None) -> 
     return max(0.0, (busy_s - (b.self_cpu_s - a.self_cpu_s)) / wall)
 
 
-def child_pays(cores: int, busy_others: float | None) -> bool:
+def child_pays(cores: int, others_busy_cores: float | None) -> bool:
     """Return whether SUMO's child process is expected to speed the loop up: this process
-    may use two cores or more and, with the others' load `busy_others` [cores] (None:
+    may use two cores or more and, with the others' load `others_busy_cores` [cores] (None:
     unknown, taken as none), two of them are free (within `OTHERS_BUSY_MAX`)."""
     if os.name != "posix" or cores < 2:
         return False
-    return (busy_others or 0.0) <= cores - 2 + OTHERS_BUSY_MAX
+    return (others_busy_cores or 0.0) <= cores - 2 + OTHERS_BUSY_MAX
 
 
 class CpuProbe:
@@ -228,7 +228,7 @@ class CpuProbe:
 
     def __init__(self) -> None:
         self.first: CpuSample | None = None
-        self.busy_others: float | None = None
+        self.others_busy_cores: float | None = None
 
     def start(self) -> CpuProbe:
         """Take the window's first sample; return self."""
@@ -246,8 +246,8 @@ class CpuProbe:
                 time.sleep(left)
             last = read_cpu_sample()
             if last is not None:
-                self.busy_others = measure_others_load(self.first, last)
-        return child_pays(cores, self.busy_others)
+                self.others_busy_cores = measure_others_load(self.first, last)
+        return child_pays(cores, self.others_busy_cores)
 
 
 class RemoteError(Exception):

@@ -71,9 +71,9 @@ def test_a_spinning_process_beside_this_one_is_measured_and_turns_the_child_down
     finally:
         hog.kill()
         hog.wait()
-    assert probe.busy_others is not None
-    assert probe.busy_others >= 0.7         # about one core (plus whatever else runs)
+    assert probe.others_busy_cores is not None
+    assert probe.others_busy_cores >= 0.7         # about one core (plus whatever else runs)
     cores = len(os.sched_getaffinity(0))
-    assert chosen is child_pays(cores, probe.busy_others)
+    assert chosen is child_pays(cores, probe.others_busy_cores)
     if cores == 2:
         assert not chosen
