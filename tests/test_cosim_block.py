@@ -9,7 +9,6 @@ from pathlib import Path
 import networkx as nx
 import numpy as np
 import pytest
-from blockworld import NET, block_world, chain  # noqa: E402
 from shapely import Point
 
 from courteous.article import fake_simulator as fake_world
@@ -21,6 +20,8 @@ from courteous.cosim import (
 )
 from courteous.executive import Executive
 from courteous.runlog import RunLog, read_events
+from courteous.scenes import NET, block_world
+from courteous.scenes import block_chain as chain
 
 pytestmark = pytest.mark.skipif(not NET.exists(), reason="sumo_net/block.net.xml not built")
 

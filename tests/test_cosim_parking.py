@@ -20,62 +20,27 @@ from courteous.cosim import (
     domain_test,
 )
 from courteous.executive import Executive
-from courteous.gr1.automaton import Automaton, State, VarInfo
+from courteous.policy import cells
 from courteous.runlog import RunLog, read_events
-from courteous.sim.fake import FakeSimulator
-
-cells = pytest.importorskip("courteous.policy.cells")
-from street import (  # noqa: E402
+from courteous.scenes import (
     LANES,
     SPACES,
     WY,
     X0_T,
-    J,
     W,
     Y,
-    controller,
-    neighbours,
     opposite_street,
     street_policies,
 )
+from courteous.scenes import park_neighbours as neighbours
+from courteous.scenes import street_car as controller
+from courteous.scenes import street_chain as automaton
+from courteous.sim.fake import FakeSimulator
 
 
 @pytest.fixture(scope="module")
 def pols():
     return street_policies()
-
-
-
-
-def automaton(names, first, park_from=None, start=None):
-    """Chain over flow cells `first`..; from flow cell `park_from`, park=True goes to 'park';
-    `start` (a composite name) is an initial policy before the chain."""
-    order = ([start] if start else []) + [f"f{j}" for j in J if j >= first]
-    if park_from is not None:
-        order = [n for n in order if int(n[1:]) <= park_from] + ["park"]
-    idx = {n: i for i, n in enumerate(names)}
-    states, sid = [], {}
-    for n in order:
-        for h in (0, 1):
-            for p in ((0, 1) if n == "park" else (0,)):
-                if n == "park" and p == 0:
-                    continue
-                sid[(n, h)] = len(sid)
-    for (n, h), i in sid.items():
-        k = order.index(n)
-        nxt = [order[k + 1]] if k + 1 < len(order) and order[k + 1] != "park" else []
-        succ = [sid[(m, hh)] for m in nxt + [n] if m != "park" for hh in (0, 1)]
-        if n == "park" or (park_from is not None and n == f"f{park_from}"):
-            succ = [sid[("park", hh)] for hh in (0, 1)] + succ
-        states.append(State(i, {"hazard": bool(h), "park": n == "park"},
-                            {"policy": idx[n], "stop": bool(h)}, 0, tuple(succ)))
-    return Automaton((VarInfo("hazard"), VarInfo("park")),
-                     (VarInfo("policy", False, 0, len(names) - 1), VarInfo("stop")),
-                     states, (0,), {"policy": tuple(names)})
-
-
-
-
 
 
 def test_car_parks_while_the_follower_waits(tmp_path, pols):

@@ -1,7 +1,8 @@
 """Article Fig. 6 behaviours as deterministic scenario tests (fake world).
 
-Each test runs a small scenario, asserts the behaviour from the run's event log
-(events.jsonl) and saves a snapshot PNG at the moment of the behaviour:
+Each test runs one scene of `courteous.fig6` (a small world, cars on chain automata),
+asserts the behaviour from the run's event log (events.jsonl) and checks the snapshot PNG
+saved at the moment of the behaviour:
 
 (a) a car leaving a space stops for a passing car (cause `passing`), then leaves;
 (b) a car waits behind a car backing into a space (`parking_ahead`), then passes;
@@ -11,80 +12,17 @@ Each test runs a small scenario, asserts the behaviour from the run's event log
 (e, f) two cars park at once in opposite lanes, the later one pauses (`parking_conflict`);
 (g) a car parks in the space another car has just left.
 
-Street scenarios (a, b, e-f, g) use the space-frame street of `test_cosim_parking.py`
-(lane E on y = 3.9, spaces S<k> = [6.7k, 6.7(k+1)] x [0, 2.4], parked cars in S-1 and S1);
-junction scenarios (c, d) use the block with the deployed policies and chain automata.
+Street scenes (a, b, e-f, g) use the street of `courteous.scenes` (lane E on y = 3.9, spaces
+S<k> = [6.7k, 6.7(k+1)] x [0, 2.4], parked cars in S-1 and S1); junction scenes (c, d) use the
+block with the deployed policies and chain automata.
 """
 
 from __future__ import annotations
 
-import math
-from collections.abc import Callable
-from pathlib import Path
-
-import networkx as nx
 import pytest
 
-from courteous.article import fake_simulator as fake_world
-from courteous.cosim import (
-    AutomatonController,
-    Cosim,
-    CosimConfig,
-    ParkedController,
-    domain_test,
-)
-from courteous.executive import Executive
-from courteous.gr1.automaton import Automaton, State, VarInfo
-from courteous.runlog import RunLog, read_events
-from courteous.sim.fake import FakeSimulator
-
-cells = pytest.importorskip("courteous.policy.cells")
-from blockworld import NET, block_world, chain  # noqa: E402
-from street import (  # noqa: E402
-    LANES,
-    SPACES,
-    WY,
-    X0_T,
-    J,
-    W,
-    Y,
-    controller,
-    neighbours,
-    opposite_street,
-    street_policies,
-)
-
-
-# -- helpers ------------------------------------------------------------------------------------
-def run_with_snapshot(cs: Cosim, run: Path, horizon: float,
-                      moment: Callable[[Cosim, list[dict]], bool], png: Path,
-                      block=None, done: Callable[[Cosim], bool] | None = None,
-                      extent: tuple[float, float, float, float] | None = None) -> dict:
-    """Step `cs` to `horizon` [s] (or until `done`), saving `png` the first step at which
-    `moment(cs, events so far)` holds (drawn over `extent` [m] of `block` if given); close the
-    run and return its summary."""
-    shot = False
-    while cs.sim.time() < horizon - 1e-9:
-        cs.step()
-        if not shot:
-            if moment(cs, read_events(run)):
-                cs.snapshot(png, block, extent=extent)
-                shot = True
-        if done is not None and done(cs):
-            break
-    return cs.close()
-
-
-def hazard_event(car: str, cause: str, other: str | None = None):
-    """Return a `moment` predicate: `car` has a hazard now and its last hazard_on is `cause`
-    (for `other`, if given)."""
-    def moment(cs: Cosim, ev: list[dict]) -> bool:
-        if car not in cs.hazard_cars:
-            return False
-        on = [e for e in ev if e["type"] == "hazard_on" and e["car"] == car]
-        return bool(on) and on[-1]["cause"] == cause and (other is None
-                                                          or on[-1]["other"] == other)
-    return moment
+from courteous.fig6 import SCENES, gallery, main, run_scene, story
+from courteous.scenes import NET, block_world, street_policies
 
 
 def assert_clean(s: dict, ev: list[dict]) -> None:
@@ -95,62 +33,30 @@ def assert_clean(s: dict, ev: list[dict]) -> None:
     assert not [e for e in ev if e["type"] in ("collision", "deadlock", "error")]
 
 
-# -- street scenarios ---------------------------------------------------------------------------
 @pytest.fixture(scope="module")
 def pols():
     return street_policies()
 
 
+@pytest.fixture(scope="module")
+def block_setup():
+    if not NET.exists():
+        pytest.skip("sumo_net/block.net.xml not built")
+    return block_world()
 
 
-def automaton(names, first, park_from=None, start=None):
-    """Chain over flow cells `first`..; from flow cell `park_from`, park=True goes to 'park';
-    `start` (a composite name) is an initial policy before the chain."""
-    order = ([start] if start else []) + [f"f{j}" for j in J if j >= first]
-    if park_from is not None:
-        order = [n for n in order if int(n[1:]) <= park_from] + ["park"]
-    idx = {n: i for i, n in enumerate(names)}
-    sid = {}
-    for n in order:
-        for h in (0, 1):
-            sid[(n, h)] = len(sid)
-    states = []
-    for (n, h), i in sid.items():
-        k = order.index(n)
-        nxt = [order[k + 1]] if k + 1 < len(order) and order[k + 1] != "park" else []
-        succ = [sid[(m, hh)] for m in nxt + [n] if m != "park" for hh in (0, 1)]
-        if n == "park" or (park_from is not None and n == f"f{park_from}"):
-            succ = [sid[("park", hh)] for hh in (0, 1)] + succ
-        states.append(State(i, {"hazard": bool(h), "park": n == "park"},
-                            {"policy": idx[n], "stop": bool(h)}, 0, tuple(succ)))
-    return Automaton((VarInfo("hazard"), VarInfo("park")),
-                     (VarInfo("policy", False, 0, len(names) - 1), VarInfo("stop")),
-                     states, (0,), {"policy": tuple(names)})
-
-
-
-
-
-
-def street(tmp_path, horizon, lanes=LANES, spaces=SPACES):
-    run = tmp_path / "run"
-    cs = Cosim(FakeSimulator(0.05), lanes, spaces, RunLog(run), CosimConfig(horizon=horizon))
-    neighbours(cs)
-    return cs, run
+def scene(key: str, tmp_path, context):
+    """Run scene `key` into tmp_path; return (summary, events), its snapshot checked."""
+    r = run_scene(key, tmp_path, context)
+    assert r.png is not None and r.png.is_file() and r.png == tmp_path / f"fig6{key}.png"
+    assert r.shot_at is not None
+    return r.summary, r.events
 
 
 def test_a_leaving_car_stops_for_a_passing_car_then_leaves(tmp_path, pols):
     """Fig. 6a: L leaves S0 while C drives by; L stops (cause `passing`, for C), then leaves."""
-    names = tuple(pols)
-    cs, run = street(tmp_path, 50.0)
-    cs.add(controller("L", cells.PARK_EXIT, pols, automaton(names, 3, start="leave")),
-           at=0.0, event=None)
-    cs.add(controller("C", (-12.0, Y, 0.0), pols, automaton(names, -4)), at=0.0)
-    png = tmp_path / "fig6a.png"
-    s = run_with_snapshot(cs, run, 50.0, hazard_event("L", "passing", "C"), png)
-    ev = read_events(run)
+    s, ev = scene("a", tmp_path, pols)
     assert_clean(s, ev)
-    assert png.is_file()
     assert [(e["car"], e["space"]) for e in ev if e["type"] == "leave_start"] == [("L", "S0")]
     on = [e for e in ev if e["type"] == "hazard_on" and e["car"] == "L"]
     assert on and on[0]["cause"] == "passing" and on[0]["other"] == "C"
@@ -166,21 +72,8 @@ def test_a_leaving_car_stops_for_a_passing_car_then_leaves(tmp_path, pols):
 def test_b_follower_waits_behind_a_parking_car_then_passes(tmp_path, pols):
     """Fig. 6b: A backs into S0; B behind it stops (cause `parking_ahead`, for A), then
     passes once A is parked."""
-    names = tuple(pols)
-    cs, run = street(tmp_path, 70.0)
-    cs.add(controller("A", (-33.0, Y, 0.0), pols, automaton(names, -4, park_from=0),
-                      base="search"), at=0.0)
-    cs.add(controller("B", (-52.0, Y, 0.0), pols, automaton(names, -7)), at=0.0)
-    png = tmp_path / "fig6b.png"
-
-    def moment(cs, ev):
-        a = cs.controllers.get("A")
-        return hazard_event("B", "parking_ahead", "A")(cs, ev) and isinstance(
-            a, AutomatonController) and a.state[1] < Y - 0.5     # A is backing in
-    s = run_with_snapshot(cs, run, 70.0, moment, png)
-    ev = read_events(run)
+    s, ev = scene("b", tmp_path, pols)
     assert_clean(s, ev)
-    assert png.is_file()
     t = {(e["car"], e["type"]): e["t"] for e in ev}
     assert ("A", "manoeuvre_start") in t and ("A", "parked") in t and ("B", "exit") in t
     waits = [e for e in ev if e["type"] == "hazard_on" and e["car"] == "B"
@@ -196,18 +89,8 @@ def test_b_follower_waits_behind_a_parking_car_then_passes(tmp_path, pols):
 def test_ef_opposite_parkers_later_one_pauses(tmp_path, pols):
     """Fig. 6e-f: A parks in S0 (lane E), B later in T0 across the street (lane W); B
     pauses (cause `parking_conflict`, for A) until A is done."""
-    lanes, spaces, wp, aut_w, info_w = opposite_street()
-    cs, run = street(tmp_path, 60.0, lanes, spaces)
-    cs.add(controller("A", (-12.0, Y, 0.0), pols, automaton(tuple(pols), -1, park_from=0),
-                      base="search"), at=0.0)
-    cs.add(AutomatonController("B", Executive(aut_w, domain_test(wp)), wp,
-                               (X0_T + 4 * W + 0.5, WY, math.pi, 0.0), info_w,
-                               base_mode="search"), at=3.0)
-    png = tmp_path / "fig6ef.png"
-    s = run_with_snapshot(cs, run, 60.0, hazard_event("B", "parking_conflict", "A"), png)
-    ev = read_events(run)
+    s, ev = scene("ef", tmp_path, pols)
     assert_clean(s, ev)
-    assert png.is_file()
     starts = {e["car"]: e["t"] for e in ev if e["type"] == "manoeuvre_start"}
     parked = {e["car"]: (e["t"], e["space"]) for e in ev if e["type"] == "parked"}
     assert parked["A"][1] == "S0" and parked["B"][1] == "T0"
@@ -226,22 +109,8 @@ def test_ef_opposite_parkers_later_one_pauses(tmp_path, pols):
 def test_g_car_parks_in_the_space_another_car_just_left(tmp_path, pols):
     """Fig. 6c (white and brown cars): L leaves S0; A, searching behind, parks in S0 after L
     has left it."""
-    names = tuple(pols)
-    cs, run = street(tmp_path, 70.0)
-    cs.add(controller("L", cells.PARK_EXIT, pols, automaton(names, 3, start="leave")),
-           at=0.0, event=None)
-    cs.add(controller("A", (-52.0, Y, 0.0), pols, automaton(names, -7, park_from=0),
-                      base="search"), at=2.0)
-    png = tmp_path / "fig6g.png"
-
-    def moment(cs, ev):
-        return any(e["type"] == "manoeuvre_start" and e["car"] == "A" for e in ev)
-    s = run_with_snapshot(cs, run, 70.0, moment, png,
-                          done=lambda cs: isinstance(cs.controllers.get("A"),
-                                                     ParkedController))
-    ev = read_events(run)
+    s, ev = scene("g", tmp_path, pols)
     assert_clean(s, ev)
-    assert png.is_file()
     leave = [e for e in ev if e["type"] == "leave_start"]
     parked = [e for e in ev if e["type"] == "parked"]
     assert [(e["car"], e["space"]) for e in leave] == [("L", "S0")]
@@ -253,55 +122,12 @@ def test_g_car_parks_in_the_space_another_car_just_left(tmp_path, pols):
     assert leave[0]["t"] < t_out < start_a["t"] < parked[0]["t"]
 
 
-# -- junction scenarios (block) ----------------------------------------------------------------
-@pytest.fixture(scope="module")
-def block_setup():
-    if not NET.exists():
-        pytest.skip("sumo_net/block.net.xml not built")
-    return block_world()
-
-
-
-
-
-
-def drive_path(pset, src, dst):
-    g = pset.graph.subgraph([p for p in pset.ids if pset[p].kind not in ("park", "leave")])
-    return nx.shortest_path(g, src, dst)
-
-
-def block_cosim(tmp_path, setup, cars, horizon):
-    """Return a Cosim on the block's fake world (lights running) and its run directory, with
-    `cars` = (id, path of policy ids, start time [s]) each driving a chain automaton."""
-    from courteous.cosim import DeployedPolicies
-
-    block, pset, lanes, spaces, light_lanes, infos = setup
-    pols = DeployedPolicies(pset)
-    run = tmp_path / "run"
-    cs = Cosim(fake_world(block), lanes, spaces, RunLog(run), CosimConfig(horizon=horizon),
-               light_lanes)
-    for cid, path, t0 in cars:
-        start = pols[path[0]].start_pose
-        cs.add(AutomatonController(cid, Executive(chain(pset, path), domain_test(pols)), pols,
-                                   (*start, 0.0), infos, base_mode="drive"), at=t0)
-    return cs, run
-
-
 def test_c_car_yields_to_a_left_turn_in_progress(tmp_path, block_setup):
     """Fig. 6c: G comes down the NT_N stub and turns left onto N_in at the T-junction NT
     (0, 32); O, westbound on N_out, reaches NT while G is turning and stops (cause
     `yield_turn`, for G) until G has completed its turn, then drives straight on."""
-    block, pset = block_setup[:2]
-    pg = drive_path(pset, "entry:entry_NT_N:0", "exit:exit_NE_N:4")
-    po = drive_path(pset, "flow:N_out:1", "flow:N_out:9")
-    assert "turnL:NT:from_N:1" in pg and "straight:NT:from_E" in po
-    cs, run = block_cosim(tmp_path, block_setup, (("G", pg, 0.0), ("O", po, 4.0)), 22.0)
-    png = tmp_path / "fig6c.png"
-    s = run_with_snapshot(cs, run, 22.0, hazard_event("O", "yield_turn", "G"), png, block,
-                          extent=(-25.0, 12.0, 25.0, 52.0))
-    ev = read_events(run)
+    s, ev = scene("c", tmp_path, block_setup)
     assert_clean(s, ev)
-    assert png.is_file()
     tr = {}
     for e in ev:
         if e["type"] == "transition":
@@ -322,18 +148,8 @@ def test_d_two_cars_stop_at_a_red_light(tmp_path, block_setup):
     """Fig. 6d: D1 and D2 drive west on N_out to the signalised corner NW (-50, 32), whose
     light for them turns red at 20 s (green again at 50 s); D1 stops for the light (cause
     `red_light`), D2 behind it for D1 (cause `safe_distance`, for D1); both go on green."""
-    block, pset = block_setup[:2]
-    pd = drive_path(pset, "flow:N_out:5", "exit:exit_NW_W:4")
-    cs, run = block_cosim(tmp_path, block_setup, (("D1", pd, 18.0), ("D2", pd, 20.0)), 75.0)
-    png = tmp_path / "fig6d.png"
-
-    def moment(cs, ev):
-        return "D1" in cs.hazard_cars and hazard_event("D2", "safe_distance", "D1")(cs, ev)
-    s = run_with_snapshot(cs, run, 75.0, moment, png, block, extent=(-75.0, 15.0, 0.0, 50.0),
-                          done=lambda cs: not cs.controllers and not cs.pending)
-    ev = read_events(run)
+    s, ev = scene("d", tmp_path, block_setup)
     assert_clean(s, ev)
-    assert png.is_file()
     on = {c: [e for e in ev if e["type"] == "hazard_on" and e["car"] == c] for c in ("D1", "D2")}
     off = {c: [e for e in ev if e["type"] == "hazard_off" and e["car"] == c]
            for c in ("D1", "D2")}
@@ -345,3 +161,56 @@ def test_d_two_cars_stop_at_a_red_light(tmp_path, block_setup):
     assert {e["car"] for e in ev if e["type"] == "stop_on"} == {"D1", "D2"}
     t_exit = {e["car"]: e["t"] for e in ev if e["type"] == "exit"}
     assert set(t_exit) == {"D1", "D2"} and t_exit["D1"] < t_exit["D2"]
+
+
+def test_story_reads_the_event_log(tmp_path, pols):
+    """The command's story of scene (a): L's hazard with its cause, the car it waited for and
+    its on/off times, and both exits, all as in the event log."""
+    r = run_scene("a", tmp_path, pols)
+    lines = story(r)
+    on = next(e for e in r.events if e["type"] == "hazard_on" and e["car"] == "L")
+    off = next(e for e in r.events if e["type"] == "hazard_off" and e["car"] == "L")
+    t_exit = {e["car"]: e["t"] for e in r.events if e["type"] == "exit"}
+    assert lines == [f"  C: exit {t_exit['C']:.1f}",
+                     f"  L: leave start S0 0.0; passing for C {on['t']:.1f}-{off['t']:.1f}; "
+                     f"exit {t_exit['L']:.1f}"]
+
+
+def test_command_runs_scenes_and_draws_the_gallery(tmp_path, capsys):
+    """`python -m courteous.fig6 --only a,g`: both scenes' folders and snapshots, one line
+    per scene with its verdict, and the gallery picture."""
+    import matplotlib.image as mpimg
+
+    assert main(["--only", "a,g", "--out", str(tmp_path / "f")]) == 0
+    out = capsys.readouterr().out
+    for k in ("a", "g"):
+        assert (tmp_path / "f" / k / "events.jsonl").is_file()
+        assert (tmp_path / "f" / f"fig6{k}.png").is_file()
+        assert f"{SCENES[k].caption}: collisions 0, deadlocks 0, errors 0; snapshot at" in out
+    img = mpimg.imread(tmp_path / "f" / "fig6.png")
+    assert img.shape[1] > img.shape[0] > 100          # two panels side by side
+
+
+@pytest.mark.parametrize("argv, msg", [
+    (["--only", "a,z"], "--only: unknown scene 'z' (choose from a, b, c, d, ef, g)"),
+    (["--only", ","], "--only: no scene given"),
+    (["--only", "c", "--net", "nope.net.xml"], "nope.net.xml"),
+])
+def test_command_bad_input_is_one_line(tmp_path, capsys, argv, msg):
+    assert main([*argv, "--out", str(tmp_path / "o")]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and err.startswith("python -m courteous.fig6: ") and msg in err
+
+
+def test_command_out_path_that_cannot_be_made(tmp_path, capsys):
+    (tmp_path / "file").write_text("x")
+    assert main(["--only", "a", "--out", str(tmp_path / "file")]) == 2
+    assert "--out: cannot create directory" in capsys.readouterr().err
+
+
+def test_gallery_needs_a_snapshot(tmp_path, pols):
+    r = run_scene("a", tmp_path, pols)
+    assert gallery([r], tmp_path / "one.png").is_file()
+    with pytest.raises(Exception, match="nothing to draw"):
+        gallery([r.__class__(r.name, r.summary, r.events, r.run, None, None)],
+                tmp_path / "none.png")

@@ -1,0 +1,359 @@
+"""The article's Fig. 6 behaviours, each as a small deterministic scene (fake world).
+
+``python -m courteous.fig6 [--net sumo_net/block.net.xml] [--out DIR] [--only a,c]``
+
+runs the scenes, writes each one's run (events.jsonl, trajectories, summary.json) under
+``DIR/<scene>/``, a snapshot PNG at the moment of its behaviour (``DIR/fig6<scene>.png``)
+and all of them in one picture (``DIR/fig6.png``), and prints what each car did, read back
+from the scene's event log. `tests/test_fig6.py` asserts each behaviour from the same logs.
+
+(a) a car leaving a space stops for a passing car (cause `passing`), then leaves;
+(b) a car waits behind a car backing into a space (`parking_ahead`), then passes;
+(c) a car stops to let a turning car complete its left turn (`yield_turn`);
+(d) two cars at a red light: the first for the light (`red_light`), the second for the
+    first (`safe_distance`);
+(ef) two cars park at once in opposite lanes, the later one pauses (`parking_conflict`);
+(g) a car parks in the space another car has just left.
+
+Street scenes (a, b, ef, g) use `courteous.scenes`' street; junction scenes (c, d) use the
+block network with the deployed policies, its light programs running. Cars run chain
+automata along fixed paths (`courteous.scenes`), so each scene shows the sensors and the
+executive at work, not a synthesized strategy. Times are in seconds, lengths in metres.
+"""
+
+from __future__ import annotations
+
+import argparse
+import math
+import sys
+from collections.abc import Callable
+from dataclasses import dataclass
+from pathlib import Path
+
+from courteous.cosim import (
+    AutomatonController,
+    Cosim,
+    CosimConfig,
+    DeployedPolicies,
+    ParkedController,
+    domain_test,
+)
+from courteous.errors import ConfigError, CourteousError, make_output_dir
+from courteous.executive import Executive
+from courteous.policy import cells
+from courteous.runlog import RunLog, read_events
+from courteous.scenes import (
+    NET,
+    WY,
+    X0_T,
+    W,
+    Y,
+    block_chain,
+    block_world,
+    drive_path,
+    opposite_street,
+    park_neighbours,
+    street_car,
+    street_chain,
+    street_policies,
+)
+from courteous.sim.fake import FakeSimulator
+
+#: the street's extent drawn in its snapshots (xmin, ymin, xmax, ymax) [m]
+STREET_EXTENT = (-28.0, -0.5, 28.0, 9.0)
+
+
+@dataclass(frozen=True)
+class SceneRun:
+    """One scene's outcome: its summary (`Cosim.close`), its events (events.jsonl, in
+    order), the run's folder, its snapshot (None if the moment never came) and the step
+    at which the snapshot was taken [s]."""
+
+    name: str
+    summary: dict
+    events: list[dict]
+    run: Path
+    png: Path | None
+    shot_at: float | None
+
+
+@dataclass(frozen=True)
+class Scene:
+    """One of the article's Fig. 6 behaviours: its key, caption and builder."""
+
+    key: str
+    caption: str
+    uses_block: bool
+    build: Callable[[Path, object], tuple[Cosim, Callable, dict]]
+
+
+def hazard_event(car: str, cause: str, other: str | None = None):
+    """Return a `moment` predicate: `car` has a hazard now and its last hazard_on is `cause`
+    (for `other`, if given)."""
+    def moment(cs: Cosim, ev: list[dict]) -> bool:
+        if car not in cs.hazard_cars:
+            return False
+        on = [e for e in ev if e["type"] == "hazard_on" and e["car"] == car]
+        return bool(on) and on[-1]["cause"] == cause and (other is None
+                                                          or on[-1]["other"] == other)
+    return moment
+
+
+def run_with_snapshot(cs: Cosim, run: Path, horizon: float,
+                      moment: Callable[[Cosim, list[dict]], bool], png: Path,
+                      block=None, done: Callable[[Cosim], bool] | None = None,
+                      extent: tuple[float, float, float, float] | None = None,
+                      title: str | None = None) -> tuple[dict, float | None]:
+    """Step `cs` to `horizon` [s] (or until `done`), saving `png` the first step at which
+    `moment(cs, events so far)` holds (drawn over `extent` [m] of `block` if given); close the
+    run; return its summary and the time of the snapshot (None if the moment never came)."""
+    shot = None
+    while cs.sim.time() < horizon - 1e-9:
+        cs.step()
+        if shot is None and moment(cs, read_events(run)):
+            t = cs.sim.time()
+            cs.snapshot(png, block, extent=extent,
+                        title=None if title is None else f"{title} (t = {t:.1f} s)")
+            shot = t
+        if done is not None and done(cs):
+            break
+    return cs.close(), shot
+
+
+def _street(run: Path, horizon: float, lanes=None, spaces=None) -> Cosim:
+    from courteous.scenes import LANES, SPACES
+
+    cs = Cosim(FakeSimulator(0.05), lanes or LANES, spaces or SPACES, RunLog(run),
+               CosimConfig(horizon=horizon))
+    park_neighbours(cs)
+    return cs
+
+
+def _block(run: Path, setup, cars, horizon: float) -> Cosim:
+    """Return a Cosim on the block's fake world (lights running) with `cars` = (id, path of
+    policy ids, start time [s]) each driving a chain automaton."""
+    from courteous.article import fake_simulator
+
+    block, pset, lanes, spaces, light_lanes, infos = setup
+    pols = DeployedPolicies(pset)
+    cs = Cosim(fake_simulator(block), lanes, spaces, RunLog(run), CosimConfig(horizon=horizon),
+               light_lanes)
+    for cid, path, t0 in cars:
+        start = pols[path[0]].start_pose
+        cs.add(AutomatonController(cid, Executive(block_chain(pset, path), domain_test(pols)),
+                                   pols, (*start, 0.0), infos, base_mode="drive"), at=t0)
+    return cs
+
+
+# -- the scenes: each returns (cosim, moment, run_with_snapshot keywords) ----------------------
+def _a(run: Path, pols) -> tuple[Cosim, Callable, dict]:
+    names = tuple(pols)
+    cs = _street(run, 50.0)
+    cs.add(street_car("L", cells.PARK_EXIT, pols, street_chain(names, 3, start="leave")),
+           at=0.0, event=None)
+    cs.add(street_car("C", (-12.0, Y, 0.0), pols, street_chain(names, -4)), at=0.0)
+    return cs, hazard_event("L", "passing", "C"), {"horizon": 50.0, "extent": STREET_EXTENT}
+
+
+def _b(run: Path, pols) -> tuple[Cosim, Callable, dict]:
+    names = tuple(pols)
+    cs = _street(run, 70.0)
+    cs.add(street_car("A", (-33.0, Y, 0.0), pols, street_chain(names, -4, park_from=0),
+                      base="search"), at=0.0)
+    cs.add(street_car("B", (-52.0, Y, 0.0), pols, street_chain(names, -7)), at=0.0)
+
+    def moment(cs, ev):
+        a = cs.controllers.get("A")
+        return hazard_event("B", "parking_ahead", "A")(cs, ev) and isinstance(
+            a, AutomatonController) and a.state[1] < Y - 0.5     # A is backing in
+    return cs, moment, {"horizon": 70.0, "extent": STREET_EXTENT}
+
+
+def _ef(run: Path, pols) -> tuple[Cosim, Callable, dict]:
+    lanes, spaces, wp, aut_w, info_w = opposite_street()
+    cs = _street(run, 60.0, lanes, spaces)
+    cs.add(street_car("A", (-12.0, Y, 0.0), pols, street_chain(tuple(pols), -1, park_from=0),
+                      base="search"), at=0.0)
+    cs.add(AutomatonController("B", Executive(aut_w, domain_test(wp)), wp,
+                               (X0_T + 4 * W + 0.5, WY, math.pi, 0.0), info_w,
+                               base_mode="search"), at=3.0)
+    return cs, hazard_event("B", "parking_conflict", "A"), {
+        "horizon": 60.0, "extent": (STREET_EXTENT[0], STREET_EXTENT[1], STREET_EXTENT[2],
+                                    WY + Y + 0.5)}
+
+
+def _g(run: Path, pols) -> tuple[Cosim, Callable, dict]:
+    names = tuple(pols)
+    cs = _street(run, 70.0)
+    cs.add(street_car("L", cells.PARK_EXIT, pols, street_chain(names, 3, start="leave")),
+           at=0.0, event=None)
+    cs.add(street_car("A", (-52.0, Y, 0.0), pols, street_chain(names, -7, park_from=0),
+                      base="search"), at=2.0)
+
+    def moment(cs, ev):
+        return any(e["type"] == "manoeuvre_start" and e["car"] == "A" for e in ev)
+    return cs, moment, {"horizon": 70.0, "extent": STREET_EXTENT,
+                        "done": lambda cs: isinstance(cs.controllers.get("A"),
+                                                      ParkedController)}
+
+
+def _c(run: Path, setup) -> tuple[Cosim, Callable, dict]:
+    pset = setup[1]
+    pg = drive_path(pset, "entry:entry_NT_N:0", "exit:exit_NE_N:4")
+    po = drive_path(pset, "flow:N_out:1", "flow:N_out:9")
+    cs = _block(run, setup, (("G", pg, 0.0), ("O", po, 4.0)), 22.0)
+    return cs, hazard_event("O", "yield_turn", "G"), {
+        "horizon": 22.0, "block": setup[0], "extent": (-25.0, 12.0, 25.0, 52.0)}
+
+
+def _d(run: Path, setup) -> tuple[Cosim, Callable, dict]:
+    pset = setup[1]
+    pd = drive_path(pset, "flow:N_out:5", "exit:exit_NW_W:4")
+    cs = _block(run, setup, (("D1", pd, 18.0), ("D2", pd, 20.0)), 75.0)
+
+    def moment(cs, ev):
+        return "D1" in cs.hazard_cars and hazard_event("D2", "safe_distance", "D1")(cs, ev)
+    return cs, moment, {"horizon": 75.0, "block": setup[0], "extent": (-75.0, 15.0, 0.0, 50.0),
+                        "done": lambda cs: not cs.controllers and not cs.pending}
+
+
+SCENES = {s.key: s for s in (
+    Scene("a", "(a) a leaving car stops for a passing car", False, _a),
+    Scene("b", "(b) a car waits behind a car backing into a space", False, _b),
+    Scene("c", "(c) a car lets a turning car complete its left turn", True, _c),
+    Scene("d", "(d) two cars at a red light, the second for the first", True, _d),
+    Scene("ef", "(e, f) two cars park at once, the later one pauses", False, _ef),
+    Scene("g", "(g) a car parks in the space another car just left", False, _g),
+)}
+
+
+def run_scene(key: str, out: str | Path, context=None) -> SceneRun:
+    """Run scene `key` (one of `SCENES`) into `out/<key>/`, its snapshot to
+    `out/fig6<key>.png`; context: the street policies (`street_policies`) for a street
+    scene, `block_world()` for a junction scene (made here when None)."""
+    scene = SCENES.get(key)
+    if scene is None:
+        raise ConfigError(f"unknown scene {key!r}: choose from {', '.join(SCENES)}")
+    if context is None:
+        context = block_world() if scene.uses_block else street_policies()
+    out = Path(out)
+    run = out / key
+    png = out / f"fig6{key}.png"
+    cs, moment, kw = scene.build(run, context)
+    horizon = kw.pop("horizon")
+    summary, shot = run_with_snapshot(cs, run, horizon, moment, png, title=scene.caption, **kw)
+    return SceneRun(key, summary, read_events(run), run, png if shot is not None else None,
+                    shot)
+
+
+def story(r: SceneRun) -> list[str]:
+    """Return what each car of a scene did, from its event log: every hazard with its cause
+    and the car it waited for, from on to off; manoeuvres, parking and exits [s]."""
+    lines = []
+    cars = sorted({e["car"] for e in r.events if e.get("car")})
+    for car in cars:
+        bits, open_ = [], {}
+        for e in r.events:
+            if e.get("car") != car:
+                continue
+            typ = e["type"]
+            if typ == "hazard_on":
+                open_[car] = e
+            elif typ == "hazard_off" and car in open_:
+                on = open_.pop(car)
+                who = f" for {on['other']}" if on.get("other") else ""
+                bits.append(f"{on['cause']}{who} {on['t']:.1f}-{e['t']:.1f}")
+            elif typ in ("manoeuvre_start", "leave_start"):
+                bits.append(f"{typ.replace('_', ' ')} {e.get('space', '')} {e['t']:.1f}"
+                            .replace("  ", " "))
+            elif typ == "parked":
+                bits.append(f"parked in {e.get('space')} {e['t']:.1f}")
+            elif typ == "exit":
+                bits.append(f"exit {e['t']:.1f}")
+        for on in open_.values():
+            who = f" for {on['other']}" if on.get("other") else ""
+            bits.append(f"{on['cause']}{who} from {on['t']:.1f}")
+        if bits:
+            lines.append(f"  {car}: " + "; ".join(bits))
+    return lines
+
+
+def gallery(runs: list[SceneRun], path: str | Path) -> Path:
+    """Draw the scenes' snapshots in one picture (two columns, each with its caption) to a
+    PNG at `path`; return it."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.image as mpimg
+    import matplotlib.pyplot as plt
+
+    shots = [r for r in runs if r.png is not None]
+    if not shots:
+        raise CourteousError("no scene reached its moment: nothing to draw")
+    ncol = 2 if len(shots) > 1 else 1
+    nrow = math.ceil(len(shots) / ncol)
+    fig, axes = plt.subplots(nrow, ncol, figsize=(6.5 * ncol, 3.6 * nrow), squeeze=False)
+    for ax in axes.flat:
+        ax.axis("off")
+    for ax, r in zip(axes.flat, shots, strict=False):
+        ax.imshow(mpimg.imread(r.png))
+    fig.suptitle("The article's Fig. 6 behaviours (python -m courteous.fig6): red ellipses "
+                 "mark the cars whose hazard holds", fontsize=10)
+    fig.tight_layout()
+    p = Path(path)
+    fig.savefig(p, dpi=110)
+    plt.close(fig)
+    return p
+
+
+def main(argv: list[str] | None = None) -> int:
+    """Command line: run the Fig. 6 scenes, print each one's story, draw the pictures."""
+    ap = argparse.ArgumentParser(prog="python -m courteous.fig6", description=__doc__.split(
+        "\n\n")[0])
+    ap.add_argument("--net", default=str(NET), help="SUMO block network for scenes c and d "
+                    "(default: sumo_net/block.net.xml of this checkout)")
+    ap.add_argument("--out", default="runs/fig6", help="output folder (default runs/fig6)")
+    ap.add_argument("--only", default=",".join(SCENES),
+                    help=f"comma list of scenes from {', '.join(SCENES)} (default: all)")
+    args = ap.parse_args(argv)
+    prog = "python -m courteous.fig6"
+    try:
+        keys = [k.strip() for k in args.only.split(",") if k.strip()]
+        bad = [k for k in keys if k not in SCENES]
+        if bad or not keys:
+            what = f"unknown scene {bad[0]!r}" if bad else "no scene given"
+            raise ConfigError(f"--only: {what} (choose from {', '.join(SCENES)})")
+        out = make_output_dir("--out", args.out)
+        street = block = None
+        runs = []
+        for k in keys:
+            scene = SCENES[k]
+            if scene.uses_block:
+                if block is None:
+                    from courteous.sim.net import read_block
+
+                    read_block(args.net)          # a missing or bad --net: one line
+                    block = block_world(args.net)
+                ctx = block
+            else:
+                street = street if street is not None else street_policies()
+                ctx = street
+            r = run_scene(k, out, ctx)
+            runs.append(r)
+            s = r.summary["run"]
+            shot = (f"snapshot at {r.shot_at:.1f} s: {r.png}" if r.png is not None
+                    else "the behaviour's moment never came: no snapshot")
+            print(f"{scene.caption}: collisions {s['collisions']}, deadlocks "
+                  f"{s['deadlocks']}, errors {s['errors']}; {shot}")
+            for line in story(r):
+                print(line)
+        pic = gallery(runs, out / "fig6.png")
+        print(f"{prog}: wrote {out}/ (one folder per scene) and {pic}")
+    except CourteousError as e:
+        print(f"{prog}: {e}", file=sys.stderr)
+        return 2
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
