@@ -652,14 +652,15 @@ class LazyComposites:
 # ---------------------------------------------------------------- CLI
 
 
-def main(argv: list[str] | None = None) -> int:
+def main(argv: list[str] | None = None, prog: str = "courteous.controllers") -> int:
     """Synthesize a spec on the deployed block; print verdict, sizes and times.
 
     Exit codes as `courteous.synth`: 0 realizable (strategy checked unless --no-check),
-    1 unrealizable, 2 bad input (one line ``courteous.controllers: message`` on stderr),
+    1 unrealizable, 2 bad input (one line ``<prog>: message`` on stderr; `prog` names the
+    command the user ran: ``courteous.synth`` hands its ``--net`` runs here),
     3 synthesis could not finish (the strategy is too large, or the checker found a violation).
     """
-    ap = argparse.ArgumentParser(prog="courteous.controllers", description=(
+    ap = argparse.ArgumentParser(prog=prog, description=(
         "Bind a spec of specs/ to the policy set deployed on a network, synthesize, check "
         "and cache the automaton."))
     ap.add_argument("spec", nargs="+", help="spec file(s) (.spec)")

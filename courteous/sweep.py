@@ -516,7 +516,9 @@ def main(argv: list[str] | None = None) -> int:
         args = build_parser().parse_args(args_list)
         needs_net = any(MODELS[m][1] for m in args.models)
         if needs_net and not Path(args.net).is_file():
-            raise ConfigError(f"argument --net: network file not found: {args.net}")
+            what = ("a directory, not a network file" if Path(args.net).is_dir()
+                    else "network file not found")
+            raise ConfigError(f"argument --net: {what}: {args.net}")
         settings = dict(parkers=args.parkers, leavers=args.leavers, through=args.through,
                         duration=args.duration, window=args.window,
                         net=str(Path(args.net).resolve()) if needs_net else "",

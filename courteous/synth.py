@@ -80,7 +80,7 @@ def main(argv: list[str] | None = None) -> int:
     if any(a == "--net" or a.startswith("--net=") for a in argv):
         from courteous.controllers import main as controllers_main
 
-        return controllers_main(argv)
+        return controllers_main(argv, prog=PROG)
     args = _parser().parse_args(argv)
     from courteous.gr1.check import check_automaton
     from courteous.gr1.explain import explain

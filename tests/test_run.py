@@ -66,6 +66,7 @@ def test_skeleton_run_writes_summary(tmp_path):
     ("argv", "needle"),
     [
         (["--net", "missing.net.xml"], "missing.net.xml: network file not found"),
+        (["--net", "."], ".: a directory, not a network file"),
         (["--net", str(NET), "--duration", "abc"], "--duration must be a number"),
         (["--net", str(NET), "--duration", "0"], "--duration must be > 0"),
         (["--net", str(NET), "--duration=-3"], "--duration must be > 0"),

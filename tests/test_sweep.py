@@ -108,6 +108,7 @@ def test_courteous_run_that_raises_is_a_recorded_failure(tmp_path) -> None:
     (["--duration", "-5", "--models", "dummy"], "--duration"),
     (["--scheduler", "localhost:8786", "--models", "dummy"], "--scheduler"),
     (["--net", "missing/none.net.xml", "--models", "sumo"], "--net"),
+    (["--net", ".", "--models", "sumo"], "--net: a directory, not a network file: ."),
     (["--frobnicate"], "frobnicate"),
 ])
 def test_bad_cli_arguments_exit_2_with_one_line(argv, word, capsys) -> None:

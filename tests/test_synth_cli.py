@@ -105,3 +105,17 @@ def test_net_binds_the_block_and_synthesizes_traffic(tmp_path, capsys) -> None:
     out = capsys.readouterr().out
     assert rc == 0, out
     assert "realizable" in out and "unrealizable" not in out
+
+
+@pytest.mark.parametrize("net, msg", [
+    ("missing.net.xml", "missing.net.xml: network file not found"),
+    (".", ".: a directory, not a network file"),
+])
+def test_net_error_names_the_command_the_user_ran(tmp_path, capsys, net, msg) -> None:
+    """`synth SPEC --net NET` hands the work to `courteous.controllers`; its one-line error
+    still names `courteous.synth`."""
+    repo = Path(__file__).resolve().parents[1]
+    rc = main([str(repo / "specs" / "traffic.spec"), "--net", net,
+               "--cache-dir", str(tmp_path)])
+    err = capsys.readouterr().err
+    assert rc == 2 and err == f"courteous.synth: {msg}\n"

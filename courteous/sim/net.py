@@ -142,7 +142,8 @@ def _read_net(path: Path):
     import sumolib
 
     if not path.is_file():
-        raise NetworkError("network file not found", str(path))
+        what = "a directory, not a network file" if path.is_dir() else "network file not found"
+        raise NetworkError(what, str(path))
     try:
         net = sumolib.net.readNet(str(path), withPrograms=True)
     except xml.sax.SAXParseException as exc:
@@ -262,8 +263,8 @@ def read_block(net_path: str | Path, parking_path: str | Path | None = None) -> 
     parking_path defaults to the `*.parking.add.xml` beside the net.
     """
     npath = Path(net_path)
-    ppath = Path(parking_path) if parking_path is not None else default_parking_path(npath)
     net = _read_net(npath)
+    ppath = Path(parking_path) if parking_path is not None else default_parking_path(npath)
     chains = _ring_lanes(net, npath)
     lanes_by_id = {}
     ring_of_lane = {}
