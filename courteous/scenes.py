@@ -64,6 +64,29 @@ def street_info() -> dict[str, PolicyInfo]:
     return out
 
 
+def chain_automaton(order: list[str], names, park: str | None = None,
+                    enter_park: str | None = None) -> Automaton:
+    """Return a chain automaton along the policies `order` (stop iff hazard): each one goes
+    on to the next or stays; `park` (a parking composite's name, last in `order`) is
+    entered from `enter_park` when the input park is true, and never left. names: the
+    policy names in index order."""
+    idx = {n: i for i, n in enumerate(names)}
+    sid = {(n, h): 2 * k + h for k, n in enumerate(order) for h in (0, 1)}
+    parked = [sid[(park, h)] for h in (0, 1)] if park is not None else []
+    states = []
+    for k, n in enumerate(order):
+        nxt = [order[k + 1]] if k + 1 < len(order) and order[k + 1] != park else []
+        succ = [sid[(m, hh)] for m in nxt + [n] if m != park for hh in (0, 1)]
+        if n in (park, enter_park) and park is not None:
+            succ = parked + succ
+        for h in (0, 1):
+            states.append(State(sid[(n, h)], {"hazard": bool(h), "park": n == park},
+                                {"policy": idx[n], "stop": bool(h)}, 0, tuple(succ)))
+    return Automaton((VarInfo("hazard"), VarInfo("park")),
+                     (VarInfo("policy", False, 0, len(names) - 1), VarInfo("stop")),
+                     states, (0,), {"policy": tuple(names)})
+
+
 def street_chain(names, first: int, park_from: int | None = None,
                  start: str | None = None) -> Automaton:
     """Return a chain automaton over the street's flow cells f<first>, f<first+1>, ... (to
@@ -71,25 +94,10 @@ def street_chain(names, first: int, park_from: int | None = None,
     composite's name, e.g. "leave") runs before the chain. names: the policy names in
     index order."""
     order = ([start] if start else []) + [f"f{j}" for j in J if j >= first]
-    if park_from is not None:
-        order = [n for n in order if int(n[1:]) <= park_from] + ["park"]
-    idx = {n: i for i, n in enumerate(names)}
-    sid: dict[tuple[str, int], int] = {}
-    for n in order:
-        for h in (0, 1):
-            sid[(n, h)] = len(sid)
-    states = []
-    for (n, h), i in sid.items():
-        k = order.index(n)
-        nxt = [order[k + 1]] if k + 1 < len(order) and order[k + 1] != "park" else []
-        succ = [sid[(m, hh)] for m in nxt + [n] if m != "park" for hh in (0, 1)]
-        if n == "park" or (park_from is not None and n == f"f{park_from}"):
-            succ = [sid[("park", hh)] for hh in (0, 1)] + succ
-        states.append(State(i, {"hazard": bool(h), "park": n == "park"},
-                            {"policy": idx[n], "stop": bool(h)}, 0, tuple(succ)))
-    return Automaton((VarInfo("hazard"), VarInfo("park")),
-                     (VarInfo("policy", False, 0, len(names) - 1), VarInfo("stop")),
-                     states, (0,), {"policy": tuple(names)})
+    if park_from is None:
+        return chain_automaton(order, names)
+    order = [n for n in order if int(n[1:]) <= park_from] + ["park"]
+    return chain_automaton(order, names, "park", f"f{park_from}")
 
 
 def street_car(cid: str, pose, pols, aut: Automaton, base: str = "drive"
@@ -126,19 +134,7 @@ def opposite_street():
     wp["parkW"] = cells.parking_composite().placed(x0, curb_w, math.pi, name="parkW")
     names_w = tuple(wp)
     order = [f"g{j}" for j in range(5, 0, -1)] + ["parkW"]
-    sid: dict = {}
-    for n in order:
-        for h in (0, 1):
-            sid[(n, h)] = len(sid)
-    states = []
-    for (n, h), i in sid.items():
-        k = order.index(n)
-        succ = [sid[(m, hh)] for m in order[k + 1:k + 2] + [n] for hh in (0, 1)]
-        states.append(State(i, {"hazard": bool(h), "park": n == "parkW"},
-                            {"policy": names_w.index(n), "stop": bool(h)}, 0, tuple(succ)))
-    aut_w = Automaton((VarInfo("hazard"), VarInfo("park")),
-                      (VarInfo("policy", False, 0, len(names_w) - 1), VarInfo("stop")),
-                      states, (0,), {"policy": names_w})
+    aut_w = chain_automaton(order, names_w, "parkW", "g1")
     info_w = {n: PolicyInfo(route=("W",), spaces=("T0",) if n == "g1" else ())
               for n in names_w}
     info_w["parkW"] = PolicyInfo(route=("W",), mode="park", space="T0")
