@@ -329,10 +329,7 @@ def main(argv: list[str] | None = None) -> int:
         for k in keys:
             scene = SCENES[k]
             if scene.uses_block:
-                if block is None:
-                    from courteous.sim.net import read_block
-
-                    read_block(args.net)          # a missing or bad --net: one line
+                if block is None:           # a missing or bad --net: a NetworkError
                     block = block_world(args.net)
                 ctx = block
             else:
