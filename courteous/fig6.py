@@ -323,6 +323,9 @@ def main(argv: list[str] | None = None) -> int:
         if bad or not keys:
             what = f"unknown scene {bad[0]!r}" if bad else "no scene given"
             raise ConfigError(f"--only: {what} (choose from {', '.join(SCENES)})")
+        twice = sorted({k for k in keys if keys.count(k) > 1})
+        if twice:
+            raise ConfigError(f"--only: scene {twice[0]!r} given more than once")
         out = make_output_dir("--out", args.out)
         street = block = None
         runs = []

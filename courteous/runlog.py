@@ -1,7 +1,7 @@
 """Run log: the files of one co-simulation run in ``runs/<id>/`` (layout in INTERFACES.md).
 
 - ``events.jsonl``: one JSON object per line, ``{"t": [s], "car": id, "type": ..., ...}``,
-  appended and flushed as each event happens.
+  written and flushed as each event happens.
 - ``trajectories.npz``: columnar arrays over (step, car) rows: t, car (index into
   ``car_ids``), x, y, theta [rad], v [m/s], phi [rad], signal_l, signal_r, stop, policy
   (index into ``policy_ids``, -1 for none). While the run is going, rows are buffered and
@@ -55,14 +55,22 @@ def _atomic_write_bytes(path: Path, write) -> None:
 
 
 class RunLog:
-    """Write the outputs of one run into `run_dir` (created; see module docstring)."""
+    """Write the outputs of one run into `run_dir` (created; see module docstring). A
+    folder that already holds a run's log files gets a new log: its events, trajectory
+    chunks, trajectories and summary are replaced, not added to (a re-run into the same
+    folder, e.g. a sweep's failed run re-run by ``--resume``)."""
 
     def __init__(self, run_dir: str | Path, chunk_rows: int = 20000) -> None:
         if chunk_rows < 1:
             raise ValueError(f"chunk_rows must be >= 1, got {chunk_rows}")
         self.dir = Path(run_dir)
         self.dir.mkdir(parents=True, exist_ok=True)
-        (self.dir / "traj_chunks").mkdir(exist_ok=True)
+        chunks = self.dir / "traj_chunks"
+        chunks.mkdir(exist_ok=True)
+        for p in chunks.glob("chunk_*.npz"):         # an earlier run's, in this folder
+            p.unlink()
+        for name in ("trajectories.npz", "traj_ids.json", "summary.json"):
+            (self.dir / name).unlink(missing_ok=True)
         self.chunk_rows = chunk_rows
         self.car_ids: list[str] = []
         self.policy_ids: list[str] = []
@@ -72,7 +80,7 @@ class RunLog:
         self._blocks: list[np.ndarray] = []      # buffered rows, (n, len(COLUMNS)) each
         self._n_rows = 0                         # rows buffered
         self._n_chunks = 0
-        self._events = open(self.dir / "events.jsonl", "a", encoding="utf-8")
+        self._events = open(self.dir / "events.jsonl", "w", encoding="utf-8")
         # = json.dumps(..., default=_jsonable, separators=(",", ":")), made once
         self._encode = json.JSONEncoder(default=_jsonable, separators=(",", ":")).encode
         self.n_events = 0

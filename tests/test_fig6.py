@@ -194,12 +194,24 @@ def test_command_runs_scenes_and_draws_the_gallery(tmp_path, capsys):
 @pytest.mark.parametrize("argv, msg", [
     (["--only", "a,z"], "--only: unknown scene 'z' (choose from a, b, c, d, ef, g)"),
     (["--only", ","], "--only: no scene given"),
+    (["--only", "a,g,a"], "--only: scene 'a' given more than once"),
     (["--only", "c", "--net", "nope.net.xml"], "nope.net.xml"),
 ])
 def test_command_bad_input_is_one_line(tmp_path, capsys, argv, msg):
     assert main([*argv, "--out", str(tmp_path / "o")]) == 2
     err = capsys.readouterr().err
     assert err.count("\n") == 1 and err.startswith("python -m courteous.fig6: ") and msg in err
+
+
+def test_a_second_run_into_the_same_folder_tells_the_same_story(tmp_path, capsys):
+    """Each scene's run replaces the last one in its folder: the same events, not twice."""
+    argv = ["--only", "a", "--out", str(tmp_path / "f")]
+    assert main(argv) == 0
+    first = capsys.readouterr().out
+    events = (tmp_path / "f" / "a" / "events.jsonl").read_bytes()
+    assert main(argv) == 0
+    assert capsys.readouterr().out == first
+    assert (tmp_path / "f" / "a" / "events.jsonl").read_bytes() == events
 
 
 def test_command_out_path_that_cannot_be_made(tmp_path, capsys):

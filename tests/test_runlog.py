@@ -129,3 +129,27 @@ def test_a_block_of_the_wrong_width_is_refused(tmp_path):
     log = RunLog(tmp_path / "r")
     with pytest.raises(ValueError):
         log.record_rows(np.zeros((2, len(COLUMNS) - 1)))
+
+
+@pytest.mark.parametrize("closed", [True, False])
+def test_a_new_log_in_a_used_folder_replaces_the_old_run(tmp_path, closed):
+    """A second run into the same folder (closed, or crashed with chunks on disk) leaves
+    only its own events, trajectories and summary."""
+    old = RunLog(tmp_path / "r", chunk_rows=5)
+    _fill(old, 6, cars=("old",))
+    old.event(0.5, "old", "parked", space="S0")
+    if closed:
+        old.close({"run": {"steps": 6}})
+    else:
+        old._events.close()                   # crashed: two chunks and a buffer left
+    new = RunLog(tmp_path / "r", chunk_rows=5)
+    assert not (tmp_path / "r" / "summary.json").exists()
+    assert not (tmp_path / "r" / "trajectories.npz").exists()
+    new.event(0.1, "a", "enter", entry="E")
+    _fill(new, 3, cars=("a",))
+    new.close({"run": {"steps": 3}})
+    assert read_events(tmp_path / "r") == [{"t": 0.1, "car": "a", "type": "enter",
+                                            "entry": "E"}]
+    got = read_trajectories(tmp_path / "r")
+    assert list(got["car_ids"]) == ["a"] and len(got["t"]) == 3
+    assert json.loads((tmp_path / "r" / "summary.json").read_text())["run"]["steps"] == 3
