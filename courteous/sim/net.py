@@ -157,6 +157,10 @@ def _read_net(path: Path):
         raise NetworkError(f"malformed network: {type(exc).__name__}: {exc}", str(path)) from exc
     if not net.getEdges():
         raise NetworkError("not a SUMO network (no edges)", str(path))
+    if not any(e.getLanes() for e in net.getEdges()):
+        raise NetworkError("not a compiled SUMO network (edges without lanes: a plain-XML "
+                           "edge file? `python -m courteous.net build` compiles the sources)",
+                           str(path))
     return net
 
 
@@ -344,6 +348,9 @@ def read_block(net_path: str | Path, parking_path: str | Path | None = None) -> 
         if programs:
             program = programs[sorted(programs)[0]]
             phases = tuple((float(p.duration), str(p.state)) for p in program.getPhases())
+        if not phases:
+            raise NetworkError(f"traffic light {tls.getID()!r} has no program (no <tlLogic> "
+                               "phases)", str(npath))
         lights[tls.getID()] = TrafficLight(
             id=tls.getID(), junction=junction, links=tuple(links), stop_lines=stop_lines,
             phases=phases,

@@ -171,3 +171,19 @@ def test_missing_and_malformed_files(tmp_path):
     no_edges.write_text("<net version='1.20'/>\n")
     with pytest.raises(NetworkError, match="no edges"):
         read_block(no_edges)
+
+
+def test_a_directory_or_an_uncompiled_source_is_named_as_such(tmp_path):
+    """A directory, the plain-XML edge source, and a compiled net whose lights have no
+    program: each a NetworkError naming the file (was an IndexError or a ValueError later)."""
+    with pytest.raises(NetworkError, match="a directory, not a network file"):
+        read_block(tmp_path)
+    with pytest.raises(NetworkError, match="not a compiled SUMO network") as err:
+        read_block(NET_DIR / "block.edg.xml", PARKING)
+    assert err.value.path == str(NET_DIR / "block.edg.xml")
+    text = NET.read_text()
+    start, end = text.index("<tlLogic"), text.rindex("</tlLogic>") + len("</tlLogic>")
+    no_programs = tmp_path / "notl.net.xml"
+    no_programs.write_text(text[:start] + text[end:])
+    with pytest.raises(NetworkError, match=r"traffic light '\w+' has no program"):
+        read_block(no_programs, PARKING)
