@@ -5,7 +5,7 @@ Usage::
     python -m courteous.synth SPEC [--out automaton.json] [--dot FILE] [--emit-slugsin FILE]
                               [--no-strategy] [--no-check] [--max-states N] [--budget S]
     python -m courteous.synth SPEC... --net sumo_net/block.net.xml [--exit STUB|all]
-                              [--cache-dir DIR] [--no-cache] [--out FILE]
+                              [--cache-dir DIR] [--no-cache] [--no-check] [--out FILE]
 
 SPEC is a ``.slugsin``, ``.structuredslugs`` or ``.spec`` file (the project language; without
 ``--net`` only set-free ``.spec`` files read, with it the sets are bound from the block).
@@ -21,11 +21,18 @@ finish (e.g. the strategy exceeds --max-states, or the checker found a violation
 from __future__ import annotations
 
 import argparse
+import math
 import sys
 import time
 from pathlib import Path
 
-from courteous.errors import CourteousError, SynthesisError, VerificationError, check_output_files
+from courteous.errors import (
+    ConfigError,
+    CourteousError,
+    SynthesisError,
+    VerificationError,
+    check_output_files,
+)
 from courteous.gr1.formula import Spec
 
 PROG = "courteous.synth"
@@ -54,19 +61,84 @@ def read_any(path: str) -> Spec:
                     ".spec", str(p))
 
 
+_NET_EPILOG = """\
+with a network (named sets bound from the deployed policies):
+  python -m courteous.synth SPEC... --net NET [--exit STUB|all] [--cache-dir DIR]
+                            [--no-cache] [--no-check] [--out FILE]
+  e.g. python -m courteous.synth specs/parking.spec --net sumo_net/block.net.xml
+
+  The specs of specs/ name sets (Policies, ParkPolicy, ...) and functions (Successors)
+  that are bound from the policies deployed on NET; the work is done by
+  courteous.controllers (same exit codes). Options of this mode:
+  --net NET        SUMO network, e.g. sumo_net/block.net.xml
+  --exit STUB|all  exit (stub id such as exit_NE_E, or exit policy id) for
+                   leaving_per_exit.spec; 'all': every exit
+  --cache-dir DIR  cache directory for automata (default runs/cache)
+  --no-cache       synthesize again, write no cache
+  --no-check       skip the independent checker
+  --out FILE       also write the automaton JSON here
+  (--dot, --emit-slugsin, --no-strategy, --max-states and --budget belong to the
+  mode without --net.)
+
+exit codes: 0 realizable, 1 unrealizable, 2 bad input, 3 synthesis could not finish
+"""
+
+
+class _Parser(argparse.ArgumentParser):
+    """ArgumentParser whose errors are one-line ConfigErrors instead of usage + exit."""
+
+    def error(self, message: str):  # type: ignore[override]
+        raise ConfigError(message)
+
+
+def _seconds(text: str) -> float:
+    """Parse a CPU time budget [s]: a finite number > 0."""
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"not a number: {text!r}") from None
+    if not (math.isfinite(value) and value > 0):
+        raise argparse.ArgumentTypeError(f"must be a finite number of CPU seconds > 0, "
+                                         f"got {text!r}")
+    return value
+
+
+def _states(text: str) -> int:
+    """Parse a state limit: an integer >= 1."""
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"not an integer: {text!r}") from None
+    if value < 1:
+        raise argparse.ArgumentTypeError(f"must be an integer >= 1, got {value}")
+    return value
+
+
 def _parser() -> argparse.ArgumentParser:
-    ap = argparse.ArgumentParser(prog=PROG, description=__doc__.split("\n\n")[0])
+    ap = _Parser(prog=PROG, description=__doc__.split("\n\n")[0], epilog=_NET_EPILOG,
+                 formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("spec", help=".slugsin, .structuredslugs or .spec file")
     ap.add_argument("--out", help="write the strategy automaton as JSON here")
     ap.add_argument("--dot", help="write the strategy automaton as Graphviz DOT here")
     ap.add_argument("--emit-slugsin", metavar="FILE", help="write the spec in slugsin format")
-    ap.add_argument("--no-strategy", action="store_true", help="decide realizability only")
+    ap.add_argument("--no-strategy", action="store_true",
+                    help="decide realizability only (no --out, --dot)")
     ap.add_argument("--no-check", action="store_true", help="skip the explicit checker")
-    ap.add_argument("--max-states", type=int, default=200_000,
-                    help="stop strategy extraction beyond this many states (default 200000)")
-    ap.add_argument("--budget", type=float, default=10.0,
-                    help="CPU seconds for the responsible-clause search (default 10)")
+    ap.add_argument("--max-states", type=_states, default=200_000, metavar="N",
+                    help="stop strategy extraction beyond N >= 1 states (default 200000)")
+    ap.add_argument("--budget", type=_seconds, default=10.0, metavar="S",
+                    help="CPU seconds (> 0) for the responsible-clause search of an "
+                         "unrealizable spec (default 10)")
     return ap
+
+
+def _check_args(args: argparse.Namespace) -> None:
+    """Raise ConfigError for options that contradict each other (before any work)."""
+    if args.no_strategy:
+        given = [o for o, v in (("--out", args.out), ("--dot", args.dot)) if v]
+        if given:
+            raise ConfigError(f"{' and '.join(given)} need{'s' if len(given) == 1 else ''} "
+                              "the strategy: drop --no-strategy")
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -81,7 +153,12 @@ def main(argv: list[str] | None = None) -> int:
         from courteous.controllers import main as controllers_main
 
         return controllers_main(argv, prog=PROG)
-    args = _parser().parse_args(argv)
+    try:
+        args = _parser().parse_args(argv)
+        _check_args(args)
+    except ConfigError as e:
+        print(f"{PROG}: {e}", file=sys.stderr)
+        return 2
     from courteous.gr1.check import check_automaton
     from courteous.gr1.explain import explain
     from courteous.gr1.solve import solve

@@ -119,3 +119,57 @@ def test_net_error_names_the_command_the_user_ran(tmp_path, capsys, net, msg) ->
                "--cache-dir", str(tmp_path)])
     err = capsys.readouterr().err
     assert rc == 2 and err == f"courteous.synth: {msg}\n"
+
+
+@pytest.mark.parametrize(("extra", "msg"), [
+    (["--out", "a.json"], "--out needs the strategy: drop --no-strategy"),
+    (["--dot", "a.dot"], "--dot needs the strategy: drop --no-strategy"),
+    (["--out", "a.json", "--dot", "a.dot"],
+     "--out and --dot need the strategy: drop --no-strategy"),
+])
+def test_no_strategy_with_an_output_is_a_usage_error(tmp_path, capsys, extra, msg):
+    """--no-strategy with --out/--dot would write nothing: refused before any work."""
+    spec = _write(tmp_path, REALIZABLE)
+    extra = [str(tmp_path / a) if a.endswith((".json", ".dot")) else a for a in extra]
+    rc = main([str(spec), "--no-strategy", *extra])
+    cap = capsys.readouterr()
+    assert rc == 2 and cap.err == f"courteous.synth: {msg}\n"
+    assert cap.out == ""                     # checked before reading or solving
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["s.structuredslugs"]
+
+
+@pytest.mark.parametrize(("arg", "value", "msg"), [
+    ("--budget", "-1", "must be a finite number of CPU seconds > 0, got '-1'"),
+    ("--budget", "0", "must be a finite number of CPU seconds > 0, got '0'"),
+    ("--budget", "nan", "must be a finite number of CPU seconds > 0, got 'nan'"),
+    ("--budget", "inf", "must be a finite number of CPU seconds > 0, got 'inf'"),
+    ("--budget", "soon", "not a number: 'soon'"),
+    ("--max-states", "0", "must be an integer >= 1, got 0"),
+    ("--max-states", "-1", "must be an integer >= 1, got -1"),
+    ("--max-states", "2.5", "not an integer: '2.5'"),
+])
+def test_bad_budget_or_max_states_names_the_argument(tmp_path, capsys, arg, value, msg):
+    rc = main([str(_write(tmp_path, UNREALIZABLE)), arg, value])
+    cap = capsys.readouterr()
+    assert rc == 2 and cap.err == f"courteous.synth: argument {arg}: {msg}\n"
+    assert cap.out == ""
+
+
+def test_small_budget_and_one_state_limit_are_valid(tmp_path, capsys):
+    """The smallest valid values run: --max-states 1 stops a 3-state strategy (exit 3)."""
+    spec = _write(tmp_path, REALIZABLE)
+    assert main([str(spec), "--max-states", "1"]) == 3
+    assert "strategy exceeds 1 states" in capsys.readouterr().err
+    assert main([str(_write(tmp_path, UNREALIZABLE, "u.structuredslugs")),
+                 "--budget", "0.5"]) == 1
+    assert "responsible clauses:" in capsys.readouterr().out
+
+
+def test_help_describes_the_net_mode(capsys):
+    with pytest.raises(SystemExit) as exc:
+        main(["--help"])
+    out = capsys.readouterr().out
+    assert exc.value.code == 0
+    for opt in ("--net NET", "--exit STUB|all", "--cache-dir DIR", "--no-cache",
+                "specs/parking.spec --net sumo_net/block.net.xml"):
+        assert opt in out, opt
