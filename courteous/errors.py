@@ -2,12 +2,13 @@
 
 User mistakes (a malformed spec, a missing network file, an unknown policy, a bad CLI
 argument) raise one of these; the command-line entry points turn them into a one-line message
-and a non-zero exit code, never a traceback. `make_output_dir` and `check_output_file` check
-an output path of the command line before the work starts.
+and a non-zero exit code, never a traceback. `make_output_dir`, `check_output_file` and
+`check_picture_file` check an output path of the command line before the work starts.
 """
 
 from __future__ import annotations
 
+import errno
 import os
 from pathlib import Path
 
@@ -90,20 +91,68 @@ def make_output_dir(arg: str, path: str | Path) -> Path:
 
 def check_output_file(arg: str, path: str | Path) -> Path:
     """Check, before the work, that the output file of command-line argument `arg` can be
-    written: no directory in its place, its directory made if missing (`make_output_dir`) and
-    writable; return the path; ConfigError naming `arg` otherwise."""
+    written and return its path; ConfigError naming `arg` otherwise.
+
+    No directory may be in its place; its directory is made if missing (`make_output_dir`);
+    then the file is opened for writing: an existing file is opened for appending and left as
+    it was (content and modification time), a new one is created and removed again, so that
+    no trace is left. Other existing files (devices, pipes) are only checked for write access
+    (opening a pipe would wait for its reader).
+    """
     p = Path(path)
     if p.is_dir():
         raise ConfigError(f"{arg}: {p} is a directory")
-    parent = make_output_dir(arg, p.parent)
-    if not os.access(parent, os.W_OK):
-        raise ConfigError(f"{arg}: cannot write in {parent}")
+    make_output_dir(arg, p.parent)
+    try:
+        real = p.resolve()              # a link's target (which a dangling link would make)
+        if real.is_file():
+            with open(real, "a"):
+                pass
+        elif real.exists():
+            if not os.access(real, os.W_OK):
+                raise PermissionError(errno.EACCES, os.strerror(errno.EACCES), str(real))
+        else:
+            with open(real, "x"):                     # new: made here, so removed here
+                pass
+            real.unlink()
+    except (OSError, RuntimeError) as exc:            # RuntimeError: a loop of links
+        raise ConfigError(f"{arg}: cannot write {p}: {getattr(exc, 'strerror', None) or exc}"
+                          ) from None
     return p
 
 
-def check_output_files(*given: tuple[str, str | Path | None]) -> None:
+def picture_formats() -> tuple[str, ...]:
+    """Return the file extensions matplotlib can write pictures to, without the dot, sorted
+    (`pgf` only if its TeX program is on the PATH)."""
+    import shutil
+
+    import matplotlib
+    from matplotlib.backend_bases import FigureCanvasBase
+
+    kinds = set(FigureCanvasBase.get_supported_filetypes())
+    if shutil.which(matplotlib.rcParams["pgf.texsystem"]) is None:
+        kinds.discard("pgf")
+    return tuple(sorted(kinds))
+
+
+def check_picture_file(arg: str, path: str | Path) -> Path:
+    """Check, before the work, that the picture output of command-line argument `arg` has an
+    extension matplotlib can write (png, pdf, svg, ...) and that the file can be written
+    (`check_output_file`); return the path; ConfigError naming `arg` otherwise."""
+    p = Path(path)
+    kind = p.suffix[1:].lower()
+    kinds = picture_formats()
+    if kind not in kinds:
+        what = f"cannot write a {kind!r} picture ({p})" if kind else (
+            f"{p} has no picture extension")
+        raise ConfigError(f"{arg}: {what}; use one of: {', '.join(kinds)}")
+    return check_output_file(arg, p)
+
+
+def check_output_files(*given: tuple[str, str | Path | None], picture: bool = False) -> None:
     """`check_output_file` each (argument, path) pair whose path was given (not None or
-    empty)."""
+    empty); with `picture`, `check_picture_file` them instead."""
+    check = check_picture_file if picture else check_output_file
     for arg, path in given:
         if path:
-            check_output_file(arg, path)
+            check(arg, path)

@@ -80,7 +80,12 @@ import tempfile
 import xml.etree.ElementTree as ET
 from pathlib import Path
 
-from courteous.errors import CourteousError, NetworkError, check_output_file, make_output_dir
+from courteous.errors import (
+    CourteousError,
+    NetworkError,
+    check_picture_file,
+    make_output_dir,
+)
 
 LANE_WIDTH = 3.0  # [m] every driving lane
 PARKING_WIDTH = 2.4  # [m] parking strip / space width
@@ -395,7 +400,7 @@ def main(argv: list[str] | None = None) -> int:
             for kind, path in paths.items():
                 print(f"wrote {kind}: {path}")
         else:
-            check_output_file("--out", args.out)
+            check_picture_file("--out", args.out)           # before the work
             print(f"wrote {draw(args.net, args.out)}")
     except CourteousError as exc:
         print(f"{parser.prog}: {exc}", file=sys.stderr)

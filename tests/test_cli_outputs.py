@@ -8,7 +8,13 @@ from pathlib import Path
 
 import pytest
 
-from courteous.errors import ConfigError, check_output_file, make_output_dir
+from courteous.errors import (
+    ConfigError,
+    check_output_file,
+    check_picture_file,
+    make_output_dir,
+    picture_formats,
+)
 
 ROOT = Path(__file__).resolve().parents[1]
 NET = str(ROOT / "sumo_net" / "block.net.xml")
@@ -78,5 +84,103 @@ def test_output_dir_makes_missing_parents_and_output_file_checks_its_place(tmp_p
     if os.geteuid() != 0:                   # root writes anywhere
         ro = tmp_path / "ro"
         ro.mkdir(mode=0o500)
-        with pytest.raises(ConfigError, match="^--out: cannot write in"):
+        with pytest.raises(ConfigError,
+                           match="^--out: cannot write .*x.json: Permission denied$"):
             check_output_file("--out", ro / "x.json")
+
+
+UNWRITABLE = Path("/proc/courteous-x")       # its directory exists; no file can be made in it
+
+
+def _unwritable_cases(tmp_path: Path):
+    from courteous import controllers, net, synth
+    from courteous.policy import __main__ as policy_cli
+
+    x = str(UNWRITABLE)
+    png = str(UNWRITABLE.with_suffix(".png"))
+    return [
+        (synth.main, [SPEC, "--out", x], f"--out: cannot write {x}"),
+        (synth.main, [SPEC, "--dot", x], f"--dot: cannot write {x}"),
+        (synth.main, [SPEC, "--emit-slugsin", x], f"--emit-slugsin: cannot write {x}"),
+        (controllers.main, [SPEC, "--net", NET, "--out", x], f"--out: cannot write {x}"),
+        (net.main, ["draw", "--out", png], f"--out: cannot write {png}"),
+        (policy_cli.main, ["deploy", "--net", NET, "--picture", png],
+         f"--picture: cannot write {png}"),
+        (policy_cli.main, ["deploy", "--net", NET, "--zoom", png], f"--zoom: cannot write {png}"),
+    ]
+
+
+@pytest.mark.skipif(not Path("/proc/self").is_dir(), reason="needs Linux's /proc")
+@pytest.mark.parametrize("k", range(7))
+def test_a_file_that_cannot_be_made_in_an_existing_directory_fails_before_the_work(
+        k, tmp_path, capsys):
+    """/proc exists and passes a check of the directory alone: only opening the file finds
+    that it cannot be made (it used to fail after the synthesis or the deployment)."""
+    main, argv, says = _unwritable_cases(tmp_path)[k]
+    assert main(argv) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "Traceback" not in err[0], err
+    assert err[0].endswith(f": {says}: No such file or directory"), err
+
+
+def _bad_picture_cases(tmp_path: Path):
+    from courteous import net
+    from courteous.policy import __main__ as policy_cli
+
+    txt, bare = tmp_path / "p.txt", tmp_path / "p"
+    return [
+        (net.main, ["draw", "--out", str(txt)], f"--out: cannot write a 'txt' picture ({txt})"),
+        (net.main, ["draw", "--out", str(bare)], f"--out: {bare} has no picture extension"),
+        (policy_cli.main, ["deploy", "--net", NET, "--picture", str(txt)],
+         f"--picture: cannot write a 'txt' picture ({txt})"),
+        (policy_cli.main, ["deploy", "--net", NET, "--zoom", str(txt)],
+         f"--zoom: cannot write a 'txt' picture ({txt})"),
+    ]
+
+
+@pytest.mark.parametrize("k", range(4))
+def test_a_picture_in_a_format_matplotlib_cannot_write_fails_before_the_work(
+        k, tmp_path, capsys):
+    main, argv, says = _bad_picture_cases(tmp_path)[k]
+    assert main(argv) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "Traceback" not in err[0], err
+    assert f": {says}; use one of: " in err[0] and "png, " in err[0], err
+    assert list(tmp_path.iterdir()) == []                          # nothing was made
+
+
+def test_the_output_check_leaves_no_trace_and_an_existing_file_untouched(tmp_path):
+    new = tmp_path / "new.json"
+    assert check_output_file("--out", new) == new and not new.exists()
+    old = tmp_path / "old.json"
+    old.write_text("keep me\n")
+    os.utime(old, (1_000_000_000, 1_000_000_000))
+    assert check_output_file("--out", old) == old
+    assert old.read_text() == "keep me\n" and old.stat().st_mtime == 1_000_000_000
+    link = tmp_path / "link.png"                     # a dangling link: its target is checked
+    link.symlink_to(tmp_path / "target.png")
+    assert check_picture_file("--picture", link) == link
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["link.png", "old.json"]
+    loop = tmp_path / "loop"
+    loop.symlink_to(loop)
+    with pytest.raises(ConfigError, match=f"^--out: cannot write {loop}: "):
+        check_output_file("--out", loop)
+
+
+def test_picture_formats_are_those_matplotlib_writes(tmp_path):
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    kinds = picture_formats()
+    assert {"png", "pdf", "svg"} <= set(kinds) and "txt" not in kinds
+    for kind in ("png", "PDF", "svg"):                    # the case of the extension is free
+        out = check_picture_file("--out", tmp_path / f"x.{kind}")
+        fig = plt.figure(figsize=(1, 1))
+        fig.savefig(out)
+        plt.close(fig)
+        assert out.stat().st_size > 100
+    with pytest.raises(ConfigError, match=r"^--zoom: cannot write a 'txt' picture \(z.txt\); "
+                                          r"use one of: .*\bpng\b"):
+        check_picture_file("--zoom", "z.txt")

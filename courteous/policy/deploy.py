@@ -600,7 +600,8 @@ def main(argv: list[str] | None = None) -> int:
                         help="skip the swept-footprint collision check")
     args = parser.parse_args(argv)
     try:
-        check_output_files(("--picture", args.picture), ("--zoom", args.zoom))  # before the work
+        check_output_files(("--picture", args.picture), ("--zoom", args.zoom),  # before the work
+                           picture=True)
         t0 = time.perf_counter()
         block = read_block(args.net, args.parking)
         t_read = time.perf_counter() - t0
