@@ -173,3 +173,34 @@ def test_help_describes_the_net_mode(capsys):
     for opt in ("--net NET", "--exit STUB|all", "--cache-dir DIR", "--no-cache",
                 "specs/parking.spec --net sumo_net/block.net.xml"):
         assert opt in out, opt
+
+
+@pytest.mark.parametrize(("text", "name"), [
+    ("", "empty.spec"),
+    ("# only a comment\n\n   \n", "comments.structuredslugs"),
+    ("\n", "blank.slugsin"),
+    ("[INPUT]\n[OUTPUT]\n[SYS_INIT]\n# nothing to decide\n", "headers.structuredslugs"),
+])
+def test_spec_without_variables_is_an_error(tmp_path, capsys, text, name):
+    """A spec that declares no variable is a mistake (was REALIZABLE plus dd warnings)."""
+    rc = main([str(_write(tmp_path, text, name))])
+    cap = capsys.readouterr()
+    assert rc == 2 and cap.out == ""
+    assert cap.err == (f"courteous.synth: {tmp_path / name}:1: empty spec: no [INPUT] or "
+                       "[OUTPUT] variables\n")
+
+
+@pytest.mark.parametrize(("text", "rc"), [
+    ("[OUTPUT]\ny\n[SYS_TRANS]\ny' <-> !y\n[SYS_LIVENESS]\ny\n", 0),
+    ("[OUTPUT]\ny\n[SYS_TRANS]\ny'\n[SYS_LIVENESS]\n!y\n", 1),
+])
+def test_spec_without_inputs_prints_no_dd_warning(tmp_path, capsys, caplog, text, rc):
+    """No inputs: strategy extraction and the counter-play substitute an empty input
+    assignment, which dd's BDD.let logs a warning for; none reaches the user."""
+    caplog.set_level("WARNING")
+    assert main([str(_write(tmp_path, text))]) == rc
+    cap = capsys.readouterr()
+    assert ("check: passed" if rc == 0 else "counter-play") in cap.out
+    assert cap.err == ""
+    assert not [r for r in caplog.records if r.name.startswith("dd")
+                and r.levelname == "WARNING"], caplog.text

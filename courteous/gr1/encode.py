@@ -63,6 +63,12 @@ def new_manager(reordering: bool = False) -> Any:
     return bdd
 
 
+def let(bdd: Any, defs: dict, u: Any) -> Any:
+    """Return `u` with the variables in `defs` replaced (renamed or assigned); `u` itself when
+    `defs` is empty (e.g. the inputs of a spec without any), where dd would warn on stderr."""
+    return bdd.let(defs, u) if defs else u
+
+
 def and_exists(bdd: Any, u: Any, v: Any, qvars: Iterable[str]) -> Any:
     r"""Return ``\E qvars: u /\ v`` (CUDD's and-abstract where available)."""
     if HAVE_CUDD and isinstance(bdd, _cudd.BDD):
@@ -131,11 +137,11 @@ class Encoding:
 
     def prime(self, u: Any) -> Any:
         """Return `u` with every current bit renamed to its next copy."""
-        return self.bdd.let(self.prime_map, u)
+        return let(self.bdd, self.prime_map, u)
 
     def unprime(self, u: Any) -> Any:
         """Return `u` with every next bit renamed to its current copy."""
-        return self.bdd.let(self.unprime_map, u)
+        return let(self.bdd, self.unprime_map, u)
 
     def node_count(self) -> int:
         """Return the number of live BDD nodes in the manager."""

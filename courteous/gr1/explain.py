@@ -28,7 +28,7 @@ import time
 from dataclasses import dataclass, field
 from typing import Any
 
-from courteous.gr1.encode import Encoding
+from courteous.gr1.encode import Encoding, let
 from courteous.gr1.formula import Clause
 from courteous.gr1.solve import Finding, SolveResult, solve
 
@@ -128,7 +128,7 @@ def counter_play(enc: Encoding, winning: Any, losing_inputs: Any, steps: int = 6
     xa = bdd.pick(losing_inputs, care_vars=set(enc.x))
     if xa is None:
         return out
-    ys = bdd.let(xa, enc.sys_init & ~winning)
+    ys = let(bdd, xa, enc.sys_init & ~winning)
     ya = bdd.pick(ys, care_vars=set(enc.y))
     if ya is None:
         out.append(Step(enc.decode(xa, spec.inputs), None,
@@ -151,16 +151,16 @@ def counter_play(enc: Encoding, winning: Any, losing_inputs: Any, steps: int = 6
                                       "environment repeats these moves forever"))
             break
         seen[key] = len(out) - 1
-        env_s = bdd.let(s, enc.env_trans)
-        tr_s = bdd.let(s, enc.sys_trans)
+        env_s = let(bdd, s, enc.env_trans)
+        tr_s = let(bdd, s, enc.sys_trans)
         # inputs x' admissible with every reply y' in sys_trans losing
-        good = env_s & bdd.forall(enc.yp, tr_s.implies(bdd.let(s, lose_next)))
+        good = env_s & bdd.forall(enc.yp, tr_s.implies(let(bdd, s, lose_next)))
         stuck = good & ~bdd.exist(enc.yp, tr_s)     # prefer: no legal reply at all
         note = ""
         if stuck != bdd.false:
             pool = stuck
         else:
-            fair = good & bdd.forall(enc.yp, tr_s.implies(bdd.let(s, live_next[k])))
+            fair = good & bdd.forall(enc.yp, tr_s.implies(let(bdd, s, live_next[k])))
             pool = fair if fair != bdd.false else good
             if fair != bdd.false and len(spec.env_liveness) > 0:
                 note = f"environment assumption #{k} holds next"
@@ -170,7 +170,7 @@ def counter_play(enc: Encoding, winning: Any, losing_inputs: Any, steps: int = 6
             out.append(Step({}, None, "no admissible input keeps the system losing"))
             break
         ins = enc.decode(xp, spec.inputs, primed=True)
-        replies = bdd.let(xp, tr_s)
+        replies = let(bdd, xp, tr_s)
         yp = bdd.pick(replies, care_vars=set(enc.yp))
         if yp is None:
             out.append(Step(ins, None, "the system has no reply satisfying sys_trans"))

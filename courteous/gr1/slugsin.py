@@ -180,7 +180,10 @@ def check_use(section: str, var: Variable, primed: bool, path: str | None, line:
 def build_spec(decls: dict[str, list[Variable]], clauses: dict[str, list[Clause]],
                name: str, path: str | None,
                value_names: dict[str, tuple[str, ...]] | None = None) -> Spec:
-    """Assemble a Spec from per-section lists."""
+    """Assemble a Spec from per-section lists; SpecError if it declares no variable at all
+    (an empty file, or one holding only comments or formulas over constants)."""
+    if not decls["inputs"] and not decls["outputs"]:
+        raise SpecError("empty spec: no [INPUT] or [OUTPUT] variables", path, 1)
     return Spec(
         inputs=tuple(decls["inputs"]),
         outputs=tuple(decls["outputs"]),

@@ -22,6 +22,7 @@ from typing import Any
 
 from courteous.errors import SynthesisError
 from courteous.gr1.automaton import Automaton, State, VarInfo
+from courteous.gr1.encode import let
 from courteous.gr1.solve import SolveResult
 
 DEFAULT_MAX_STATES = 200_000
@@ -93,9 +94,9 @@ def _extract(result: SolveResult, max_states: int) -> Automaton:
 
     def rank(s: dict, j: int) -> tuple[int, int]:
         for m, layer in enumerate(result.layers[j]):
-            if bdd.let(s, layer.y) == bdd.true:
+            if let(bdd, s, layer.y) == bdd.true:
                 for i, x in enumerate(layer.xs):
-                    if bdd.let(s, x) == bdd.true:
+                    if let(bdd, s, x) == bdd.true:
                         return m, i
         raise SynthesisError("internal: a strategy state lies outside the winning region")
 
@@ -122,7 +123,7 @@ def _extract(result: SolveResult, max_states: int) -> Automaton:
     initial: list[int] = []
     sys_ok = enc.sys_init & z
     for xa in _sorted_minterms(bdd, enc.env_init, care_x, xs_order):
-        cand = bdd.let(xa, sys_ok)
+        cand = let(bdd, xa, sys_ok)
         ya = bdd.pick(cand, care_vars=set(enc.y))
         if ya is None:
             raise SynthesisError("internal: an admissible initial input has no winning output")
@@ -135,22 +136,22 @@ def _extract(result: SolveResult, max_states: int) -> Automaton:
         sid = len(order)
         order.append((s, j))
         m, i = rank(s, j)
-        env_s = bdd.let(s, enc.env_trans)
-        tr_s = bdd.let(s, enc.sys_trans)
-        g = bdd.let(s, goal_tr(j))
+        env_s = let(bdd, s, enc.env_trans)
+        tr_s = let(bdd, s, enc.sys_trans)
+        g = let(bdd, s, goal_tr(j))
         d = down_tr(j, m) if m > 0 else None
-        st = bdd.let(s, stay_tr(j, m, i))
+        st = let(bdd, s, stay_tr(j, m, i))
         out: list[int] = []
         for xa in _sorted_minterms(bdd, env_s, care_xp, xp_order):
             nj = j
-            tr = bdd.let(xa, tr_s)
-            cand = tr & bdd.let(xa, g)
+            tr = let(bdd, xa, tr_s)
+            cand = tr & let(bdd, xa, g)
             if cand != bdd.false:
                 nj = (j + 1) % n_goals
             else:
-                cand = tr & bdd.let(xa, d) if d is not None else bdd.false
+                cand = tr & let(bdd, xa, d) if d is not None else bdd.false
                 if cand == bdd.false:
-                    cand = tr & bdd.let(xa, st)
+                    cand = tr & let(bdd, xa, st)
             ya = bdd.pick(cand, care_vars=care_yp)
             if ya is None:
                 raise SynthesisError("internal: no winning reply to an admissible input")
