@@ -104,3 +104,33 @@ def test_bad_bench_arguments_exit_2_with_one_line(args, says):
     assert p.returncode == 2
     assert says in p.stderr and len(p.stderr.strip().splitlines()) == 1
     assert "Traceback" not in p.stderr
+
+
+@pytest.mark.parametrize(("args", "says"), [
+    (["--steps", "-1"], "--steps must be >= 1, got -1"),
+    (["--steps", "0"], "--steps must be >= 1, got 0"),
+    (["--steps", "2.5"], "--steps must be an integer, got '2.5'"),
+    (["--parked", "x"], "--parked must be an integer, got 'x'"),
+    (["--repeat", "-2"], "--repeat must be >= 1, got -2"),
+    (["--cars", "5,,5"], "--cars: empty item in '5,,5'"),
+    (["--cars", ","], "--cars: no car count given, got ','"),
+    (["--cars", "5,10,5"], "--cars: 5 given twice in '5,10,5'"),
+    (["--cars", "3", "--nope"], "unrecognized arguments: --nope"),
+])
+def test_bad_cosim_bench_numbers_are_named_before_any_run(args, says, tmp_path, capsys):
+    """Each bad number is named with its value, in one line, before the output folder is
+    even looked at (here one that cannot be made, which would be the error otherwise)."""
+    from courteous.benches import cosim
+
+    blocked = tmp_path / "a-file"
+    blocked.write_text("")
+    assert cosim.main([*args, "--out", str(blocked / "sub")]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert err == [f"python -m courteous.bench cosim: {says}"]
+
+
+def test_cosim_bench_default_steps_is_4000_over_the_cars_at_least_20():
+    from courteous.benches.cosim import default_steps
+
+    assert [default_steps(n) for n in (1, 3, 10, 199, 200, 400)] == [4000, 1333, 400, 20, 20,
+                                                                     20]

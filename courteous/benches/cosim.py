@@ -47,7 +47,7 @@ import sys
 import time
 from pathlib import Path
 
-from courteous.errors import ConfigError, CourteousError, make_output_dir
+from courteous.errors import ConfigError, CourteousError, check_output_files, make_output_dir
 
 CARS_PER_LANE = 10
 LANE_GAP = 4.0      # [m] between the benchmark's parallel lanes
@@ -254,52 +254,99 @@ def plot_bench(rows: list[dict], path: Path) -> Path:
     return path
 
 
+PROG = "python -m courteous.bench cosim"
+
+
+class _Parser(argparse.ArgumentParser):
+    """ArgumentParser whose errors are one-line ConfigErrors instead of usage + exit."""
+
+    def error(self, message: str):  # type: ignore[override]
+        raise ConfigError(message)
+
+
+def _count(name: str, text: str, least: int) -> int:
+    """Return the integer `text` of argument `name`; ConfigError naming it unless it is an
+    integer >= least."""
+    try:
+        value = int(text)
+    except ValueError:
+        raise ConfigError(f"{name} must be an integer, got {text!r}") from None
+    if value < least:
+        raise ConfigError(f"{name} must be >= {least}, got {value}")
+    return value
+
+
+def default_steps(cars: int) -> int:
+    """Return the timed steps of a run with `cars` cars when --steps is not given: 4000 / cars,
+    at least 20."""
+    return max(20, 4000 // cars)
+
+
+def _cars(text: str) -> list[int]:
+    """Return the car counts of --cars (comma-separated, each >= 1, none twice)."""
+    items = [c.strip() for c in text.split(",")]
+    if not any(items):
+        raise ConfigError(f"--cars: no car count given, got {text!r}")
+    if not all(items):
+        raise ConfigError(f"--cars: empty item in {text!r}")
+    try:
+        counts = [int(c) for c in items]
+    except ValueError:
+        raise ConfigError(f"--cars must be integers, got {text!r}") from None
+    if min(counts) < 1:
+        raise ConfigError(f"--cars needs positive counts, got {text!r}")
+    twice = sorted({c for c in counts if counts.count(c) > 1})
+    if twice:
+        raise ConfigError(f"--cars: {', '.join(map(str, twice))} given twice in {text!r}")
+    return counts
+
+
 def _parse(argv: list[str] | None) -> argparse.Namespace:
-    p = argparse.ArgumentParser(prog="python -m courteous.bench cosim",
-                                description=__doc__.split("\n")[0])
+    """Parse and check the command line; ConfigError naming the bad argument."""
+    p = _Parser(prog=PROG, description=__doc__.split("\n")[0])
     p.add_argument("--cars", default="10,50,200", help="comma-separated car counts")
-    p.add_argument("--parked", type=int, default=0,
+    p.add_argument("--parked", default="0",
                    help="parked cars standing beside the lanes in every run (default 0)")
-    p.add_argument("--steps", type=int, default=0,
-                   help="timed steps per run (default: 4000 / cars, at least 20)")
-    p.add_argument("--repeat", type=int, default=3,
+    p.add_argument("--steps", default=None,
+                   help="timed steps per run, >= 1 (default: 4000 / cars, at least 20)")
+    p.add_argument("--repeat", default="3",
                    help="rounds of the four runs per car count (default 3); the middle run "
                         "of each mode is shown")
     p.add_argument("--out", default="runs/bench", help="directory for cosim_bench.json")
     p.add_argument("--one", nargs=2, metavar=("MODE", "CARS"), help=argparse.SUPPRESS)
-    return p.parse_args(argv)
+    args = p.parse_args(argv)
+    args.parked = _count("--parked", args.parked, 0)
+    args.steps = None if args.steps is None else _count("--steps", args.steps, 1)
+    args.repeat = _count("--repeat", args.repeat, 1)
+    if args.one:
+        if args.one[0] not in MODES:
+            raise ConfigError(f"--one: mode must be one of {', '.join(MODES)}, got "
+                              f"{args.one[0]!r}")
+        args.one[1] = _count("--one CARS", args.one[1], 1)
+    else:
+        args.cars = _cars(args.cars)
+    return args
 
 
 def main(argv: list[str] | None = None) -> int:
     """Run the benchmark; print the table; return 0 (2 on a bad argument)."""
-    args = _parse(argv)
-    if args.one:
-        mode, n = args.one[0], int(args.one[1])
-        print(json.dumps(run_one(mode, n, args.steps or max(20, 4000 // n), args.parked)))
-        return 0
     try:
-        counts = [int(c) for c in args.cars.split(",") if c.strip()]
-    except ValueError:
-        print(f"courteous.bench cosim: --cars must be integers, got {args.cars!r}",
-              file=sys.stderr)
-        return 2
-    if not counts or min(counts) < 1:
-        print("courteous.bench cosim: --cars needs positive counts", file=sys.stderr)
-        return 2
-    if args.parked < 0:
-        print("courteous.bench cosim: --parked must be >= 0", file=sys.stderr)
-        return 2
-    if args.repeat < 1:
-        print("courteous.bench cosim: --repeat must be >= 1", file=sys.stderr)
-        return 2
-    try:
-        out = make_output_dir("--out", args.out)         # before the runs, not after them
+        args = _parse(argv)
+        if not args.one:
+            out = make_output_dir("--out", args.out)     # before the runs, not after them
+            check_output_files(("--out", out / "cosim_bench.json"),
+                               ("--out", out / "cosim_bench.png"))
     except CourteousError as exc:
-        print(f"courteous.bench cosim: {exc}", file=sys.stderr)
+        print(f"{PROG}: {exc}", file=sys.stderr)
         return 2
+    if args.one:
+        mode, n = args.one
+        print(json.dumps(run_one(mode, n, args.steps or default_steps(n), args.parked)))
+        return 0
+    counts = args.cars
     rows = []
     for n in counts:
-        steps = args.steps or max(20, 4000 // n)
+        steps = args.steps or default_steps(n)
         for rnd in range(args.repeat):
             for mode in MODES:
                 proc = subprocess.run(
@@ -307,7 +354,7 @@ def main(argv: list[str] | None = None) -> int:
                      "--steps", str(steps), "--parked", str(args.parked)],
                     capture_output=True, text=True, check=False)
                 if proc.returncode != 0:
-                    print(f"courteous.bench cosim: {mode} with {n} cars failed:\n"
+                    print(f"{PROG}: {mode} with {n} cars failed:\n"
                           f"{proc.stderr}", file=sys.stderr)
                     return 1
                 rows.append({**json.loads(proc.stdout.strip().splitlines()[-1]),
