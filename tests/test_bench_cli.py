@@ -134,3 +134,18 @@ def test_cosim_bench_default_steps_is_4000_over_the_cars_at_least_20():
 
     assert [default_steps(n) for n in (1, 3, 10, 199, 200, 400)] == [4000, 1333, 400, 20, 20,
                                                                      20]
+
+
+@pytest.mark.parametrize(("args", "says"), [
+    (["--poses", "0"], "--poses must be >= 1, got 0"),
+    (["--poses", "x"], "argument --poses: invalid int value: 'x'"),
+    (["--repeat", "0"], "--repeat must be >= 1, got 0"),
+    (["--cell", "flow", "--cell", "nope"], "--cell: unknown template 'nope'; valid: flow, "),
+    (["--cell", "flow", "--cell", "flow"], "--cell: flow given twice"),
+])
+def test_bad_policy_bench_arguments_are_each_named_with_their_value(args, says, capsys):
+    from courteous.benches import policy
+
+    assert policy.main(args) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and err[0].startswith(f"python -m courteous.bench policy: {says}"), err

@@ -16,6 +16,8 @@ import time
 
 import numpy as np
 
+from courteous.errors import ConfigError
+
 
 def _states(cell, n: int, seed: int) -> np.ndarray:
     from courteous.policy.verify import random_starts
@@ -69,23 +71,43 @@ def measure(cell, n: int = 1000, repeat: int = 5, seed: int = 0
     return rb, rn, rf
 
 
+class _Parser(argparse.ArgumentParser):
+    """ArgumentParser whose errors are one-line ConfigErrors instead of usage + exit."""
+
+    def error(self, message: str):  # type: ignore[override]
+        raise ConfigError(message)
+
+
+def _check(poses: int, repeat: int, names: list[str], cache) -> None:
+    """Check the command line's numbers and cell names; ConfigError naming the argument."""
+    if poses < 1:
+        raise ConfigError(f"--poses must be >= 1, got {poses}")
+    if repeat < 1:
+        raise ConfigError(f"--repeat must be >= 1, got {repeat}")
+    for n in names:
+        if n not in cache:
+            raise ConfigError(f"--cell: unknown template {n!r}; valid: {', '.join(cache)}")
+        if names.count(n) > 1:
+            raise ConfigError(f"--cell: {n} given twice")
+
+
 def main(argv: list[str] | None = None) -> int:
     """Run the benchmark; print both rates and their ratio. Return 0 (2 on bad arguments)."""
     from courteous.policy import cells as C
 
-    parser = argparse.ArgumentParser(prog="python -m courteous.bench policy",
+    parser = _Parser(prog="python -m courteous.bench policy",
                                      description=__doc__.split("\n\n")[0])
     parser.add_argument("--poses", type=int, default=1000, help="batch size (default 1000)")
     parser.add_argument("--repeat", type=int, default=5, help="timing repeats (best of)")
     parser.add_argument("--cell", action="append", default=None,
                         help="template name (repeatable; default flow and park_arc_right)")
-    args = parser.parse_args(argv)
     cache = C.cache()
-    names = args.cell or ["flow", "park_arc_right"]
-    bad = [n for n in names if n not in cache]
-    if bad or args.poses < 1 or args.repeat < 1:
-        print(f"{parser.prog}: need --poses >= 1, --repeat >= 1 and known cells "
-              f"({', '.join(cache)}); got {bad or ''}", file=sys.stderr)
+    try:
+        args = parser.parse_args(argv)
+        names = args.cell or ["flow", "park_arc_right"]
+        _check(args.poses, args.repeat, names, cache)
+    except ConfigError as exc:
+        print(f"{parser.prog}: {exc}", file=sys.stderr)
         return 2
     print(f"control-law evaluations per second, {args.poses} states per batch "
           f"(best of {args.repeat}):")
