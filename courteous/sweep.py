@@ -10,9 +10,16 @@ or, with ``--scheduler tcp://HOST:PORT``, as one subprocess per task on dask.dis
 workers. The parent appends one CSV row per finished run to ``<out>/results.csv`` (append,
 flush, fsync; header once), so an interrupted sweep loses at most the runs in flight;
 ``--resume`` skips the runs already recorded as ok (by their run key). A run that raises is
-recorded with status ``failed`` and its error, and the sweep goes on. Each run writes its own
-directory ``<out>/runs/<run-name>/`` (demand.json, outcomes.json, summary.json and the
-model's own outputs).
+recorded with status ``failed`` and its error, and the sweep goes on; a sweep whose every run
+failed exits 1. Each run writes its own directory ``<out>/runs/<run-name>/`` (demand.json,
+outcomes.json, summary.json and the model's own outputs).
+
+``<out>/settings.json`` records the sweep's settings (models, occupancies, seeds, counts,
+duration, window, net, parking), written atomically before the first run: ``--resume`` with
+other settings, ``--resume`` into a directory that holds no sweep, and a new sweep into a
+directory holding one of other settings are refused before any run. The network and parking
+files are read (and one demand drawn) before the first run too, so a wrong --net or
+--parking is a one-line error, not a sweep of failed runs.
 
 Models are dispatched by name to run functions resolved lazily (``MODELS``): ``sumo`` and
 ``sumo+maneuver`` (SUMO's own parking model, `courteous.baseline`), ``courteous`` (the
@@ -47,6 +54,9 @@ from courteous.metrics import FIGURES, CarOutcome, outcome_to_dict, summarize
 
 PROG = "courteous.sweep"
 RESULTS = "results.csv"
+SETTINGS = "settings.json"
+#: the most runs one sweep may hold (a guard against a mistyped --seeds)
+MAX_RUNS = 100_000
 
 #: model name -> "module:function" run entry (resolved in the worker, so a model whose module
 #: does not exist yet fails its own runs only) and whether it needs the block network.
@@ -253,11 +263,23 @@ def repair_tail(path: Path) -> None:
 def read_results(path: str | Path) -> list[dict[str, Any]]:
     """Return the rows of a results CSV, the last row per run key, figures as floats."""
     p = Path(path)
+    if p.is_dir():
+        hint = f" (did you mean {p / RESULTS}?)" if (p / RESULTS).is_file() else ""
+        raise ConfigError(f"{p}: a directory, not a results file{hint}")
     if not p.is_file():
         raise ConfigError(f"results file not found: {p}")
+    try:
+        data = p.read_bytes()
+    except OSError as exc:
+        raise ConfigError(f"{p}: cannot read: {exc.strerror or exc}") from None
+    try:
+        text = data.decode("utf-8")
+    except UnicodeDecodeError as exc:
+        line = data[:exc.start].count(b"\n") + 1
+        raise ConfigError(f"{p}:{line}: not UTF-8 text (not a sweep results file)") from None
     rows: dict[str, dict[str, Any]] = {}
-    with p.open(newline="") as f:
-        reader = csv.DictReader(f)
+    reader = csv.DictReader(io.StringIO(text, newline=""))
+    try:
         if reader.fieldnames is None:
             return []                       # empty: a sweep stopped before its first row
         missing = [k for k in ("key", "model", "occupancy", "seed", "status")
@@ -280,6 +302,8 @@ def read_results(path: str | Path) -> list[dict[str, Any]]:
                 raise ConfigError(f"{p}:{reader.line_num}: malformed results row: "
                                   f"{exc}") from None
             rows[row["key"]] = row
+    except csv.Error as exc:
+        raise ConfigError(f"{p}:{reader.line_num}: malformed CSV: {exc}") from None
     return list(rows.values())
 
 
@@ -363,6 +387,124 @@ def _dispatch(specs: Sequence[RunSpec], out: str, workers: int,
                 yield row
 
 
+# --------------------------------------------------------------------------- checks before the runs
+
+
+def check_run_count(n_models: int, n_occupancies: int, n_seeds: int) -> int:
+    """Return the number of runs of a sweep; ConfigError naming the arguments above MAX_RUNS."""
+    total = n_models * n_occupancies * n_seeds
+    if total > MAX_RUNS:
+        raise ConfigError(
+            f"too many runs: --models ({n_models}) x --occupancy ({n_occupancies}) x --seeds "
+            f"({n_seeds}) = {total:,} runs; at most {MAX_RUNS:,} in one sweep")
+    return total
+
+
+def check_block(net: str, parking: str, spec: RunSpec) -> None:
+    """Read the block network and parking file of a sweep, and draw `spec`'s demand on them.
+
+    ConfigError naming the argument (and, from the reader, the file and line) when the files
+    are not the block's, so that a wrong --net or --parking fails before any run, in one line.
+    """
+    from courteous.scenario import make_demand
+    from courteous.sim.net import default_parking_path, read_block
+
+    net_p = Path(net)
+    if not net_p.is_file():
+        what = "a directory, not a network file" if net_p.is_dir() else "network file not found"
+        raise ConfigError(f"argument --net: {what}: {net}")
+    park_p = Path(parking) if parking else default_parking_path(net_p)
+    if park_p.is_dir():
+        raise ConfigError(f"argument --parking: a directory, not a parking file: {park_p}")
+    try:
+        block = read_block(net_p, park_p)
+    except CourteousError as exc:
+        arg = "--parking" if getattr(exc, "path", None) == str(park_p) else "--net"
+        raise ConfigError(f"argument {arg}: {exc}") from None
+    except Exception as exc:  # sumolib raises assorted errors on XML that is not a network
+        raise ConfigError(f"argument --net: {net}: not the block network "
+                          f"({type(exc).__name__}: {exc})") from None
+    if not block.spaces:
+        raise ConfigError(f"argument --parking: {park_p}: no parkingArea (not the block's "
+                          "parking file)")
+    try:
+        make_demand(block, occupancy=spec.occupancy, n_parkers=spec.parkers,
+                    n_leavers=spec.leavers, seed=spec.seed,
+                    arrival_window=(0.0, spec.window), n_through=spec.through)
+    except CourteousError as exc:
+        raise ConfigError(f"argument --net: {net}: {exc}") from None
+
+
+def _show(value: Any) -> str:
+    """Return a setting's value as the command line writes it."""
+    if value is None or value == "":
+        return "(none)"
+    if isinstance(value, list):
+        return ",".join(_show(v) for v in value)
+    if isinstance(value, float):
+        return f"{value:g}"
+    return str(value)
+
+
+def read_settings(path: Path) -> dict[str, Any]:
+    """Return the settings a sweep directory records; ConfigError naming the file if bad."""
+    try:
+        data = json.loads(path.read_text(encoding="utf-8"))
+    except (OSError, UnicodeDecodeError, json.JSONDecodeError) as exc:
+        raise ConfigError(f"{path}: not a sweep settings file ({exc})") from None
+    if not isinstance(data, dict):
+        raise ConfigError(f"{path}: not a sweep settings file (not a JSON object)")
+    return data
+
+
+def write_settings(path: Path, settings: dict[str, Any]) -> None:
+    """Write a sweep's settings file atomically (a temporary file, then a rename)."""
+    tmp = path.with_name(f".{path.name}.{os.getpid()}.tmp")
+    with tmp.open("w", encoding="utf-8") as f:
+        f.write(json.dumps(settings, indent=1) + "\n")
+        f.flush()
+        os.fsync(f.fileno())
+    os.replace(tmp, path)
+
+
+def claim_sweep_dir(out: Path, settings: dict[str, Any], keys: set[str],
+                    resume: bool) -> None:
+    """Check that sweep directory `out` may take a sweep of `settings`; record them there.
+
+    `out` holds a sweep when it has a settings file or a results file. Without `resume` it
+    must hold no results, and no settings file with other settings; with `resume` it must
+    hold a sweep, of the same settings (a results file from before settings files were
+    written: only rows of `keys`, the run keys of this sweep). ConfigError otherwise, naming
+    the settings that differ. Then make `out` and write ``out/settings.json`` if missing.
+    """
+    sfile, results = out / SETTINGS, out / RESULTS
+    current = json.loads(json.dumps(settings))
+    recorded = read_settings(sfile) if sfile.exists() else None
+    if recorded is not None:
+        diff = [f"{k}={_show(recorded.get(k))}, not {_show(current.get(k))}"
+                for k in (*current, *(k for k in recorded if k not in current))
+                if recorded.get(k) != current.get(k)]
+        if diff:
+            made = f"{out} was made with {'; '.join(diff)}"
+            if resume:
+                raise ConfigError(f"--resume: {made}")
+            raise ConfigError(f"--out: {made}; choose another --out or delete {out}")
+    elif resume and not results.exists():
+        raise ConfigError(f"--resume: {out} holds no sweep to resume")
+    has_rows = results.is_file() and results.stat().st_size > 0
+    if has_rows and not resume:
+        raise ConfigError(f"{results} already holds results; pass --resume to continue "
+                          "that sweep or choose another --out")
+    if recorded is None and has_rows:
+        other = sorted({r["key"] for r in read_results(results)} - keys)
+        if other:
+            raise ConfigError(f"--resume: {out} holds runs of other settings (e.g. "
+                              f"{other[0]}); choose another --out")
+    make_output_dir("--out", out)
+    if recorded is None:
+        write_settings(sfile, current)
+
+
 # --------------------------------------------------------------------------- CLI
 
 
@@ -375,24 +517,41 @@ class _Parser(argparse.ArgumentParser):
         raise SystemExit(2)
 
 
+def _items(text: str) -> list[str]:
+    """Split a comma list into its stripped items; ArgumentTypeError on an empty item."""
+    items = [v.strip() for v in text.split(",")]
+    if not all(items):
+        raise argparse.ArgumentTypeError(f"empty item in {text!r}")
+    return items
+
+
 def _floats(text: str) -> list[float]:
-    """Parse a comma list of occupancies in [0, 1]."""
+    """Parse a comma list of distinct occupancies in [0, 1]."""
+    items = _items(text)
     try:
-        values = [float(v) for v in text.split(",") if v.strip()]
+        values = [float(v) for v in items]
     except ValueError:
         raise argparse.ArgumentTypeError(f"not a comma list of numbers: {text!r}") from None
-    if not values or any(not (0.0 <= v <= 1.0) for v in values):
+    if any(not (0.0 <= v <= 1.0) for v in values):
         raise argparse.ArgumentTypeError(f"occupancies must be in [0, 1], got {text!r}")
+    seen: set[float] = set()
+    for item, v in zip(items, values, strict=True):
+        if v in seen:
+            raise argparse.ArgumentTypeError(f"duplicate value {item} in {text!r}")
+        seen.add(v)
     return values
 
 
 def _models(text: str) -> list[str]:
-    """Parse a comma list of model names."""
-    names = [m.strip() for m in text.split(",") if m.strip()]
+    """Parse a comma list of distinct model names."""
+    names = _items(text)
     bad = [m for m in names if m not in MODELS]
-    if not names or bad:
+    if bad:
         raise argparse.ArgumentTypeError(
-            f"unknown model(s) {', '.join(bad) or text!r}; choose from {', '.join(MODELS)}")
+            f"unknown model(s) {', '.join(bad)}; choose from {', '.join(MODELS)}")
+    for i, m in enumerate(names):
+        if m in names[:i]:
+            raise argparse.ArgumentTypeError(f"duplicate value {m} in {text!r}")
     return names
 
 
@@ -469,8 +628,8 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--out", default="",
                    help="sweep directory (default: runs/sweep-<hash of the settings>)")
     p.add_argument("--resume", action="store_true",
-                   help="continue the sweep in --out: skip runs recorded as ok, re-run "
-                        "failed ones")
+                   help="continue the sweep in --out (same settings as recorded in "
+                        "OUT/settings.json): skip runs recorded as ok, re-run failed ones")
     p.add_argument("--scheduler", type=_scheduler, default=None,
                    help="run on the dask.distributed cluster at tcp://HOST:PORT "
                         "(workers must see --out and --net at the same paths)")
@@ -507,6 +666,8 @@ def main(argv: list[str] | None = None) -> int:
             pa = build_plot_parser().parse_args(args_list[1:])
             from courteous.plots import plot_results
 
+            if not read_results(pa.results):
+                raise ConfigError(f"{pa.results}: no result rows")
             if pa.out:
                 make_output_dir("--out", pa.out)
             written = plot_results(pa.results, pa.out or None)
@@ -514,20 +675,23 @@ def main(argv: list[str] | None = None) -> int:
                 print(path)
             return 0
         args = build_parser().parse_args(args_list)
+        check_run_count(len(args.models), len(args.occupancy), args.seeds)
         needs_net = any(MODELS[m][1] for m in args.models)
-        if needs_net and not Path(args.net).is_file():
-            what = ("a directory, not a network file" if Path(args.net).is_dir()
-                    else "network file not found")
-            raise ConfigError(f"argument --net: {what}: {args.net}")
-        settings = dict(parkers=args.parkers, leavers=args.leavers, through=args.through,
-                        duration=args.duration, window=args.window,
-                        net=str(Path(args.net).resolve()) if needs_net else "",
-                        parking=str(Path(args.parking).resolve()) if args.parking else "")
         seeds = list(range(args.seed_base, args.seed_base + args.seeds))
-        specs = make_specs(args.models, args.occupancy, seeds, **settings)
+        counts = dict(parkers=args.parkers, leavers=args.leavers, through=args.through,
+                      duration=args.duration, window=args.window)
+        net = str(Path(args.net).resolve()) if needs_net else ""
+        parking = str(Path(args.parking).resolve()) if needs_net and args.parking else ""
+        specs = make_specs(args.models, args.occupancy, seeds, net=net, parking=parking,
+                           **counts)
+        if needs_net:
+            check_block(args.net, args.parking, specs[0])
+        settings = {"models": sorted(args.models), "occupancy": sorted(args.occupancy),
+                    "seeds": args.seeds, "seed-base": args.seed_base, **counts,
+                    "net": net, "parking": parking}
         digest = _digest(repr(sorted(s.key() for s in specs)))[:8]
         out = args.out or str(Path("runs") / f"sweep-{digest}")
-        make_output_dir("--out", out)
+        claim_sweep_dir(Path(out), settings, {s.key() for s in specs}, args.resume)
         t0 = time.perf_counter()
         rows = run_sweep(specs, out, workers=args.workers, resume=args.resume,
                          scheduler=args.scheduler, progress=not args.no_progress)
@@ -535,6 +699,11 @@ def main(argv: list[str] | None = None) -> int:
         print(f"{PROG}: {len(rows)} runs in {time.perf_counter() - t0:.1f} s "
               f"({n_failed} failed, {len(specs) - len(rows)} skipped); "
               f"results: {Path(out) / RESULTS}")
+        if rows and n_failed == len(rows):
+            which = f"all {n_failed} runs" if n_failed > 1 else "the only run"
+            print(f"{PROG}: {which} failed; the error of each is in the error column of "
+                  f"{Path(out) / RESULTS}", file=sys.stderr)
+            return 1
         if args.plot:
             from courteous.plots import plot_results
 

@@ -3,9 +3,11 @@
 from __future__ import annotations
 
 import math
+from pathlib import Path
 
 import pytest
 
+from courteous import sweep
 from courteous.errors import ConfigError
 from courteous.metrics import FIGURES
 from courteous.plots import comparison_table, plot_results
@@ -17,6 +19,7 @@ from courteous.sweep import (
     main,
     make_specs,
     read_results,
+    read_settings,
     run_sweep,
 )
 
@@ -176,3 +179,165 @@ def test_a_file_that_is_not_a_results_file_is_one_line_naming_it(tmp_path, capsy
     assert not (tmp_path / "p" / "table.md").exists()
     (tmp_path / "empty.csv").write_text("")
     assert read_results(tmp_path / "empty.csv") == []
+
+
+# --------------------------------------------------------------------------- bad input
+
+REPO = Path(__file__).resolve().parents[1]
+BLOCK = REPO / "sumo_net"
+
+#: a valid SUMO network of one edge: not the block (no ring lanes)
+ONE_EDGE_NET = """<?xml version="1.0" encoding="UTF-8"?>
+<net version="1.20">
+    <location netOffset="0.00,0.00" convBoundary="0.00,0.00,100.00,0.00"
+              origBoundary="0.00,0.00,100.00,0.00" projParameter="!"/>
+    <edge id="a" from="A" to="B" priority="1">
+        <lane id="a_0" index="0" speed="13.89" length="100.00" shape="0.00,-1.60 100.00,-1.60"/>
+    </edge>
+    <junction id="A" type="dead_end" x="0.00" y="0.00" incLanes="" intLanes=""
+              shape="0.00,0.00 0.00,-3.20"/>
+    <junction id="B" type="dead_end" x="100.00" y="0.00" incLanes="a_0" intLanes=""
+              shape="100.00,-3.20 100.00,0.00"/>
+</net>
+"""
+
+
+@pytest.fixture
+def no_runs(monkeypatch):
+    """Make starting any run a test failure (the checks must come before the runs)."""
+
+    def dispatch(specs, *args):
+        raise AssertionError(f"a run started: {specs[0].key()}")
+
+    monkeypatch.setattr(sweep, "_dispatch", dispatch)
+
+
+@pytest.fixture
+def inline(monkeypatch):
+    """Run the sweep's runs in this process (fast; the real dispatch is tested above)."""
+    monkeypatch.setattr(sweep, "_dispatch",
+                        lambda specs, out, workers, scheduler: (execute(s, out) for s in specs))
+
+
+def one_error_line(capsys) -> str:
+    """Return the one stderr line of a command (fail if there are more or none)."""
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1, err
+    return err[0]
+
+
+@pytest.mark.parametrize("arg, make, words", [
+    ("--net", lambda d: BLOCK / "block.png", ["block.png:1:0: malformed network XML"]),
+    ("--net", lambda d: BLOCK / "block.edg.xml", ["block.edg.xml: "]),
+    ("--net", lambda d: d / "one.net.xml", ["one.net.xml: ring lane 'N_in' has no edge"]),
+    ("--parking", lambda d: d / "empty.xml", ["empty.xml:1:0: malformed parking XML"]),
+    ("--parking", lambda d: REPO / "README.md", ["README.md:1:1: malformed parking XML"]),
+    ("--parking", lambda d: d, ["a directory, not a parking file"]),
+    ("--parking", lambda d: BLOCK / "block.net.xml",
+     ["block.net.xml: no parkingArea (not the block's parking file)"]),
+    ("--parking", lambda d: d / "none.xml", ["none.xml: parking file not found"]),
+])
+def test_a_net_or_parking_that_is_not_the_block_is_one_line_before_any_run(
+        arg, make, words, tmp_path, capsys, no_runs) -> None:
+    (tmp_path / "empty.xml").write_text("")
+    (tmp_path / "one.net.xml").write_text(ONE_EDGE_NET)
+    argv = ["--models", "sumo", "--seeds", "1", "--occupancy", "0.5", "--no-progress",
+            "--out", str(tmp_path / "sw"), arg, str(make(tmp_path))]
+    assert main(argv) == 2
+    err = one_error_line(capsys)
+    assert err.startswith(f"courteous.sweep: argument {arg}: ")
+    assert all(w in err for w in words) and "Error:" not in err, err
+    assert not (tmp_path / "sw").exists()
+
+
+def test_a_sweep_where_every_run_failed_exits_1_naming_the_results(
+        tmp_path, capsys, inline) -> None:
+    out = tmp_path / "sw"
+    argv = ["--models", "dummy-fail", "--occupancy", "0,0.5", "--parkers", "2", "--no-progress"]
+    assert main(argv + ["--seeds", "1", "--seed-base", "1", "--out", str(out)]) == 1
+    err = capsys.readouterr().err.strip().splitlines()
+    assert err[-1] == (f"courteous.sweep: all 2 runs failed; the error of each is in the error "
+                       f"column of {out / RESULTS}")
+    assert [r["status"] for r in read_results(out / RESULTS)] == ["failed", "failed"]
+    # one failure among good runs is a result, not a failed sweep
+    assert main(argv + ["--seeds", "2", "--out", str(tmp_path / "b")]) == 0
+
+
+def test_resume_with_other_settings_is_refused_naming_them(tmp_path, capsys, inline) -> None:
+    out = tmp_path / "sw"
+    base = ["--models", "dummy", "--occupancy", "0.5", "--seeds", "2", "--parkers", "2",
+            "--no-progress", "--out", str(out)]
+    assert main(base + ["--duration", "5"]) == 0
+    capsys.readouterr()
+    assert read_settings(out / sweep.SETTINGS)["duration"] == 5.0
+    rows = (out / RESULTS).read_text()
+    assert main(base + ["--duration", "10", "--resume"]) == 2
+    assert one_error_line(capsys) == (
+        f"courteous.sweep: --resume: {out} was made with duration=5, not 10")
+    assert main(base + ["--duration", "10", "--seeds", "3"]) == 2
+    assert one_error_line(capsys) == (
+        f"courteous.sweep: --out: {out} was made with seeds=2, not 3; duration=5, not 10; "
+        f"choose another --out or delete {out}")
+    assert (out / RESULTS).read_text() == rows
+    # the same settings resume as before: nothing left to run
+    assert main(base + ["--duration", "5", "--resume"]) == 0
+    assert "0 runs" in capsys.readouterr().out and (out / RESULTS).read_text() == rows
+    # nothing to resume in a new directory (and it is not made)
+    new = tmp_path / "new"
+    assert main(base[:-1] + [str(new), "--duration", "5", "--resume"]) == 2
+    assert one_error_line(capsys) == f"courteous.sweep: --resume: {new} holds no sweep to resume"
+    assert not new.exists()
+    # a sweep directory without a settings file: its rows' run keys must be this sweep's
+    (out / sweep.SETTINGS).unlink()
+    assert main(base + ["--duration", "10", "--resume"]) == 2
+    assert one_error_line(capsys).startswith(
+        f"courteous.sweep: --resume: {out} holds runs of other settings (e.g. dummy|occ=0.5|")
+    assert not (out / sweep.SETTINGS).exists()
+    assert main(base + ["--duration", "5", "--resume"]) == 0
+    assert read_settings(out / sweep.SETTINGS)["duration"] == 5.0
+
+
+@pytest.mark.parametrize("argv, line", [
+    (["--occupancy", "0.5,0.5"], "argument --occupancy: duplicate value 0.5 in '0.5,0.5'"),
+    (["--occupancy", "0.5,0.50"], "argument --occupancy: duplicate value 0.50 in '0.5,0.50'"),
+    (["--models", "dummy,dummy"], "argument --models: duplicate value dummy in 'dummy,dummy'"),
+    (["--occupancy", "0.5,"], "argument --occupancy: empty item in '0.5,'"),
+    (["--models", "dummy,"], "argument --models: empty item in 'dummy,'"),
+    (["--models", "dummy,,dummy-fail"], "argument --models: empty item in 'dummy,,dummy-fail'"),
+    (["--seeds", "200000", "--occupancy", "0.5"],
+     "too many runs: --models (1) x --occupancy (1) x --seeds (200000) = 200,000 runs; "
+     "at most 100,000 in one sweep"),
+])
+def test_duplicate_or_empty_list_items_and_too_many_runs_are_one_line(
+        argv, line, tmp_path, capsys, no_runs) -> None:
+    full = ["--models", "dummy", *argv, "--out", str(tmp_path / "sw"), "--no-progress"]
+    with pytest.raises(SystemExit) as e:
+        raise SystemExit(main(full))
+    assert e.value.code == 2
+    assert one_error_line(capsys) == f"courteous.sweep: {line}"
+    assert not (tmp_path / "sw").exists()
+
+
+def test_plot_of_a_file_without_rows_or_not_text_or_a_directory_is_one_line(
+        tmp_path, capsys) -> None:
+    empty, header, png = tmp_path / "empty.csv", tmp_path / "header.csv", tmp_path / "bad.png"
+    empty.write_text("")
+    header.write_text(",".join(COLUMNS) + "\n")
+    png.write_bytes((BLOCK / "block.png").read_bytes()[:4096])
+    latin = tmp_path / "latin.csv"
+    latin.write_bytes(",".join(COLUMNS).encode() + b"\nk\xe9y,dummy\n")
+    (tmp_path / "sw").mkdir()
+    (tmp_path / "sw" / RESULTS).write_text("")
+    for path, message in [
+        (empty, f"{empty}: no result rows"),
+        (header, f"{header}: no result rows"),
+        (png, f"{png}:1: not UTF-8 text (not a sweep results file)"),
+        (latin, f"{latin}:2: not UTF-8 text (not a sweep results file)"),
+        (tmp_path, f"{tmp_path}: a directory, not a results file"),
+        (tmp_path / "sw", f"{tmp_path / 'sw'}: a directory, not a results file (did you mean "
+                          f"{tmp_path / 'sw' / RESULTS}?)"),
+    ]:
+        assert main(["plot", str(path), "--out", str(tmp_path / "p")]) == 2
+        assert one_error_line(capsys) == f"courteous.sweep: {message}"
+    assert not (tmp_path / "p").exists()
+    assert read_results(empty) == [] and read_results(header) == []
