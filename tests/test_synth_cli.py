@@ -204,3 +204,22 @@ def test_spec_without_inputs_prints_no_dd_warning(tmp_path, capsys, caplog, text
     assert cap.err == ""
     assert not [r for r in caplog.records if r.name.startswith("dd")
                 and r.levelname == "WARNING"], caplog.text
+
+
+@pytest.mark.parametrize(("name", "formula"), [
+    ("deep.structuredslugs", "(" * 200 + "y" + ")" * 200),
+    ("deep.spec", "!" * 2000 + "y"),
+])
+def test_too_deep_formula_is_one_line_exit_2(tmp_path, capsys, name, formula):
+    spec = _write(tmp_path, f"[INPUT]\nx\n[OUTPUT]\ny\n[SYS_INIT]\n{formula}\n", name)
+    rc = main([str(spec)])
+    err = capsys.readouterr().err
+    assert rc == 2 and err.count("\n") == 1
+    assert err.startswith(f"courteous.synth: {spec}:6:")
+    assert "formula nested too deeply (over " in err
+
+
+def test_150_levels_of_parentheses_synthesize(tmp_path, capsys):
+    text = "[INPUT]\nx\n[OUTPUT]\ny\n[SYS_TRANS]\n" + "(" * 150 + "y' <-> x'" + ")" * 150 + "\n"
+    assert main([str(_write(tmp_path, text))]) == 0
+    assert "check: passed" in capsys.readouterr().out

@@ -185,6 +185,8 @@ class _LineParser:
         self.ctx = ctx
         self.path = path
         self.line = line
+        self.depth = 0                            # nesting reached: ( [ ! forall exists
+        self.deepest: tuple[int, int] = (0, 1)    # (deepest nesting, its column)
 
     # -- helpers
     def err(self, msg: str, col: int) -> SpecError:
@@ -251,6 +253,12 @@ class _LineParser:
                            "(& | ^ -> <->) or the end of the line", self.tok.col)
         return [(f, [])]
 
+    def enter(self, col: int) -> None:
+        """Note one more level of nesting, opened at column `col`."""
+        self.depth += 1
+        if self.depth > self.deepest[0]:
+            self.deepest = (self.depth, col)
+
     def skip_line(self) -> None:
         self.i = len(self.toks) - 1
 
@@ -277,11 +285,13 @@ class _LineParser:
             name, members, start = self.quant_header()
             parts: list[Formula] = []
             end = start
+            self.enter(col)
             for m in members:
                 self.ctx.bound[name] = m
                 self.i = start
                 parts.append(self.as_bool(self.expr()))
                 end = self.i
+            self.depth -= 1
             self.ctx.bound.pop(name, None)
             if not members:  # parse once for syntax, with no binding
                 self.i = start
@@ -331,9 +341,13 @@ class _LineParser:
         if self.toks[self.i].text == "!":
             col = self.tok.col
             self.i += 1
+            self.enter(col)
             if self.ctx.extended and self.at("forall", "exists"):
-                return _T("b", Not(self.as_bool(self.expr())), col)
-            return _T("b", Not(self.as_bool(self.unary())), col)
+                arg = self.as_bool(self.expr())
+            else:
+                arg = self.as_bool(self.unary())
+            self.depth -= 1
+            return _T("b", Not(arg), col)
         return self.comparison()
 
     def comparison(self) -> _T:
@@ -387,7 +401,9 @@ class _LineParser:
         t = self.tok
         if t.kind == "op" and t.text in ("(", "["):  # slugs also groups with [ ]
             self.i += 1
+            self.enter(t.col)
             inner = self.expr()
+            self.depth -= 1
             close = ")" if t.text == "(" else "]"
             self.expect(close, f" to close the '{t.text}' at column {t.col}")
             return _T(inner.kind, inner.node, t.col)
@@ -724,7 +740,13 @@ def _read(path_or_text: str | os.PathLike[str], ctx: _Context, suffix: str,
         if toks[0].kind == "end":
             continue  # a line holding only a trailing comment
         parser = _LineParser(toks, sl.section, variables, ctx, path, sl.number)
-        for f, binding in parser.clauses():
+        try:
+            parsed = parser.clauses()
+        except RecursionError:
+            depth, col = parser.deepest
+            raise SpecError(f"formula nested too deeply (over {depth - 1} levels)", path,
+                            sl.number, col) from None
+        for f, binding in parsed:
             if binding:
                 desc = " ".join(str(m) for _, m in binding)
                 label = f"{sl.comment} {desc}" if sl.comment else desc

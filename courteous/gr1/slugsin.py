@@ -618,6 +618,33 @@ def _children(n: Formula) -> tuple[Formula, ...]:
     return ()
 
 
+def _depth(f: Formula) -> int:
+    """Return the nesting depth of formula `f` (0 for a leaf), without recursion."""
+    memo: dict[int, int] = {}
+    stack: list[tuple[Formula, bool]] = [(f, False)]
+    while stack:
+        n, done = stack.pop()
+        if id(n) in memo:
+            continue
+        kids = _children(n)
+        if done or not kids:
+            memo[id(n)] = 1 + max(memo[id(k)] for k in kids) if kids else 0
+        else:
+            stack.append((n, True))
+            stack.extend((k, False) for k in kids if id(k) not in memo)
+    return memo[id(f)]
+
+
+def _write_clause(w: _Writer, c: Clause, path: str | None) -> str:
+    """Return clause `c` in prefix text; SpecError (file:line) if it is nested too deeply
+    for the writer's recursion."""
+    try:
+        return w.clause(c.formula)
+    except RecursionError:
+        raise SpecError(f"formula nested too deeply to write as slugsin ({_depth(c.formula)} "
+                        "levels)", path, c.line) from None
+
+
 def write_slugsin(spec: Spec) -> str:
     """Return `spec` as slugsin text, bit-blasting integers as slugs' compiler does.
 
@@ -646,7 +673,8 @@ def write_slugsin(spec: Spec) -> str:
                 p = "'" if primed else ""
                 limits[sec].append((f"Variable limits: {v.lo}<={v.name}{p}<={v.hi}", c))
     for sec in SECTIONS:
-        rows = [(c.label, w.clause(c.formula)) for c in getattr(spec, sec)] + limits[sec]
+        rows = [(c.label, _write_clause(w, c, spec.path)) for c in getattr(spec, sec)]
+        rows += limits[sec]
         if not rows:
             continue
         out.append("[" + sec.upper() + "]")

@@ -392,3 +392,33 @@ def test_to_text_reads_back_to_the_same_function(f, seed: int) -> None:
         nxt = {"a": rng.random() < 0.5, "b": rng.random() < 0.5, "x": rng.randint(1, 4),
                "y": rng.randint(0, 5)}
         assert evaluate(clause.formula, cur, nxt) == evaluate(f, cur, nxt)
+
+
+def _nested(kind: str, n: int) -> str:
+    """Return a formula over y nested `n` levels deep: parentheses or negations."""
+    return "(" * n + "y" + ")" * n if kind == "paren" else "!" * n + "y"
+
+
+@pytest.mark.parametrize("read", [read_structuredslugs, read_spec])
+@pytest.mark.parametrize("kind", ["paren", "not"])
+def test_150_levels_of_nesting_read(read, kind) -> None:
+    """150 nested parentheses or negations parse (the closed form: y, or !^150 y = y)."""
+    spec = read(f"[INPUT]\nx\n[OUTPUT]\ny\n[SYS_INIT]\n{_nested(kind, 150)}\n")
+    f = spec.sys_init[0].formula
+    depth = 0
+    while isinstance(f, Not):
+        f, depth = f.arg, depth + 1
+    assert f == Var("y") and depth == (150 if kind == "not" else 0)
+
+
+@pytest.mark.parametrize("read", [read_structuredslugs, read_spec])
+@pytest.mark.parametrize(("kind", "n"), [("paren", 200), ("paren", 5000), ("not", 5000)])
+def test_too_deep_nesting_is_a_spec_error(tmp_path: Path, read, kind, n) -> None:
+    """Nesting beyond Python's recursion is a located SpecError, not a RecursionError."""
+    p = tmp_path / "deep.spec"
+    p.write_text(f"[INPUT]\nx\n[OUTPUT]\ny\n[SYS_INIT]\n# deep\n{_nested(kind, n)}\n")
+    with pytest.raises(SpecError, match=r"formula nested too deeply \(over \d+ levels\)") as e:
+        read(p)
+    assert (e.value.path, e.value.line) == (str(p), 7)
+    levels = int(e.value.reason.split("over ")[1].split()[0])
+    assert 20 < levels < n and e.value.column == levels + 1   # the opening '(' or '!'

@@ -362,3 +362,32 @@ def test_cli_converts_and_reports_errors(tmp_path: Path, capsys) -> None:
     err = capsys.readouterr().err
     assert err.startswith("python -m courteous.gr1.slugsin: ") and "s.structuredslugs:4:4:" in err
     assert len(err.strip().splitlines()) == 1
+
+
+def test_writer_too_deep_formula_is_a_spec_error(tmp_path: Path) -> None:
+    """slugsin's prefix reader nests without limit; the recursive writer names the clause."""
+    p = tmp_path / "deep.slugsin"
+    p.write_text("[INPUT]\nx\n[OUTPUT]\ny\n[SYS_INIT]\n! y\n" + "! " * 5000 + "y\n")
+    spec = read_slugsin(p)
+    with pytest.raises(SpecError) as e:
+        write_slugsin(spec)
+    assert str(e.value) == f"{p}:7: formula nested too deeply to write as slugsin (5000 levels)"
+    # 300 levels still write and read back to the same formula
+    p.write_text("[INPUT]\nx\n[OUTPUT]\ny\n[SYS_INIT]\n" + "! " * 300 + "y\n")
+    spec = read_slugsin(p)
+    assert read_slugsin(write_slugsin(spec)).sys_init[0].formula == spec.sys_init[0].formula
+
+
+@pytest.mark.parametrize(("name", "formula", "words"), [
+    ("deep.structuredslugs", "(" * 300 + "y" + ")" * 300, "formula nested too deeply (over "),
+    ("deep.slugsin", "! " * 3000 + "y", "formula nested too deeply to write as slugsin (3000 "),
+])
+def test_cli_too_deep_formula_is_one_line(tmp_path: Path, capsys, name, formula, words) -> None:
+    from courteous.gr1.slugsin import main
+
+    src = tmp_path / name
+    src.write_text(f"[INPUT]\nx\n[OUTPUT]\ny\n[SYS_INIT]\n{formula}\n")
+    assert main([str(src)]) == 2
+    err = capsys.readouterr().err
+    assert err.startswith(f"python -m courteous.gr1.slugsin: {src}:6:") and words in err
+    assert err.count("\n") == 1
