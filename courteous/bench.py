@@ -21,11 +21,15 @@ BENCHES = {
 def main(argv: list[str] | None = None) -> int:
     """Dispatch to the named benchmark; return its exit code (2 for a bad name)."""
     argv = list(sys.argv[1:] if argv is None else argv)
-    if not argv or argv[0] in ("-h", "--help"):
+    if not argv:                                  # a usage error: one line on stderr, exit 2
+        print(f"courteous.bench: no benchmark given; choose one of: {', '.join(BENCHES)} "
+              f"(--help: what they measure)", file=sys.stderr)
+        return 2
+    if argv[0] in ("-h", "--help"):
         print(__doc__.strip())
         for name, what in BENCHES.items():
             print(f"  {name:<8} {what}")
-        return 0 if argv else 2
+        return 0
     name, rest = argv[0], argv[1:]
     if name not in BENCHES:
         print(f"courteous.bench: unknown benchmark {name!r}; choose one of: "

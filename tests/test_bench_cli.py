@@ -149,3 +149,16 @@ def test_bad_policy_bench_arguments_are_each_named_with_their_value(args, says, 
     assert policy.main(args) == 2
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and err[0].startswith(f"python -m courteous.bench policy: {says}"), err
+
+
+def test_bench_without_a_name_is_a_usage_error_on_stderr(capsys):
+    from courteous.bench import main
+
+    assert main([]) == 2
+    cap = capsys.readouterr()
+    assert cap.out == "" and cap.err == ("courteous.bench: no benchmark given; choose one of: "
+                                         "policy, synth, cosim, sweep (--help: what they "
+                                         "measure)\n")
+    assert main(["--help"]) == 0
+    cap = capsys.readouterr()
+    assert cap.err == "" and "  cosim    co-simulation step rate" in cap.out

@@ -34,9 +34,13 @@ def _usage() -> str:
 def main(argv: list[str] | None = None) -> int:
     """Dispatch to a subcommand; return its exit code (2 for a bad command line)."""
     argv = list(sys.argv[1:] if argv is None else argv)
-    if not argv or argv[0] in ("-h", "--help"):
+    if not argv:                                  # a usage error: one line on stderr, exit 2
+        print(f"{PROG}: no command given; choose one of: {', '.join(SUBCOMMANDS)} "
+              f"(--help: what they do)", file=sys.stderr)
+        return 2
+    if argv[0] in ("-h", "--help"):
         print(_usage())
-        return 0 if argv else 2
+        return 0
     name, rest = argv[0], argv[1:]
     if name == "verify":
         return verify_main(rest)
@@ -55,8 +59,29 @@ def main(argv: list[str] | None = None) -> int:
     return 2
 
 
+class _Parser(argparse.ArgumentParser):
+    """ArgumentParser whose errors are one-line ConfigErrors instead of usage + exit."""
+
+    def error(self, message: str):  # type: ignore[override]
+        raise ConfigError(message)
+
+
+def _cell_names(text: str) -> list[str]:
+    """Return the template names of --cells (comma-separated, none empty, none twice)."""
+    items = [n.strip() for n in text.split(",")]
+    if not any(items):
+        raise ConfigError("--cells: no cell given")
+    if not all(items):
+        raise ConfigError(f"--cells: empty item in {text!r}")
+    twice = sorted({n for n in items if items.count(n) > 1})
+    if twice:
+        raise ConfigError(f"--cells: {', '.join(twice)} given twice")
+    return items
+
+
 def _parse(argv: list[str]) -> argparse.Namespace:
-    p = argparse.ArgumentParser(prog=f"{PROG} verify", description=__doc__.split("\n\n")[1])
+    """Parse and check the command line of ``verify``; ConfigError naming the argument."""
+    p = _Parser(prog=f"{PROG} verify", description=__doc__.split("\n\n")[1])
     p.add_argument("--starts", type=int, default=300,
                    help="Monte Carlo starts per cell (default 300)")
     p.add_argument("--dt", type=float, default=0.01, help="integration step [s] (default 0.01)")
@@ -72,6 +97,10 @@ def _parse(argv: list[str]) -> argparse.Namespace:
         raise ConfigError(f"--starts must be >= 1, got {args.starts}")
     if not 0 < args.dt <= 0.1:
         raise ConfigError(f"--dt must be in (0, 0.1] s, got {args.dt}")
+    if args.seed < 0:
+        raise ConfigError(f"--seed must be >= 0, got {args.seed}")
+    if args.cells is not None:
+        args.cells = _cell_names(args.cells)
     return args
 
 
@@ -93,16 +122,16 @@ def _verify(args: argparse.Namespace) -> int:
 
     cache = C.cache()
     names = list(cache)
-    if args.cells:
-        wanted = [n.strip() for n in args.cells.split(",") if n.strip()]
-        unknown = [n for n in wanted if n not in cache]
+    if args.cells is not None:
+        unknown = [n for n in args.cells if n not in cache]
         if unknown:
             raise ConfigError(f"--cells: unknown template(s) {', '.join(unknown)}; "
                               f"valid: {', '.join(cache)}")
-        names = wanted
+        names = args.cells
     out = make_output_dir("--out", args.out or Path("runs")
                      / f"policy-verify-{time.strftime('%Y%m%d-%H%M%S')}")
-    composites = [] if args.cells else [C.parking_composite(), C.leaving_composite()]
+    composites = [] if args.cells is not None else [C.parking_composite(),
+                                                     C.leaving_composite()]
     bar = tqdm(total=len(names) + len(composites), desc="verify", unit="cell",
                disable=args.no_progress, file=sys.stderr)
     t0 = time.perf_counter()

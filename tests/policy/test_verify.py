@@ -123,3 +123,34 @@ def test_cli_deploy_is_dispatched_lazily(monkeypatch, capsys) -> None:
     monkeypatch.setattr(cli.importlib, "import_module", missing)
     assert cli.main(["deploy", "--net", "x"]) == 2
     assert "not available" in capsys.readouterr().err
+
+
+@pytest.mark.parametrize(("args", "says"), [
+    (["--cells", ",,"], "--cells: no cell given"),
+    (["--cells", ""], "--cells: no cell given"),
+    (["--cells", "flow,,park_in"], "--cells: empty item in 'flow,,park_in'"),
+    (["--cells", "flow,park_in,flow"], "--cells: flow given twice"),
+    (["--cells", "flow", "--seed", "-1"], "--seed must be >= 0, got -1"),
+    (["--cells", "flow", "--starts", "x"], "argument --starts: invalid int value: 'x'"),
+])
+def test_cli_verify_bad_arguments_are_one_line_before_the_work(args, says, tmp_path,
+                                                               capsys) -> None:
+    from courteous.policy.__main__ import main
+
+    out = tmp_path / "out"
+    assert main(["verify", *args, "--out", str(out), "--no-progress"]) == 2
+    cap = capsys.readouterr()
+    assert cap.err.strip().splitlines() == [f"python -m courteous.policy verify: {says}"]
+    assert cap.out == "" and not out.exists()                    # no table, no pictures
+
+
+def test_cli_without_a_command_is_a_usage_error_on_stderr(capsys) -> None:
+    from courteous.policy.__main__ import main
+
+    assert main([]) == 2
+    cap = capsys.readouterr()
+    assert cap.out == "" and cap.err == ("python -m courteous.policy: no command given; choose "
+                                         "one of: verify, deploy (--help: what they do)\n")
+    assert main(["--help"]) == 0
+    cap = capsys.readouterr()
+    assert cap.err == "" and cap.out.startswith("usage: python -m courteous.policy {verify,")
