@@ -223,3 +223,17 @@ def test_150_levels_of_parentheses_synthesize(tmp_path, capsys):
     text = "[INPUT]\nx\n[OUTPUT]\ny\n[SYS_TRANS]\n" + "(" * 150 + "y' <-> x'" + ")" * 150 + "\n"
     assert main([str(_write(tmp_path, text))]) == 0
     assert "check: passed" in capsys.readouterr().out
+
+
+def test_named_sets_without_net_hint_at_net(capsys):
+    """Without --net no set is bound; the error says where sets come from."""
+    repo = Path(__file__).resolve().parents[1]
+    spec = repo / "specs" / "parking.spec"
+    rc = main([str(spec)])
+    err = capsys.readouterr().err
+    line = next(k for k, t in enumerate(spec.read_text().splitlines(), 1)
+                if t.startswith("policy : Policies"))
+    assert rc == 2 and err == (
+        f"courteous.synth: {spec}:{line}:10: expected a range LO...HI or a bound set "
+        "('Policies' is unbound; bound sets: none) after ':' (named sets and functions are "
+        "bound from a network: add --net sumo_net/block.net.xml)\n")

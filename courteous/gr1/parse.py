@@ -105,6 +105,10 @@ _ALIASES = {"<-->": "<->", "-->": "->", "&&": "&", "/\\": "&", "||": "|", "\\/":
             "~": "!"}
 _CMP = ("=", "!=", "<", "<=", ">", ">=")
 _KEYWORDS = ("TRUE", "FALSE", "forall", "exists", "in")
+#: said when a spec names a set or function and none is bound at all (read without a network)
+_FROM_NETWORK = ("named sets and functions are bound from a network: add --net "
+                 "sumo_net/block.net.xml")
+_NONE_BOUND = f"none ({_FROM_NETWORK})"
 
 
 class _Tok(NamedTuple):
@@ -532,7 +536,7 @@ class _LineParser:
         if self.at("("):
             if t.text not in self.ctx.functions:
                 raise self.err(f"unbound function '{t.text}'; bound functions: "
-                               f"{', '.join(self.ctx.functions) or 'none (pass functions=)'}",
+                               f"{', '.join(self.ctx.functions) or _NONE_BOUND}",
                                t.col)
             fn = _as_callable(self.ctx.functions[t.text])
             self.i += 1
@@ -562,7 +566,7 @@ class _LineParser:
             return result, arg_var
         if t.text not in self.ctx.sets:
             raise self.err(f"unbound set '{t.text}'; bound sets: "
-                           f"{', '.join(self.ctx.sets) or 'none (pass sets=)'}", t.col)
+                           f"{', '.join(self.ctx.sets) or _NONE_BOUND}", t.col)
         return _members(self.ctx.sets[t.text]), None
 
     def membership(self, left: _T) -> _T:
@@ -669,7 +673,7 @@ def _declare(sl: SourceLine, ctx: _Context, path: str | None) -> list[tuple[Vari
         sname = m["fam"]
         if sname not in ctx.sets:
             raise SpecError(f"unbound set '{sname}'; bound sets: "
-                            f"{', '.join(ctx.sets) or 'none (pass sets=)'}", path, sl.number,
+                            f"{', '.join(ctx.sets) or _NONE_BOUND}", path, sl.number,
                             raw.index(sname, raw.index("[")) + 1)
         members = _members(ctx.sets[sname])
         ctx.families[name] = members
@@ -695,9 +699,12 @@ def _declare(sl: SourceLine, ctx: _Context, path: str | None) -> list[tuple[Vari
             raise SpecError(f"set '{rng}' mixes names and numbers", path, sl.number, rcol)
     else:
         hint = " or a bound set" if ctx.extended else ""
+        tail = ""
         if ctx.extended and re.fullmatch(r"[A-Za-z_]\w*", rng):
             hint += f" ('{rng}' is unbound; bound sets: {', '.join(ctx.sets) or 'none'})"
-        raise SpecError(f"expected a range LO...HI{hint} after ':'", path, sl.number, rcol)
+            tail = "" if ctx.sets else f" ({_FROM_NETWORK})"
+        raise SpecError(f"expected a range LO...HI{hint} after ':'{tail}", path, sl.number,
+                        rcol)
     if lo > hi:
         raise SpecError(f"empty range {lo}...{hi}", path, sl.number, rcol)
     return [(Variable(name, owner, is_bool=False, lo=lo, hi=hi), col0)]

@@ -422,3 +422,29 @@ def test_too_deep_nesting_is_a_spec_error(tmp_path: Path, read, kind, n) -> None
     assert (e.value.path, e.value.line) == (str(p), 7)
     levels = int(e.value.reason.split("over ")[1].split()[0])
     assert 20 < levels < n and e.value.column == levels + 1   # the opening '(' or '!'
+
+
+@pytest.mark.parametrize(("text", "words"), [
+    ("[OUTPUT]\npolicy : Policies\n", "('Policies' is unbound; bound sets: none) after ':'"),
+    ("[INPUT]\nexit[Exits]\n", "unbound set 'Exits'; bound sets: none"),
+    ("[OUTPUT]\np : 0...3\n[SYS_TRANS]\np' in S\n", "unbound set 'S'; bound sets: none"),
+    ("[OUTPUT]\np : 0...3\n[SYS_TRANS]\np' in Succ(p)\n",
+     "unbound function 'Succ'; bound functions: none"),
+])
+def test_unbound_name_with_nothing_bound_hints_at_a_network(text: str, words: str) -> None:
+    with pytest.raises(SpecError) as e:
+        read_spec(text)
+    assert words in str(e.value)
+    assert str(e.value).endswith("(named sets and functions are bound from a network: add "
+                                 "--net sumo_net/block.net.xml)")
+    # with something bound the hint gives way to the list of bound names
+    with pytest.raises(SpecError) as e:
+        read_spec(text, sets={"Other": [0, 1]}, functions={"Next": {0: [1]}})
+    assert "from a network" not in str(e.value)
+
+
+def test_mistyped_range_gets_no_network_hint() -> None:
+    with pytest.raises(SpecError) as e:
+        read_spec("[OUTPUT]\np : 0..3\n")
+    assert (e.value.line, e.value.column) == (2, 5)
+    assert str(e.value) == "expected a range LO...HI or a bound set after ':'"
