@@ -74,6 +74,7 @@ import argparse
 import math
 import os
 import re
+import shutil
 import subprocess
 import sys
 import tempfile
@@ -83,6 +84,7 @@ from pathlib import Path
 from courteous.errors import (
     CourteousError,
     NetworkError,
+    check_output_file,
     check_picture_file,
     make_output_dir,
 )
@@ -176,8 +178,9 @@ def parse_netconvert_error(output: str, source_dir: Path) -> NetworkError:
     return NetworkError(f"netconvert failed: {why}", str(source_dir / CONFIG_NAME))
 
 
-def run_netconvert(source_dir: Path, net_path: Path) -> None:
-    """Run netconvert on `source_dir/block.netccfg`, writing `net_path`; NetworkError on failure."""
+def check_sources(source_dir: Path) -> None:
+    """Check that every source file is in `source_dir` and well-formed XML; NetworkError
+    naming the file (and the parser's line and column of the fault) otherwise."""
     for name in SOURCE_NAMES:
         path = source_dir / name
         if not path.is_file():
@@ -188,6 +191,11 @@ def run_netconvert(source_dir: Path, net_path: Path) -> None:
             line, col = exc.position
             raise NetworkError(f"malformed XML: {str(exc).split(':')[0]}", str(path), line,
                                col + 1) from None
+
+
+def run_netconvert(source_dir: Path, net_path: Path) -> None:
+    """Run netconvert on `source_dir/block.netccfg`, writing `net_path`; NetworkError on failure."""
+    check_sources(source_dir)
     net_path.parent.mkdir(parents=True, exist_ok=True)
     raw = net_path.with_name(net_path.name + ".raw")
     env = dict(os.environ)
@@ -295,16 +303,35 @@ def sumocfg_xml() -> str:
 
 
 def build(source_dir: Path | None = None, out_dir: Path | None = None) -> dict[str, Path]:
-    """Build net, parking file and sumocfg from the sources; return their paths by kind."""
+    """Build net, parking file and sumocfg from the sources; return their paths by kind.
+
+    The three files are made in a temporary folder inside `out_dir` and moved into place only
+    when all three were made: a failed build (NetworkError) leaves the previous ones as they
+    were and no partial output.
+    """
     source_dir = Path(source_dir) if source_dir is not None else default_net_dir()
     out_dir = Path(out_dir) if out_dir is not None else source_dir
-    net_path = out_dir / NET_NAME
-    run_netconvert(source_dir, net_path)
-    parking_path = out_dir / PARKING_NAME
-    write_atomic(parking_path, parking_xml(parking_spaces(net_path)))
-    cfg_path = out_dir / SUMOCFG_NAME
-    write_atomic(cfg_path, sumocfg_xml())
-    return {"net": net_path, "parking": parking_path, "sumocfg": cfg_path}
+    check_sources(source_dir)
+    out_dir.mkdir(parents=True, exist_ok=True)
+    work = Path(tempfile.mkdtemp(prefix=".build-", dir=out_dir))
+    try:
+        net_path = work / NET_NAME
+        run_netconvert(source_dir, net_path)
+        try:
+            areas = parking_spaces(net_path)
+        except NetworkError as exc:             # name the sources: the net here goes away
+            raise NetworkError(f"the net built from it: {exc.reason}",
+                               str(source_dir / CONFIG_NAME)) from None
+        (work / PARKING_NAME).write_text(parking_xml(areas), encoding="utf-8")
+        (work / SUMOCFG_NAME).write_text(sumocfg_xml(), encoding="utf-8")
+        paths = {}
+        for kind, name in (("net", NET_NAME), ("parking", PARKING_NAME),
+                           ("sumocfg", SUMOCFG_NAME)):
+            os.replace(work / name, out_dir / name)
+            paths[kind] = out_dir / name
+    finally:
+        shutil.rmtree(work, ignore_errors=True)
+    return paths
 
 
 def draw(net_path: Path, out_path: Path) -> Path:
@@ -396,6 +423,9 @@ def main(argv: list[str] | None = None) -> int:
         if args.cmd == "build":
             if args.out_dir is not None:
                 make_output_dir("--out-dir", args.out_dir)
+            target = args.out_dir or args.src or default_net_dir()
+            if target.is_dir():                     # writable? before netconvert runs
+                check_output_file("--out-dir", target / NET_NAME)
             paths = build(args.src, args.out_dir)
             for kind, path in paths.items():
                 print(f"wrote {kind}: {path}")

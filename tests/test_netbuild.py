@@ -143,3 +143,47 @@ def test_netconvert_errors_parsed_with_and_without_a_place(tmp_path):
     assert e.path == str(tmp_path / netbuild.CONFIG_NAME) and e.line is None
     assert e.reason == "netconvert failed: Edge's 'N_in_0' from-node 'nope' is not known."
     assert netbuild.parse_netconvert_error("", tmp_path).reason == "netconvert failed: no output"
+
+
+@pytest.mark.sumo
+def test_a_failed_build_leaves_the_previous_net_and_no_partial_output(tmp_path, capsys):
+    """A source netconvert compiles but whose ring lanes are not the documented lengths fails
+    when the spaces are laid out, after netconvert: the previous three files survive as they
+    were and nothing else is left in the output folder."""
+    import shutil
+
+    src = tmp_path / "src"
+    shutil.copytree(NET_DIR, src, ignore=shutil.ignore_patterns("*.png"))
+    nod = src / "block.nod.xml"
+    text = nod.read_text()
+    was = '<node id="NT" x="0.00" y="32.00" type="priority"/>'
+    assert was in text
+    nod.write_text(text.replace(was, was.replace('x="0.00"', 'x="2.00"')))
+    out = tmp_path / "out"
+    out.mkdir()
+    names = (netbuild.NET_NAME, netbuild.PARKING_NAME, netbuild.SUMOCFG_NAME)
+    for name in names:
+        (out / name).write_text(f"previous {name}\n")
+    rc = netbuild.main(["build", "--src", str(src), "--out-dir", str(out)])
+    err = capsys.readouterr().err.strip()
+    assert rc == 2 and err.count("\n") == 0
+    assert err == (f"python -m courteous.net: {src / netbuild.CONFIG_NAME}: the net built from "
+                   "it: lane N_in_0_0 is not a straight 32.0 m lane (length 33.88 m, 2 shape "
+                   "points)")
+    assert sorted(q.name for q in out.iterdir()) == sorted(names)
+    assert all((out / name).read_text() == f"previous {name}\n" for name in names)
+    (out / netbuild.PARKING_NAME).unlink()                 # none there before: none after
+    assert netbuild.main(["build", "--src", str(src), "--out-dir", str(out)]) == 2
+    assert sorted(q.name for q in out.iterdir()) == [netbuild.NET_NAME, netbuild.SUMOCFG_NAME]
+
+
+def test_build_into_a_folder_that_cannot_be_written_fails_before_netconvert(tmp_path, capsys,
+                                                                             monkeypatch):
+    def no_netconvert(*args, **kwargs):
+        raise AssertionError("netconvert ran")
+
+    monkeypatch.setattr(netbuild.subprocess, "run", no_netconvert)
+    rc = netbuild.main(["build", "--src", str(NET_DIR), "--out-dir", "/proc"])
+    err = capsys.readouterr().err.strip()
+    assert rc == 2 and err == ("python -m courteous.net: --out-dir: cannot write "
+                               "/proc/block.net.xml: No such file or directory")
