@@ -704,6 +704,12 @@ def main(argv: list[str] | None = None) -> int:
     args = ap.parse_args(argv)
     try:
         src = Path(args.spec)
+        if src.suffix not in (".slugsin", ".structuredslugs", ".structureslugs"):
+            hint = (" (a set-free .spec: python -m courteous.synth SPEC --emit-slugsin FILE)"
+                    if src.suffix == ".spec" else "")
+            fmt = repr(src.suffix) if src.suffix else "(no suffix)"
+            raise SpecError(f"unknown input format {fmt}; use .structuredslugs or .slugsin"
+                            f"{hint}", str(src))
         spec = read_slugsin(src) if src.suffix == ".slugsin" else read_structuredslugs(src)
         text = write_slugsin(spec)
         if args.output:

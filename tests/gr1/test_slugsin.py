@@ -391,3 +391,21 @@ def test_cli_too_deep_formula_is_one_line(tmp_path: Path, capsys, name, formula,
     err = capsys.readouterr().err
     assert err.startswith(f"python -m courteous.gr1.slugsin: {src}:6:") and words in err
     assert err.count("\n") == 1
+
+
+@pytest.mark.parametrize(("name", "msg"), [
+    ("notes.txt", "unknown input format '.txt'; use .structuredslugs or .slugsin"),
+    ("s.spec", "unknown input format '.spec'; use .structuredslugs or .slugsin (a set-free "
+               ".spec: python -m courteous.synth SPEC --emit-slugsin FILE)"),
+    ("spec", "unknown input format (no suffix); use .structuredslugs or .slugsin"),
+])
+def test_cli_rejects_other_suffixes_as_its_help_says(tmp_path: Path, capsys, name, msg) -> None:
+    """The help says .structuredslugs or .slugsin; other files (read as structuredslugs
+    before) are refused in one line."""
+    from courteous.gr1.slugsin import main
+
+    src = tmp_path / name
+    src.write_text("[INPUT]\nx\n[OUTPUT]\ny\n[SYS_TRANS]\ny' <-> x'\n")
+    assert main([str(src)]) == 2
+    cap = capsys.readouterr()
+    assert cap.out == "" and cap.err == f"python -m courteous.gr1.slugsin: {src}: {msg}\n"
