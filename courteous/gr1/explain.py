@@ -66,6 +66,8 @@ class Explanation:
             for section, c in self.clauses:
                 where = f"{spec_path or ''}:{c.line}: " if c.line is not None else ""
                 lines.append(f"  {where}[{section.upper()}] {c.label or c.text}".rstrip())
+        elif not self.complete:
+            lines.append("responsible clauses: none found before the search budget ran out")
         if self.trace:
             lines.append("counter-play (environment moves; every system reply loses; after "
                          "step 0 only changed values are shown):")

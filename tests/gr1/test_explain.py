@@ -58,3 +58,15 @@ def test_liveness_reason_names_the_goal():
     # the environment keeps x false, so y stays false
     assert all(s.inputs.get("x") is False for s in e.trace if s.inputs)
     assert "counter-play" in e.text()
+
+
+def test_exhausted_clause_search_is_said():
+    """A budget too small for the clause search leaves a line saying so (the section
+    vanished before); with the default budget the clause is found."""
+    spec = _spec(sys_trans=[Iff(YP, XP)], sys_liveness=[Y])
+    e = explain(solve(spec), budget_s=1e-12)
+    assert e.kind == "liveness" and not e.complete and e.clauses == []
+    assert "responsible clauses: none found before the search budget ran out" in e.text()
+    e = explain(solve(spec))
+    assert e.complete and [c.text for _, c in e.clauses] == ["c0"]
+    assert "none found" not in e.text()
