@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import errno
 import os
+import tempfile
 from pathlib import Path
 
 
@@ -73,10 +74,8 @@ class ConfigError(CourteousError, ValueError):
     """A bad command-line argument or run configuration; the message names the argument."""
 
 
-def make_output_dir(arg: str, path: str | Path) -> Path:
-    """Create the output directory of command-line argument `arg` (with its parents) if it is
-    missing and return it; ConfigError naming `arg` when that fails (a file in its place, a
-    path that cannot be made), so that a bad path fails before the work, in one line."""
+def _make_dir(arg: str, path: str | Path) -> Path:
+    """Create directory `path` with its parents if missing; ConfigError naming `arg`."""
     p = Path(path)
     try:
         p.mkdir(parents=True, exist_ok=True)
@@ -89,20 +88,34 @@ def make_output_dir(arg: str, path: str | Path) -> Path:
     return p
 
 
+def make_output_dir(arg: str, path: str | Path) -> Path:
+    """Create the output directory of command-line argument `arg` (with its parents) if it is
+    missing and return it; ConfigError naming `arg` when that fails (a file in its place, a
+    path that cannot be made) or when no file can be made in it (probed with a temporary
+    file, removed at once), so that a bad path fails before the work, in one line."""
+    p = _make_dir(arg, path)
+    try:
+        with tempfile.TemporaryFile(dir=p):
+            pass
+    except OSError as exc:
+        raise ConfigError(f"{arg}: cannot write in {p}: {exc.strerror or exc}") from None
+    return p
+
+
 def check_output_file(arg: str, path: str | Path) -> Path:
     """Check, before the work, that the output file of command-line argument `arg` can be
     written and return its path; ConfigError naming `arg` otherwise.
 
-    No directory may be in its place; its directory is made if missing (`make_output_dir`);
-    then the file is opened for writing: an existing file is opened for appending and left as
-    it was (content and modification time), a new one is created and removed again, so that
-    no trace is left. Other existing files (devices, pipes) are only checked for write access
-    (opening a pipe would wait for its reader).
+    No directory may be in its place; its directory is made if missing; then the file is
+    opened for writing: an existing file is opened for appending and left as it was (content
+    and modification time), a new one is created and removed again, so that no trace is left.
+    Other existing files (devices, pipes) are only checked for write access (opening a pipe
+    would wait for its reader).
     """
     p = Path(path)
     if p.is_dir():
         raise ConfigError(f"{arg}: {p} is a directory")
-    make_output_dir(arg, p.parent)
+    _make_dir(arg, p.parent)                 # the file itself is probed below
     try:
         real = p.resolve()              # a link's target (which a dangling link would make)
         if real.is_file():

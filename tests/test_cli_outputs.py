@@ -87,6 +87,8 @@ def test_output_dir_makes_missing_parents_and_output_file_checks_its_place(tmp_p
         with pytest.raises(ConfigError,
                            match="^--out: cannot write .*x.json: Permission denied$"):
             check_output_file("--out", ro / "x.json")
+        with pytest.raises(ConfigError, match="^--out: cannot write in .*ro: Permission denied$"):
+            make_output_dir("--out", ro)
 
 
 UNWRITABLE = Path("/proc/courteous-x")       # its directory exists; no file can be made in it
@@ -121,6 +123,35 @@ def test_a_file_that_cannot_be_made_in_an_existing_directory_fails_before_the_wo
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and "Traceback" not in err[0], err
     assert err[0].endswith(f": {says}: No such file or directory"), err
+
+
+def _unwritable_dir_cases():
+    from courteous import controllers, run
+    from courteous.benches import cosim as bench_cosim
+    from courteous.benches import sweep as bench_sweep
+    from courteous.policy import __main__ as policy_cli
+
+    d = str(UNWRITABLE.parent)
+    return [
+        (policy_cli.main, ["verify", "--cells", "flow", "--starts", "5", "--no-progress",
+                           "--out", d], "--out"),
+        (bench_cosim.main, ["--cars", "2", "--out", d], "--out"),
+        (bench_sweep.main, ["--out", d], "--out"),
+        (run.main, ["--net", NET, "--simulator", "fake", "--cache-dir", d], "--cache-dir"),
+        (controllers.main, [SPEC, "--net", NET, "--cache-dir", d], "--cache-dir"),
+    ]
+
+
+@pytest.mark.skipif(not Path("/proc/self").is_dir(), reason="needs Linux's /proc")
+@pytest.mark.parametrize("k", range(5))
+def test_an_existing_folder_no_file_can_be_made_in_fails_before_the_work(k, capsys):
+    """An output folder that exists but takes no file (/proc) is found by a probe file, not
+    by the first picture or JSON written after the work."""
+    main, argv, arg = _unwritable_dir_cases()[k]
+    assert main(argv) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "Traceback" not in err[0], err
+    assert err[0].endswith(f": {arg}: cannot write in /proc: No such file or directory"), err
 
 
 def _bad_picture_cases(tmp_path: Path):
