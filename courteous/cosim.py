@@ -432,7 +432,10 @@ class AutomatonController:
 @dataclass(frozen=True)
 class CosimConfig:
     """Loop settings: horizon [s]; sensor parameters; safety `near` [m]; deadlock timeout
-    [s]; trajectory chunk size [rows]; log parked cars' rows (needed for clearances)."""
+    [s]; trajectory chunk size [rows]; log parked cars' rows (needed for clearances);
+    insert_clearance: the body clearance [m] a new car needs at its start pose to be
+    inserted (it waits at its entry until then; from that gap its own sensors keep it
+    behind a car ahead)."""
 
     horizon: float = 600.0
     sensors: SensorParams = SensorParams()
@@ -440,6 +443,7 @@ class CosimConfig:
     deadlock_timeout: float = 30.0
     chunk_rows: int = 50000
     log_parked: bool = True
+    insert_clearance: float = 0.5
 
 
 @dataclass
@@ -606,10 +610,22 @@ class Cosim:
         self.pending.sort(key=lambda p: p.t)
 
     def _activate(self, t: float) -> None:
+        """Hand the cars due by time `t` [s] to their controllers. A new car is inserted
+        only once its body at its start pose is clear of every other car's body but the
+        parked ones by `CosimConfig.insert_clearance`: until then it waits at its entry, as
+        SUMO's insertion does, and its enter event gives the wait (``waited`` [s])."""
+        if not (self.pending and self.pending[0].t <= t + 1e-9):
+            return
+        due = []
         while self.pending and self.pending[0].t <= t + 1e-9:
-            p = self.pending.pop(0)
+            due.append(self.pending.pop(0))
+        blocked = []
+        for p in due:
             c = p.controller
             if c.car_id not in self.controllers:
+                if not self._entry_clear(c, t):
+                    blocked.append(p)
+                    continue
                 x, y, th = (float(a) for a in c.state[:3])
                 self.sim.add_car(c.car_id, x, y, th, 0.0)
             self.controllers[c.car_id] = c
@@ -618,7 +634,31 @@ class Cosim:
                                                  "stop_time": 0.0, "errors": 0,
                                                  "stop_time_by_cause": {}})
             if p.event and self.log:
-                self._event(t, c.car_id, p.event, **p.fields)
+                waited = round(t - p.t, 6)
+                fields = {**p.fields, "waited": waited} if waited > 1e-9 else p.fields
+                self._event(t, c.car_id, p.event, **fields)
+        self.pending[:0] = blocked              # due still: tried again next step
+
+    def _entry_clear(self, c: Controller, t: float) -> bool:
+        """Return whether car `c`'s body at its start pose is at least the insertion
+        clearance [m] from every car's body but the parked ones (controlled and
+        simulator-driven)."""
+        gap = self.config.insert_clearance
+        me = c.view(t)
+        reach = math.hypot(me.length, me.width) + gap
+        others = [o.view(t) for o in self.controllers.values()
+                  if not isinstance(o, ParkedController)]
+        others += [CarView.make(cid, o.x, o.y, o.theta, o.v, o.length, o.width,
+                                o.rear_overhang, False, False, False, False, "other", (), None,
+                                None, None, 0.0) for cid, o in self.sim.other_cars().items()]
+        body = None
+        for o in others:
+            if math.hypot(o.x - me.x, o.y - me.y) > reach + math.hypot(o.length, o.width):
+                continue
+            body = me.body if body is None else body
+            if body.distance(o.body) < gap:
+                return False
+        return True
 
     # -- the loop -------------------------------------------------------------------------------
     def _key(self) -> tuple:

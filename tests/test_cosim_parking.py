@@ -21,7 +21,7 @@ from courteous.cosim import (
 )
 from courteous.executive import Executive
 from courteous.policy import cells
-from courteous.runlog import RunLog, read_events
+from courteous.runlog import RunLog, read_events, read_trajectories
 from courteous.scenes import (
     LANES,
     SPACES,
@@ -242,3 +242,36 @@ def test_a_parked_car_moved_or_replaced_is_written_where_it_now_stands(tmp_path)
     assert set(a["x"][p & (a["t"] > 1.01)].tolist()) == {5.0}
     q = a["car"] == list(a["car_ids"]).index("Q")
     assert set(a["x"][q & (a["t"] > 2.01)].tolist()) == {12.0}
+
+
+def test_a_car_due_at_an_occupied_entry_waits_until_it_is_clear(tmp_path, pols):
+    """Two cars due at the same start pose at once: the second is inserted only when the
+    first's body is `insert_clearance` away from its start body (no overlap, as before the
+    wait, when it was a collision), and its enter event gives the wait."""
+    from courteous.vehicle import body_polygon
+
+    names = tuple(pols)
+    log = RunLog(tmp_path / "run")
+    cs = Cosim(FakeSimulator(0.05), LANES, SPACES, log, CosimConfig(horizon=30.0))
+    start = (-52.0, Y, 0.0)
+    cs.add(controller("A", start, pols, automaton(names, -7)), at=0.0)
+    cs.add(controller("B", start, pols, automaton(names, -7)), at=0.0)
+    cs.run(summary=False)
+    s = cs.close()
+    ev = read_events(tmp_path / "run")
+    enter = {e["car"]: e for e in ev if e["type"] == "enter"}
+    assert enter["A"]["t"] == 0.0 and "waited" not in enter["A"]
+    t_b = enter["B"]["t"]
+    assert t_b > 0.5 and enter["B"]["waited"] == t_b
+    assert s["run"]["collisions"] == 0
+    traj = read_trajectories(tmp_path / "run")
+    a = traj["car_ids"].tolist().index("A")
+    at = [(x, y, th) for t, c, x, y, th in zip(traj["t"], traj["car"], traj["x"], traj["y"],
+                                               traj["theta"], strict=True) if c == a]
+    times = [t for t, c in zip(traj["t"], traj["car"], strict=True) if c == a]
+    b_body = body_polygon(*start)
+    gaps = [body_polygon(*p).distance(b_body) for p in at]
+    # A's pose as B was inserted (the rows are the poses after each step): clear by 0.5 m,
+    # and one step earlier it was not
+    k = min(range(len(times)), key=lambda i: abs(times[i] - t_b))
+    assert gaps[k] >= 0.5 > gaps[k - 1]
