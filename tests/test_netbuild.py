@@ -177,6 +177,7 @@ def test_a_failed_build_leaves_the_previous_net_and_no_partial_output(tmp_path, 
     assert sorted(q.name for q in out.iterdir()) == [netbuild.NET_NAME, netbuild.SUMOCFG_NAME]
 
 
+@pytest.mark.skipif(not Path("/proc/self").is_dir(), reason="needs Linux's /proc")
 def test_build_into_a_folder_that_cannot_be_written_fails_before_netconvert(tmp_path, capsys,
                                                                              monkeypatch):
     def no_netconvert(*args, **kwargs):
@@ -185,5 +186,5 @@ def test_build_into_a_folder_that_cannot_be_written_fails_before_netconvert(tmp_
     monkeypatch.setattr(netbuild.subprocess, "run", no_netconvert)
     rc = netbuild.main(["build", "--src", str(NET_DIR), "--out-dir", "/proc"])
     err = capsys.readouterr().err.strip()
-    assert rc == 2 and err == ("python -m courteous.net: --out-dir: cannot write "
-                               "/proc/block.net.xml: No such file or directory")
+    assert rc == 2 and err == ("python -m courteous.net: --out-dir: cannot write in /proc: "
+                               "No such file or directory")
