@@ -91,7 +91,9 @@ def parse_args(argv: list[str] | None) -> argparse.Namespace:
     p.add_argument("--simulator", default="sumo", choices=("sumo", "fake"),
                    help="sumo (libsumo, default) or fake (pure-Python world, no SUMO)")
     p.add_argument("--snapshot-every", default=None, help="PNG snapshot every S seconds")
-    p.add_argument("--snapshot-at", default="", help="PNG snapshots at these times, e.g. 30,60")
+    p.add_argument("--snapshot-at", default="",
+                   help="PNG snapshots at these times, e.g. 30,60 (with --snapshot-every: "
+                        "at both sets of times)")
     p.add_argument("--cache-dir", default=None, help="automaton cache (default runs/cache)")
     p.add_argument("--fcd-period", default=None,
                    help="seconds between SUMO's own fcd.xml records (default 0.5; 0: every "
@@ -102,8 +104,8 @@ def parse_args(argv: list[str] | None) -> argparse.Namespace:
                         "processes keep them free during the set-up)")
     p.add_argument("--skeleton", action="store_true",
                    help="plain SUMO with SUMO-driven cars instead of the scenario")
-    p.add_argument("--cars", default=str(DEFAULT_CARS),
-                   help="--skeleton: SUMO-driven cars (default 4)")
+    p.add_argument("--cars", default=None,
+                   help=f"--skeleton: SUMO-driven cars (default {DEFAULT_CARS})")
     p.add_argument("--gui", action="store_true", help="open sumo-gui (needs a display)")
     args = p.parse_args(argv)
     args.seed = _number("--seed", args.seed, int, 0, strict=False)
@@ -111,7 +113,13 @@ def parse_args(argv: list[str] | None) -> argparse.Namespace:
     default = SKELETON_DURATION if args.skeleton else DEFAULT_DURATION
     args.duration = (default if args.duration is None
                      else _number("--duration", args.duration, float, 0.0, strict=True))
-    args.cars = _number("--cars", args.cars, int, 0, strict=False)
+    if args.cars is not None and not args.skeleton:
+        raise ConfigError("--cars is the number of SUMO-driven cars of --skeleton; the "
+                          "scenario's cars are --parkers and --leavers")
+    if args.skeleton and args.simulator != "sumo":
+        raise ConfigError("--skeleton runs plain SUMO: it cannot use --simulator fake")
+    args.cars = (DEFAULT_CARS if args.cars is None
+                 else _number("--cars", args.cars, int, 0, strict=False))
     args.occupancy = _number("--occupancy", args.occupancy, float, 0.0, strict=False)
     if args.occupancy > 1.0:
         raise ConfigError(f"--occupancy must be <= 1, got {args.occupancy:g}")
@@ -123,8 +131,11 @@ def parse_args(argv: list[str] | None) -> argparse.Namespace:
     if args.snapshot_every is not None:
         args.snapshot_every = _number("--snapshot-every", args.snapshot_every, float, 0.0,
                                       strict=True)
+    items = [t.strip() for t in args.snapshot_at.split(",")] if args.snapshot_at.strip() else []
+    if "" in items:
+        raise ConfigError(f"--snapshot-at: empty item in {args.snapshot_at!r}")
     try:
-        args.snapshot_at = [float(t) for t in args.snapshot_at.split(",") if t.strip()]
+        args.snapshot_at = [float(t) for t in items]
     except ValueError:
         raise ConfigError(f"--snapshot-at must be comma-separated seconds, got "
                           f"{args.snapshot_at!r}") from None

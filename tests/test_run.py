@@ -72,7 +72,14 @@ def test_skeleton_run_writes_summary(tmp_path):
         (["--net", str(NET), "--duration=-3"], "--duration must be > 0"),
         (["--net", str(NET), "--duration", "nan"], "--duration must be > 0"),
         (["--net", str(NET), "--seed", "x"], "--seed must be an integer"),
-        (["--net", str(NET), "--cars", "-1"], "--cars must be >= 0"),
+        (["--net", str(NET), "--skeleton", "--cars", "-1"], "--cars must be >= 0"),
+        (["--net", str(NET), "--cars", "3"], "--cars is the number of SUMO-driven cars of "
+                                             "--skeleton"),
+        (["--net", str(NET), "--skeleton", "--simulator", "fake"],
+         "--skeleton runs plain SUMO: it cannot use --simulator fake"),
+        (["--net", str(NET), "--snapshot-at", ",,"], "--snapshot-at: empty item in ',,'"),
+        (["--net", str(NET), "--snapshot-at", "1,,2"], "--snapshot-at: empty item in '1,,2'"),
+        (["--net", str(NET), "--snapshot-at", "1,"], "--snapshot-at: empty item in '1,'"),
         ([], "--net"),
     ],
 )
