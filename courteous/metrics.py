@@ -27,6 +27,8 @@ records by `summarize`. Definitions (all times [s], distances [m]):
   mean time loss.
 - min body clearance [m] and collisions: courteous only (NaN for SUMO, whose cars have no
   body geometry while parking).
+- deadlocks: courteous only (the watchdog's reports of cars stopped for each other in a
+  cycle beyond its timeout); NaN for SUMO, which resolves its own jams by teleporting.
 """
 
 from __future__ import annotations
@@ -87,6 +89,7 @@ class CarOutcome:
     time_loss: float = NAN
     min_clearance: float = NAN
     collisions: float = NAN  # number of collisions; NaN where not observed (SUMO)
+    deadlocks: float = NAN   # deadlocks reported with this car first; NaN where not observed
 
     @property
     def parked(self) -> bool:
@@ -142,6 +145,7 @@ FIGURES: dict[str, tuple[str, str]] = {
     "time_loss_mean": ("time loss over all moving cars, mean", "s"),
     "min_clearance": ("minimum body clearance between cars", "m"),
     "collisions": ("collisions (pairs)", "-"),
+    "deadlocks": ("deadlocks (cars stopped for each other in a cycle)", "-"),
 }
 
 
@@ -186,6 +190,8 @@ def summarize(outcomes: Iterable[CarOutcome]) -> dict[str, float]:
         "min_clearance": min(clearances) if clearances else NAN,
         "collisions": (float(np.nansum([c.collisions for c in cars])) / 2.0
                        if any(not math.isnan(c.collisions) for c in cars) else NAN),
+        "deadlocks": (float(np.nansum([c.deadlocks for c in cars]))
+                      if any(not math.isnan(c.deadlocks) for c in cars) else NAN),
     }
     if list(out) != list(FIGURES):  # keep FIGURES the single list of names
         raise RuntimeError("summarize and FIGURES disagree on the figures")
@@ -497,5 +503,5 @@ def outcomes_from_courteous_run(run_dir: str | Path, v_max: float = 5.0) -> list
             t_leave=t_leave, t_exit=t_exit, distance=dist, n_stops=n_stops,
             time_stopped=t_stop, spaces_tried=len(mans) if role == "parker" else 0,
             target_changes=types.count("replan"), time_loss=loss, min_clearance=mc,
-            collisions=float(n_coll)))
+            collisions=float(n_coll), deadlocks=float(types.count("deadlock"))))
     return records

@@ -73,6 +73,7 @@ def test_sumo_outputs_give_the_defined_figures(tmp_path) -> None:
     assert s["through_delay_mean"] == 6.0
     assert s["time_loss_mean"] == pytest.approx((30 + 100 + 8 + 6) / 4)
     assert math.isnan(s["min_clearance"]) and math.isnan(s["collisions"])
+    assert math.isnan(s["deadlocks"])
 
 
 def test_sumo_manoeuvre_time_splits_the_park_time(tmp_path) -> None:
@@ -169,6 +170,19 @@ def test_collision_events_count_pairs_once(tmp_path) -> None:
                                 "cars": ["c0", "c1"], "depth": 0.1}) + "\n")
     s = summarize(outcomes_from_courteous_run(tmp_path))
     assert s["collisions"] == 1.0
+
+
+def test_deadlocks_count_the_watchdog_reports(tmp_path) -> None:
+    """Each deadlock event (logged once, with the cycle's first car) counts once; a run
+    without one has 0, SUMO's runs NaN (tested above with the other courteous-only
+    figures)."""
+    write_courteous_run(tmp_path)
+    assert summarize(outcomes_from_courteous_run(tmp_path))["deadlocks"] == 0.0
+    with (tmp_path / "events.jsonl").open("a") as f:
+        for t, first in ((8.0, "c0"), (9.0, "c1")):
+            f.write(json.dumps({"t": t, "car": first, "type": "deadlock",
+                                "cars": [first, "c1" if first == "c0" else "c0"]}) + "\n")
+    assert summarize(outcomes_from_courteous_run(tmp_path))["deadlocks"] == 2.0
 
 
 def test_min_clearances_equal_a_pair_by_pair_check() -> None:
