@@ -1148,7 +1148,8 @@ def yield_turn(me: CarView, world: WorldView, params: SensorParams = SensorParam
     Outside an intersection I yield to a signalling car already in one (turn in progress)
     whose remaining path crosses my path ahead, I keep out of an intersection with a U-turn
     in progress (`_uturn_ahead`), and I do not enter one while a car outside it stands (or
-    drives) in the area my body sweeps through it (`_box_blocked`). Inside an intersection I
+    drives) in the area my body sweeps through it, or stands on my lane just beyond it so
+    that I could not clear it (`_box_blocked`). Inside an intersection I
     yield only to a car also inside with priority over me (`priority`: it entered earlier)
     whose remaining path crosses mine ahead of my front (two cars that entered on the same
     green from opposite approaches). The wait-for relation goes one way in each case. A car
@@ -1234,15 +1235,33 @@ def _swept_box(lane: LaneView, length: float, width: float, rear_overhang: float
     return hit
 
 
+def _exit_band(lane: LaneView, reach: float) -> tuple[Polygon, tuple[float, ...]]:
+    """Return the band of `lane` from its start to arc length `reach` [m], the lane's width
+    wide, and its bounding box (xmin, ymin, xmax, ymax) [m]; memoised on the lane."""
+    key = ("_exit_band", reach)
+    hit = lane.routes.get(key)
+    if hit is None:
+        poly = lane.poly
+        end = min(reach, poly.length)
+        pts = poly.sample(0.0, end, 0.5) if end > 0.5 else poly.point_at(np.array([0.0, end]))
+        band = LineString(pts).buffer(lane.width / 2, cap_style="flat")
+        shapely.prepare(band)
+        hit = lane.routes[key] = (band, tuple(float(v) for v in band.bounds))
+    return hit
+
+
 def _box_blocked(ctx: _Ctx, params: SensorParams) -> str | None:
     """Return the id of a car outside every intersection whose body lies in the area I
-    will sweep through the next intersection on my route, once my front is within
-    `stop_window` of its first path (None otherwise; parked cars never are, the cells are
-    verified clear of them)."""
+    will sweep through the next intersection on my route, or that stands on my lane beyond
+    it within my length and `safe_gap` of its start (I could not clear the intersection:
+    I do not enter it, so that no queue blocks it), once my front is within `stop_window`
+    of its first path (None otherwise; parked cars never are, the cells are verified clear
+    of them)."""
     me, world = ctx.me, ctx.world
     if not ctx.mover_idx:
         return None                 # only moving cars can block it
     paths = []
+    beyond = None
     for lid in me.route[1:]:
         ln = world.lanes.get(lid)
         if ln is None:
@@ -1250,6 +1269,7 @@ def _box_blocked(ctx: _Ctx, params: SensorParams) -> str | None:
         if ln.junction:
             paths.append(ln)
         elif paths:
+            beyond = ln
             break
     window = params.stop_window + (params.release if me.stop else 0.0)   # hysteresis
     if not paths or _s_of(ctx, paths[0].shape[0]) - ctx.s_front > window:
@@ -1266,6 +1286,17 @@ def _box_blocked(ctx: _Ctx, params: SensorParams) -> str | None:
                 continue             # the body lies outside the area's bounding box
             if area.intersects(c.body):
                 return c.id
+    if beyond is None:
+        return None
+    band, (x0, y0, x1, y1) = _exit_band(beyond, me.length + params.safe_gap)
+    for c in ctx.movers:
+        if c.id in jn or abs(c.v) > params.moving:
+            continue                 # a car driving on will clear the way
+        r = _radius(c)
+        if c.x + r < x0 or c.x - r > x1 or c.y + r < y0 or c.y - r > y1:
+            continue
+        if band.intersects(c.body):
+            return c.id
     return None
 
 

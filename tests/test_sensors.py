@@ -335,6 +335,32 @@ def test_no_entering_an_intersection_while_a_car_stands_in_my_sweep():
         != "s"
 
 
+def test_no_entering_an_intersection_i_could_not_clear():
+    """A car standing on my lane beyond the next intersection, within my length and the
+    safe gap of that lane's start, keeps me out of the intersection (I would stop inside
+    it); a car driving on, one farther along, or a parked one does not."""
+    lanes = dict(LANES, X=LaneView("X", ((60.0, -20.0), (100.0, -20.0))))
+    me = CarView("me", 44.0, -20.0, 0.0, route=("A", "J", "X"))   # front at 48, 2 m before J
+
+    def w(*cars):
+        return WorldView(0.0, {c.id: c for c in (me, *cars)}, lanes, SPACES)
+
+    reach = 60.0 + me.length + SensorParams().safe_gap              # 68.1: the band's end
+    stander = CarView("s", reach - 1.0 + 1.1, -20.0, 0.0, route=("X",))  # rear bumper 67.1
+    h = yield_turn(me, w(stander))
+    assert (h.value, h.cause, h.other) == (True, "yield_turn", "s")
+    assert hazard(me, w(stander)).other == "s"
+    driving = CarView("s", stander.x, -20.0, 0.0, v=2.0, route=("X",))
+    assert not yield_turn(me, w(driving)).value
+    standing_parked = CarView("s", stander.x, -20.0, 0.0, mode="parked")
+    assert not yield_turn(me, w(standing_parked)).value
+    beyond = CarView("s", reach + 0.5 + 1.1, -20.0, 0.0, route=("X",))  # rear bumper past it
+    assert not yield_turn(me, w(beyond)).value
+    far = CarView("me", 30.0, -20.0, 0.0, route=("A", "J", "X"))        # 16 m before J
+    assert not yield_turn(far, WorldView(0.0, {"me": far, "s": stander}, lanes,
+                                         SPACES)).value
+
+
 def test_stop_short_of_the_sweep_of_a_car_in_an_intersection():
     # a car on junction path T (north along x = 70, no signal) sweeps x in about [68.7, 71.3]
     t = CarView("t", 70.0, -8.0, PI / 2, route=("T",), v=2.0)
