@@ -1235,15 +1235,19 @@ def _swept_box(lane: LaneView, length: float, width: float, rear_overhang: float
     return hit
 
 
-def _exit_band(lane: LaneView, reach: float) -> tuple[Polygon, tuple[float, ...]]:
-    """Return the band of `lane` from its start to arc length `reach` [m], the lane's width
-    wide, and its bounding box (xmin, ymin, xmax, ymax) [m]; memoised on the lane."""
-    key = ("_exit_band", reach)
+def _exit_band(lane: LaneView, start: tuple[float, float], reach: float
+               ) -> tuple[Polygon, tuple[float, ...]]:
+    """Return the band of `lane` from the point nearest `start` (x, y) [m] (where a path
+    through an intersection joins it) `reach` [m] on, the lane's width wide, and its
+    bounding box (xmin, ymin, xmax, ymax) [m]; memoised on the lane."""
+    key = ("_exit_band", start, reach)
     hit = lane.routes.get(key)
     if hit is None:
         poly = lane.poly
-        end = min(reach, poly.length)
-        pts = poly.sample(0.0, end, 0.5) if end > 0.5 else poly.point_at(np.array([0.0, end]))
+        s0 = poly.project_1(*start)[0]
+        s1 = min(s0 + reach, poly.length)
+        pts = (poly.sample(s0, s1, 0.5) if s1 - s0 > 0.5
+               else poly.point_at(np.array([s0, max(s1, s0 + 1e-3)])))
         band = LineString(pts).buffer(lane.width / 2, cap_style="flat")
         shapely.prepare(band)
         hit = lane.routes[key] = (band, tuple(float(v) for v in band.bounds))
@@ -1253,7 +1257,7 @@ def _exit_band(lane: LaneView, reach: float) -> tuple[Polygon, tuple[float, ...]
 def _box_blocked(ctx: _Ctx, params: SensorParams) -> str | None:
     """Return the id of a car outside every intersection whose body lies in the area I
     will sweep through the next intersection on my route, or that stands on my lane beyond
-    it within my length and `safe_gap` of its start (I could not clear the intersection:
+    it within my length and `safe_gap` of where I leave it (I could not clear it:
     I do not enter it, so that no queue blocks it), once my front is within `stop_window`
     of its first path (None otherwise; parked cars never are, the cells are verified clear
     of them)."""
@@ -1288,7 +1292,8 @@ def _box_blocked(ctx: _Ctx, params: SensorParams) -> str | None:
                 return c.id
     if beyond is None:
         return None
-    band, (x0, y0, x1, y1) = _exit_band(beyond, me.length + params.safe_gap)
+    band, (x0, y0, x1, y1) = _exit_band(beyond, paths[-1].shape[-1],
+                                        me.length + params.safe_gap)
     for c in ctx.movers:
         if c.id in jn or abs(c.v) > params.moving:
             continue                 # a car driving on will clear the way

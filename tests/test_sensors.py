@@ -361,6 +361,22 @@ def test_no_entering_an_intersection_i_could_not_clear():
                                          SPACES)).value
 
 
+def test_the_band_beyond_an_intersection_starts_where_my_path_leaves_it():
+    """A ring lane runs on through a T-intersection under one id (route R, K, R): the band
+    I must find clear begins where the path K joins R again, not at R's start."""
+    lanes = dict(LANES, R=LaneView("R", ((0.0, -40.0), (100.0, -40.0))),
+                 K=LaneView("K", ((50.0, -40.0), (56.0, -40.0)), junction=True))
+    me = CarView("me", 44.0, -40.0, 0.0, route=("R", "K", "R"))    # front 48, 2 m before K
+
+    def h(x: float):
+        s = CarView("s", x, -40.0, 0.0, route=("R",))
+        return yield_turn(me, WorldView(0.0, {"me": me, "s": s}, lanes, SPACES))
+
+    assert not h(3.0).value                      # at R's start, behind me
+    assert h(58.0).other == "s"                  # rear bumper at 56.9: just beyond K
+    assert not h(56.0 + me.length + SensorParams().safe_gap + 1.6).value   # past the band
+
+
 def test_stop_short_of_the_sweep_of_a_car_in_an_intersection():
     # a car on junction path T (north along x = 70, no signal) sweeps x in about [68.7, 71.3]
     t = CarView("t", 70.0, -8.0, PI / 2, route=("T",), v=2.0)
