@@ -434,8 +434,9 @@ class CosimConfig:
     """Loop settings: horizon [s]; sensor parameters; safety `near` [m]; deadlock timeout
     [s]; trajectory chunk size [rows]; log parked cars' rows (needed for clearances);
     insert_clearance: the body clearance [m] a new car needs at its start pose to be
-    inserted (it waits at its entry until then; from that gap its own sensors keep it
-    behind a car ahead)."""
+    inserted (it waits at its entry until then): a small margin against overlap, not a
+    following gap, since from any gap its own sensors keep it behind a car ahead, and a
+    car standing in a space beside its start may be as close as cars passing it are."""
 
     horizon: float = 600.0
     sensors: SensorParams = SensorParams()
@@ -443,7 +444,7 @@ class CosimConfig:
     deadlock_timeout: float = 30.0
     chunk_rows: int = 50000
     log_parked: bool = True
-    insert_clearance: float = 0.5
+    insert_clearance: float = 0.1
 
 
 @dataclass

@@ -1310,7 +1310,8 @@ def _into_sweep(ctx: _Ctx, params: SensorParams) -> str | None:
     sweep along its path I would enter within `stop_window` ahead of my front: the strip
     of my width from my front bumper that far ahead (None otherwise). A car already in an
     intersection has priority over me (I am outside one), and it never waits for me on
-    this rule."""
+    this rule; a car behind me that drives my way or turns onto my lane is a follower, not
+    one to wait for."""
     me, world = ctx.me, ctx.world
     jn = _junction_movers(world)
     if not jn:
@@ -1335,8 +1336,10 @@ def _into_sweep(ctx: _Ctx, params: SensorParams) -> str | None:
         x0, y0, x1, y1 = _swept_box(lane, o.length, o.width, o.rear_overhang)
         if x0 > bx1 or x1 < bx0 or y0 > by1 or y1 < by0:
             continue                # bounding boxes apart: the areas are too
-        if ctx.axle(i)[0] <= ctx.s_ref and abs(_wrap(o.theta - me.theta)) < params.aligned:
-            continue                # a car behind me, my way: a follower
+        if ctx.axle(i)[0] <= ctx.s_ref and (abs(_wrap(o.theta - me.theta)) < params.aligned
+                                            or me.route[0] in o.route[1:]):
+            continue                # a car behind me, my way or turning onto my lane: a
+            # follower (its own sensors keep it behind me)
         band = Polygon(corners) if band is None else band
         if _swept_area(lane, o.length, o.width, o.rear_overhang).intersects(band):
             return o.id

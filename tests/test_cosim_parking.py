@@ -262,7 +262,8 @@ def test_a_car_due_at_an_occupied_entry_waits_until_it_is_clear(tmp_path, pols):
     enter = {e["car"]: e for e in ev if e["type"] == "enter"}
     assert enter["A"]["t"] == 0.0 and "waited" not in enter["A"]
     t_b = enter["B"]["t"]
-    assert t_b > 0.5 and enter["B"]["waited"] == t_b
+    # A must drive its body length and the clearance first, at 5 m/s at most in a lane
+    assert t_b >= (5.1 + CosimConfig().insert_clearance) / 5.0 and enter["B"]["waited"] == t_b
     assert s["run"]["collisions"] == 0
     traj = read_trajectories(tmp_path / "run")
     a = traj["car_ids"].tolist().index("A")
@@ -271,7 +272,8 @@ def test_a_car_due_at_an_occupied_entry_waits_until_it_is_clear(tmp_path, pols):
     times = [t for t, c in zip(traj["t"], traj["car"], strict=True) if c == a]
     b_body = body_polygon(*start)
     gaps = [body_polygon(*p).distance(b_body) for p in at]
-    # A's pose as B was inserted (the rows are the poses after each step): clear by 0.5 m,
-    # and one step earlier it was not
+    # A's pose as B was inserted (the rows are the poses after each step): clear by the
+    # insertion clearance, and one step earlier it was not
     k = min(range(len(times)), key=lambda i: abs(times[i] - t_b))
-    assert gaps[k] >= 0.5 > gaps[k - 1]
+    clearance = CosimConfig().insert_clearance
+    assert gaps[k] >= clearance > gaps[k - 1]

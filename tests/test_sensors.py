@@ -390,6 +390,17 @@ def test_stop_short_of_the_sweep_of_a_car_in_an_intersection():
     me = east("me", 52.0)
     follower = CarView("f", 45.0, 0.0, 0.0, route=("K",), v=2.0)
     assert not yield_turn(me, WorldView(0.0, {"me": me, "f": follower}, lanes, SPACES)).value
+    # ... and so is one behind me turning onto my lane, even more than `aligned` off my
+    # heading: it waits for me (safe distance), I must not wait for it (a two-car deadlock)
+    lanes = dict(LANES, Q=LaneView("Q", ((44.0, -10.0), (50.0, 0.0), (62.0, 0.0)),
+                                   junction=True))
+    turner = CarView("q", 46.0, -6.7, math.atan2(10.0, 6.0), route=("Q", "E"), v=2.0)
+    assert abs(turner.theta) > SensorParams().aligned
+    w = WorldView(0.0, {"me": me, "q": turner}, lanes, SPACES)
+    assert not yield_turn(me, w).value
+    crossing = CarView("q", 46.0, -6.7, math.atan2(10.0, 6.0), route=("Q", "W"), v=2.0)
+    w = WorldView(0.0, {"me": me, "q": crossing}, lanes, SPACES)
+    assert yield_turn(me, w).other == "q"      # its path sweeps my strip, and not my lane next
 
 
 # -- two parkers in opposite lanes ----------------------------------------------------------
