@@ -493,6 +493,14 @@ def _put_rows(dst: np.ndarray, at: Sequence[int], new: Sequence[tuple],
         dst[list(at), cols] = new
 
 
+def _other_view(cid: str, o: CarState) -> CarView:
+    """Return what a simulator-driven car `cid` shows: its pose, speed, body and signals,
+    mode ``other``."""
+    return CarView.make(cid, o.x, o.y, o.theta, o.v, o.length, o.width, o.rear_overhang,
+                        o.signal_l, o.signal_r, False, False, "other", (), None, None, None,
+                        0.0)
+
+
 def _states_bytes(controllers: Sequence[Controller]) -> bytes:
     """Return the bytes of the controllers' states, one after the other."""
     return b"".join([c.state.tobytes() for c in controllers])
@@ -649,9 +657,7 @@ class Cosim:
         reach = math.hypot(me.length, me.width) + gap
         others = [o.view(t) for o in self.controllers.values()
                   if not isinstance(o, ParkedController)]
-        others += [CarView.make(cid, o.x, o.y, o.theta, o.v, o.length, o.width,
-                                o.rear_overhang, False, False, False, False, "other", (), None,
-                                None, None, 0.0) for cid, o in self.sim.other_cars().items()]
+        others += [_other_view(cid, o) for cid, o in self.sim.other_cars().items()]
         body = None
         for o in others:
             if math.hypot(o.x - me.x, o.y - me.y) > reach + math.hypot(o.length, o.width):
@@ -726,9 +732,7 @@ class Cosim:
         for cid, c in lay.active:
             cars[cid] = c.view(t)
         for cid, o in self.sim.other_cars().items():
-            cars[cid] = CarView.make(cid, o.x, o.y, o.theta, o.v, o.length, o.width,
-                                     o.rear_overhang, o.signal_l, o.signal_r, False, False,
-                                     "other", (), None, None, None, 0.0)
+            cars[cid] = _other_view(cid, o)
         return WorldView(t, cars, self.lanes, self.spaces, RedLanes(self.sim, self.light_lanes),
                          standing=lay.standing_views)
 

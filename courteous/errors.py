@@ -8,6 +8,7 @@ and a non-zero exit code, never a traceback. `make_output_dir`, `check_output_fi
 
 from __future__ import annotations
 
+import argparse
 import errno
 import os
 import tempfile
@@ -72,6 +73,27 @@ class SimulationError(CourteousError, RuntimeError):
 
 class ConfigError(CourteousError, ValueError):
     """A bad command-line argument or run configuration; the message names the argument."""
+
+
+class ArgumentParser(argparse.ArgumentParser):
+    """An argparse parser whose errors are ConfigErrors (one line `prog: message` and exit
+    code 2 from the command line) instead of argparse's usage block."""
+
+    def error(self, message: str):  # type: ignore[override]
+        raise ConfigError(message)
+
+
+def comma_items(arg: str, text: str, none: str | None = None) -> list[str]:
+    """Return the stripped items of the comma list `text` of command-line argument `arg`;
+    ConfigError ``{arg}: {none}`` when no item is given (an empty text, or commas only) and
+    `none` is given (else [] for an empty text), ``{arg}: empty item in {text!r}`` when an
+    item is empty."""
+    items = [t.strip() for t in text.split(",")] if text.strip() else []
+    if none is not None and not any(items):
+        raise ConfigError(f"{arg}: {none}")
+    if not all(items):
+        raise ConfigError(f"{arg}: empty item in {text!r}")
+    return items
 
 
 def _make_dir(arg: str, path: str | Path) -> Path:

@@ -38,12 +38,14 @@ from courteous.cosim import (
     ParkedController,
     domain_test,
 )
-from courteous.errors import ConfigError, CourteousError, make_output_dir
+from courteous.errors import ConfigError, CourteousError, comma_items, make_output_dir
 from courteous.executive import Executive
 from courteous.policy import cells
 from courteous.runlog import RunLog, read_events
 from courteous.scenes import (
+    LANES,
     NET,
+    SPACES,
     WY,
     X0_T,
     W,
@@ -121,8 +123,8 @@ def run_with_snapshot(cs: Cosim, run: Path, horizon: float,
 
 
 def _street(run: Path, horizon: float, lanes=None, spaces=None) -> Cosim:
-    from courteous.scenes import LANES, SPACES
-
+    """Return a Cosim on the street's fake world (or on `lanes` and `spaces`) with its two
+    parked neighbours, logging to `run`, to `horizon` [s]."""
     cs = Cosim(FakeSimulator(0.05), lanes or LANES, spaces or SPACES, RunLog(run),
                CosimConfig(horizon=horizon))
     park_neighbours(cs)
@@ -318,11 +320,11 @@ def main(argv: list[str] | None = None) -> int:
     args = ap.parse_args(argv)
     prog = "python -m courteous.fig6"
     try:
-        keys = [k.strip() for k in args.only.split(",") if k.strip()]
+        choose = f"(choose from {', '.join(SCENES)})"
+        keys = comma_items("--only", args.only, none=f"no scene given {choose}")
         bad = [k for k in keys if k not in SCENES]
-        if bad or not keys:
-            what = f"unknown scene {bad[0]!r}" if bad else "no scene given"
-            raise ConfigError(f"--only: {what} (choose from {', '.join(SCENES)})")
+        if bad:
+            raise ConfigError(f"--only: unknown scene {bad[0]!r} {choose}")
         twice = sorted({k for k in keys if keys.count(k) > 1})
         if twice:
             raise ConfigError(f"--only: scene {twice[0]!r} given more than once")

@@ -29,7 +29,14 @@ from dataclasses import asdict, dataclass
 from datetime import UTC, datetime
 from pathlib import Path
 
-from courteous.errors import ConfigError, CourteousError, SimulationError, make_output_dir
+from courteous.errors import (
+    ArgumentParser,
+    ConfigError,
+    CourteousError,
+    SimulationError,
+    comma_items,
+    make_output_dir,
+)
 from courteous.net import write_atomic
 from courteous.sim.net import Block, read_block
 from courteous.sim.sumo import SumoSimulation, has_display
@@ -52,12 +59,6 @@ class CarPlan:
     exit: str
 
 
-class _Parser(argparse.ArgumentParser):
-    """ArgumentParser whose errors are one-line ConfigErrors instead of usage + exit."""
-
-    def error(self, message: str):  # type: ignore[override]
-        raise ConfigError(message)
-
 
 def _number(name: str, text: str, kind: type, minimum: float, strict: bool) -> float | int:
     """Parse a command-line number, naming the argument in the error."""
@@ -74,7 +75,7 @@ def _number(name: str, text: str, kind: type, minimum: float, strict: bool) -> f
 
 def parse_args(argv: list[str] | None) -> argparse.Namespace:
     """Parse and validate the command line; ConfigError naming the bad argument."""
-    p = _Parser(prog=PROG, description=__doc__.split("\n")[0])
+    p = ArgumentParser(prog=PROG, description=__doc__.split("\n")[0])
     p.add_argument("--net", required=True, help="SUMO network (parking file beside it)")
     p.add_argument("--seed", default="0", help="random seed of demand and SUMO (default 0)")
     p.add_argument("--seeds", default="1", help="number of seeds to run from --seed (default 1)")
@@ -131,9 +132,7 @@ def parse_args(argv: list[str] | None) -> argparse.Namespace:
     if args.snapshot_every is not None:
         args.snapshot_every = _number("--snapshot-every", args.snapshot_every, float, 0.0,
                                       strict=True)
-    items = [t.strip() for t in args.snapshot_at.split(",")] if args.snapshot_at.strip() else []
-    if "" in items:
-        raise ConfigError(f"--snapshot-at: empty item in {args.snapshot_at!r}")
+    items = comma_items("--snapshot-at", args.snapshot_at)
     try:
         args.snapshot_at = [float(t) for t in items]
     except ValueError:

@@ -27,6 +27,7 @@ import time
 from pathlib import Path
 
 from courteous.errors import (
+    ArgumentParser,
     ConfigError,
     CourteousError,
     SynthesisError,
@@ -84,12 +85,6 @@ exit codes: 0 realizable, 1 unrealizable, 2 bad input, 3 synthesis could not fin
 """
 
 
-class _Parser(argparse.ArgumentParser):
-    """ArgumentParser whose errors are one-line ConfigErrors instead of usage + exit."""
-
-    def error(self, message: str):  # type: ignore[override]
-        raise ConfigError(message)
-
 
 def _seconds(text: str) -> float:
     """Parse a CPU time budget [s]: a finite number > 0."""
@@ -115,7 +110,7 @@ def _states(text: str) -> int:
 
 
 def _parser() -> argparse.ArgumentParser:
-    ap = _Parser(prog=PROG, description=__doc__.split("\n\n")[0], epilog=_NET_EPILOG,
+    ap = ArgumentParser(prog=PROG, description=__doc__.split("\n\n")[0], epilog=_NET_EPILOG,
                  formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("spec", help=".slugsin, .structuredslugs or .spec file")
     ap.add_argument("--out", help="write the strategy automaton as JSON here")

@@ -195,6 +195,7 @@ def test_command_runs_scenes_and_draws_the_gallery(tmp_path, capsys):
     (["--only", "a,z"], "--only: unknown scene 'z' (choose from a, b, c, d, ef, g)"),
     (["--only", ","], "--only: no scene given"),
     (["--only", "a,g,a"], "--only: scene 'a' given more than once"),
+    (["--only", "a,,g"], "--only: empty item in 'a,,g'"),
     (["--only", "c", "--net", "nope.net.xml"], "nope.net.xml"),
 ])
 def test_command_bad_input_is_one_line(tmp_path, capsys, argv, msg):

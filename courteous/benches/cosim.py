@@ -47,7 +47,14 @@ import sys
 import time
 from pathlib import Path
 
-from courteous.errors import ConfigError, CourteousError, check_output_files, make_output_dir
+from courteous.errors import (
+    ArgumentParser,
+    ConfigError,
+    CourteousError,
+    check_output_files,
+    comma_items,
+    make_output_dir,
+)
 
 CARS_PER_LANE = 10
 LANE_GAP = 4.0      # [m] between the benchmark's parallel lanes
@@ -257,12 +264,6 @@ def plot_bench(rows: list[dict], path: Path) -> Path:
 PROG = "python -m courteous.bench cosim"
 
 
-class _Parser(argparse.ArgumentParser):
-    """ArgumentParser whose errors are one-line ConfigErrors instead of usage + exit."""
-
-    def error(self, message: str):  # type: ignore[override]
-        raise ConfigError(message)
-
 
 def _count(name: str, text: str, least: int) -> int:
     """Return the integer `text` of argument `name`; ConfigError naming it unless it is an
@@ -284,11 +285,7 @@ def default_steps(cars: int) -> int:
 
 def _cars(text: str) -> list[int]:
     """Return the car counts of --cars (comma-separated, each >= 1, none twice)."""
-    items = [c.strip() for c in text.split(",")]
-    if not any(items):
-        raise ConfigError(f"--cars: no car count given, got {text!r}")
-    if not all(items):
-        raise ConfigError(f"--cars: empty item in {text!r}")
+    items = comma_items("--cars", text, none=f"no car count given, got {text!r}")
     try:
         counts = [int(c) for c in items]
     except ValueError:
@@ -303,7 +300,7 @@ def _cars(text: str) -> list[int]:
 
 def _parse(argv: list[str] | None) -> argparse.Namespace:
     """Parse and check the command line; ConfigError naming the bad argument."""
-    p = _Parser(prog=PROG, description=__doc__.split("\n")[0])
+    p = ArgumentParser(prog=PROG, description=__doc__.split("\n")[0])
     p.add_argument("--cars", default="10,50,200", help="comma-separated car counts")
     p.add_argument("--parked", default="0",
                    help="parked cars standing beside the lanes in every run (default 0)")

@@ -10,13 +10,12 @@ plain-float path). It prints the control-law evaluations per second of each and 
 
 from __future__ import annotations
 
-import argparse
 import sys
 import time
 
 import numpy as np
 
-from courteous.errors import ConfigError
+from courteous.errors import ArgumentParser, ConfigError
 
 
 def _states(cell, n: int, seed: int) -> np.ndarray:
@@ -71,12 +70,6 @@ def measure(cell, n: int = 1000, repeat: int = 5, seed: int = 0
     return rb, rn, rf
 
 
-class _Parser(argparse.ArgumentParser):
-    """ArgumentParser whose errors are one-line ConfigErrors instead of usage + exit."""
-
-    def error(self, message: str):  # type: ignore[override]
-        raise ConfigError(message)
-
 
 def _check(poses: int, repeat: int, names: list[str], cache) -> None:
     """Check the command line's numbers and cell names; ConfigError naming the argument."""
@@ -95,7 +88,7 @@ def main(argv: list[str] | None = None) -> int:
     """Run the benchmark; print both rates and their ratio. Return 0 (2 on bad arguments)."""
     from courteous.policy import cells as C
 
-    parser = _Parser(prog="python -m courteous.bench policy",
+    parser = ArgumentParser(prog="python -m courteous.bench policy",
                                      description=__doc__.split("\n\n")[0])
     parser.add_argument("--poses", type=int, default=1000, help="batch size (default 1000)")
     parser.add_argument("--repeat", type=int, default=5, help="timing repeats (best of)")

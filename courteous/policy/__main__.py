@@ -16,7 +16,13 @@ import sys
 import time
 from pathlib import Path
 
-from courteous.errors import ConfigError, CourteousError, make_output_dir
+from courteous.errors import (
+    ArgumentParser,
+    ConfigError,
+    CourteousError,
+    comma_items,
+    make_output_dir,
+)
 
 PROG = "python -m courteous.policy"
 SUBCOMMANDS = {
@@ -59,20 +65,10 @@ def main(argv: list[str] | None = None) -> int:
     return 2
 
 
-class _Parser(argparse.ArgumentParser):
-    """ArgumentParser whose errors are one-line ConfigErrors instead of usage + exit."""
-
-    def error(self, message: str):  # type: ignore[override]
-        raise ConfigError(message)
-
 
 def _cell_names(text: str) -> list[str]:
     """Return the template names of --cells (comma-separated, none empty, none twice)."""
-    items = [n.strip() for n in text.split(",")]
-    if not any(items):
-        raise ConfigError("--cells: no cell given")
-    if not all(items):
-        raise ConfigError(f"--cells: empty item in {text!r}")
+    items = comma_items("--cells", text, none="no cell given")
     twice = sorted({n for n in items if items.count(n) > 1})
     if twice:
         raise ConfigError(f"--cells: {', '.join(twice)} given twice")
@@ -81,7 +77,7 @@ def _cell_names(text: str) -> list[str]:
 
 def _parse(argv: list[str]) -> argparse.Namespace:
     """Parse and check the command line of ``verify``; ConfigError naming the argument."""
-    p = _Parser(prog=f"{PROG} verify", description=__doc__.split("\n\n")[1])
+    p = ArgumentParser(prog=f"{PROG} verify", description=__doc__.split("\n\n")[1])
     p.add_argument("--starts", type=int, default=300,
                    help="Monte Carlo starts per cell (default 300)")
     p.add_argument("--dt", type=float, default=0.01, help="integration step [s] (default 0.01)")
