@@ -20,7 +20,7 @@ from courteous.gr1.slugsin import read_slugsin
 from courteous.gr1.solve import solve
 from courteous.gr1.strategy import extract_strategy
 
-BENCH = Path(__file__).resolve().parents[2] / ".." / "shared" / "benchmarks" / "gr1" / "public"
+BENCH = Path(__file__).resolve().parents[1] / "data" / "gr1"
 MANIFEST = BENCH / "MANIFEST.tsv"
 
 #: too slow for the CI budget (CPU seconds of our solver on the 2-core VM, measured)

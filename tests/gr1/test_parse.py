@@ -30,7 +30,7 @@ from courteous.gr1.formula import (
 )
 from courteous.gr1.parse import read_spec, read_structuredslugs
 
-BENCH = Path(__file__).resolve().parents[2] / ".." / "shared" / "benchmarks" / "gr1" / "public"
+BENCH = Path(__file__).resolve().parents[1] / "data" / "gr1"
 needs_bench = pytest.mark.skipif(not BENCH.is_dir(), reason=f"benchmark set absent: {BENCH}")
 
 

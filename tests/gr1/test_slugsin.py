@@ -37,7 +37,7 @@ from courteous.gr1.slugsin import (
     write_slugsin,
 )
 
-BENCH = Path(__file__).resolve().parents[2] / ".." / "shared" / "benchmarks" / "gr1" / "public"
+BENCH = Path(__file__).resolve().parents[1] / "data" / "gr1"
 needs_bench = pytest.mark.skipif(not BENCH.is_dir(), reason=f"benchmark set absent: {BENCH}")
 ERROR_SPECS = {"slugs_fastslow_IROS": "[OUTPUT_S]", "slugs_interleave": "[OUTPUT_B]"}
 
