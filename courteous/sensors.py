@@ -928,16 +928,15 @@ def ahead(me: CarView, world: WorldView, params: SensorParams = SensorParams()) 
     """Return a hazard for a car ahead in my forward corridor.
 
     A car heading along my path (within `aligned`) is a leader: I keep `safe_gap` to its
-    body. A car crossing my path stops me only when it has priority over me (`priority`),
-    and then as soon as its body, swept straight ahead over `predict` seconds at its
-    speed, comes within `cross_range` of my front (so that I stop before its path, not on
-    it).
+    body. A car at any other heading whose body already lies in my corridor within
+    `safe_gap` of my front stops me too, whatever its priority: it is inside the area I
+    would sweep next, and no order lets me drive into a body. A car crossing my path
+    further on stops me only when it has priority over me (`priority`), and then as soon
+    as its body, swept straight ahead over `predict` seconds at its speed, comes within
+    `cross_range` of my front (so that I stop before its path, not on it).
     """
     ctx = _ctx(me, world, params)
-    if ctx.path is None or me.is_reversing or not len(ctx.vis_idx):
-        return NO_HAZARD
-    if me.mode in ("park", "leave") and not _on_lane(ctx) and not (
-            me.mode == "leave" and _committed(me, world)):
+    if not len(ctx.vis_idx) or not _keeps_corridor(ctx):
         return NO_HAZARD
     extra = params.release if me.stop else 0.0
     keep = params.safe_gap + extra
@@ -971,6 +970,11 @@ def ahead(me: CarView, world: WorldView, params: SensorParams = SensorParams()) 
                 continue            # beside or behind me on a merging path: not a leader
             gap = max(0.0, float(first[i]) - ctx.s_front)
             h = Hazard(True, "safe_distance", c.id)
+        elif math.isfinite(float(first[i])):
+            # its body is already in my next stretch (the corridor within `safe_gap`):
+            # it is inside the conflict area, whatever its heading or priority
+            gap = max(0.0, float(first[i]) - ctx.s_front)
+            h = Hazard(True, "safe_distance", c.id)
         else:
             if near_band is None:
                 near_band = _band_circle(ctx, reach)
@@ -985,7 +989,7 @@ def ahead(me: CarView, world: WorldView, params: SensorParams = SensorParams()) 
             if float(np.abs(lat_out[i]).min()) > sweep + ctx.corridor_half + 1e-9:
                 continue
             mine = priority(me, world) if mine is None else mine
-            if not priority(c, world) < mine:
+            if not priority(c, world) < mine or _in_next_stretch(me, c, world, params):
                 continue
             s, lat = ctx.path.project(_swept_of(c, params.predict, world))
             hit = (s >= ctx.s_front) & (s <= reach) & (np.abs(lat) <= ctx.corridor_half)
@@ -996,6 +1000,32 @@ def ahead(me: CarView, world: WorldView, params: SensorParams = SensorParams()) 
         if best is None or gap < best[0]:
             best = (gap, h)
     return best[1] if best else NO_HAZARD
+
+
+def _keeps_corridor(ctx: _Ctx) -> bool:
+    """Return whether the car of `ctx` keeps its forward corridor clear (`ahead` applies):
+    it is on a route, not reversing, and not in a manoeuvre off its lane (a leaving car
+    once committed to its lane keeps it again)."""
+    me = ctx.me
+    if ctx.path is None or me.is_reversing or me.mode in ("parked", "other"):
+        return False
+    return me.mode not in ("park", "leave") or _on_lane(ctx) or (
+        me.mode == "leave" and _committed(me, ctx.world))
+
+
+def _in_next_stretch(me: CarView, c: CarView, world: WorldView, params: SensorParams
+                     ) -> bool:
+    """Return whether my body lies in car c's next stretch: its corridor from its front
+    bumper over `safe_gap` (plus `release` while it stands), where `ahead` stops c for me
+    whatever my heading (c keeps its corridor: `_keeps_corridor`). Then I am inside the
+    conflict area and must not wait for c: right of way puts a car already inside first."""
+    cc = _ctx(c, world, params)
+    if not _keeps_corridor(cc):
+        return False
+    keep = params.safe_gap + (params.release if c.stop else 0.0)
+    s, lat = cc.path.project(me.samples)
+    return bool(((s >= cc.s_front) & (s <= cc.s_front + keep) & (s < cc.path.length - 1e-6)
+                 & (np.abs(lat) <= cc.corridor_half)).any())
 
 
 def _s_of(ctx: _Ctx, p: tuple[float, float]) -> float:
@@ -1188,15 +1218,67 @@ def yield_turn(me: CarView, world: WorldView, params: SensorParams = SensorParam
         if abs(lat_ref) <= ctx.corridor_half and abs(_wrap(
                 c.theta - ctx.path.heading_at(s_ref))) < params.aligned:
             continue                 # turning ahead of me along my own path: a leader
-        jl = world.lanes[c.route[0]].poly
-        s_c = jl.project_1(c.x, c.y)[0] if c.s is None else c.s
-        if s_c >= jl.length - 1e-6:
+        claim = _claim(c, world)
+        if claim is None:
             continue
+        jl, s_c = claim
         pts = np.concatenate([jl.sample(s_c, jl.length, 1.0), c.samples])
         s, lat = ctx.path.project(pts)
-        if ((s >= a) & (s <= b) & (np.abs(lat) <= ctx.corridor_half + c.width / 2)).any():
+        if ((s >= a) & (s <= b) & (np.abs(lat) <= ctx.corridor_half + c.width / 2)).any() \
+                and not _in_claim(me, c, claim, params):
             return Hazard(True, "yield_turn", c.id)
     return NO_HAZARD
+
+
+def _claim(c: CarView, world: WorldView) -> tuple[Polyline, float] | None:
+    """Return the path a car in an intersection claims, and its rear axle's arc length on
+    it [m]: its route through the intersection (every junction path of its route from the
+    current one on) and one car length of the lane it leaves it by (where its body will
+    be as it clears the intersection); None when it has passed its end. Memoised for this
+    step's world."""
+    key = ("_claim", c.id)
+    hit = world.cache.get(key)
+    if hit is not None and hit[0] is c:
+        return hit[1]
+    lanes = []
+    for lid in c.route:
+        ln = world.lanes.get(lid)
+        if ln is None:
+            break
+        lanes.append(ln)
+        if not ln.junction:
+            break
+    out = None
+    if lanes:
+        first = lanes[0].poly
+        s0 = first.project_1(c.x, c.y)[0] if c.s is None else float(c.s)
+        memo = lanes[0].routes
+        rkey = ("_claim_path", tuple(ln.id for ln in lanes))
+        path = memo.get(rkey)
+        if path is None:
+            joined, spans = _join(lanes, s0)
+            end = spans[-1][2]
+            if not lanes[-1].junction and len(spans) > 1:
+                end = min(end, spans[-2][2] + c.length)   # a car length into the lane beyond
+            path = memo[rkey] = (Polyline(joined.sample(0.0, end, 1.0)) if end > 1e-6
+                                 else None)
+        if path is not None and s0 < path.length - 1e-6:
+            out = (path, s0)
+    world.cache[key] = (c, out)
+    return out
+
+
+def _in_claim(me: CarView, c: CarView, claim: tuple[Polyline, float],
+              params: SensorParams) -> bool:
+    """Return whether my body already lies on the path car c claims, ahead of its front
+    bumper and within its half width plus `corridor_margin` of it: then I am inside the
+    conflict area, I go on (I do not wait there in its way), and c's own corridor
+    (`ahead`) stops it short of my body."""
+    path, s_c = claim
+    s, lat = path.project(me.samples)
+    front = s_c + c.length - c.rear_overhang
+    return bool(((s >= front) & (s < path.length - 1e-6)
+                 & (np.abs(lat) <= c.width / 2 + params.corridor_margin)).any())
 
 
 def _swept_area(lane: LaneView, length: float, width: float, rear_overhang: float,
@@ -1475,13 +1557,46 @@ CONDITIONS = (red_light, parking_conflict, passing, oncoming, space_leaving, par
               yield_turn, ahead)
 
 
+def _physical(h: Hazard) -> bool:
+    """Return whether a hazard is for a body in my next stretch (`ahead`'s
+    ``safe_distance``) or for no car (a red light): waits that right of way never lifts."""
+    return h.other is None or h.cause == "safe_distance"
+
+
+def _holds(cond, me: CarView, world: WorldView, params: SensorParams) -> Hazard:
+    """Return condition `cond` for me under the rule of right of way: a car whose next
+    stretch my body already lies in (`_in_next_stretch`) waits for me by its own corridor,
+    so no other condition makes me wait for it (I am inside the conflict area; waiting
+    there would hold us both). Such a car is taken out of my view and the condition asked
+    again, until it holds for a car I may wait for, or not at all."""
+    h = cond(me, world, params)
+    while h.value and not _physical(h):
+        other = world.cars.get(h.other)
+        if other is None or not _in_next_stretch(me, other, world, params):
+            return h
+        world = _without(world, h.other)
+        h = cond(me, world, params)
+    return h
+
+
+def _without(world: WorldView, cid: str) -> WorldView:
+    """Return the world without car `cid` (a fresh per-step memo)."""
+    cars = {k: v for k, v in world.cars.items() if k != cid}
+    standing = world.standing
+    if standing is not None and cid in standing:
+        standing = None
+    return WorldView(world.t, cars, world.lanes, world.spaces, world.red_lanes,
+                     standing=standing)
+
+
 def hazards(me: CarView, world: WorldView, params: SensorParams = SensorParams()) -> list[Hazard]:
-    """Return every hazard condition that holds for `me` (in the order of CONDITIONS)."""
+    """Return every hazard condition that holds for `me` (in the order of CONDITIONS),
+    each under the rule of right of way (`_holds`)."""
     if me.mode in ("parked", "other"):
         return []
     out = []
     for cond in CONDITIONS:
-        h = cond(me, world, params)
+        h = _holds(cond, me, world, params)
         if h.value:
             out.append(h)
     return out
@@ -1526,7 +1641,7 @@ def hazard(me: CarView, world: WorldView, params: SensorParams = SensorParams())
     if not _ctx(me, world, params).mover_idx:
         conds = _without_movers(conds)
     for cond in conds:
-        h = cond(me, world, params)
+        h = _holds(cond, me, world, params)
         if h.value:
             return h
     return NO_HAZARD

@@ -294,3 +294,22 @@ def test_populate_runs_a_small_article_scenario_readable_by_metrics(tmp_path, se
     parked = [r for r in (recs["p0"], recs["p1"]) if r.parked]
     assert parked, "at least one searcher finds a space within 240 s"
     assert all(r.space not in occupied or r.space == occupied[10] for r in parked)
+
+
+def test_a_car_crossing_a_turner_already_in_its_path_stops_for_it(setup):
+    """The sweep's occupancy-0.9 seed-0 case: p03 turns right into S_in at the SE corner and
+    p14, turning left from the south, closes in on it.  At t = 254.5 s p03's body is in
+    p14's next stretch, so p14 stops for it (whatever their priorities), and p03, already on
+    p14's claim ahead of p14's front, does not wait for p14: the pair never waits both
+    ways (poses from that run's trajectories)."""
+    from courteous.sensors import CarView, WorldView, hazards
+
+    block, pset, lanes, spaces, light_lanes, infos = setup
+    p03 = CarView("p03", 45.70, -28.86, 3.8155, v=0.0, route=("turnR:SE:from_N:2", "S_in"),
+                  signal_r=True, mode="search", since=251.45)
+    p14 = CarView("p14", 48.49, -33.65, 2.3459, v=3.0, route=("turnL:SE:from_S:2", "S_in"),
+                  signal_l=True, mode="search", since=251.4)
+    w = WorldView(254.5, {"p03": p03, "p14": p14}, lanes, spaces)
+    h14 = hazards(p14, w)
+    assert any(h.other == "p03" and h.cause == "safe_distance" for h in h14), h14
+    assert not any(h.other == "p14" for h in hazards(p03, w)), hazards(p03, w)

@@ -133,14 +133,24 @@ def test_parked_cars_beside_the_lane_do_not_stop_me():
 
 
 def test_crossing_car_stops_only_the_lower_priority_car():
-    me = east("me", 60.0, since=5.0)             # front at 64.0
-    # a car on T (north-bound, in the junction) 1 m past my front, across my lane
+    me = east("me", 56.0, since=5.0)             # front at 60.0
+    lanes = dict(LANES, T=LaneView("T", ((66.0, -10.0), (66.0, 10.0)), junction=True))
+    # a car on T (north-bound, in the junction) 5 m past my front, across my lane
     t = CarView("t", 66.0, -1.0, PI / 2, route=("T",), since=9.0)
-    h = ahead(me, world(me, t))
+    h = ahead(me, WorldView(0.0, {"me": me, "t": t}, lanes, SPACES))
     assert (h.value, h.cause, h.other) == (True, "crossing", "t")
     # the same car, not in a junction and entered later than me: I do not yield to it
     t2 = CarView("t", 66.0, -1.0, PI / 2, route=(), since=9.0)
-    assert not ahead(me, world(me, t2)).value
+    assert not ahead(me, WorldView(0.0, {"me": me, "t2": t2}, lanes, SPACES)).value
+
+
+def test_a_body_in_my_next_stretch_stops_me_whatever_its_priority():
+    me = east("me", 60.0, since=5.0)             # front at 64.0
+    # a car across my lane, its body 1 m past my front: in my corridor within safe_gap
+    for t in (CarView("t", 66.0, -1.0, PI / 2, route=("T",), since=9.0),
+              CarView("t", 66.0, -1.0, PI / 2, route=(), since=9.0)):
+        h = ahead(me, world(me, t))
+        assert (h.value, h.cause, h.other) == (True, "safe_distance", "t")
 
 
 def test_crossing_pair_never_waits_both_ways():

@@ -1,0 +1,290 @@
+"""Stress campaign: randomised demands on the block, counting collisions and deadlocks.
+
+``python -m courteous.stress --runs 1000`` draws each run's demand from its own seed
+(run index + ``--seed-base``): initial occupancy uniform in [0, 0.95], 8-40 searchers,
+an arrival window of 0, 15, 60, 120 or 300 s (0: every car due at once, queued at the
+entries), 0-8 leavers and a horizon drawn in ``--horizon LO,HI`` [s] (whole 10 s). Each run
+is the courteous co-simulation (`courteous.article.run`) in the fake world or in SUMO
+(``--simulator``), one process per run, ``--workers`` at a time. One JSON line per finished
+run goes to OUT/stress.jsonl (a killed campaign keeps every finished run; ``--resume``
+runs only the missing ones). At the end it prints the totals: collisions, deadlocks,
+runs that failed, and searchers left unparked while a space was free (`unparked_while_free`)
+and exits 1 when any run had a collision or a deadlock or failed, else 0.
+
+``--preset sweep`` runs the sweep's default demand instead (20 searchers, 3 leavers,
+10 through cars, a 300 s window, 1500 s) over occupancies 0.5-0.95 in 8 levels, seeds
+0..``--seeds``-1 each, in SUMO.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import os
+import random
+import sys
+import time
+from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
+from dataclasses import asdict, dataclass
+from pathlib import Path
+from typing import Any
+
+from courteous.errors import ConfigError
+
+WINDOWS = (0.0, 15.0, 60.0, 120.0, 300.0)
+SWEEP_OCCUPANCIES = (0.5, 0.575, 0.65, 0.725, 0.8, 0.875, 0.9, 0.95)
+#: a searcher left unparked counts in `unparked_while_free` when a space stayed free for
+#: at least this long [s] at the end of the run while it was in the block (a lap of the
+#: block with its lights takes about 90 s)
+FREE_WINDOW = 240.0
+
+
+@dataclass(frozen=True)
+class StressRun:
+    """One run of the campaign: its demand's numbers, horizon [s] and simulator."""
+
+    index: int
+    seed: int
+    occupancy: float
+    parkers: int
+    leavers: int
+    through: int
+    window: float
+    horizon: float
+    simulator: str
+
+
+def draw_run(index: int, seed_base: int, horizon: tuple[float, float], simulator: str
+             ) -> StressRun:
+    """Return run `index` of a randomised campaign (its numbers drawn from its own seed)."""
+    seed = seed_base + index
+    rng = random.Random(f"stress:{seed}")
+    lo, hi = horizon
+    return StressRun(index=index, seed=seed, occupancy=round(rng.uniform(0.0, 0.95), 3),
+                     parkers=rng.randint(8, 40), leavers=rng.randint(0, 8), through=0,
+                     window=rng.choice(WINDOWS),
+                     horizon=float(10 * round(rng.uniform(lo, hi) / 10)), simulator=simulator)
+
+
+def sweep_runs(seeds: int) -> list[StressRun]:
+    """Return the sweep-default runs: 8 occupancies x `seeds` seeds, in SUMO."""
+    out = []
+    for occ in SWEEP_OCCUPANCIES:
+        for s in range(seeds):
+            out.append(StressRun(index=len(out), seed=s, occupancy=occ, parkers=20, leavers=3,
+                                 through=10, window=300.0, horizon=1500.0, simulator="sumo"))
+    return out
+
+
+def free_spaces_at_end(events: list[dict[str, Any]], spaces: set[str], occupied: set[str],
+                       horizon: float) -> dict[str, float]:
+    """Return the spaces free at the end of a run with the time [s] each became free.
+
+    A space is taken from the start of a parking manoeuvre into it (or from t = 0 when
+    occupied) and free again from the start of a car's leaving it.
+    """
+    free = {s: 0.0 for s in spaces - occupied}
+    for e in sorted(events, key=lambda e: e.get("t", 0.0)):
+        sp = e.get("space")
+        if sp is None:
+            continue
+        if e["type"] in ("manoeuvre_start", "parked"):
+            free.pop(sp, None)
+        elif e["type"] == "leave_start":
+            free.setdefault(sp, float(e["t"]))
+    return free
+
+
+def unparked_while_free(events: list[dict[str, Any]], summary: dict[str, Any],
+                        spaces: set[str], occupied: set[str], end: float) -> int:
+    """Return the searchers unparked at `end` [s] that were in the block while a space
+    stayed free for the last `FREE_WINDOW` seconds."""
+    free = free_spaces_at_end(events, spaces, occupied, end)
+    if not free or end - min(free.values()) < FREE_WINDOW:
+        return 0
+    since = end - FREE_WINDOW
+    entered = {e["car"]: float(e["t"]) for e in events if e["type"] == "enter"}
+    parked = {e["car"] for e in events if e["type"] == "parked"}
+    return sum(1 for o in summary.get("cars_outcome", [])
+               if o.get("role") == "parker" and o["car_id"] not in parked
+               and entered.get(o["car_id"], math.inf) <= since)
+
+
+def execute(run: StressRun, net: str, out: str) -> dict[str, Any]:
+    """Run one campaign run into OUT/runs/<index> and return its row (never raises)."""
+    from courteous import article
+    from courteous.scenario import make_demand
+    from courteous.sim.net import read_block
+
+    row: dict[str, Any] = asdict(run)
+    t0 = time.perf_counter()
+    try:
+        block = read_block(net)
+        demand = make_demand(block, occupancy=run.occupancy, n_parkers=run.parkers,
+                             n_leavers=run.leavers, seed=run.seed,
+                             arrival_window=(0.0, run.window), n_through=run.through)
+        run_dir = Path(out) / "runs" / f"{run.index:05d}"
+        summary = article.run(net, demand, run.horizon, run_dir, simulator=run.simulator,
+                              seed=run.seed, sumo_process=False)
+        events = [json.loads(line) for line in
+                  (run_dir / "events.jsonl").read_text().splitlines() if line]
+        r = summary["run"]
+        row.update(status="ok", collisions=int(r["collisions"]), deadlocks=int(r["deadlocks"]),
+                   errors=int(r["errors"]), min_clearance=r["min_clearance"],
+                   parked=int(r["parked"]), exited=int(r["exited"]),
+                   unparked_while_free=unparked_while_free(
+                       events, summary, set(block.spaces), set(demand.occupied),
+                       float(summary["timing"]["sim_time_s"])))
+    except Exception as exc:  # noqa: BLE001 - a failed run is a row, the campaign goes on
+        row.update(status="failed", error=f"{type(exc).__name__}: {exc}"[:300])
+    row["wall_s"] = round(time.perf_counter() - t0, 2)
+    return row
+
+
+def read_rows(path: Path) -> dict[int, dict[str, Any]]:
+    """Return the rows of a stress.jsonl by run index; a torn last line is ignored, any
+    other unreadable line is a ConfigError naming the file and line."""
+    rows: dict[int, dict[str, Any]] = {}
+    if not path.exists():
+        return rows
+    lines = path.read_text(encoding="utf-8", errors="replace").split("\n")
+    for k, line in enumerate(lines, 1):
+        if not line.strip():
+            continue
+        try:
+            row = json.loads(line)
+            rows[int(row["index"])] = row
+        except (ValueError, KeyError, TypeError) as exc:
+            if k == len(lines):          # the last line, cut by a kill: run it again
+                continue
+            raise ConfigError(f"{path}:{k}: not a stress row ({exc})") from None
+    return rows
+
+
+def totals(rows: list[dict[str, Any]]) -> dict[str, Any]:
+    """Return the campaign's totals over its rows."""
+    ok = [r for r in rows if r.get("status") == "ok"]
+    return {
+        "runs": len(rows), "failed": len(rows) - len(ok),
+        "collisions": sum(r["collisions"] for r in ok),
+        "runs_with_collisions": sum(1 for r in ok if r["collisions"]),
+        "deadlocks": sum(r["deadlocks"] for r in ok),
+        "runs_with_deadlocks": sum(1 for r in ok if r["deadlocks"]),
+        "errors": sum(r["errors"] for r in ok),
+        "unparked_while_free": sum(r["unparked_while_free"] for r in ok),
+        "min_clearance": min((r["min_clearance"] for r in ok
+                              if r["min_clearance"] is not None), default=None),
+        "cars": sum(r["parkers"] + r["leavers"] + r["through"] for r in ok),
+        "wall_s": round(sum(r["wall_s"] for r in rows), 1),
+    }
+
+
+def build_parser() -> argparse.ArgumentParser:
+    """Return the command line of `python -m courteous.stress`."""
+    from courteous.errors import ArgumentParser
+
+    p = ArgumentParser(prog="python -m courteous.stress", description=__doc__.split("\n\n")[0])
+    p.add_argument("--net", default="sumo_net/block.net.xml",
+                   help="SUMO network (default: sumo_net/block.net.xml)")
+    p.add_argument("--runs", type=int, default=100, help="randomised runs (default 100)")
+    p.add_argument("--seed-base", type=int, default=0, help="seed of run 0 (default 0)")
+    p.add_argument("--horizon", default="300,600", help="LO,HI of the horizon [s] (300,600)")
+    p.add_argument("--simulator", choices=("fake", "sumo"), default="fake",
+                   help="fake world (default) or SUMO")
+    p.add_argument("--preset", choices=("random", "sweep"), default="random",
+                   help="random demands (default) or the sweep's defaults over occupancy "
+                        "0.5-0.95, in SUMO")
+    p.add_argument("--seeds", type=int, default=5, help="--preset sweep: seeds per level (5)")
+    p.add_argument("--workers", type=int, default=os.cpu_count() or 1,
+                   help="runs at a time (default: all cores)")
+    p.add_argument("--out", default="runs/stress", help="campaign folder (runs/stress)")
+    p.add_argument("--resume", action="store_true", help="run only the runs OUT lacks")
+    p.add_argument("--no-progress", action="store_true", help="no progress bar")
+    return p
+
+
+def _horizon(text: str) -> tuple[float, float]:
+    try:
+        lo, hi = (float(v) for v in text.split(","))
+    except ValueError:
+        raise ConfigError(f"--horizon must be LO,HI seconds, got {text!r}") from None
+    if not (math.isfinite(lo) and math.isfinite(hi) and 0 < lo <= hi):
+        raise ConfigError(f"--horizon must be 0 < LO <= HI, got {text!r}")
+    return lo, hi
+
+
+def main(argv: list[str] | None = None) -> int:
+    """Run the campaign; return 0 when no run had a collision or deadlock or failed."""
+    args = build_parser().parse_args(argv)
+    try:
+        for name in ("runs", "workers", "seeds"):
+            if getattr(args, name) < 1:
+                raise ConfigError(f"--{name} must be at least 1, got {getattr(args, name)}")
+        if args.seed_base < 0:
+            raise ConfigError(f"--seed-base must be >= 0, got {args.seed_base}")
+        net = str(Path(args.net))
+        if not Path(net).is_file():
+            raise ConfigError(f"--net: no such file: {net}")
+        if args.preset == "sweep":
+            plan = sweep_runs(args.seeds)
+        else:
+            hz = _horizon(args.horizon)
+            plan = [draw_run(i, args.seed_base, hz, args.simulator) for i in range(args.runs)]
+        out = Path(args.out)
+        out.mkdir(parents=True, exist_ok=True)
+        log = out / "stress.jsonl"
+        if log.exists() and not args.resume:
+            raise ConfigError(f"--out {out} holds a campaign: add --resume, or another --out")
+        done = read_rows(log)
+    except ConfigError as exc:
+        print(f"python -m courteous.stress: {exc}", file=sys.stderr)
+        return 2
+    todo = [r for r in plan if r.index not in done or done[r.index].get("status") != "ok"
+            or asdict(r).items() - done[r.index].items()]
+    bar = None
+    if not args.no_progress:
+        from tqdm import tqdm
+
+        bar = tqdm(total=len(todo), unit="run", desc="stress")
+    rows = {k: v for k, v in done.items() if k in {r.index for r in plan}}
+    t0 = time.perf_counter()
+    try:
+        with open(log, "a", encoding="utf-8") as fh, ProcessPoolExecutor(
+                max_workers=args.workers, max_tasks_per_child=1) as pool:
+            pending = {pool.submit(execute, r, net, str(out)) for r in todo}
+            while pending:
+                finished, pending = wait(pending, return_when=FIRST_COMPLETED)
+                for f in finished:
+                    row = f.result()
+                    fh.write(json.dumps(row) + "\n")
+                    fh.flush()
+                    rows[row["index"]] = row
+                    if bar is not None:
+                        bar.update(1)
+                        if row.get("collisions") or row.get("deadlocks"):
+                            bar.write(f"run {row['index']} (seed {row['seed']}): "
+                                      f"{row['collisions']} collisions, "
+                                      f"{row['deadlocks']} deadlocks")
+    except KeyboardInterrupt:
+        print(f"python -m courteous.stress: interrupted; {len(rows)} runs kept in {log} "
+              "(--resume runs the rest)", file=sys.stderr)
+        return 130
+    finally:
+        if bar is not None:
+            bar.close()
+    tot = totals(list(rows.values()))
+    tot["campaign_wall_s"] = round(time.perf_counter() - t0, 1)
+    (out / "totals.json").write_text(json.dumps(tot, indent=2) + "\n")
+    loud = tot["collisions"] or tot["deadlocks"] or tot["failed"]
+    print(("FAILED: " if loud else "") +
+          f"{tot['runs']} runs ({tot['cars']} cars): {tot['collisions']} collisions in "
+          f"{tot['runs_with_collisions']} runs, {tot['deadlocks']} deadlocks in "
+          f"{tot['runs_with_deadlocks']} runs, {tot['failed']} failed, "
+          f"{tot['unparked_while_free']} searchers unparked while a space was free, "
+          f"smallest clearance {tot['min_clearance']} m; {tot['campaign_wall_s']} s; {log}")
+    return 1 if loud else 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
