@@ -4,6 +4,7 @@ Usage::
 
     python -m courteous.synth SPEC [--out automaton.json] [--dot FILE] [--emit-slugsin FILE]
                               [--no-strategy] [--no-check] [--max-states N] [--budget S]
+                              [--max-cpu S]
     python -m courteous.synth SPEC... --net sumo_net/block.net.xml [--exit STUB|all]
                               [--cache-dir DIR] [--no-cache] [--no-check] [--out FILE]
 
@@ -15,15 +16,21 @@ A realizable spec's strategy is extracted and checked by the independent explici
 
 Exit codes: 0 realizable (strategy checked unless --no-check), 1 unrealizable, 2 bad input
 (one line ``courteous.synth: file:line:col: message`` on stderr), 3 synthesis could not
-finish (e.g. the strategy exceeds --max-states, or the checker found a violation).
+finish: out of memory, out of --max-cpu time, the strategy beyond --max-states (or its
+transition bound), or the checker found a violation - one line on stderr, wherever it
+happens. Exit 1 is only ever a decided verdict: if the explanation of an unrealizable spec
+runs out of memory or time, that is said and the exit code stays 1.
 """
 
 from __future__ import annotations
 
 import argparse
 import math
+import signal
 import sys
 import time
+from collections.abc import Iterator
+from contextlib import contextmanager
 from pathlib import Path
 
 from courteous.errors import (
@@ -37,6 +44,33 @@ from courteous.errors import (
 from courteous.gr1.formula import Spec
 
 PROG = "courteous.synth"
+
+
+class OutOfTime(SynthesisError):
+    """The command's --max-cpu budget ran out."""
+
+
+@contextmanager
+def cpu_limit(seconds: float | None) -> Iterator[None]:
+    """Raise OutOfTime in the main thread once the process has used `seconds` [s] of CPU
+    (user + system, counted from the process start); no limit for None."""
+    if seconds is None or not hasattr(signal, "setitimer"):
+        yield
+        return
+    left = seconds - time.process_time()
+
+    def _alarm(signum: int, frame: object) -> None:
+        raise OutOfTime(f"out of time: --max-cpu {seconds:g} s of CPU used up")
+
+    if left <= 0:
+        raise OutOfTime(f"out of time: --max-cpu {seconds:g} s of CPU used up")
+    old = signal.signal(signal.SIGPROF, _alarm)
+    signal.setitimer(signal.ITIMER_PROF, left)
+    try:
+        yield
+    finally:
+        signal.setitimer(signal.ITIMER_PROF, 0)
+        signal.signal(signal.SIGPROF, old)
 
 
 def read_any(path: str) -> Spec:
@@ -124,6 +158,8 @@ def _parser() -> argparse.ArgumentParser:
     ap.add_argument("--budget", type=_seconds, default=10.0, metavar="S",
                     help="CPU seconds (> 0) for the responsible-clause search of an "
                          "unrealizable spec (default 10)")
+    ap.add_argument("--max-cpu", type=_seconds, default=None, metavar="S",
+                    help="stop with exit 3 once the whole command has used S CPU seconds")
     return ap
 
 
@@ -154,6 +190,20 @@ def main(argv: list[str] | None = None) -> int:
     except ConfigError as e:
         print(f"{PROG}: {e}", file=sys.stderr)
         return 2
+    try:
+        with cpu_limit(args.max_cpu):
+            return _run(args)
+    except OutOfTime as e:
+        print(f"{PROG}: {e}", file=sys.stderr)
+    except MemoryError:
+        print(f"{PROG}: out of memory (synthesis stopped)", file=sys.stderr)
+    except RecursionError:
+        print(f"{PROG}: out of stack (a formula nested too deeply)", file=sys.stderr)
+    return 3
+
+
+def _run(args: argparse.Namespace) -> int:
+    """Do the work of `main` for parsed `args`; return the exit code."""
     from courteous.gr1.check import check_automaton
     from courteous.gr1.explain import explain
     from courteous.gr1.solve import solve
@@ -191,7 +241,12 @@ def main(argv: list[str] | None = None) -> int:
     for f in res.findings:
         print(f"{f.level.upper()}: {f.message}")
     if not res.realizable:
-        ex = explain(res, budget_s=args.budget)
+        try:
+            ex = explain(res, budget_s=args.budget)
+        except (MemoryError, OutOfTime) as e:   # the verdict stands: exit 1 stays true
+            why = "out of memory" if isinstance(e, MemoryError) else str(e)
+            print(f"explanation stopped ({why})")
+            return 1
         body = ex.text(args.spec).split("\n")
         # findings were printed already
         print("\n".join(line for line in body

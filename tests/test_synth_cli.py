@@ -237,3 +237,47 @@ def test_named_sets_without_net_hint_at_net(capsys):
         f"courteous.synth: {spec}:{line}:10: expected a range LO...HI or a bound set "
         "('Policies' is unbound; bound sets: none) after ':' (named sets and functions are "
         "bound from a network: add --net sumo_net/block.net.xml)\n")
+
+
+def _wide_inputs_spec(n: int) -> str:
+    """Return a realizable spec with `n` free Boolean inputs (2**n moves from every state)."""
+    ins = "\n".join(f"i{k}" for k in range(n))
+    init = "\n".join(f"!i{k}" for k in range(n))        # one initial state
+    return (f"[INPUT]\n{ins}\n[OUTPUT]\ny\n[ENV_INIT]\n{init}\n[SYS_TRANS]\ny' <-> i0'\n"
+            "[SYS_LIVENESS]\ny | !i0\n")
+
+
+def test_input_space_beyond_the_memory_bound_is_exit_3_one_line(tmp_path):
+    """2**40 admissible inputs per state: the bound stops extraction before enumerating any
+    (the old code listed every minterm, filling the memory)."""
+    spec = _write(tmp_path, _wide_inputs_spec(40))
+    p = subprocess.run([sys.executable, "-m", "courteous.synth", str(spec), "--out",
+                        str(tmp_path / "a.json")], capture_output=True, text=True, timeout=60)
+    assert p.returncode == 3, p.stderr
+    assert p.stderr.count("\n") == 1 and "1.1e+12 input valuations" in p.stderr
+    assert not (tmp_path / "a.json").exists()
+
+
+def test_memory_error_anywhere_is_exit_3_never_1(tmp_path, capsys, monkeypatch):
+    """A MemoryError inside strategy extraction (as in genbuf_realizable_40) is exit 3 with
+    one line, not the 'unrealizable' code 1."""
+    import courteous.gr1.strategy as strategy
+
+    def boom(*a: object, **k: object) -> list:
+        raise MemoryError
+
+    monkeypatch.setattr(strategy, "_sorted_minterms", boom)
+    rc = main([str(_write(tmp_path, REALIZABLE))])
+    err = capsys.readouterr().err
+    assert rc == 3 and err == "courteous.synth: out of memory (synthesis stopped)\n"
+
+
+def test_max_cpu_stops_with_exit_3(tmp_path, capsys):
+    """--max-cpu below the CPU already used by the process: exit 3, one line."""
+    import time
+
+    limit = max(time.process_time() / 2, 0.001)
+    rc = main([str(_write(tmp_path, REALIZABLE)), "--max-cpu", f"{limit:.6f}"])
+    err = capsys.readouterr().err
+    assert rc == 3 and err.startswith("courteous.synth: out of time: --max-cpu") \
+        and err.count("\n") == 1

@@ -26,6 +26,7 @@ from courteous.gr1.encode import let
 from courteous.gr1.solve import SolveResult
 
 DEFAULT_MAX_STATES = 200_000
+TRANSITIONS_PER_STATE = 20   # default bound on transitions (and minterms enumerated) per state
 
 
 def _info(spec_vars: tuple) -> tuple[VarInfo, ...]:
@@ -33,15 +34,30 @@ def _info(spec_vars: tuple) -> tuple[VarInfo, ...]:
                          v.hi if not v.is_bool else 1) for v in spec_vars)
 
 
-def _sorted_minterms(bdd: Any, u: Any, care: set[str], order: list[str]) -> list[dict]:
-    """Return the minterms of `u` over `care`, sorted by the bits of `order` (MSB last)."""
+def _sorted_minterms(bdd: Any, u: Any, care: set[str], order: list[str],
+                     limit: int | None = None, what: str = "") -> list[dict]:
+    """Return the minterms of `u` over `care`, sorted by the bits of `order` (MSB last).
+
+    SynthesisError, before anything is enumerated, if there are more than `limit` of them
+    (the bound that keeps a huge input space from filling the memory); `what` is its
+    message, with ``{n}`` for the count."""
+    if limit is not None:
+        n = bdd.count(u, nvars=len(care)) if care else (0 if u == bdd.false else 1)
+        if n > limit:
+            raise SynthesisError(what.format(n=n) if what else
+                                 f"{n:.3g} minterms, beyond the bound {limit}")
     ms = list(bdd.pick_iter(u, care_vars=care))
     ms.sort(key=lambda m: tuple(m[b] for b in reversed(order)))
     return ms
 
 
-def extract_strategy(result: SolveResult, max_states: int = DEFAULT_MAX_STATES) -> Automaton:
+def extract_strategy(result: SolveResult, max_states: int = DEFAULT_MAX_STATES,
+                     max_transitions: int | None = None) -> Automaton:
     """Return the explicit Mealy automaton of a realizable, completely solved `result`.
+
+    Memory is bounded: at most `max_states` states and `max_transitions` transitions
+    (default ``TRANSITIONS_PER_STATE * max_states``), and no set of inputs larger than the
+    transition bound is enumerated; past a bound, SynthesisError (nothing large is built).
 
     The reply chosen in a state depends only on the state (inputs, outputs, goal counter):
     dynamic reordering is suspended during extraction, so repeated extractions from one
@@ -51,12 +67,13 @@ def extract_strategy(result: SolveResult, max_states: int = DEFAULT_MAX_STATES) 
     bdd = result.encoding.bdd
     was = bdd.configure(reordering=False)["reordering"]
     try:
-        return _extract(result, max_states)
+        return _extract(result, max_states, max_transitions if max_transitions is not None
+                        else TRANSITIONS_PER_STATE * max_states)
     finally:
         bdd.configure(reordering=was)
 
 
-def _extract(result: SolveResult, max_states: int) -> Automaton:
+def _extract(result: SolveResult, max_states: int, max_transitions: int) -> Automaton:
     if not result.realizable:
         raise SynthesisError("cannot extract a strategy: the specification is unrealizable")
     if not result.complete:
@@ -122,7 +139,9 @@ def _extract(result: SolveResult, max_states: int) -> Automaton:
     # initial states: one per admissible initial input, with a winning initial output
     initial: list[int] = []
     sys_ok = enc.sys_init & z
-    for xa in _sorted_minterms(bdd, enc.env_init, care_x, xs_order):
+    for xa in _sorted_minterms(bdd, enc.env_init, care_x, xs_order, max_states,
+                               f"strategy exceeds {max_states} states "
+                               "({n:.3g} initial inputs); explicit extraction stopped"):
         cand = let(bdd, xa, sys_ok)
         ya = bdd.pick(cand, care_vars=set(enc.y))
         if ya is None:
@@ -131,6 +150,7 @@ def _extract(result: SolveResult, max_states: int) -> Automaton:
     # breadth-first construction; states are appended in id order
     succs: dict[int, list[int]] = {}
     order: list[tuple[dict, int]] = []
+    n_trans = 0
     while queue:
         s, j = queue.popleft()
         sid = len(order)
@@ -142,7 +162,12 @@ def _extract(result: SolveResult, max_states: int) -> Automaton:
         d = down_tr(j, m) if m > 0 else None
         st = let(bdd, s, stay_tr(j, m, i))
         out: list[int] = []
-        for xa in _sorted_minterms(bdd, env_s, care_xp, xp_order):
+        moves = _sorted_minterms(bdd, env_s, care_xp, xp_order, max_transitions - n_trans,
+                                 "strategy extraction would enumerate {n:.3g} input "
+                                 f"valuations, beyond its bound of {max_transitions} "
+                                 "transitions; explicit extraction stopped")
+        n_trans += len(moves)
+        for xa in moves:
             nj = j
             tr = let(bdd, xa, tr_s)
             cand = tr & let(bdd, xa, g)
