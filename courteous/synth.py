@@ -204,10 +204,7 @@ def main(argv: list[str] | None = None) -> int:
 
 def _run(args: argparse.Namespace) -> int:
     """Do the work of `main` for parsed `args`; return the exit code."""
-    from courteous.gr1.check import check_automaton
-    from courteous.gr1.explain import explain
-    from courteous.gr1.solve import solve
-    from courteous.gr1.strategy import extract_strategy
+    from courteous.gr1.solve import solve  # the rest only when needed (start-up time)
 
     t0 = time.process_time()
     try:
@@ -241,6 +238,8 @@ def _run(args: argparse.Namespace) -> int:
     for f in res.findings:
         print(f"{f.level.upper()}: {f.message}")
     if not res.realizable:
+        from courteous.gr1.explain import explain
+
         try:
             ex = explain(res, budget_s=args.budget)
         except (MemoryError, OutOfTime) as e:   # the verdict stands: exit 1 stays true
@@ -254,6 +253,8 @@ def _run(args: argparse.Namespace) -> int:
         return 1
     if args.no_strategy:
         return 0
+    from courteous.gr1.strategy import extract_strategy
+
     try:
         t1 = time.process_time()
         aut = extract_strategy(res, max_states=args.max_states)
@@ -269,6 +270,8 @@ def _run(args: argparse.Namespace) -> int:
             aut.write_dot(args.dot, name=spec.name or "strategy")
             print(f"wrote {args.dot}")
         if not args.no_check:
+            from courteous.gr1.check import check_automaton
+
             rep = check_automaton(spec, aut)
             t3 = time.process_time()
             if not rep.ok:

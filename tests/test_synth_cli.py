@@ -281,3 +281,25 @@ def test_max_cpu_stops_with_exit_3(tmp_path, capsys):
     err = capsys.readouterr().err
     assert rc == 3 and err.startswith("courteous.synth: out of time: --max-cpu") \
         and err.count("\n") == 1
+
+
+HEAVY = ("numpy", "scipy", "shapely", "matplotlib", "networkx", "sumolib", "libsumo", "omega",
+         "courteous.controllers", "courteous.gr1.explain", "courteous.gr1.parse")
+
+
+def test_synth_start_up_imports_no_heavy_module(tmp_path):
+    """Synthesis of a tiny realizable slugsin spec (read, solve, extract, check) imports none
+    of the heavy modules (networkx alone cost 0.3 s CPU of start-up, through dd and the
+    checker), nor the explanation or the infix parser it does not need."""
+    spec = tmp_path / "s.slugsin"
+    spec.write_text("[INPUT]\nx\n\n[OUTPUT]\ny\n\n[SYS_TRANS]\n| ! y' x'\n| y' ! x'\n\n"
+                    "[ENV_LIVENESS]\nx\n\n[SYS_LIVENESS]\ny\n")
+    code = ("import sys\nfrom courteous.synth import main\n"
+            f"rc = main([{str(spec)!r}, '--out', {str(tmp_path / 'a.json')!r}])\n"
+            "print('RC', rc)\nprint('MODULES', ' '.join(sorted(sys.modules)))\n")
+    p = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                       timeout=60)
+    assert "RC 0" in p.stdout and "check: passed" in p.stdout, p.stdout + p.stderr
+    loaded = set(p.stdout.split("MODULES ", 1)[1].split())
+    assert "dd.cudd" in loaded        # the work was really done with CUDD
+    assert not {m for m in loaded if m.split(".")[0] in HEAVY or m in HEAVY}

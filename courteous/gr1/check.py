@@ -20,8 +20,6 @@ from __future__ import annotations
 from collections.abc import Iterable
 from dataclasses import dataclass, field
 
-import networkx as nx
-
 from courteous.errors import VerificationError
 from courteous.gr1.automaton import Automaton
 from courteous.gr1.formula import (
@@ -309,6 +307,57 @@ class CheckReport:
                                     f"violations): {head}")
 
 
+def strongly_connected(n: int, edges: Iterable[tuple[int, int]]) -> list[int]:
+    """Return the strongly connected component id of each node 0..n-1 of the directed graph
+    `edges` (Tarjan's algorithm, iterative: no recursion limit; networkx would cost 0.3 s
+    of import on every synthesis)."""
+    adj: list[list[int]] = [[] for _ in range(n)]
+    for a, b in edges:
+        adj[a].append(b)
+    index = [-1] * n
+    low = [0] * n
+    comp = [-1] * n
+    on_stack = [False] * n
+    stack: list[int] = []
+    counter = 0
+    n_comp = 0
+    for root in range(n):
+        if index[root] >= 0:
+            continue
+        work = [(root, 0)]
+        index[root] = low[root] = counter
+        counter += 1
+        stack.append(root)
+        on_stack[root] = True
+        while work:
+            v, k = work[-1]
+            if k < len(adj[v]):
+                work[-1] = (v, k + 1)
+                w = adj[v][k]
+                if index[w] < 0:
+                    index[w] = low[w] = counter
+                    counter += 1
+                    stack.append(w)
+                    on_stack[w] = True
+                    work.append((w, 0))
+                elif on_stack[w]:
+                    low[v] = min(low[v], index[w])
+                continue
+            work.pop()
+            if work:
+                u = work[-1][0]
+                low[u] = min(low[u], low[v])
+            if low[v] == index[v]:
+                while True:
+                    w = stack.pop()
+                    on_stack[w] = False
+                    comp[w] = n_comp
+                    if w == v:
+                        break
+                n_comp += 1
+    return comp
+
+
 def check_automaton(spec: Spec, aut: Automaton, max_violations: int = 50) -> CheckReport:
     """Return the report of checking `aut` against `spec` (see module docstring)."""
     rep = CheckReport(states=len(aut.states))
@@ -383,17 +432,18 @@ def check_automaton(spec: Spec, aut: Automaton, max_violations: int = 50) -> Che
     all_a = frozenset(range(len(assumptions)))
     for j, g in enumerate(goals):
         g_edges = {e for e in edges if g(vals[e[0]], vals[e[1]])}
-        h = nx.DiGraph()
-        h.add_nodes_from(range(len(aut.states)))
-        h.add_edges_from(e for e in edges if e not in g_edges)
-        for comp in nx.strongly_connected_components(h):
-            inner = [e for e in h.subgraph(comp).edges]
-            if not inner:
-                continue
-            seen = frozenset().union(*(lab_a[e] for e in inner))
+        kept = [e for e in edges if e not in g_edges]
+        comp = strongly_connected(len(aut.states), kept)
+        inner: dict[int, list[tuple[int, int]]] = {}
+        for e in kept:
+            if comp[e[0]] == comp[e[1]]:
+                inner.setdefault(comp[e[0]], []).append(e)
+        for c, es in sorted(inner.items()):
+            seen = frozenset().union(*(lab_a[e] for e in es))
             if seen >= all_a:
+                members = sorted(k for k in range(len(aut.states)) if comp[k] == c)
                 if bad(f"goal {j} ({spec.sys_liveness[j].text or j}) can be avoided forever "
-                       f"on a fair cycle through states {sorted(comp)[:10]}"):
+                       f"on a fair cycle through states {members[:10]}"):
                     return rep
                 break
     return rep

@@ -14,6 +14,9 @@ Internal bit names are ``b<k>`` / ``b<k>'`` so that no user name can collide wit
 
 from __future__ import annotations
 
+import functools
+import importlib
+import sys
 import time
 import warnings
 from collections.abc import Iterable
@@ -39,19 +42,39 @@ from courteous.gr1.formula import (
     Xor,
 )
 
-try:  # the backend is chosen explicitly, once per encoding (no module-level state)
-    import dd.cudd as _cudd
 
-    HAVE_CUDD = True
-except ImportError:  # pragma: no cover - CUDD ships in the dd wheel
-    _cudd = None
-    HAVE_CUDD = False
+@functools.cache
+def _cudd() -> Any:
+    """Return the module `dd.cudd`, imported on first use, or None if it does not import.
+
+    dd imports networkx (an optional dependency it needs only for `to_nx`) at import time,
+    about 0.3 s CPU; it is kept out of that import and `to_nx` imports it when called."""
+    blocked = "networkx" not in sys.modules
+    if blocked:
+        sys.modules["networkx"] = None  # type: ignore[assignment]  # dd: 'no networkx'
+    try:
+        import dd._utils
+        import dd.cudd
+    except ImportError:  # pragma: no cover - CUDD ships in the dd wheel
+        return None
+    finally:
+        if blocked and sys.modules.get("networkx", 0) is None:
+            del sys.modules["networkx"]
+    if getattr(dd._utils, "_nx", 0) is None:
+        dd._utils.import_module = importlib.import_module   # networkx on demand
+    return dd.cudd
+
+
+def _is_cudd(bdd: Any) -> bool:
+    mod = _cudd()
+    return mod is not None and isinstance(bdd, mod.BDD)
 
 
 def new_manager(reordering: bool = False) -> Any:
     """Return a fresh BDD manager: `dd.cudd.BDD` if available, else `dd.autoref.BDD`."""
-    if HAVE_CUDD:
-        bdd = _cudd.BDD()
+    cudd = _cudd()
+    if cudd is not None:
+        bdd = cudd.BDD()
         bdd.configure(reordering=reordering)
         return bdd
     import dd.autoref
@@ -71,15 +94,15 @@ def let(bdd: Any, defs: dict, u: Any) -> Any:
 
 def and_exists(bdd: Any, u: Any, v: Any, qvars: Iterable[str]) -> Any:
     r"""Return ``\E qvars: u /\ v`` (CUDD's and-abstract where available)."""
-    if HAVE_CUDD and isinstance(bdd, _cudd.BDD):
-        return _cudd.and_exists(u, v, qvars)
+    if _is_cudd(bdd):
+        return _cudd().and_exists(u, v, qvars)
     return bdd.exist(qvars, u & v)
 
 
 def or_forall(bdd: Any, u: Any, v: Any, qvars: Iterable[str]) -> Any:
     r"""Return ``\A qvars: u \/ v``."""
-    if HAVE_CUDD and isinstance(bdd, _cudd.BDD):
-        return _cudd.or_forall(u, v, qvars)
+    if _is_cudd(bdd):
+        return _cudd().or_forall(u, v, qvars)
     return bdd.forall(qvars, u | v)
 
 
@@ -407,7 +430,7 @@ def encode(spec: Spec, reordering: bool | None = None, bdd: Any = None) -> Encod
         bits[var.name] = names
         (x if var.owner == "env" else y).extend(names)
     reorder_at: float | None = None
-    if reordering is not False and HAVE_CUDD and isinstance(bdd, _cudd.BDD):
+    if reordering is not False and _is_cudd(bdd):
         # sifting moves a Boolean's current/next pair, or an integer's whole interleaved
         # block of bits, as one unit (keeps comparisons and sums compact)
         for var in spec.variables:

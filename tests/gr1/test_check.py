@@ -111,3 +111,26 @@ def test_checker_rejects_strategy_with_a_dropped_edge(drop):
     broken = dataclasses.replace(s, successors=s.successors[:drop] + s.successors[drop + 1:])
     aut.states[0] = broken
     assert not check_automaton(spec, aut).ok
+
+
+def test_strongly_connected_matches_networkx():
+    """Our iterative Tarjan gives networkx's partition on random graphs (and a long path
+    needs no recursion)."""
+    import random
+
+    import networkx as nx
+
+    from courteous.gr1.check import strongly_connected
+
+    rng = random.Random(7)
+    for n in (1, 5, 30, 200):
+        edges = [(rng.randrange(n), rng.randrange(n)) for _ in range(2 * n)]
+        comp = strongly_connected(n, edges)
+        g = nx.DiGraph()
+        g.add_nodes_from(range(n))
+        g.add_edges_from(edges)
+        ours = {frozenset(k for k in range(n) if comp[k] == c) for c in set(comp)}
+        assert ours == {frozenset(c) for c in nx.strongly_connected_components(g)}
+    n = 50_000
+    comp = strongly_connected(n, [(k, k + 1) for k in range(n - 1)] + [(n - 1, 0)])
+    assert set(comp) == {comp[0]}
