@@ -3,15 +3,17 @@
 Usage::
 
     python -m courteous.synth SPEC [--out automaton.json] [--dot FILE] [--emit-slugsin FILE]
-                              [--no-strategy] [--no-check] [--max-states N] [--budget S]
-                              [--max-cpu S]
+                              [--no-strategy] [--no-check] [--max-states N] [--explain]
+                              [--budget S] [--max-cpu S]
     python -m courteous.synth SPEC... --net sumo_net/block.net.xml [--exit STUB|all]
                               [--cache-dir DIR] [--no-cache] [--no-check] [--out FILE]
 
 SPEC is a ``.slugsin``, ``.structuredslugs`` or ``.spec`` file (the project language; without
 ``--net`` only set-free ``.spec`` files read, with it the sets are bound from the block).
 Prints the verdict, sizes (BDD nodes, automaton states) and CPU times [s]; for an unrealizable
-spec the reason (initial condition / safety clauses / goal) and an environment counter-play.
+spec the reason (initial condition / safety / which goal) and an environment counter-play,
+within a CPU budget tied to the solve time; with ``--explain`` also the responsible clauses
+(the whole explanation within ``--budget``, default 10 s).
 A realizable spec's strategy is extracted and checked by the independent explicit checker.
 
 Exit codes: 0 realizable (strategy checked unless --no-check), 1 unrealizable, 2 bad input
@@ -112,8 +114,8 @@ with a network (named sets bound from the deployed policies):
   --no-cache       synthesize again, write no cache
   --no-check       skip the independent checker
   --out FILE       also write the automaton JSON here
-  (--dot, --emit-slugsin, --no-strategy, --max-states and --budget belong to the
-  mode without --net.)
+  (--dot, --emit-slugsin, --no-strategy, --max-states, --explain, --budget and
+  --max-cpu belong to the mode without --net.)
 
 exit codes: 0 realizable, 1 unrealizable, 2 bad input, 3 synthesis could not finish
 """
@@ -155,9 +157,13 @@ def _parser() -> argparse.ArgumentParser:
     ap.add_argument("--no-check", action="store_true", help="skip the explicit checker")
     ap.add_argument("--max-states", type=_states, default=200_000, metavar="N",
                     help="stop strategy extraction beyond N >= 1 states (default 200000)")
-    ap.add_argument("--budget", type=_seconds, default=10.0, metavar="S",
-                    help="CPU seconds (> 0) for the responsible-clause search of an "
-                         "unrealizable spec (default 10)")
+    ap.add_argument("--explain", action="store_true",
+                    help="unrealizable spec: also search the responsible clauses (within "
+                         "--budget)")
+    ap.add_argument("--budget", type=_seconds, default=None, metavar="S",
+                    help="CPU seconds (> 0) for the whole explanation of an unrealizable "
+                         "spec (default: with --explain 10, else half the solve's CPU time, "
+                         "at least 0.2)")
     ap.add_argument("--max-cpu", type=_seconds, default=None, metavar="S",
                     help="stop with exit 3 once the whole command has used S CPU seconds")
     return ap
@@ -240,8 +246,11 @@ def _run(args: argparse.Namespace) -> int:
     if not res.realizable:
         from courteous.gr1.explain import explain
 
+        budget = args.budget
+        if budget is None:
+            budget = 10.0 if args.explain else max(0.2, 0.5 * res.times["solve"])
         try:
-            ex = explain(res, budget_s=args.budget)
+            ex = explain(res, budget_s=budget, clauses=args.explain)
         except (MemoryError, OutOfTime) as e:   # the verdict stands: exit 1 stays true
             why = "out of memory" if isinstance(e, MemoryError) else str(e)
             print(f"explanation stopped ({why})")
@@ -250,6 +259,8 @@ def _run(args: argparse.Namespace) -> int:
         # findings were printed already
         print("\n".join(line for line in body
                         if not line.startswith(("ERROR:", "WARNING:", "INFO:"))))
+        if not args.explain:
+            print("(responsible clauses: run again with --explain)")
         return 1
     if args.no_strategy:
         return 0

@@ -66,6 +66,11 @@ def test_unrealizable_prints_reason_and_counter_play(tmp_path, capsys):
     text = capsys.readouterr().out
     assert rc == 1
     assert "UNREALIZABLE" in text and "cannot force goal" in text and "counter-play" in text
+    # by default no clause search (it is the costly part); --explain names the clause
+    assert "[SYS_TRANS]" not in text and "run again with --explain" in text
+    assert main([str(_write(tmp_path, UNREALIZABLE)), "--explain"]) == 1
+    text = capsys.readouterr().out
+    assert "responsible clauses:" in text and "[SYS_TRANS] y' <-> x'" in text
 
 
 @pytest.mark.parametrize(("text", "name", "where"), [
@@ -161,7 +166,7 @@ def test_small_budget_and_one_state_limit_are_valid(tmp_path, capsys):
     assert main([str(spec), "--max-states", "1"]) == 3
     assert "strategy exceeds 1 states" in capsys.readouterr().err
     assert main([str(_write(tmp_path, UNREALIZABLE, "u.structuredslugs")),
-                 "--budget", "0.5"]) == 1
+                 "--explain", "--budget", "0.5"]) == 1
     assert "responsible clauses:" in capsys.readouterr().out
 
 

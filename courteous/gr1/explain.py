@@ -18,7 +18,10 @@ among the states the system cannot win from (the complement of Z for the failing
 the system can never get back; one representative reply is shown. When sys_trans admits no
 reply at all the trace says so and stops.
 
-The sub-games reuse the encoded BDDs (no re-encoding); they are solved by `solve.solve`.
+The sub-games reuse the encoded BDDs (no re-encoding); they are solved by `solve.solve`
+with one CPU deadline for the whole explanation. The cheap reason (which part fails, one
+failing goal, the counter-play) comes first; the responsible-clause search only when asked
+for, and only while the budget lasts.
 """
 
 from __future__ import annotations
@@ -30,7 +33,7 @@ from typing import Any
 
 from courteous.gr1.encode import Encoding, let
 from courteous.gr1.formula import Clause
-from courteous.gr1.solve import Finding, SolveResult, solve
+from courteous.gr1.solve import Finding, OutOfBudget, SolveResult, solve
 
 
 @dataclass(frozen=True)
@@ -47,13 +50,14 @@ class Explanation:
     """Why a spec is (un)realizable: `kind`, a message, responsible clauses and goals, trace."""
 
     realizable: bool
-    kind: str                   # realizable | vacuous | init | safety | liveness
+    kind: str                   # realizable | vacuous | init | safety | liveness | unknown
     message: str
     clauses: list[tuple[str, Clause]] = field(default_factory=list)  # (section, clause)
     goals: list[int] = field(default_factory=list)
     trace: list[Step] = field(default_factory=list)
     findings: list[Finding] = field(default_factory=list)
     complete: bool = True       # False if the clause search ran out of its time budget
+    searched: bool = True       # False if no clause search was asked for (or possible)
 
     def text(self, spec_path: str | None = None) -> str:
         """Return a readable multi-line explanation."""
@@ -66,7 +70,7 @@ class Explanation:
             for section, c in self.clauses:
                 where = f"{spec_path or ''}:{c.line}: " if c.line is not None else ""
                 lines.append(f"  {where}[{section.upper()}] {c.label or c.text}".rstrip())
-        elif not self.complete:
+        elif not self.complete and self.searched:
             lines.append("responsible clauses: none found before the search budget ran out")
         if self.trace:
             lines.append("counter-play (environment moves; every system reply loses; after "
@@ -117,9 +121,14 @@ def _variant(enc: Encoding, *, goals: list[Any] | None = None, assumptions: list
     return dataclasses.replace(enc, **kw)
 
 
-def _lost(enc: Encoding) -> tuple[bool, Any]:
-    r = solve(enc, early_exit=False)
-    return (not r.realizable), r.winning
+def _lost(enc: Encoding, deadline: float | None = None) -> tuple[bool, Any]:
+    """Return whether the game `enc` is lost and a region for a counter-play: the exact Z
+    when won, else the Y where the early exit found it lost (see `SolveResult.lost_region`);
+    OutOfBudget past `deadline` [s, process time]."""
+    r = solve(enc, deadline=deadline)
+    if r.realizable:
+        return False, r.winning
+    return True, r.lost_region if r.lost_region is not None else r.winning
 
 
 def counter_play(enc: Encoding, winning: Any, losing_inputs: Any, steps: int = 6) -> list[Step]:
@@ -183,9 +192,14 @@ def counter_play(enc: Encoding, winning: Any, losing_inputs: Any, steps: int = 6
     return out
 
 
-def explain(result: SolveResult, budget_s: float = 10.0) -> Explanation:
-    """Return why `result`'s spec is (un)realizable, spending at most ~`budget_s` [s] CPU
-    on the search for responsible clauses."""
+def explain(result: SolveResult, budget_s: float = 10.0, clauses: bool = True) -> Explanation:
+    """Return why `result`'s spec is (un)realizable, within `budget_s` [s] of CPU in all.
+
+    First the cheap reason (which part fails: the initial condition, safety, or which goal)
+    and a counter-play; then, with `clauses`, the search for responsible clauses. Every
+    sub-game is solved with the deadline, so the budget holds to within one fixpoint step;
+    whatever did not fit is said (`complete` False, or a message without the part).
+    """
     enc = result.encoding
     bdd = enc.bdd
     spec = enc.spec
@@ -204,52 +218,93 @@ def explain(result: SolveResult, budget_s: float = 10.0) -> Explanation:
         ins = enc.decode(xa, spec.inputs)
         msg = ("unrealizable: sys_init has no solution for the admissible initial input "
                + " ".join(f"{n}={_fmt(v)}" for n, v in ins.items()))
-        core = _core(enc, t_end, init_only=True)
+        core = _core(enc, t_end, init_only=True) if clauses else ([], True)
         return Explanation(False, "init", msg, clauses=core[0], complete=core[1],
+                           searched=clauses,
                            trace=[Step(ins, None, "no initial output satisfies sys_init")],
                            findings=findings)
     # 2. safety
     safety = _variant(enc, goals=[true], assumptions=[true])
-    lost, w_safe = _lost(safety)
+    try:
+        lost, w_safe = _lost(safety, t_end)
+    except OutOfBudget:
+        return Explanation(False, "unknown", "unrealizable (the failing part was not found "
+                           "within the explanation budget)", findings=findings,
+                           complete=False, searched=False)
     if lost:
-        core, complete = _core(enc, t_end)
+        core, complete = _core(enc, t_end) if clauses else ([], True)
         trace = counter_play(enc, w_safe, enc.env_init & ~bdd.exist(enc.y, enc.sys_init
                                                                      & w_safe))
         return Explanation(False, "safety",
                            "unrealizable: the system cannot keep its safety constraints "
                            "(sys_init / sys_trans) against every environment",
-                           clauses=core, complete=complete, trace=trace, findings=findings)
-    # 3. liveness
+                           clauses=core, complete=complete, trace=trace, findings=findings,
+                           searched=clauses)
+    # 3. liveness. The solve's early exit says where it was lost: goal j in Z round r with
+    # Z narrowed by the goals before; round 1, goal 0 means goal 0 alone. Its Y is a sound
+    # region for the counter-play. With `clauses` (or budget to spare) the goals are tried
+    # one by one, the solve's goal first.
     failing: list[int] = []
-    w_fail = None
-    for j, g in enumerate(enc.sys_live):
-        lost_j, w_j = _lost(_variant(enc, goals=[g]))
+    w_fail = result.lost_region
+    n_goals = len(enc.sys_live)
+    at = result.lost_at
+    alone_known = at is not None and at[0] == 1 and at[1] == 0
+    if alone_known:
+        failing = [0]
+    first = at[1] if at is not None else 0
+    order = [first] + [j for j in range(n_goals) if j != first]
+    searched = 0
+    for j in order:
+        if failing and not clauses:
+            break                   # the cheap reason: one goal that fails alone
+        if alone_known and j == 0:
+            searched += 1
+            continue
+        try:
+            lost_j, w_j = _lost(_variant(enc, goals=[enc.sys_live[j]]), t_end)
+        except OutOfBudget:
+            break
+        searched += 1
         if lost_j:
+            if not failing:
+                w_fail = w_j
             failing.append(j)
-            w_fail = w_j if w_fail is None else w_fail
+    failing.sort()
     if failing:
         names = ", ".join(_goal_name(spec, j) for j in failing)
         msg = f"unrealizable: the system cannot force goal(s) {names}"
-    else:
-        failing = list(range(len(enc.sys_live)))
-        w_fail = result.winning
+    elif searched == n_goals:
+        failing = list(range(n_goals))
         msg = ("unrealizable: each goal can be forced alone, but not all of them together "
                "(the environment can play them off against each other)")
-    if w_fail is None:
+    elif at is not None:
+        failing = [at[1]]
+        msg = (f"unrealizable: the system cannot force goal {_goal_name(spec, at[1])} "
+               "together with the other goals (whether it fails alone was not decided "
+               "within the explanation budget)")
+    else:
+        msg = "unrealizable (the failing goal was not found within the explanation budget)"
+    if w_fail is None and result.complete:
         w_fail = result.winning
-    clauses: list[tuple[str, Clause]] = []
+    found: list[tuple[str, Clause]] = []
     complete = True
-    for k in range(n_sys_trans):
+    for k in range(n_sys_trans if clauses else 0):
         if time.process_time() > t_end:
             complete = False
             break
         rest = [u for i, u in enumerate(enc.clauses["sys_trans"]) if i != k]
-        if solve(_variant(enc, sys_trans=rest)).realizable:
-            clauses.append(("sys_trans", spec.sys_trans[k]))
-    losing = enc.env_init & ~bdd.exist(enc.y, enc.sys_init & w_fail)
-    trace = counter_play(enc, w_fail, losing)
-    return Explanation(False, "liveness", msg, clauses=clauses, goals=failing, trace=trace,
-                       findings=findings, complete=complete)
+        try:
+            if solve(_variant(enc, sys_trans=rest), deadline=t_end).realizable:
+                found.append(("sys_trans", spec.sys_trans[k]))
+        except OutOfBudget:
+            complete = False
+            break
+    trace: list[Step] = []
+    if w_fail is not None:
+        losing = enc.env_init & ~bdd.exist(enc.y, enc.sys_init & w_fail)
+        trace = counter_play(enc, w_fail, losing)
+    return Explanation(False, "liveness", msg, clauses=found, goals=failing, trace=trace,
+                       findings=findings, complete=complete, searched=clauses)
 
 
 def _goal_name(spec: Any, j: int) -> str:
@@ -280,7 +335,7 @@ def _core(enc: Encoding, t_end: float, init_only: bool = False
                      sys_trans=None if init_only else st)
         if init_only:
             return (v.env_init & ~bdd.exist(v.y, v.sys_init)) != bdd.false
-        return not solve(v).realizable
+        return not solve(v, deadline=t_end).realizable
 
     complete = True
     for it in items:
@@ -288,7 +343,11 @@ def _core(enc: Encoding, t_end: float, init_only: bool = False
             complete = False
             break
         trial = keep - {it}
-        if lost(trial):
-            keep = trial
+        try:
+            if lost(trial):
+                keep = trial
+        except OutOfBudget:
+            complete = False
+            break
     core = [(s, getattr(spec, s)[i]) for s, i in items if (s, i) in keep]
     return core, complete

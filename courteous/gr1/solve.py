@@ -25,6 +25,7 @@ import time
 from dataclasses import dataclass, field
 from typing import Any, Literal
 
+from courteous.errors import SynthesisError
 from courteous.gr1.encode import Encoding, and_exists, encode, or_forall
 from courteous.gr1.formula import Spec
 
@@ -36,6 +37,10 @@ class Finding:
     level: Literal["error", "warning", "info"]
     code: str
     message: str
+
+
+class OutOfBudget(SynthesisError):
+    """`solve` passed its CPU deadline before the fixpoint was reached."""
 
 
 @dataclass
@@ -54,6 +59,11 @@ class SolveResult:
     `initial_winning` = env_init & sys_init & Z; `losing_inputs` = initial inputs (satisfying
     env_init) with no winning initial output (FALSE iff realizable). `layers[j]` holds the
     Y-rank layers of goal j from the last Z round (empty after an early exit).
+    `lost_at` = (Z round, goal j) where an early exit found the initial condition lost
+    (round 1, goal 0: goal 0 alone cannot be forced), else None; then `lost_region` is that
+    goal's Y there, a superset of the true Z whose complement is an environment trap (from
+    outside it the environment has an admissible input after which every system reply is
+    outside again) holding a losing initial state: a sound region for a counter-play.
     Times are CPU seconds [s].
     """
 
@@ -67,6 +77,8 @@ class SolveResult:
     findings: list[Finding] = field(default_factory=list)
     iterations: dict[str, int] = field(default_factory=dict)
     times: dict[str, float] = field(default_factory=dict)
+    lost_at: tuple[int, int] | None = None
+    lost_region: Any = None
 
     @property
     def bdd_nodes(self) -> int:
@@ -112,12 +124,13 @@ def precheck(enc: Encoding) -> list[Finding]:
 
 
 def solve(spec: Spec | Encoding, early_exit: bool = True, recycle: bool = True,
-          reordering: bool | None = None) -> SolveResult:
+          reordering: bool | None = None, deadline: float | None = None) -> SolveResult:
     """Return the realizability result of `spec` (a Spec, or an already built Encoding).
 
     With `early_exit`, stop as soon as the initial condition is lost (the result is then
     `complete=False`: no layers, Z an over-approximation). `recycle` enables fixpoint
-    recycling; `reordering` as in `encode.encode` (only when encoding here).
+    recycling; `reordering` as in `encode.encode` (only when encoding here). `deadline`
+    [s, `time.process_time`]: OutOfBudget once passed (checked at every fixpoint step).
     """
     t0 = time.process_time()
     enc = spec if isinstance(spec, Encoding) else encode(spec, reordering=reordering)
@@ -132,12 +145,16 @@ def solve(spec: Spec | Encoding, early_exit: bool = True, recycle: bool = True,
     its = {"z": 0, "y": 0, "x": 0}
 
     def cpre(e: Any) -> Any:
+        if deadline is not None and time.process_time() > deadline:
+            raise OutOfBudget("solve: CPU deadline passed")
         return or_forall(bdd, not_env, e, xp)
 
     z = bdd.true
     memory: list[list[Layer]] = [[] for _ in goals]
     z_used: list[Any] = [None] * len(goals)   # the Z each goal's layers were computed with
     lost = _initial_losers(enc, z) != bdd.false and early_exit
+    lost_at: tuple[int, int] | None = None
+    lost_region: Any = None
     complete = not lost
     while not lost:
         its["z"] += 1
@@ -175,6 +192,8 @@ def solve(spec: Spec | Encoding, early_exit: bool = True, recycle: bool = True,
             memory[j] = layers
             z = z & y
             if early_exit and _initial_losers(enc, y) != bdd.false:
+                lost_at = (its["z"], j)
+                lost_region = y
                 lost = True
                 complete = False
                 break
@@ -189,7 +208,8 @@ def solve(spec: Spec | Encoding, early_exit: bool = True, recycle: bool = True,
         realizable=realizable, encoding=enc, winning=z,
         initial_winning=enc.env_init & enc.sys_init & z, losing_inputs=losing,
         complete=complete, layers=memory, findings=findings, iterations=its,
-        times={"encode": t1 - t0, "solve": t2 - t1, "total": t2 - t0})
+        times={"encode": t1 - t0, "solve": t2 - t1, "total": t2 - t0}, lost_at=lost_at,
+        lost_region=lost_region)
 
 
 def is_realizable(spec: Spec) -> bool:

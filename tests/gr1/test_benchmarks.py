@@ -129,3 +129,38 @@ def test_strategy_passes_the_checker(row, verdict):
 def test_slugs_extensions_are_a_clear_error(row, verdict):
     with pytest.raises(SpecError, match=r"\.slugsin:\d+:\d+: unknown section \[OUTPUT_"):
         read_slugsin(BENCH / row["slugsin_file"])
+
+
+def _unrealizable_params() -> list:
+    out = []
+    for r in ROWS:
+        if r["verdict"] != "unrealizable":
+            continue
+        cpu = float(r["slugs_cpu_s_median"])
+        marks = [pytest.mark.slow] if cpu > 0.3 else []
+        if cpu > 10:       # our solve alone is tens of seconds: too long for CI
+            marks.append(pytest.mark.skip(reason=f"slugs needs {cpu} s; solve too long for CI"))
+        out.append(pytest.param(r, id=r["name"], marks=marks))
+    return out
+
+
+EXPLAIN_BUDGET_S = 2.0
+
+
+@needs_bench
+@pytest.mark.parametrize("row", _unrealizable_params())
+def test_explanation_stays_within_its_budget(row):
+    """The whole explanation, clause search included, ends within its budget + 1 s CPU and
+    says what it found (a reason kind, and a counter-play region when a goal is named)."""
+    import time
+
+    from courteous.gr1.explain import explain
+
+    r = solve(read_slugsin(BENCH / row["slugsin_file"]))
+    assert not r.realizable
+    t0 = time.process_time()
+    e = explain(r, budget_s=EXPLAIN_BUDGET_S, clauses=True)
+    used = time.process_time() - t0
+    assert used <= EXPLAIN_BUDGET_S + 1.0, f"explanation took {used:.2f} s CPU"
+    assert e.kind in ("init", "safety", "liveness", "unknown")
+    assert e.text().startswith("unrealizable")

@@ -64,9 +64,34 @@ def test_exhausted_clause_search_is_said():
     """A budget too small for the clause search leaves a line saying so (the section
     vanished before); with the default budget the clause is found."""
     spec = _spec(sys_trans=[Iff(YP, XP)], sys_liveness=[Y])
-    e = explain(solve(spec), budget_s=1e-12)
-    assert e.kind == "liveness" and not e.complete and e.clauses == []
-    assert "responsible clauses: none found before the search budget ran out" in e.text()
+    e = explain(solve(spec), budget_s=1e-12)      # not even the safety game fits
+    assert e.kind == "unknown" and not e.complete and e.clauses == []
+    assert "not found within the explanation budget" in e.text()
     e = explain(solve(spec))
     assert e.complete and [c.text for _, c in e.clauses] == ["c0"]
     assert "none found" not in e.text()
+
+
+def test_cheap_reason_without_clause_search():
+    """clauses=False: the failing goal and the counter-play, no clause search (and no line
+    claiming one ran out)."""
+    spec = _spec(sys_trans=[Iff(YP, XP)], sys_liveness=[TRUE, Y])
+    e = explain(solve(spec), clauses=False)
+    assert e.kind == "liveness" and e.goals == [1] and e.clauses == [] and e.complete
+    assert e.trace and "responsible clauses" not in e.text()
+
+
+def test_budget_holds_on_a_sub_game_that_would_take_long(monkeypatch):
+    """The deadline reaches inside every sub-game: with a solve that would spin for ever
+    (cpre never converging is simulated by a clock that runs 1 s per call), explain
+    returns once the budget is used, not after the sub-games."""
+    import courteous.gr1.explain as ex
+    import courteous.gr1.solve as sv
+
+    spec = _spec(sys_trans=[Iff(YP, XP)], sys_liveness=[TRUE, Y])
+    r = solve(spec)
+    clock = iter(range(10**6))
+    monkeypatch.setattr(sv.time, "process_time", lambda: float(next(clock)))
+    e = ex.explain(r, budget_s=5.0)
+    assert next(clock) < 40           # a handful of 1-s steps, then it stops
+    assert not e.complete
