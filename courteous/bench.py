@@ -1,7 +1,7 @@
 """Benchmarks: ``python -m courteous.bench NAME [options]``.
 
 Each benchmark prints our figure and the peer's figure measured in the same run, and their
-ratio. NAME is one of the modules in `courteous.benches` (policy, synth, cosim, sweep); each
+ratio. NAME is one of the modules in `courteous.benches` (policy, synth, gr1, cosim, sweep); each
 exposes ``main(argv) -> int``. ``python -m courteous.bench NAME --help`` gives its options.
 """
 
@@ -13,6 +13,7 @@ import sys
 BENCHES = {
     "policy": "control-law evaluations/s: vectorised batch vs per-pose Python loop",
     "synth": "GR(1) synthesis: our solver vs omega on the same parking-like spec",
+    "gr1": "GR(1) over a folder of specs (default tests/data/gr1): ours, omega, slugs",
     "cosim": "co-simulation step rate vs plain SUMO stepping with moveToXY",
     "sweep": "sweep throughput (runs/min) with 1 and 2 workers",
 }

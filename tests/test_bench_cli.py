@@ -162,3 +162,69 @@ def test_bench_without_a_name_is_a_usage_error_on_stderr(capsys):
     assert main(["--help"]) == 0
     cap = capsys.readouterr()
     assert cap.err == "" and "  cosim    co-simulation step rate" in cap.out
+
+
+GR1_REALIZABLE = "[INPUT]\nx\n\n[OUTPUT]\ny\n\n[SYS_TRANS]\n| ! y' x'\n| y' ! x'\n\n" \
+                 "[ENV_LIVENESS]\nx\n\n[SYS_LIVENESS]\ny\n"
+GR1_UNREALIZABLE = "[INPUT]\nx\n\n[OUTPUT]\ny\n\n[SYS_TRANS]\n| ! y' x'\n| y' ! x'\n\n" \
+                   "[SYS_LIVENESS]\ny\n"
+
+
+def _gr1_folder(tmp_path, wrong: bool = False):
+    d = tmp_path / "specs"
+    d.mkdir()
+    (d / "r.slugsin").write_text(GR1_REALIZABLE)
+    (d / "u.slugsin").write_text(GR1_UNREALIZABLE)
+    head = ("name\tstructuredslugs_file\tslugsin_file\tverdict\tslugs_cpu_s_median\t"
+            "slugs_strategy_nodes\tsource\tnote\n")
+    (d / "MANIFEST.tsv").write_text(
+        head + f"r\t-\tr.slugsin\trealizable\t0.02\t2\ts\t\n"
+        f"u\t-\tu.slugsin\t{'realizable' if wrong else 'unrealizable'}\t0.01\t-\ts\t\n"
+        "gone\t-\tgone.slugsin\trealizable\t0.01\t-\ts\t\n")      # file absent: left out
+    return d
+
+
+def test_geomean_and_ratio_line():
+    from courteous.benches.gr1 import _ratio_line, geomean
+
+    assert geomean([2.0, 8.0]) == pytest.approx(4.0) and geomean([]) is None
+    line = _ratio_line("x", [("a", 1.0, 4.0), ("b", 9.0, 1.0), ("c", 2.0, 1.0)], worst=2)
+    assert line == "  x: geomean 1.65x over 3 specs; worst: b 9.00x, c 2.00x"
+
+
+def test_gr1_bench_over_a_folder_with_a_manifest(tmp_path):
+    """Both verdicts equal the manifest (exit 0); the realizable one is synthesized with its
+    2-state automaton; omega runs on the same files in the same run."""
+    d = _gr1_folder(tmp_path)
+    js = tmp_path / "rows.json"
+    p = _bench("gr1", str(d), "--limit", "30", "--json", str(js))
+    assert p.returncode == 0, p.stderr
+    assert "verdicts: 2 of 2 decided within 30 s; equal to the manifest 2/2; equal to omega " \
+        "2/2" in p.stdout
+    rows = {r["name"]: r for r in json.loads(js.read_text())}
+    assert set(rows) == {"r", "u"}
+    assert rows["r"]["verdict"] == "realizable" and rows["r"]["synth_status"] == "checked"
+    n = rows["r"]["states"]                 # 2 or 3 (the initial output is a free choice)
+    assert n in (2, 3) and rows["u"]["states"] is None
+    assert rows["u"]["verdict"] == rows["u"]["omega_verdict"] == "unrealizable"
+    assert all(0 < r["core"] <= r["whole"] for r in rows.values())
+    assert f"automaton states / slugs' strategy nodes: geomean {n / 2:.2f}x over 1 specs" \
+        in p.stdout
+
+
+def test_gr1_bench_says_when_a_verdict_differs(tmp_path):
+    p = _bench("gr1", str(_gr1_folder(tmp_path, wrong=True)), "--no-omega", "--no-strategy")
+    assert p.returncode == 1
+    assert "DIFFERENT FROM THE MANIFEST: u" in p.stdout
+
+
+def test_gr1_bench_without_the_default_folder_is_one_line(tmp_path):
+    import os
+    from pathlib import Path
+
+    env = {**os.environ, "PYTHONPATH": str(Path(__file__).resolve().parents[1])}
+    p = subprocess.run([sys.executable, "-m", "courteous.bench", "gr1"], cwd=tmp_path,
+                       capture_output=True, text=True, timeout=60, env=env)
+    assert p.returncode == 2
+    assert p.stderr == ("courteous.bench gr1: no spec folder tests/data/gr1 (run from the "
+                        "repository root, or name a folder)\n")
