@@ -320,26 +320,38 @@ class _LineParser:
     _BINOP = {"<->": Iff, "->": Implies, "^": Xor}
 
     def binary(self, min_prec: int = 1) -> _T:
-        """Parse by precedence climbing; every binary operator is left-associative."""
+        """Parse by precedence climbing; every binary operator is left-associative.
+
+        A run of one of ``&`` / ``|`` collects its operands in a list and builds one flat
+        node at the end, so a formula of n terms costs O(n) (not a new tuple per term)."""
         left = self.unary()
+        run_cls: type | None = None         # And / Or while a run of that operator lasts
+        run: list[Formula] = []
         while True:
             t = self.toks[self.i]
             p = self._PREC.get(t.text) if t.kind == "op" else None
             if p is None or p < min_prec:
-                return left
+                break
             self.i += 1
             if self.ctx.extended and self.at("forall", "exists"):
                 right = self.expr()
             else:
                 right = self.binary(p + 1)
-            a, b = self.as_bool(left), self.as_bool(right)
-            if t.text in ("&", "|"):
-                cls = And if t.text == "&" else Or
-                flat = (a.args if isinstance(a, cls) else (a,)) + (
-                    b.args if isinstance(b, cls) else (b,))
-                left = _T("b", cls(flat), left.col)
+            b = self.as_bool(right)
+            cls = And if t.text == "&" else Or if t.text == "|" else None
+            if run_cls is not None and cls is not run_cls:      # the run ends here
+                left = _T("b", run_cls(tuple(run)), left.col)
+                run_cls, run = None, []
+            if cls is not None:
+                if run_cls is None:
+                    a = self.as_bool(left)
+                    run_cls, run = cls, list(a.args if isinstance(a, cls) else (a,))
+                run.extend(b.args if isinstance(b, cls) else (b,))
             else:
-                left = _T("b", self._BINOP[t.text](a, b), left.col)
+                left = _T("b", self._BINOP[t.text](self.as_bool(left), b), left.col)
+        if run_cls is not None:
+            left = _T("b", run_cls(tuple(run)), left.col)
+        return left
 
     def unary(self) -> _T:
         if self.toks[self.i].text == "!":

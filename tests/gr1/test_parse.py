@@ -448,3 +448,43 @@ def test_mistyped_range_gets_no_network_hint() -> None:
         read_spec("[OUTPUT]\np : 0..3\n")
     assert (e.value.line, e.value.column) == (2, 5)
     assert str(e.value) == "expected a range LO...HI or a bound set after ':'"
+
+
+def _wide_spec(tmp_path, n: int):
+    """Return a structuredslugs file with one sys_trans line of `n` terms joined by `|`."""
+    body = " | ".join("(x & y')" if k % 2 else "!x" for k in range(n))
+    p = tmp_path / f"wide{n}.structuredslugs"
+    p.write_text(f"[INPUT]\nx\n[OUTPUT]\ny\n[SYS_TRANS]\n{body}\n")
+    return p
+
+
+def test_parse_work_is_linear_in_formula_width(tmp_path, monkeypatch):
+    """The operands copied into Or nodes while parsing n terms are O(n): one flat Or of n
+    operands (a new flat tuple per term was quadratic, n**2 / 2 copies: 100,000 terms took
+    20 s)."""
+    import courteous.gr1.parse as parse
+    from courteous.gr1.formula import And, Not, Or, Var
+
+    copied: list[int] = []
+
+    class CountingOr(Or):
+        def __init__(self, args: tuple) -> None:
+            copied.append(len(args))
+            super().__init__(args)
+
+    monkeypatch.setattr(parse, "Or", CountingOr)
+    n = 20_000
+    f = parse.read_structuredslugs(_wide_spec(tmp_path, n)).sys_trans[0].formula
+    assert isinstance(f, Or) and len(f.args) == n
+    assert f.args[0] == Not(Var("x")) and f.args[1] == And((Var("x"), Var("y", True)))
+    assert sum(copied) <= 2 * n
+
+
+@pytest.mark.slow
+def test_a_100k_term_formula_parses_to_the_right_tree(tmp_path):
+    from courteous.gr1.formula import And, Not, Or, Var
+    from courteous.gr1.parse import read_structuredslugs
+
+    f = read_structuredslugs(_wide_spec(tmp_path, 100_000)).sys_trans[0].formula
+    assert isinstance(f, Or) and len(f.args) == 100_000
+    assert set(f.args) == {Not(Var("x")), And((Var("x"), Var("y", True)))}
