@@ -25,10 +25,16 @@ The policy output is one integer, value v naming ``domain[v]``; the automaton ca
 names in ``Automaton.value_names["policy"]``.
 
 `synthesize` runs solve -> strategy -> independent check and caches the automaton under a
-cache directory (default ``runs/cache/``) keyed by a hash of the spec text, the policy set
-(ids, prepares edges, groups), the synthesis parameters and the solver version (a hash of the
-solver's source), so that runs do not synthesize again. `load_controller` is the entry point
-for the co-simulation.
+cache directory (default ``runs/cache/``), content-addressed by a hash of everything that
+determines it: the spec text, the policy set (ids, prepares edges, groups), the bound sets and
+functions, the synthesis parameters and options (the exit, the check flag), the binding and
+extraction code of this module, the solver's source and the dd version. An entry holds a sha256
+checksum over its canonical payload (key, automaton, check record) and is written under a
+unique temporary name, then renamed. On load the checksum and the key are verified and the
+independent checker runs again against the spec (or, with the check off, the check record the
+checksum covers is read); an entry that fails (damaged, tampered, of another spec, not UTF-8,
+of another shape) is synthesized again with a one-line warning. `load_controller` is the
+entry point for the co-simulation.
 
 Lazy composites: a parking or leaving policy is one node of the automaton; its five component
 cells are built the first time the automaton activates it (`activate`), as the article appends
@@ -42,6 +48,7 @@ from __future__ import annotations
 import argparse
 import hashlib
 import json
+import os
 import re
 import sys
 import time
@@ -63,7 +70,8 @@ from courteous.gr1.formula import Spec
 
 REPO = Path(__file__).resolve().parents[1]
 DEFAULT_CACHE = Path("runs") / "cache"
-SOLVER_MODULES = ("formula", "parse", "slugsin", "encode", "solve", "strategy", "check")
+SOLVER_MODULES = ("formula", "parse", "slugsin", "encode", "solve", "strategy", "check",
+                  "automaton")
 DOMAIN_SETS = ("Policies", "LeavingPolicies")
 _OUTPUT_DECL = re.compile(r"^\s*policy\s*:\s*([A-Za-z_]\w*)\s*(?:#.*)?$")
 
@@ -242,6 +250,13 @@ def _read_text(path: str | Path) -> str:
 # ---------------------------------------------------------------- cache key
 
 
+#: the functions of this module that turn a spec and a policy set into the automaton (the
+#: binding and the strategy extraction): their source is part of the cache key
+BINDING_CODE = ("declared_domain", "_kind", "domain_sets", "_reference_point",
+                "left_road_policies", "bind", "other_rings", "read_bound_spec",
+                "extract_all_initial", "_state_key", "merge_automata")
+
+
 def solver_version() -> str:
     """Return a short hash of the solver's source (any change invalidates cached automata)."""
     h = hashlib.sha256()
@@ -251,6 +266,32 @@ def solver_version() -> str:
         h.update(name.encode())
         h.update(p.read_bytes() if p.exists() else b"-")
     return h.hexdigest()[:16]
+
+
+def binding_code_version() -> str:
+    """Return a short hash of the source of the binding and extraction code (`BINDING_CODE`,
+    as the functions are now: a replaced function changes it)."""
+    import inspect
+
+    h = hashlib.sha256()
+    for name in BINDING_CODE:
+        fn = globals().get(name)
+        try:
+            src = inspect.getsource(fn) if fn is not None else "-"
+        except (OSError, TypeError):
+            src = repr(fn)
+        h.update(name.encode() + b"\0" + src.encode() + b"\0")
+    return h.hexdigest()[:16]
+
+
+def dd_version() -> str:
+    """Return the version of the `dd` BDD library the solver runs on ("" if unknown)."""
+    from importlib import metadata
+
+    try:
+        return metadata.version("dd")
+    except metadata.PackageNotFoundError:
+        return ""
 
 
 def policy_set_digest(policy_set: Any) -> str:
@@ -263,14 +304,131 @@ def policy_set_digest(policy_set: Any) -> str:
     return hashlib.sha256(json.dumps(payload, sort_keys=True).encode()).hexdigest()
 
 
-def cache_key(spec_text: str, policy_set: Any, params: Mapping[str, Any] | None = None) -> str:
-    """Return the cache key of one synthesis (spec text, policy set, params, solver)."""
+def binding_digest(binding: Binding) -> str:
+    """Return a hash of what a binding gives the spec: every bound set, the domain and the
+    value of each bound function on every policy of the domain."""
+    payload = {
+        "sets": {k: list(v) for k, v in sorted(binding.sets.items())},
+        "domain_set": binding.domain_set,
+        "domain": list(binding.domain),
+        "functions": {name: {p: list(fn(p)) for p in binding.domain}
+                      for name, fn in sorted(binding.functions.items())},
+    }
+    return hashlib.sha256(json.dumps(payload, sort_keys=True).encode()).hexdigest()
+
+
+def cache_key(spec_text: str, policy_set: Any, params: Mapping[str, Any] | None = None,
+              binding: Binding | None = None) -> str:
+    """Return the cache key of one synthesis: a hash of everything that determines the
+    automaton (spec text, policy set, bound sets and functions, params and options such as
+    the check flag, binding code, solver code, dd version)."""
     h = hashlib.sha256()
     for part in (spec_text, policy_set_digest(policy_set),
-                 json.dumps(dict(params or {}), sort_keys=True), solver_version()):
+                 binding_digest(binding) if binding is not None else "-",
+                 json.dumps(dict(params or {}), sort_keys=True), binding_code_version(),
+                 solver_version(), dd_version(), CACHE_FORMAT):
         h.update(part.encode())
         h.update(b"\0")
     return h.hexdigest()[:24]
+
+
+# ---------------------------------------------------------------- cache entries
+
+
+CACHE_FORMAT = "courteous-cache/2"
+
+
+def _canonical(payload: Any) -> bytes:
+    """Return the canonical bytes of a JSON payload (the text the checksum is taken of)."""
+    return json.dumps(payload, sort_keys=True, separators=(",", ":"), ensure_ascii=True,
+                      allow_nan=False).encode("ascii")
+
+
+def write_cache_entry(path: Path, key: str, automaton: Automaton) -> None:
+    """Write `automaton` as the cache entry `path` of `key`, with a sha256 checksum over
+    its canonical payload (key, automaton, check record), atomically: a temporary file of
+    a unique name in the same directory, flushed to disk, then renamed over `path`."""
+    import tempfile
+
+    payload = json.loads(json.dumps({"key": key, "automaton": automaton.to_dict()}))
+    body = _canonical(payload)
+    text = (b'{"format":"' + CACHE_FORMAT.encode() + b'","sha256":"'
+            + hashlib.sha256(body).hexdigest().encode() + b'","payload":' + body + b"}\n")
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
+    try:
+        os.fchmod(fd, 0o644)
+        with os.fdopen(fd, "wb") as f:
+            f.write(text)
+            f.flush()
+            os.fsync(f.fileno())
+        os.replace(tmp, path)
+    except BaseException:
+        Path(tmp).unlink(missing_ok=True)
+        raise
+
+
+class CacheEntryError(CourteousError):
+    """A cache entry that cannot be trusted (damaged, tampered, of another key)."""
+
+
+def read_cache_entry(path: Path, key: str) -> Automaton:
+    """Return the automaton of cache entry `path` of `key`; CacheEntryError saying why the
+    entry cannot be trusted (not UTF-8, not JSON, wrong shape, checksum, other key)."""
+    try:
+        raw = path.read_bytes()
+    except OSError as e:
+        raise CacheEntryError(f"unreadable ({e.strerror or e})") from None
+    try:
+        d = json.loads(raw.decode("utf-8"))
+    except UnicodeDecodeError as e:
+        raise CacheEntryError(f"not UTF-8 text (byte {e.start})") from None
+    except json.JSONDecodeError as e:
+        raise CacheEntryError(f"not JSON ({e.msg} at line {e.lineno})") from None
+    if not isinstance(d, dict) or d.get("format") != CACHE_FORMAT:
+        raise CacheEntryError(f"not a {CACHE_FORMAT} entry")
+    payload, digest = d.get("payload"), d.get("sha256")
+    if not isinstance(payload, dict) or not isinstance(digest, str):
+        raise CacheEntryError("no payload or checksum")
+    try:
+        body = _canonical(payload)
+    except ValueError as e:
+        raise CacheEntryError(f"payload not canonical JSON ({e})") from None
+    if hashlib.sha256(body).hexdigest() != digest:
+        raise CacheEntryError("checksum mismatch")
+    if payload.get("key") != key:
+        raise CacheEntryError("the entry of another key")
+    aut = payload.get("automaton")
+    if not isinstance(aut, dict):
+        raise CacheEntryError("no automaton")
+    try:
+        return Automaton.from_dict(aut, str(path))
+    except (CourteousError, AttributeError, KeyError, TypeError, ValueError) as e:
+        raise CacheEntryError(f"malformed automaton ({e})") from None
+
+
+def load_cached(path: Path, key: str, spec: Spec, binding: Binding,
+                check: bool) -> tuple[Automaton, str, float]:
+    """Return (automaton, check verdict, check CPU time [s]) of cache entry `path`.
+
+    The entry must pass `read_cache_entry`, name the binding's policy domain and, with
+    `check`, pass the independent checker against `spec` now (so that an entry with a
+    recomputed checksum is not trusted either); without it the entry's own check record
+    (covered by the checksum) is returned. CacheEntryError otherwise.
+    """
+    aut = read_cache_entry(path, key)
+    if tuple(aut.value_names.get("policy", ())) != tuple(binding.domain):
+        raise CacheEntryError("its policy names are not the bound domain's")
+    if not aut.states or not aut.initial:
+        raise CacheEntryError("no states")
+    if not check:
+        return aut, str(aut.meta.get("check", "")), 0.0
+    t0 = time.process_time()
+    try:
+        verdict = check_automaton(spec, aut)
+    except VerificationError as e:
+        raise CacheEntryError(str(e)) from None
+    return aut, verdict, time.process_time() - t0
 
 
 # ---------------------------------------------------------------- synthesis
@@ -429,10 +587,12 @@ class SynthesisReport:
         out = [f"{name}{extra}: {verdict}" + (" (cached)" if self.from_cache else "")]
         out.append("  sizes: " + ", ".join(f"{k} {v}" for k, v in self.sizes.items()))
         when = " at synthesis" if self.from_cache else ""
-        out.append(f"  times [s CPU{when}]: "
-                   + ", ".join(f"{k} {v:.3f}" for k, v in self.times.items()))
+        on_load = self.times.get("check on load")
+        out.append(f"  times [s CPU{when}]: " + ", ".join(
+            f"{k} {v:.3f}" for k, v in self.times.items() if k != "check on load"))
         if self.check:
-            out.append(f"  independent check: {self.check}")
+            out.append(f"  independent check: {self.check}" + (
+                "" if on_load is None else f", run on load ({on_load:.3f} s CPU)"))
         if self.cache_path is not None:
             out.append(f"  automaton: {self.cache_path}")
         if self.explanation:
@@ -472,20 +632,23 @@ def synthesize(spec_path: str | Path, policy_set: Any, *, cache_dir: str | Path 
     params = {"exit": exit} if exit is not None and "Exit" in text else {}
     t_read = time.process_time() - t0
     sizes = _sizes(spec, binding, policy_set)
-    key = cache_key(text, policy_set, params)
+    key = cache_key(text, policy_set, {**params, "check": check}, binding)
     path = Path(cache_dir) / f"{Path(spec_path).stem}-{key}.json" if cache_dir else None
     if path is not None and path.exists():
         try:
-            aut = Automaton.from_json(path)
-        except CourteousError:
-            aut = None  # a damaged cache entry: synthesize again
-        if aut is not None:
+            aut, verdict, t_check = load_cached(path, key, spec, binding, check)
+        except CacheEntryError as e:
+            print(f"courteous: warning: cache entry {path} not used ({e}); synthesizing "
+                  "again", file=sys.stderr)
+        else:
             sizes["states"] = len(aut)
             sizes["transitions"] = sum(len(s.successors) for s in aut.states)
             times = {"read": t_read, **{k: float(v) for k, v in aut.meta.get("times", {}).items()
                                         if k != "read"}}
+            if check:
+                times["check on load"] = t_check
             return SynthesisReport(str(spec_path), True, aut, binding, sizes, times,
-                                   aut.meta.get("check", ""), "", path, True, params)
+                                   verdict, "", path, True, params)
     result = solve(spec)
     times = {"read": t_read, "encode": result.times.get("encode", 0.0),
              "solve": result.times.get("solve", 0.0)}
@@ -513,8 +676,7 @@ def synthesize(spec_path: str | Path, policy_set: Any, *, cache_dir: str | Path 
                      "times": {k: round(v, 6) for k, v in times.items()}, "check": verdict,
                      "solver_version": solver_version()})
     if path is not None:
-        path.parent.mkdir(parents=True, exist_ok=True)
-        aut.to_json(path)
+        write_cache_entry(path, key, aut)
     return SynthesisReport(str(spec_path), True, aut, binding, sizes, times, verdict, "",
                            path, False, params)
 
