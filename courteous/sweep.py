@@ -5,14 +5,25 @@
     python -m courteous.sweep plot runs/sweep-occ/results.csv
 
 Each run (one model on one seeded `Demand`) executes in its own process — libsumo allows one
-simulation per process — through a `ProcessPoolExecutor` (spawn context, one task per child),
-or, with ``--scheduler tcp://HOST:PORT``, as one subprocess per task on dask.distributed
-workers. The parent appends one CSV row per finished run to ``<out>/results.csv`` (append,
-flush, fsync; header once), so an interrupted sweep loses at most the runs in flight;
-``--resume`` skips the runs already recorded as ok (by their run key). A run that raises is
-recorded with status ``failed`` and its error, and the sweep goes on; a sweep whose every run
-failed exits 1. Each run writes its own directory ``<out>/runs/<run-name>/`` (demand.json,
-outcomes.json, summary.json and the model's own outputs).
+simulation per process — started by the parent (spawn context, one process per run, at most
+``--workers`` at once), or, with ``--scheduler tcp://HOST:PORT``, as one subprocess per task on
+dask.distributed workers. A dead or hung run fails only itself: a worker that dies (killed,
+crashed) or runs past ``--timeout`` (default 600 s + 2 x ``--duration``) is killed with its
+process group and started again up to ``--retries`` times (default 1), then recorded as
+failed; workers stop with their parent (Linux: ``PR_SET_PDEATHSIG``; elsewhere they watch
+their parent's pid). The parent appends one CSV row per finished run to
+``<out>/results.csv``, each as one ``write`` of a whole line then ``fsync`` (a short write, as
+on a full disk, is cut back), so rows are never torn, and an interrupted sweep loses at most
+the runs in flight; ``--resume`` skips the runs already recorded as ok (by their run key).
+A run that raises is recorded with status ``failed`` and its error, and the sweep goes on.
+Each run writes its own directory ``<out>/runs/<run-name>/`` (demand.json, outcomes.json,
+summary.json and the model's own outputs).
+
+One sweep at a time holds ``<out>``: an exclusive lock on ``<out>/.lock`` (a second sweep into
+it is a one-line error). SIGINT (Ctrl-C) and SIGTERM stop the workers and end with one line;
+what was recorded stays, and ``--resume`` runs the rest. The closing line counts the runs
+that failed, had collisions and had deadlocks; the exit status is 1 when a run failed or had a
+collision (0 otherwise; 2 for a user mistake, 130 / 143 after SIGINT / SIGTERM).
 
 ``<out>/settings.json`` records the sweep's settings (models, occupancies, seeds, counts,
 duration, window, net, parking), written atomically before the first run: ``--resume`` with
@@ -25,14 +36,17 @@ Models are dispatched by name to run functions resolved lazily (``MODELS``): ``s
 ``sumo+maneuver`` (SUMO's own parking model, `courteous.baseline`), ``courteous`` (the
 co-simulation, `courteous.article.run`), and ``dummy`` / ``dummy-fail`` (deterministic
 stand-ins without a network that exercise the sweep machinery; ``dummy-fail`` raises on odd
-seeds).
+seeds); the stand-ins for faults ``dummy-slow`` (takes 1 s), ``dummy-hang`` (hangs on odd
+seeds), ``dummy-crash`` (its process is killed on odd seeds) and ``dummy-collide`` (a
+collision and a deadlock on odd seeds).
 """
 
 from __future__ import annotations
 
 import argparse
-import concurrent.futures as cf
+import contextlib
 import csv
+import errno
 import hashlib
 import importlib
 import io
@@ -41,10 +55,12 @@ import math
 import multiprocessing
 import os
 import random
+import signal
 import subprocess
 import sys
 import time
-from collections.abc import Callable, Iterable, Sequence
+from collections import deque
+from collections.abc import Callable, Iterable, Iterator, Sequence
 from dataclasses import asdict, dataclass
 from pathlib import Path
 from typing import Any
@@ -66,7 +82,17 @@ MODELS: dict[str, tuple[str, bool]] = {
     "sumo+maneuver": ("courteous.baseline:run_sumo_maneuver", True),
     "dummy": ("courteous.sweep:run_dummy", False),
     "dummy-fail": ("courteous.sweep:run_dummy_fail", False),
+    "dummy-slow": ("courteous.sweep:run_dummy_slow", False),
+    "dummy-hang": ("courteous.sweep:run_dummy_hang", False),
+    "dummy-crash": ("courteous.sweep:run_dummy_crash", False),
+    "dummy-collide": ("courteous.sweep:run_dummy_collide", False),
 }
+#: the per-run timeout [s wall] is TIMEOUT_BASE + TIMEOUT_PER_SIM_S x duration unless given
+TIMEOUT_BASE = 600.0
+TIMEOUT_PER_SIM_S = 2.0
+#: a finished worker that does not exit within this many seconds [s] is killed
+EXIT_GRACE = 10.0
+LOCK = ".lock"
 
 CONFIG_COLUMNS = ("key", "model", "occupancy", "seed", "parkers", "leavers", "through",
                   "duration", "window")
@@ -170,6 +196,38 @@ def run_dummy_fail(spec: RunSpec, out_dir: Path) -> list[CarOutcome]:
     return run_dummy(spec, out_dir)
 
 
+def run_dummy_slow(spec: RunSpec, out_dir: Path) -> list[CarOutcome]:
+    """Behave as `run_dummy` after 1 s of wall time (a run long enough to be disturbed)."""
+    time.sleep(1.0)
+    return run_dummy(spec, out_dir)
+
+
+def run_dummy_hang(spec: RunSpec, out_dir: Path) -> list[CarOutcome]:
+    """Behave as `run_dummy`, but hang (sleep without end) on odd seeds."""
+    while spec.seed % 2:
+        time.sleep(3600.0)
+    return run_dummy(spec, out_dir)
+
+
+def run_dummy_crash(spec: RunSpec, out_dir: Path) -> list[CarOutcome]:
+    """Behave as `run_dummy`, but kill its own process (SIGKILL) on odd seeds."""
+    if spec.seed % 2:
+        os.kill(os.getpid(), signal.SIGKILL)
+    return run_dummy(spec, out_dir)
+
+
+def run_dummy_collide(spec: RunSpec, out_dir: Path) -> list[CarOutcome]:
+    """Behave as `run_dummy`, with one collision (two cars) and one deadlock on odd seeds
+    (none on even seeds)."""
+    from dataclasses import replace
+
+    records = run_dummy(spec, out_dir)
+    bad = spec.seed % 2 == 1
+    return [replace(r, collisions=1.0 if bad and i < 2 else 0.0,
+                    deadlocks=1.0 if bad and i == 0 else 0.0)
+            for i, r in enumerate(records)]
+
+
 # --------------------------------------------------------------------------- one run
 
 
@@ -209,19 +267,178 @@ def execute(spec: RunSpec, sweep_dir: str) -> dict[str, Any]:
     return row
 
 
-def execute_in_subprocess(spec: RunSpec, sweep_dir: str) -> dict[str, Any]:
-    """Run one spec in a fresh Python process (for dask workers); return its CSV row."""
+def _failed_row(spec: RunSpec, error: str, wall_time: float = math.nan) -> dict[str, Any]:
+    """Return the CSV row of a run that did not give one itself (its process failed)."""
+    row = {k: v for k, v in asdict(spec).items() if k in CONFIG_COLUMNS}
+    row.update(key=spec.key(), status="failed", run_dir="", wall_time=wall_time,
+               error=error.replace("\n", " ")[:500])
+    return row
+
+
+def default_timeout(duration: float) -> float:
+    """Return the default per-run timeout [s wall] of runs of `duration` [s simulated]."""
+    return TIMEOUT_BASE + TIMEOUT_PER_SIM_S * duration
+
+
+def execute_in_subprocess(spec: RunSpec, sweep_dir: str,
+                          timeout: float | None = None) -> dict[str, Any]:
+    """Run one spec in a fresh Python process (for dask workers); return its CSV row.
+
+    timeout [s wall]: the run is killed and recorded as failed after it (default
+    `default_timeout` of the run's duration).
+    """
     cmd = [sys.executable, "-m", "courteous.sweep", "run-one", json.dumps(asdict(spec)),
            sweep_dir]
-    proc = subprocess.run(cmd, capture_output=True, text=True, check=False)
+    limit = default_timeout(spec.duration) if timeout is None else timeout
+    try:
+        proc = subprocess.run(cmd, capture_output=True, text=True, check=False,
+                              timeout=limit)
+    except subprocess.TimeoutExpired:
+        return _failed_row(spec, f"timed out after {limit:g} s (killed)")
     lines = [ln for ln in proc.stdout.splitlines() if ln.startswith("{")]
     if proc.returncode != 0 or not lines:
-        row = {k: v for k, v in asdict(spec).items() if k in CONFIG_COLUMNS}
         err = (proc.stderr.strip().splitlines() or ["no output"])[-1]
-        row.update(key=spec.key(), status="failed", run_dir="", wall_time=math.nan,
-                   error=f"subprocess exit {proc.returncode}: {err}"[:500])
-        return row
+        return _failed_row(spec, f"subprocess exit {proc.returncode}: {err}")
     return json.loads(lines[-1])
+
+
+# --------------------------------------------------------------------------- worker processes
+
+
+def _watch_parent(parent: int) -> None:
+    """Make this process end when its parent (pid `parent`) does."""
+    import threading
+
+    try:
+        import ctypes
+
+        libc = ctypes.CDLL(None, use_errno=True)
+        pr_set_pdeathsig = 1
+        if libc.prctl(pr_set_pdeathsig, signal.SIGKILL, 0, 0, 0) == 0:
+            if os.getppid() != parent:     # the parent died before prctl took effect
+                os._exit(1)
+            return
+    except (OSError, AttributeError):
+        pass
+
+    def watch() -> None:
+        while os.getppid() == parent:
+            time.sleep(0.5)
+        os._exit(1)
+
+    threading.Thread(target=watch, daemon=True).start()
+
+
+def _worker(spec: RunSpec, sweep_dir: str, conn: Any, parent: int) -> None:
+    """Run one spec in a worker process and send its row to the parent through `conn`.
+
+    The worker leads its own process group (so that a timeout kills whatever it started),
+    ignores SIGINT (the parent handles Ctrl-C for the sweep) and ends with its parent.
+    """
+    os.setpgrp()
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+    _watch_parent(parent)
+    row = execute(spec, sweep_dir)
+    conn.send(row)
+    conn.close()
+
+
+@dataclass
+class _Job:
+    """One run in a worker process: its process, result pipe, attempt and deadline."""
+
+    spec: RunSpec
+    attempt: int
+    process: Any
+    conn: Any
+    started: float
+    deadline: float
+
+
+def _kill(job: _Job) -> None:
+    """Kill a worker and its process group (SIGKILL) and reap it."""
+    pid = job.process.pid
+    with contextlib.suppress(OSError):
+        os.killpg(pid, signal.SIGKILL)
+    if job.process.exitcode is None:
+        with contextlib.suppress(OSError):
+            os.kill(pid, signal.SIGKILL)
+    job.process.join(EXIT_GRACE)
+    job.conn.close()
+
+
+def _signal_name(code: int | None) -> str:
+    """Return how a worker ended, from its exit code (negative: the signal)."""
+    if code is not None and code < 0:
+        try:
+            return f"killed by {signal.Signals(-code).name}"
+        except ValueError:
+            return f"killed by signal {-code}"
+    return f"exited with status {code} without a result"
+
+
+def run_local(specs: Sequence[RunSpec], out: str, workers: int, timeout: float | None = None,
+              retries: int = 1) -> Iterator[dict[str, Any]]:
+    """Yield the rows of `specs` as they finish, one worker process per run.
+
+    At most `workers` at once. A run whose worker dies without a row, or runs past `timeout`
+    [s wall] (default `default_timeout` of its duration), is killed and started again, up to
+    `retries` more times, then yields a failed row saying what happened; the other runs go
+    on. Closing the generator (or an exception in it) kills the workers still running.
+    """
+    import multiprocessing.connection as mpc
+
+    ctx = multiprocessing.get_context("spawn")
+    queue = deque((s, 0) for s in specs)
+    running: list[_Job] = []
+    try:
+        while queue or running:
+            while queue and len(running) < workers:
+                spec, attempt = queue.popleft()
+                recv, send = ctx.Pipe(duplex=False)
+                proc = ctx.Process(target=_worker, args=(spec, out, send, os.getpid()),
+                                   name=f"sweep-{spec.name()}", daemon=True)
+                proc.start()
+                send.close()
+                now = time.monotonic()
+                limit = default_timeout(spec.duration) if timeout is None else timeout
+                running.append(_Job(spec, attempt, proc, recv, now, now + limit))
+            wait = max(0.0, min(j.deadline for j in running) - time.monotonic())
+            ready = set(mpc.wait([j.conn for j in running]
+                                 + [j.process.sentinel for j in running], timeout=wait))
+            now = time.monotonic()
+            for job in list(running):
+                row, why = None, ""
+                if job.conn in ready or job.process.sentinel in ready:
+                    try:
+                        row = job.conn.recv() if job.conn.poll() else None
+                    except (EOFError, OSError):
+                        row = None
+                    if row is None:
+                        job.process.join(EXIT_GRACE)
+                        why = f"worker process {_signal_name(job.process.exitcode)}"
+                elif now >= job.deadline:
+                    why = f"timed out after {job.deadline - job.started:g} s (killed)"
+                else:
+                    continue
+                running.remove(job)
+                if row is not None:
+                    job.process.join(EXIT_GRACE)
+                    if job.process.is_alive():
+                        _kill(job)
+                    job.conn.close()
+                    yield row
+                    continue
+                _kill(job)
+                if job.attempt < retries:
+                    queue.append((job.spec, job.attempt + 1))
+                    continue
+                tries = job.attempt + 1
+                yield _failed_row(job.spec, why + (f" ({tries} attempts)" if tries > 1 else ""),
+                                  round(now - job.started, 3))
+    finally:
+        for job in running:
+            _kill(job)
 
 
 # --------------------------------------------------------------------------- results file
@@ -235,17 +452,35 @@ def _format(value: Any) -> str:
 
 
 def append_row(path: Path, row: dict[str, Any]) -> None:
-    """Append one row to the results CSV durably (header if the file is new or empty)."""
+    """Append one row to the results CSV durably (header if the file is new or empty).
+
+    The row (with the header, for a new file) is one ``os.write`` of whole lines, then
+    ``fsync``: a short write (a full disk) is cut back to the file's size before, and OSError
+    raised, so that the file never holds part of a row.
+    """
     buf = io.StringIO()
     writer = csv.writer(buf, lineterminator="\n")
-    new = not path.exists() or path.stat().st_size == 0
-    if new:
-        writer.writerow(COLUMNS)
-    writer.writerow([_format(row.get(c, math.nan if c in FIGURES else "")) for c in COLUMNS])
-    with path.open("a", newline="") as f:
-        f.write(buf.getvalue())
-        f.flush()
-        os.fsync(f.fileno())
+    fd = os.open(path, os.O_WRONLY | os.O_APPEND | os.O_CREAT, 0o644)
+    try:
+        size = os.fstat(fd).st_size
+        if size == 0:
+            writer.writerow(COLUMNS)
+        writer.writerow([_format(row.get(c, math.nan if c in FIGURES else ""))
+                         for c in COLUMNS])
+        data = buf.getvalue().encode("utf-8")
+        try:
+            n = os.write(fd, data)
+            if n != len(data):
+                raise OSError(errno.ENOSPC, os.strerror(errno.ENOSPC), str(path))
+            os.fsync(fd)
+        except OSError as exc:
+            with contextlib.suppress(OSError):
+                os.ftruncate(fd, size)
+            if exc.filename is None:
+                exc.filename = str(path)
+            raise
+    finally:
+        os.close(fd)
 
 
 def repair_tail(path: Path) -> None:
@@ -317,16 +552,62 @@ def _progress(total: int, enabled: bool):
     return tqdm(total=total, unit="run", disable=not enabled, desc="sweep")
 
 
+class SweepBusy(ConfigError):
+    """The sweep directory is held by another sweep (its lock is taken)."""
+
+
+@contextlib.contextmanager
+def lock_sweep_dir(out: Path) -> Iterator[None]:
+    """Hold the exclusive lock ``out/.lock`` (flock) for the block; SweepBusy naming the
+    holder's pid when another process holds it. The lock ends with the process."""
+    import fcntl
+
+    out.mkdir(parents=True, exist_ok=True)
+    fd = os.open(out / LOCK, os.O_RDWR | os.O_CREAT, 0o644)
+    try:
+        try:
+            fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
+        except BlockingIOError:
+            holder = os.pread(fd, 32, 0).decode("ascii", "replace").strip() or "?"
+            raise SweepBusy(f"--out: {out} is in use by another sweep (pid {holder}); wait "
+                            "for it to end or choose another --out") from None
+        os.ftruncate(fd, 0)
+        os.pwrite(fd, f"{os.getpid()}\n".encode(), 0)
+        yield
+    finally:
+        os.close(fd)
+
+
+@contextlib.contextmanager
+def _signals_held() -> Iterator[None]:
+    """Hold SIGINT and SIGTERM back for the block (a row is written whole, or not at all)."""
+    sigs = {signal.SIGINT, signal.SIGTERM}
+    old = signal.pthread_sigmask(signal.SIG_BLOCK, sigs)
+    try:
+        yield
+    finally:
+        signal.pthread_sigmask(signal.SIG_SETMASK, old)
+
+
 def run_sweep(specs: Sequence[RunSpec], out_dir: str | Path, workers: int | None = None,
               resume: bool = False, scheduler: str | None = None,
-              progress: bool = True) -> list[dict[str, Any]]:
+              progress: bool = True, timeout: float | None = None, retries: int = 1,
+              lock: bool = True) -> list[dict[str, Any]]:
     """Run `specs`, append their rows to ``out_dir/results.csv``; return the new rows.
 
     workers: parallel processes (default: all cores). resume: skip runs recorded as ok.
     scheduler: address of a dask.distributed scheduler to run on instead of local processes.
+    timeout [s wall] and retries: of each run (see `run_local`). lock: hold
+    ``out_dir/.lock`` for the sweep (False: the caller holds it); SweepBusy if another
+    sweep does. OSError (e.g. ENOSPC) when a row cannot be written: the rows before it
+    are whole, the run of that row is not recorded.
     """
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
+    if lock:
+        with lock_sweep_dir(out):
+            return run_sweep(specs, out, workers, resume, scheduler, progress, timeout,
+                             retries, lock=False)
     results = out / RESULTS
     repair_tail(results)
     done: set[str] = set()
@@ -339,20 +620,23 @@ def run_sweep(specs: Sequence[RunSpec], out_dir: str | Path, workers: int | None
     n_workers = max(1, workers or os.cpu_count() or 1)
     rows: list[dict[str, Any]] = []
     bar = _progress(len(todo), progress)
+    gen = _dispatch(todo, str(out.resolve()), n_workers, scheduler, timeout, retries)
     try:
-        for row in _dispatch(todo, str(out.resolve()), n_workers, scheduler):
-            append_row(results, row)
-            rows.append(row)
+        for row in gen:
+            with _signals_held():
+                append_row(results, row)
+                rows.append(row)
             bar.update(1)
             if row["status"] != "ok":
                 bar.write(f"{PROG}: run {row['key']} failed: {row['error']}")
     finally:
+        gen.close()                         # the workers still running are killed
         bar.close()
     return rows
 
 
-def _dispatch(specs: Sequence[RunSpec], out: str, workers: int,
-              scheduler: str | None) -> Iterable[dict[str, Any]]:
+def _dispatch(specs: Sequence[RunSpec], out: str, workers: int, scheduler: str | None,
+              timeout: float | None = None, retries: int = 1) -> Iterable[dict[str, Any]]:
     """Yield the rows of `specs` as they finish, from local processes or a dask cluster."""
     if not specs:
         return
@@ -366,25 +650,14 @@ def _dispatch(specs: Sequence[RunSpec], out: str, workers: int,
         except OSError as e:
             raise ConfigError(f"argument --scheduler: cannot reach {scheduler} ({e})") from None
         try:
-            futures = [client.submit(execute_in_subprocess, s, out, pure=False) for s in specs]
+            futures = [client.submit(execute_in_subprocess, s, out, timeout, pure=False)
+                       for s in specs]
             for fut in as_completed(futures):
                 yield fut.result()
         finally:
             client.close()
         return
-    ctx = multiprocessing.get_context("spawn")
-    with cf.ProcessPoolExecutor(max_workers=workers, mp_context=ctx,
-                                max_tasks_per_child=1) as pool:
-        futures = {pool.submit(execute, s, out): s for s in specs}
-        for fut in cf.as_completed(futures):
-            try:
-                yield fut.result()
-            except Exception as e:  # the worker process itself died
-                s = futures[fut]
-                row = {k: v for k, v in asdict(s).items() if k in CONFIG_COLUMNS}
-                row.update(key=s.key(), status="failed", run_dir="", wall_time=math.nan,
-                           error=f"worker process failed: {type(e).__name__}: {e}"[:500])
-                yield row
+    yield from run_local(specs, out, workers, timeout, retries)
 
 
 # --------------------------------------------------------------------------- checks before the runs
@@ -598,7 +871,12 @@ def build_parser() -> argparse.ArgumentParser:
     p = _Parser(prog=PROG, description=(
         "Run occupancy x seed x model sweeps headless, one process per run; append one "
         "row per run to OUT/results.csv. `python -m courteous.sweep plot RESULTS.csv` "
-        "draws the plots and the comparison table of a results file."))
+        "draws the plots and the comparison table of a results file."), epilog=(
+        "Exit status: 0 when every run is ok and none had a collision; 1 when a run failed "
+        "or a run had a collision (the closing line counts the runs that failed, had "
+        "collisions and had deadlocks); 2 for a user mistake (or --out in use by another "
+        "sweep); 130 / 143 after SIGINT / SIGTERM (the rows recorded stay: continue with "
+        "--resume)."))
     p.add_argument("--net", default="sumo_net/block.net.xml",
                    help="SUMO block network (default: %(default)s)")
     p.add_argument("--parking", default="",
@@ -625,6 +903,12 @@ def build_parser() -> argparse.ArgumentParser:
                    help="horizon of each run [s] (default: %(default)s)")
     p.add_argument("--workers", type=_positive_int, default=os.cpu_count() or 1,
                    help="parallel worker processes (default: all cores, %(default)s)")
+    p.add_argument("--timeout", type=_seconds, default=None,
+                   help=f"wall seconds after which a run is hung: it is killed and fails "
+                        f"(default {TIMEOUT_BASE:g} + {TIMEOUT_PER_SIM_S:g} x --duration)")
+    p.add_argument("--retries", type=_count, default=1,
+                   help="start a run whose worker died or hung again this many times before "
+                        "it is recorded as failed (default: %(default)s)")
     p.add_argument("--out", default="",
                    help="sweep directory (default: runs/sweep-<hash of the settings>)")
     p.add_argument("--resume", action="store_true",
@@ -691,28 +975,93 @@ def main(argv: list[str] | None = None) -> int:
                     "net": net, "parking": parking}
         digest = _digest(repr(sorted(s.key() for s in specs)))[:8]
         out = args.out or str(Path("runs") / f"sweep-{digest}")
-        claim_sweep_dir(Path(out), settings, {s.key() for s in specs}, args.resume)
-        t0 = time.perf_counter()
-        rows = run_sweep(specs, out, workers=args.workers, resume=args.resume,
-                         scheduler=args.scheduler, progress=not args.no_progress)
-        n_failed = sum(r["status"] != "ok" for r in rows)
-        print(f"{PROG}: {len(rows)} runs in {time.perf_counter() - t0:.1f} s "
-              f"({n_failed} failed, {len(specs) - len(rows)} skipped); "
-              f"results: {Path(out) / RESULTS}")
-        if rows and n_failed == len(rows):
-            which = f"all {n_failed} runs" if n_failed > 1 else "the only run"
-            print(f"{PROG}: {which} failed; the error of each is in the error column of "
-                  f"{Path(out) / RESULTS}", file=sys.stderr)
-            return 1
-        if args.plot:
-            from courteous.plots import plot_results
-
-            for path in plot_results(Path(out) / RESULTS):
-                print(path)
-        return 0
+        if args.resume and not Path(out).is_dir():     # and do not make it
+            raise ConfigError(f"--resume: {out} holds no sweep to resume")
+        make_output_dir("--out", out)
+        with lock_sweep_dir(Path(out)), _stop_on_signals():
+            claim_sweep_dir(Path(out), settings, {s.key() for s in specs}, args.resume)
+            return _sweep(args, specs, Path(out))
+    except _Stopped as e:
+        print(f"{PROG}: stopped by {e.name}: {e.recorded} runs recorded in {e.results}; "
+              "continue with --resume", file=sys.stderr)
+        return 128 + e.signum
     except CourteousError as e:
         print(f"{PROG}: {e}", file=sys.stderr)
         return 2
+    except OSError as e:                # a full disk, a failing device: one line
+        where = f"{e.filename}: " if e.filename else ""
+        print(f"{PROG}: cannot write {where}{e.strerror or e}; the rows recorded before are "
+              "whole: free the space and continue with --resume", file=sys.stderr)
+        return 1
+
+
+class _Stopped(Exception):
+    """SIGINT or SIGTERM arrived during a sweep (raised by the handler in the main thread)."""
+
+    def __init__(self, signum: int) -> None:
+        super().__init__(signum)
+        self.signum = signum
+        self.name = signal.Signals(signum).name
+        self.recorded = 0
+        self.results: Path | str = RESULTS
+
+
+@contextlib.contextmanager
+def _stop_on_signals() -> Iterator[None]:
+    """Turn SIGINT and SIGTERM into `_Stopped` for the block (handlers restored after)."""
+
+    def stop(signum: int, _frame: Any) -> None:
+        raise _Stopped(signum)
+
+    old = {sig: signal.signal(sig, stop) for sig in (signal.SIGINT, signal.SIGTERM)}
+    try:
+        yield
+    finally:
+        for sig, handler in old.items():
+            signal.signal(sig, handler)
+
+
+def _sweep(args: argparse.Namespace, specs: Sequence[RunSpec], out: Path) -> int:
+    """Run the sweep of the command line into `out` (locked); print the closing line;
+    return the exit code (1 when a run failed or had a collision)."""
+    results = out / RESULTS
+    t0 = time.perf_counter()
+    try:
+        rows = run_sweep(specs, out, workers=args.workers, resume=args.resume,
+                         scheduler=args.scheduler, progress=not args.no_progress,
+                         timeout=args.timeout, retries=args.retries, lock=False)
+    except _Stopped as e:
+        keys = {s.key() for s in specs}
+        e.recorded = sum(r["key"] in keys for r in read_results(results)) \
+            if results.is_file() else 0
+        e.results = results
+        raise
+    keys = {s.key() for s in specs}
+    final = [r for r in read_results(results) if r["key"] in keys]
+    n_failed = sum(r["status"] != "ok" for r in rows)
+
+    def count(col: str) -> int:
+        return sum(isinstance(r.get(col), float) and r[col] > 0 for r in final)
+
+    n_coll, n_dead = count("collisions"), count("deadlocks")
+    print(f"{PROG}: {len(rows)} runs in {time.perf_counter() - t0:.1f} s "
+          f"({n_failed} failed, {len(specs) - len(rows)} skipped); of {len(final)} runs "
+          f"recorded: {n_coll} with collisions, {n_dead} with deadlocks; results: {results}")
+    if args.plot:
+        from courteous.plots import plot_results
+
+        for path in plot_results(results):
+            print(path)
+    if n_failed:
+        which = (f"all {n_failed} runs" if n_failed == len(rows) and n_failed > 1
+                 else "the only run" if n_failed == len(rows) else
+                 f"{n_failed} of {len(rows)} runs")
+        print(f"{PROG}: {which} failed; the error of each is in the error column of "
+              f"{results}", file=sys.stderr)
+    if n_coll:
+        print(f"{PROG}: {n_coll} run{'s' if n_coll > 1 else ''} had collisions (the "
+              f"collisions column of {results})", file=sys.stderr)
+    return 1 if n_failed or n_coll else 0
 
 
 if __name__ == "__main__":

@@ -129,7 +129,7 @@ def test_cli_sweep_then_plot(tmp_path, capsys) -> None:
     rc = main(["--models", "dummy,dummy-fail", "--occupancy", "0,0.5,0.9", "--seeds", "2",
                "--parkers", "8", "--workers", "2", "--out", str(out), "--no-progress",
                "--plot"])
-    assert rc == 0
+    assert rc == 1          # the odd seeds of dummy-fail failed
     rows = read_results(out / RESULTS)
     assert len(rows) == 12
     assert (out / "figures.png").stat().st_size > 10_000
@@ -216,7 +216,7 @@ def no_runs(monkeypatch):
 def inline(monkeypatch):
     """Run the sweep's runs in this process (fast; the real dispatch is tested above)."""
     monkeypatch.setattr(sweep, "_dispatch",
-                        lambda specs, out, workers, scheduler: (execute(s, out) for s in specs))
+                        lambda specs, out, *_: (execute(s, out) for s in specs))
 
 
 def one_error_line(capsys) -> str:
@@ -259,8 +259,10 @@ def test_a_sweep_where_every_run_failed_exits_1_naming_the_results(
     assert err[-1] == (f"courteous.sweep: all 2 runs failed; the error of each is in the error "
                        f"column of {out / RESULTS}")
     assert [r["status"] for r in read_results(out / RESULTS)] == ["failed", "failed"]
-    # one failure among good runs is a result, not a failed sweep
-    assert main(argv + ["--seeds", "2", "--out", str(tmp_path / "b")]) == 0
+    # one failure among good runs fails the sweep too, naming how many
+    assert main(argv + ["--seeds", "2", "--out", str(tmp_path / "b")]) == 1
+    assert capsys.readouterr().err.strip().splitlines()[-1].startswith(
+        "courteous.sweep: 2 of 4 runs failed; the error of each is in the error column")
 
 
 def test_resume_with_other_settings_is_refused_naming_them(tmp_path, capsys, inline) -> None:
