@@ -52,6 +52,9 @@ from courteous.errors import SimulationError
 SPIN_S = 0.0
 #: the parent polls for a reply this long [s] before it blocks
 WAIT_SPIN_S = 0.002
+#: the parent waits at most this long [s] for the child to answer (SUMO's start included)
+#: before the child counts as hung: it is killed and the call is a SimulationError
+REPLY_TIMEOUT_S = 120.0
 _PROTO = pickle.HIGHEST_PROTOCOL
 #: libsumo's functions that only read SUMO's state, by the start of their names
 _READERS = ("get", "is", "convert", "find")
@@ -84,10 +87,11 @@ def _decode(data: bytes) -> Any:
 class _Channel:
     """Messages (bytes, each after its length) over two pipe ends: one to read from, one to
     write to. A read takes whatever the pipe holds in one call (often a whole message), and
-    when it holds nothing, polls for `spin` [s] before it blocks."""
+    when it holds nothing, polls for `spin` [s] before it blocks, for at most `timeout` [s]
+    (None: without end) of silence: then TimeoutError."""
 
-    def __init__(self, rfd: int, wfd: int, spin: float) -> None:
-        self.rfd, self.wfd, self.spin = rfd, wfd, spin
+    def __init__(self, rfd: int, wfd: int, spin: float, timeout: float | None = None) -> None:
+        self.rfd, self.wfd, self.spin, self.timeout = rfd, wfd, spin, timeout
         os.set_blocking(rfd, False)
         self._buf = bytearray()
         self._poller = select.poll()
@@ -123,7 +127,8 @@ class _Channel:
         until = clock() + self.spin
         while not poll(0):
             if clock() >= until:
-                poll()
+                if not poll(None if self.timeout is None else 1e3 * self.timeout):
+                    raise TimeoutError(f"no answer within {self.timeout:g} s")
                 return
 
     def close(self) -> None:
@@ -406,10 +411,10 @@ class RemoteLibsumo:
     returns; 2 lets a slow SUMO step (its fcd output, a stolen moment of the core) be
     absorbed by the next step instead of stalling the caller.
     Calls raise `RemoteError` (libsumo's message) when SUMO refuses them, SimulationError
-    when the child is gone.
+    when the child is gone or does not answer within `timeout` [s] (it is killed then).
     """
 
-    def __init__(self, depth: int = 2) -> None:
+    def __init__(self, depth: int = 2, timeout: float = REPLY_TIMEOUT_S) -> None:
         if depth < 1:
             raise ValueError(f"depth must be >= 1, got {depth}")
         if os.name != "posix":              # pragma: no cover - not on this project's OS
@@ -432,7 +437,7 @@ class RemoteLibsumo:
             raise SimulationError(f"cannot start SUMO's process: {exc}") from exc
         os.close(down_r)
         os.close(up_w)
-        self._chan = _Channel(up_r, down_w, WAIT_SPIN_S)
+        self._chan = _Channel(up_r, down_w, WAIT_SPIN_S, float(timeout))
         # dropped without close(): the pipes close, so the child sees the end and quits
         weakref.finalize(self, self._chan.close)
         self._last: Probe | None = None     # the last probe received
@@ -458,6 +463,17 @@ class RemoteLibsumo:
         d = _Domain(self, domain)
         setattr(self, domain, d)
         return d
+
+    @property
+    def timeout(self) -> float:
+        """Return how long [s] a call waits for the child's answer before it is an error."""
+        return float(self._chan.timeout)  # type: ignore[arg-type]
+
+    @timeout.setter
+    def timeout(self, seconds: float) -> None:
+        if not seconds > 0:
+            raise ValueError(f"timeout must be > 0 s, got {seconds!r}")
+        self._chan.timeout = float(seconds)
 
     @property
     def pid(self) -> int:
@@ -579,6 +595,11 @@ class RemoteLibsumo:
     def _reply(self, step: bool = False) -> Any:
         try:
             status, value, errors, outputs = _decode(self._chan.recv())
+        except TimeoutError:
+            self._gone = True
+            self._proc.kill()
+            raise SimulationError(f"SUMO's process (pid {self._proc.pid}) did not answer "
+                                  f"within {self.timeout:g} s: killed") from None
         except (EOFError, OSError) as exc:
             self._gone = True
             code = self._proc.poll()

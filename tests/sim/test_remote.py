@@ -144,6 +144,37 @@ def test_the_child_dying_is_a_one_line_simulation_error(child):
     _fails_within_steps(child, "SUMO's process")
 
 
+def test_a_child_that_stops_answering_is_a_one_line_error_within_the_timeout(child):
+    import os
+    import signal
+    import time
+
+    remote = child.sidecar()
+    remote.timeout = 1.0
+
+    def hung(*_):                               # no timeout of its own: end the test
+        os.kill(remote.pid, signal.SIGKILL)
+        raise AssertionError("the parent waited for the hung child without end")
+
+    old = signal.signal(signal.SIGALRM, hung)
+    signal.alarm(30)
+    os.kill(remote.pid, signal.SIGSTOP)         # hung: alive, but silent
+    t0 = time.monotonic()
+    try:
+        with pytest.raises(SimulationError) as e:
+            for _ in range(5):
+                child.step()
+                child.time()
+    finally:
+        signal.alarm(0)
+        signal.signal(signal.SIGALRM, old)
+    assert time.monotonic() - t0 < 10.0
+    msg = str(e.value)
+    assert "\n" not in msg and msg == (f"SUMO's process (pid {remote.pid}) did not answer "
+                                       "within 1 s: killed")
+    assert remote._proc.wait(timeout=10) == -signal.SIGKILL
+
+
 def test_sumo_refusing_to_start_is_reported(tmp_path):
     from courteous.sim.sumo import SumoSimulation
 
