@@ -2,9 +2,10 @@
 
 This is the courteous model of a run (the counterpart of `courteous.baseline` for SUMO's own
 parking model): it deploys the policies on the block, loads (or synthesizes once, then caches)
-the parking automaton of ``specs/parking.spec`` and one leaving automaton per exit used
-(``specs/leaving_per_exit.spec``), schedules the demand with `courteous.cosim.populate`, and
-steps the loop until every parker has parked and every leaver is gone, or the horizon.
+the parking automaton of the shipped ``specs/parking.spec`` and one leaving automaton per exit
+used (``specs/leaving_per_exit.spec``; `courteous.resources`), schedules the demand with
+`courteous.cosim.populate`, and steps the loop until every parker has parked and every leaver
+is gone, or the horizon.
 
 Outputs in ``out_dir`` (see `courteous.runlog`): ``events.jsonl``, ``trajectories.npz``,
 ``summary.json`` (the loop's figures plus the per-car outcomes and per-run figures of
@@ -24,9 +25,8 @@ from pathlib import Path
 from typing import Any
 
 from courteous.errors import ConfigError
+from courteous.resources import spec
 
-REPO = Path(__file__).resolve().parents[1]
-SPECS = REPO / "specs"
 STEP_LENGTH = 0.05  # [s]
 FCD_PERIOD = 0.5  # [s] between SUMO's fcd.xml records (trajectories.npz has every step)
 CHECK_EVERY = 5.0  # [s] of simulated time between checks for the end of the scenario
@@ -79,7 +79,7 @@ def run(net: str | Path, demand: Any, duration: float, out_dir: str | Path, *,
 
     simulator: 'sumo' (libsumo, one per process) or 'fake' (pure Python, no SUMO);
     snapshot_every [s] / snapshot_at [s]: times of PNG snapshots; cache_dir: the automaton
-    cache (default ``runs/cache``); stop_when_done: end as soon as no car is searching or
+    cache (default ``runs/cache`` here); stop_when_done: end as soon as no car is searching or
     leaving any more and none is still to come; fcd_period [s]: sampling period of SUMO's
     own fcd.xml (SUMO's ``--device.fcd.period``; 0: every step; from the first period on, not
     t = 0), which costs SUMO time per record (our trajectories.npz has every step
@@ -91,7 +91,7 @@ def run(net: str | Path, demand: Any, duration: float, out_dir: str | Path, *,
     (`CpuProbe`; beside a busy process the child's pipes wait on the scheduler; the load is
     in the summary's ``timing.others_busy_cores``).
     """
-    from courteous.controllers import load_controller
+    from courteous.controllers import DEFAULT_CACHE, load_controller
     from courteous.cosim import (
         AutomatonController,
         Cosim,
@@ -118,8 +118,8 @@ def run(net: str | Path, demand: Any, duration: float, out_dir: str | Path, *,
         from courteous.sim.remote import CpuProbe
 
         probe = CpuProbe().start()          # the other processes' load over the set-up
-    cache = Path(cache_dir) if cache_dir is not None else REPO / "runs" / "cache"
-    park_aut, pset = load_controller(SPECS / "parking.spec", net, cache_dir=cache)
+    cache = Path(cache_dir) if cache_dir is not None else DEFAULT_CACHE
+    park_aut, pset = load_controller(spec("parking.spec"), net, cache_dir=cache)
     block = pset.block
     if parking is not None and Path(parking).resolve() != Path(block.parking_path).resolve():
         from courteous.sim.net import read_block
@@ -128,7 +128,7 @@ def run(net: str | Path, demand: Any, duration: float, out_dir: str | Path, *,
     leave_auts = {}
     for exit_stub in sorted({lv.exit for lv in demand.leavers}):
         leave_auts[exit_stub], _ = load_controller(
-            SPECS / "leaving_per_exit.spec", net, cache_dir=cache, exit=exit_stub,
+            spec("leaving_per_exit.spec"), net, cache_dir=cache, exit=exit_stub,
             policy_set=pset)
     setup_wall = time.perf_counter() - wall0
 

@@ -47,6 +47,7 @@ import sys
 import time
 from collections.abc import Callable, Iterable, Mapping, Sequence
 from dataclasses import dataclass, field
+from importlib.resources import files
 from pathlib import Path
 from typing import Any
 
@@ -61,7 +62,6 @@ from courteous.errors import (
 from courteous.gr1.automaton import Automaton
 from courteous.gr1.formula import Spec
 
-REPO = Path(__file__).resolve().parents[1]
 DEFAULT_CACHE = Path("runs") / "cache"
 SOLVER_MODULES = ("formula", "parse", "slugsin", "encode", "solve", "strategy", "check")
 DOMAIN_SETS = ("Policies", "LeavingPolicies")
@@ -245,11 +245,11 @@ def _read_text(path: str | Path) -> str:
 def solver_version() -> str:
     """Return a short hash of the solver's source (any change invalidates cached automata)."""
     h = hashlib.sha256()
-    gr1 = REPO / "courteous" / "gr1"
+    gr1 = files("courteous.gr1")
     for name in SOLVER_MODULES:
         p = gr1 / f"{name}.py"
         h.update(name.encode())
-        h.update(p.read_bytes() if p.exists() else b"-")
+        h.update(p.read_bytes() if p.is_file() else b"-")
     return h.hexdigest()[:16]
 
 

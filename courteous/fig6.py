@@ -313,7 +313,7 @@ def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(prog="python -m courteous.fig6", description=__doc__.split(
         "\n\n")[0])
     ap.add_argument("--net", default=str(NET), help="SUMO block network for scenes c and d "
-                    "(default: sumo_net/block.net.xml of this checkout)")
+                    "(default: the shipped block, sumo_net/block.net.xml)")
     ap.add_argument("--out", default="runs/fig6", help="output folder (default runs/fig6)")
     ap.add_argument("--only", default=",".join(SCENES),
                     help=f"comma list of scenes from {', '.join(SCENES)} (default: all)")

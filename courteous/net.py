@@ -1,6 +1,7 @@
 """Build the block network of courteous: `python -m courteous.net build`.
 
-The network lives in `sumo_net/` (repo root). Its plain-XML sources are committed by hand:
+The network lives in `sumo_net/` at the repository's top level and is shipped with the package
+(`courteous.resources.net_dir`). Its plain-XML sources are committed by hand:
 
 - `block.nod.xml`   nodes (junction centres and stub ends),
 - `block.edg.xml`   edges (ring lanes and stubs),
@@ -18,6 +19,12 @@ geometry, the additional file of the 40 parking spaces and the SUMO configuratio
 
 `python -m courteous.net draw` draws `sumo_net/block.png` from the readers of
 `courteous.sim.net` (lanes, spaces with ids, junctions, stop lines).
+
+Where they write: by default both commands read the shipped folder and write into it. In a
+clone (run from it, or installed with ``pip install -e .``) that folder is the clone's
+`sumo_net/`, as before. A non-editable install's copy in site-packages is never rewritten:
+there `build` needs ``--out-dir`` (and reads the shipped sources, or ``--src``) and `draw`
+needs ``--out``.
 
 Geometry (world frame [m], x east, y north, right-hand traffic, axis-aligned)
 --------------------------------------------------------------------------
@@ -82,6 +89,7 @@ import xml.etree.ElementTree as ET
 from pathlib import Path
 
 from courteous.errors import (
+    ConfigError,
     CourteousError,
     NetworkError,
     check_output_file,
@@ -117,14 +125,23 @@ CONFIG_NAME = "block.netccfg"
 SOURCE_NAMES = ("block.nod.xml", "block.edg.xml", "block.typ.xml", CONFIG_NAME)
 
 
-def repo_root() -> Path:
-    """Return the repository root (the directory holding `sumo_net/`)."""
-    return Path(__file__).resolve().parents[1]
-
-
 def default_net_dir() -> Path:
-    """Return the committed network directory `<repo>/sumo_net`."""
-    return repo_root() / "sumo_net"
+    """Return the shipped network folder (`courteous.resources.net_dir`): in a clone, its
+    top-level `sumo_net/`."""
+    from courteous.resources import net_dir
+
+    return net_dir()
+
+
+def default_output(arg: str, path: Path) -> Path:
+    """Return `path`, a default output in the shipped network folder, unless that folder is a
+    non-editable install's copy: then ConfigError asking for command-line argument `arg`."""
+    from courteous.resources import installed_copy
+
+    if installed_copy(path):
+        raise ConfigError(f"{arg} is needed: the shipped network folder {path.parent} is an "
+                          f"installed copy, not a clone's sumo_net/")
+    return path
 
 
 def netconvert_path() -> Path:
@@ -413,25 +430,35 @@ def main(argv: list[str] | None = None) -> int:
     b = sub.add_parser(
         "build", help="regenerate block.net.xml, block.parking.add.xml, block.sumocfg"
     )
-    b.add_argument("--src", type=Path, default=None, help="source directory (default: sumo_net/)")
-    b.add_argument("--out-dir", type=Path, default=None, help="output directory (default: --src)")
+    b.add_argument("--src", type=Path, default=None,
+                   help="source directory (default: the shipped sumo_net/)")
+    b.add_argument("--out-dir", type=Path, default=None,
+                   help="output directory (default: --src; needed from a non-editable install)")
     d = sub.add_parser("draw", help="draw the block to a PNG (default: sumo_net/block.png)")
-    d.add_argument("--net", type=Path, default=default_net_dir() / NET_NAME)
-    d.add_argument("--out", type=Path, default=default_net_dir() / "block.png")
+    d.add_argument("--net", type=Path, default=None,
+                   help="SUMO network (default: the shipped block.net.xml)")
+    d.add_argument("--out", type=Path, default=None,
+                   help="PNG (default: block.png beside the shipped net; needed from a "
+                        "non-editable install)")
     args = parser.parse_args(argv)
     try:
         if args.cmd == "build":
             if args.out_dir is not None:
                 make_output_dir("--out-dir", args.out_dir)
             target = args.out_dir or args.src or default_net_dir()
+            if args.out_dir is None and args.src is None:
+                default_output("--out-dir", target / NET_NAME)
             if target.is_dir():                     # writable? before netconvert runs
                 check_output_file("--out-dir", target / NET_NAME)
             paths = build(args.src, args.out_dir)
             for kind, path in paths.items():
                 print(f"wrote {kind}: {path}")
         else:
-            check_picture_file("--out", args.out)           # before the work
-            print(f"wrote {draw(args.net, args.out)}")
+            net = args.net if args.net is not None else default_net_dir() / NET_NAME
+            out = (args.out if args.out is not None
+                   else default_output("--out", default_net_dir() / "block.png"))
+            check_picture_file("--out", out)           # before the work
+            print(f"wrote {draw(net, out)}")
     except CourteousError as exc:
         print(f"{parser.prog}: {exc}", file=sys.stderr)
         return 2

@@ -1,4 +1,4 @@
-"""Run the article's scenario on the block: `python -m courteous.run --net sumo_net/block.net.xml`.
+"""Run the article's scenario on the block: `python -m courteous.run [--net NET]`.
 
 By default (Kress-Gazit et al. 2008, "Results"): 35 of the 40 spaces occupied at random
 (seeded), 8 cars entering at different times from different entries looking for a space, 3
@@ -9,6 +9,8 @@ headless) every 0.05 s step. Outputs go to `<out>/<timestamp>/` (`events.jsonl`,
 `summary.json`, `demand.json`, snapshots); `--seeds N` runs N
 seeds (`--seed`, `--seed`+1, ...) into `seed-<k>/` folders and prints one line per seed.
 The run stops once every parker has parked and every leaver is gone, or at --duration.
+`--net` defaults to the block this package ships (`courteous.resources`; in a clone,
+`sumo_net/block.net.xml`), so the command runs from any folder.
 
 `--skeleton` instead runs plain SUMO with a few SUMO-driven cars (the network check).
 `--gui` opens sumo-gui when a display exists.
@@ -38,6 +40,7 @@ from courteous.errors import (
     make_output_dir,
 )
 from courteous.net import write_atomic
+from courteous.resources import block_net
 from courteous.sim.net import Block, read_block
 from courteous.sim.sumo import SumoSimulation, has_display
 
@@ -76,7 +79,9 @@ def _number(name: str, text: str, kind: type, minimum: float, strict: bool) -> f
 def parse_args(argv: list[str] | None) -> argparse.Namespace:
     """Parse and validate the command line; ConfigError naming the bad argument."""
     p = ArgumentParser(prog=PROG, description=__doc__.split("\n")[0])
-    p.add_argument("--net", required=True, help="SUMO network (parking file beside it)")
+    p.add_argument("--net", default=None,
+                   help="SUMO network, its parking file beside it (default: the shipped "
+                        "block, sumo_net/block.net.xml)")
     p.add_argument("--seed", default="0", help="random seed of demand and SUMO (default 0)")
     p.add_argument("--seeds", default="1", help="number of seeds to run from --seed (default 1)")
     p.add_argument("--out", default="runs", help="output root; the run goes to OUT/<timestamp>/")
@@ -146,7 +151,7 @@ def parse_args(argv: list[str] | None) -> argparse.Namespace:
                           f"--duration {args.duration:g} s")
     if args.gui and args.simulator != "sumo":
         raise ConfigError("--gui needs --simulator sumo")
-    args.net = Path(args.net)
+    args.net = Path(args.net) if args.net is not None else block_net()
     args.out = Path(args.out)
     return args
 

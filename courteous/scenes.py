@@ -42,8 +42,16 @@ SPACES = {f"S{k}": SpaceView(f"S{k}", "E", ((W * k, 0.0), (W * (k + 1), 0.0),
 J = range(-7, 9)            # the street's flow cells f-7 .. f8
 WY = Y + cells.LANE_WIDTH   # lane W centre (westbound, across from E) [m]
 X0_T = 8.0                  # space T0 beside lane W: x in [X0_T - W, X0_T] [m]
-#: the block network in this checkout
-NET = Path(__file__).resolve().parents[1] / "sumo_net" / "block.net.xml"
+
+
+def __getattr__(name: str) -> Path:
+    """Return the lazy module attribute ``NET``: the shipped block network
+    (`courteous.resources.block_net`)."""
+    if name == "NET":
+        from courteous.resources import block_net
+
+        return block_net()
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
 
 
 def street_policies() -> dict:
@@ -141,13 +149,14 @@ def opposite_street():
     return lanes, spaces, wp, aut_w, info_w
 
 
-def block_world(net: str | Path = NET):
+def block_world(net: str | Path | None = None):
     """Return (block, policy set, lanes, spaces, light lanes, policy infos) of the block
-    network `net` with the policies deployed on it."""
+    network `net` (default: the shipped block) with the policies deployed on it."""
     from courteous.policy.deploy import deploy
+    from courteous.resources import block_net
     from courteous.sim.net import read_block
 
-    block = read_block(net)
+    block = read_block(net if net is not None else block_net())
     pset = deploy(block)
     lanes, spaces, light_lanes = views_from_block(block)
     infos, jlanes = policy_views(pset)

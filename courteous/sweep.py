@@ -51,6 +51,7 @@ from typing import Any
 
 from courteous.errors import ConfigError, CourteousError, SimulationError, make_output_dir
 from courteous.metrics import FIGURES, CarOutcome, outcome_to_dict, summarize
+from courteous.resources import block_net
 
 PROG = "courteous.sweep"
 RESULTS = "results.csv"
@@ -599,8 +600,8 @@ def build_parser() -> argparse.ArgumentParser:
         "Run occupancy x seed x model sweeps headless, one process per run; append one "
         "row per run to OUT/results.csv. `python -m courteous.sweep plot RESULTS.csv` "
         "draws the plots and the comparison table of a results file."))
-    p.add_argument("--net", default="sumo_net/block.net.xml",
-                   help="SUMO block network (default: %(default)s)")
+    p.add_argument("--net", default=str(block_net()),
+                   help="SUMO block network (default: the shipped block, %(default)s)")
     p.add_argument("--parking", default="",
                    help="parking additional file (default: the reader's default beside --net)")
     p.add_argument("--occupancy", type=_floats, default=[0.0, 0.25, 0.5, 0.75, 0.9],

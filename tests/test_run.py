@@ -80,7 +80,6 @@ def test_skeleton_run_writes_summary(tmp_path):
         (["--net", str(NET), "--snapshot-at", ",,"], "--snapshot-at: empty item in ',,'"),
         (["--net", str(NET), "--snapshot-at", "1,,2"], "--snapshot-at: empty item in '1,,2'"),
         (["--net", str(NET), "--snapshot-at", "1,"], "--snapshot-at: empty item in '1,'"),
-        ([], "--net"),
     ],
 )
 def test_bad_arguments_one_line_exit_2(argv, needle, tmp_path, capsys):

@@ -69,7 +69,10 @@ TARGET_OVERHEAD = 3.0
 
 
 def _net() -> Path:
-    return Path(__file__).resolve().parents[2] / "sumo_net" / "block.net.xml"
+    """Return the shipped block network (the benchmark's lanes are beside the block)."""
+    from courteous.resources import block_net
+
+    return block_net()
 
 
 def _chain(n: int, names: tuple[str, ...]):

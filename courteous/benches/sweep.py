@@ -1,6 +1,6 @@
 """Benchmark: sweep throughput [runs/min] with 1 worker and with 2, from the same command.
 
-    python -m courteous.bench sweep [--net sumo_net/block.net.xml] [--occupancy 0,0.5,0.9]
+    python -m courteous.bench sweep [--net NET] [--occupancy 0,0.5,0.9]
         [--seeds 4] [--model sumo] [--duration 1500] [--out runs/bench-sweep]
 
 Runs the same small sweep (occupancies x seeds of one model, default SUMO's parking model)
@@ -24,7 +24,8 @@ def main(argv: list[str] | None = None) -> int:
     from courteous import sweep
 
     p = sweep._Parser(prog="courteous.bench sweep", description=__doc__.splitlines()[0])
-    p.add_argument("--net", default="sumo_net/block.net.xml")
+    p.add_argument("--net", default=None, help="SUMO block network (default: the shipped "
+                   "block)")
     p.add_argument("--occupancy", type=sweep._floats, default=[0.0, 0.5, 0.9])
     p.add_argument("--seeds", type=sweep._positive_int, default=4)
     p.add_argument("--model", type=sweep._models, default=["sumo"])
@@ -34,6 +35,10 @@ def main(argv: list[str] | None = None) -> int:
     try:
         make_output_dir("--out", args.out)
         needs_net = any(sweep.MODELS[m][1] for m in args.model)
+        if needs_net and args.net is None:
+            from courteous.resources import block_net
+
+            args.net = str(block_net())
         if needs_net and not Path(args.net).is_file():
             print(f"courteous.bench sweep: argument --net: not found: {args.net}",
                   file=sys.stderr)

@@ -32,6 +32,7 @@ a moment before it blocks.
 
 from __future__ import annotations
 
+import importlib.util
 import marshal
 import os
 import pickle
@@ -418,8 +419,9 @@ class RemoteLibsumo:
         self.depth = int(depth)
         down_r, down_w = os.pipe()          # parent -> child
         up_r, up_w = os.pipe()              # child -> parent
-        # the child imports this very courteous (the same code on both ends of the pipes)
-        home = str(Path(__file__).resolve().parents[2])
+        # the child imports this very courteous (the same code on both ends of the pipes):
+        # the folder the package was imported from goes first on its path
+        home = str(Path(importlib.util.find_spec("courteous").origin).resolve().parent.parent)
         env = dict(os.environ)
         env["PYTHONPATH"] = os.pathsep.join(p for p in (home, env.get("PYTHONPATH")) if p)
         try:
