@@ -9,7 +9,9 @@ is gone, or the horizon.
 
 Outputs in ``out_dir`` (see `courteous.runlog`): ``events.jsonl``, ``trajectories.npz``,
 ``summary.json`` (the loop's figures plus the per-car outcomes and per-run figures of
-`courteous.metrics`), ``demand.json``, SUMO's own ``fcd.xml`` (SUMO simulator only) and
+`courteous.metrics`), ``demand.json``, SUMO's own ``fcd.xml`` (SUMO simulator only; its time
+stamps are the trajectories', its x, y the centre of the front bumper, its angle
+navigational: see `courteous.sim.fcd`) and
 snapshots ``snapshot-<t>.png`` when asked. Events are flushed as they happen, so a crash loses
 nothing already finished.
 """
@@ -41,6 +43,14 @@ def _snapshot_times(duration: float, every: float | None, at: Iterable[float]) -
             times.add(round(k * every, 6))
             k += 1
     return sorted(times)
+
+
+def fcd_begin(period: float, step_length: float = STEP_LENGTH) -> float:
+    """Return SUMO's ``--device.fcd.begin`` [s] for records every `period` [s] (0: every
+    step) at the trajectories' times period, 2 period, ... (SUMO's stamps are one step
+    earlier, `courteous.sim.fcd`), never before 2 steps: SUMO parks the cars standing at
+    lots one step after inserting them, and shows them on lanes before."""
+    return round(max(float(period) - step_length, step_length), 6)
 
 
 def fake_simulator(block: Any, step_length: float = STEP_LENGTH) -> Any:
@@ -79,17 +89,18 @@ def run(net: str | Path, demand: Any, duration: float, out_dir: str | Path, *,
 
     simulator: 'sumo' (libsumo, one per process) or 'fake' (pure Python, no SUMO);
     snapshot_every [s] / snapshot_at [s]: times of PNG snapshots; cache_dir: the automaton
-    cache (default ``runs/cache`` here); stop_when_done: end as soon as no car is searching or
-    leaving any more and none is still to come; fcd_period [s]: sampling period of SUMO's
-    own fcd.xml (SUMO's ``--device.fcd.period``; 0: every step; from the first period on, not
-    t = 0), which costs SUMO time per record (our trajectories.npz has every step
-    regardless); sumo_process: run SUMO in a child process, so that its step, the
-    moveToXY writes and the safety monitor run on a second core while the cars decide
-    (`SumoSimulation`'s `process`; the same calls in the same order, the same outputs);
-    None: when this process may use two cores or more and other processes keep no more
-    than `courteous.sim.remote.OTHERS_BUSY_MAX` of a core busy during the set-up
-    (`CpuProbe`; beside a busy process the child's pipes wait on the scheduler; the load is
-    in the summary's ``timing.others_busy_cores``).
+    cache (default ``runs/cache`` in the current folder); stop_when_done: end as soon as no car
+    is searching or leaving any more and none is still to come; fcd_period [s]: sampling period
+    of SUMO's own fcd.xml (SUMO's ``--device.fcd.period``; 0: every step; records at the
+    multiples of the period from the first on, not at t = 0, with the trajectories' time
+    stamps: `courteous.sim.fcd.align_fcd`), which costs SUMO time per record (our
+    trajectories.npz has every step regardless); sumo_process: run SUMO in a child process, so
+    that its step, the moveToXY writes and the safety monitor run on a second core while the
+    cars decide (`SumoSimulation`'s `process`; the same calls in the same order, the same
+    outputs); None: when this process may use two cores or more and other processes keep no
+    more than `courteous.sim.remote.OTHERS_BUSY_MAX` of a core busy during the set-up
+    (`CpuProbe`; beside a busy process the child's pipes wait on the scheduler; the load is in
+    the summary's ``timing.others_busy_cores``).
     """
     from courteous.controllers import DEFAULT_CACHE, load_controller
     from courteous.cosim import (
@@ -147,11 +158,13 @@ def run(net: str | Path, demand: Any, duration: float, out_dir: str | Path, *,
                               step_length=STEP_LENGTH, seed=seed,
                               extra_args=["--fcd-output", str(out / "fcd.xml"),
                                           "--device.fcd.period", repr(float(fcd_period)),
-                                          # from the first record after t = 0: SUMO parks
-                                          # the cars standing at lots one step after
-                                          # inserting them (at t = 0 it shows them on lanes)
+                                          # SUMO stamps a step's state with the step's
+                                          # start (align_fcd adds one step): records at
+                                          # the multiples of the period from the first
+                                          # on; not at t = dt, where SUMO has not yet
+                                          # parked the cars standing at lots
                                           "--device.fcd.begin",
-                                          repr(max(float(fcd_period), STEP_LENGTH)),
+                                          repr(fcd_begin(fcd_period)),
                                           "--time-to-teleport", "-1",
                                           "--collision.action", "none"],
                               process=probe.choose() if probe is not None else sumo_process)
@@ -201,6 +214,10 @@ def run(net: str | Path, demand: Any, duration: float, out_dir: str | Path, *,
         closer = getattr(sim, "close", None)
         if closer is not None:
             closer()
+        if simulator == "sumo":             # SUMO's file, closed: on the trajectories' times
+            from courteous.sim.fcd import align_fcd
+
+            align_fcd(out / "fcd.xml", STEP_LENGTH)
     loop_wall = time.perf_counter() - loop0
     outcomes = outcomes_from_courteous_run(out)
     figures = summarize(outcomes)
