@@ -1,10 +1,11 @@
 """Policy command line: ``python -m courteous.policy {verify,deploy} [options]``.
 
-``verify`` verifies every cached cell template (steering margin, valid-input slack, Monte Carlo
-reached/left, swept-footprint clearance), the parking and leaving composites end to end and
-the prepares links of every chain; it prints a table and writes one PNG per cell and per
-composite under ``runs/policy-verify-<timestamp>/`` (or ``--out DIR``). ``deploy`` is
-`courteous.policy.deploy.main` (imported only when asked for).
+``verify`` verifies every cell template of the policy cache (`templates`: the lane flow, the 4
+turn halves, the 4 U-turn cells, the parking and leaving cells; steering margin, valid-input
+slack, Monte Carlo reached/left, swept-footprint clearance), the parking and leaving composites
+end to end and the prepares links of every chain (U-turn included); it prints a table and
+writes one PNG per cell and per composite under ``runs/policy-verify-<timestamp>/`` (or ``--out
+DIR``). ``deploy`` is `courteous.policy.deploy.main` (imported only when asked for).
 """
 
 from __future__ import annotations
@@ -110,13 +111,28 @@ def verify_main(argv: list[str]) -> int:
         return 2
 
 
+def templates() -> dict:
+    """Return every cell template of the policy cache by name, in the table's order: the
+    lane flow, the 4 turn halves, the 4 U-turn cells (`courteous.policy.uturn`), the 5
+    parking and the 5 leaving cells."""
+    from courteous.policy import cells as C
+    from courteous.policy.uturn import uturn_cells
+
+    out = {}
+    for name, cell in C.cache().items():
+        if name.startswith("park") and "uturn_1" not in out:
+            out.update((c.name, c) for c in uturn_cells())
+        out[name] = cell
+    return out
+
+
 def _verify(args: argparse.Namespace) -> int:
     from tqdm import tqdm
 
     from courteous.policy import cells as C
     from courteous.policy.verify import prepares, verify_cell, verify_composite
 
-    cache = C.cache()
+    cache = templates()
     names = list(cache)
     if args.cells is not None:
         unknown = [n for n in args.cells if n not in cache]
@@ -197,7 +213,10 @@ def _entry_starts(cell, n: int, seed: int, depth: float = 0.3):
 
 
 def _chain_links(C) -> list:
-    """Return the (A, B) pairs of every chain the block needs, B placed at A's exit."""
+    """Return the (A, B) pairs of every chain the block needs, B placed at A's exit: flow to
+    flow, the turns, the U-turn, parking and leaving."""
+    from courteous.policy.uturn import uturn_chain_links
+
     flow = C.lane_flow()
     links = [(flow, flow.placed(*flow.goal_centre_pose))]
     for side in ("right", "left"):
@@ -205,6 +224,7 @@ def _chain_links(C) -> list:
         t1w = t1.placed(*flow.goal_centre_pose)
         t2w = t2.placed(*t1w.goal_centre_pose)
         links += [(flow, t1w), (t1w, t2w), (t2w, flow.placed(*t2w.goal_centre_pose))]
+    links += uturn_chain_links()
     park, leave = C.parking_composite(), C.leaving_composite()
     chain = [C.lane_flow().placed(-C.FLOW_SPACING, C.LANE_Y, 0.0), *park.cells]
     links += list(zip(chain, chain[1:], strict=False))

@@ -41,7 +41,8 @@ the cell before the jump is a funnel with a short goal (`courteous.policy.tube.T
 ``taper_rate``), which keeps the shift of the heading error across the jump small.
 
 `python -m courteous.policy.uturn` verifies the 4 templates (steering margin, valid input,
-Monte Carlo from 300 starts) and the prepares links of the chain flow -> uturn_1..4 -> flow.
+Monte Carlo from 300 starts) and the prepares links of the chain flow -> uturn_1..4 -> flow;
+`python -m courteous.policy verify` includes both in its table of every template.
 """
 
 from __future__ import annotations

@@ -154,3 +154,33 @@ def test_cli_without_a_command_is_a_usage_error_on_stderr(capsys) -> None:
     assert main(["--help"]) == 0
     cap = capsys.readouterr()
     assert cap.err == "" and cap.out.startswith("usage: python -m courteous.policy {verify,")
+
+
+def test_verify_covers_every_template_of_the_policy_cache() -> None:
+    """`policy verify` checks the templates the deployment instantiates: the same names in
+    the same order as the policy cache (U-turn cells included)."""
+    from courteous.policy.__main__ import templates
+    from courteous.policy.cache import build_cache
+
+    names = list(templates())
+    assert names == list(build_cache().entries)
+    assert [n for n in names if n.startswith("uturn")] == ["uturn_1", "uturn_2", "uturn_3",
+                                                            "uturn_4"]
+
+
+def test_cli_verify_includes_the_uturn_cells(tmp_path, capsys) -> None:
+    """The table has a verified row per U-turn cell asked for, and the prepares links
+    include the U-turn chain: 1 flow -> flow, 3 per turn side, 5 U-turn (flow -> 4 cells
+    -> flow), 5 parking (lane cell -> 5 cells), 5 leaving (5 cells -> lane cell) = 22."""
+    from courteous.policy.__main__ import main
+
+    rc = main(["verify", "--cells", "uturn_1,uturn_3", "--starts", "8", "--no-pictures",
+               "--no-progress", "--out", str(tmp_path)])
+    out = capsys.readouterr().out
+    assert rc == 0
+    rows = {line.split()[0]: line for line in out.splitlines()
+            if line.startswith("uturn_")}
+    assert sorted(rows) == ["uturn_1", "uturn_3"]
+    for row in rows.values():
+        assert " 8/8 " in row and row.rstrip().endswith("yes")
+    assert "22/22 hold" in out
