@@ -69,6 +69,35 @@ def lots_for_block(block, out: Path):
     return lots, path
 
 
+def sumo_roads(block: Any) -> dict[str, Any]:
+    """Return what `courteous.sim.sumo.SumoPort` needs to show our cars to SUMO's
+    (`SumoPort.intend`): ``lane_edges`` (lane id of the sensors -> its SUMO edges: a ring
+    lane's chain, a stub's edge) and ``space_lanes`` (space id -> (SUMO lane, start, end
+    along it [m]))."""
+    lane_edges = {r.id: tuple(r.edges) for r in block.ring_lanes.values()}
+    for st in (*block.entries.values(), *block.exits.values()):
+        lane_edges[st.id] = (st.edge,)
+    space_lanes = {sid: (sp.lane, float(sp.start_pos), float(sp.end_pos))
+                   for sid, sp in block.spaces.items()}
+    return {"lane_edges": lane_edges, "space_lanes": space_lanes}
+
+
+def schedule_through(sim: Any, demand: Any, block: Any) -> None:
+    """Hand the demand's through cars to SUMO (`SumoPort.add_background`): each departs at
+    its time from its entry stub towards its exit stub by SUMO's fastest route, as vType
+    `courteous.baseline.VTYPE` (the minivan SUMO's parking model drives), and is driven by
+    SUMO's car-following, junction and light models; our cars sense them as simulator-driven
+    cars (mode ``other``)."""
+    if not demand.through:
+        return
+    from courteous.baseline import VTYPE
+
+    sim.define_type(VTYPE["id"], VTYPE)
+    for t in demand.through:
+        sim.add_background(t.car_id, block.entries[t.entry].edge, block.exits[t.exit].edge,
+                           t.time, type_id=VTYPE["id"])
+
+
 def run(net: str | Path, demand: Any, duration: float, out_dir: str | Path, *,
         parking: str | Path | None = None, simulator: str = "sumo", seed: int = 0,
         snapshot_every: float | None = None, snapshot_at: Sequence[float] = (),
@@ -153,11 +182,17 @@ def run(net: str | Path, demand: Any, duration: float, out_dir: str | Path, *,
                                           "--device.fcd.begin",
                                           repr(max(float(fcd_period), STEP_LENGTH)),
                                           "--time-to-teleport", "-1",
-                                          "--collision.action", "none"],
+                                          "--collision.action", "none",
+                                          # the through cars' trips (SUMO drives them)
+                                          "--tripinfo-output", str(out / "tripinfo.xml"),
+                                          "--tripinfo-output.write-unfinished", "true"],
                               process=probe.choose() if probe is not None else sumo_process)
-        sim = SumoPort(sumo, lots=lots)
+        sim = SumoPort(sumo, lots=lots, **sumo_roads(block))
         sidecar = sim.sidecar()
+        schedule_through(sim, demand, block)
     else:
+        if demand.through:
+            raise ConfigError("through traffic is SUMO's: it needs simulator 'sumo'")
         sim = fake_simulator(block)
     demand.to_json(out / "demand.json")
     cs = Cosim(sim, lanes, spaces, RunLog(out), CosimConfig(horizon=duration), light_lanes)
@@ -188,7 +223,8 @@ def run(net: str | Path, demand: Any, duration: float, out_dir: str | Path, *,
             while shots and shots[0] <= t + 1e-9:
                 cs.snapshot(out / f"snapshot-{shots.pop(0):07.1f}.png", block)
             if stop_when_done and not cs.pending and not any(
-                    isinstance(c, AutomatonController) for c in cs.controllers.values()):
+                    isinstance(c, AutomatonController) for c in cs.controllers.values()) \
+                    and not getattr(sim, "background_left", lambda: 0)():
                 break
         summary = cs.close()
         sim_time = float(sim.time())

@@ -777,6 +777,9 @@ class Cosim:
                 by[cause] = by.get(cause, 0.0) + dt
             if cmd.finished == "parked":
                 st["parked"] = round(t + dt, 6)
+                settle = getattr(sim, "settle", None)
+                if settle is not None:          # the simulator's own cars drive past it
+                    settle(cid, *c.state.tolist()[:3])
                 self.controllers[cid] = ParkedController(cid, c.state.copy(),
                                                          c.view(t).space)
             elif cmd.finished == "exit":
@@ -822,6 +825,8 @@ class Cosim:
         body_new: list[tuple[float, float, float]] = []
         settled = self._settled
         replan = False
+        # a simulator whose own cars should react to ours (`SumoPort.intend`)
+        intend = getattr(sim, "intend", None)
         for held, cid, slot, bslot in lay.writes:
             if held is not None:
                 sim.hold(held)
@@ -838,6 +843,9 @@ class Cosim:
             stop, sl, sr, pol = c.outputs()
             x, y, th, phi = c.state.tolist()
             v = cmd.v if cmd is not None else 0.0
+            if intend is not None and type(c) is AutomatonController:
+                me = c.view(t1)
+                intend(cid, me.route, me.space if me.mode in ("park", "leave") else None)
             sim.set_pose(cid, x, y, th, v,
                          signals=(SIGNAL_LEFT if sl else 0) | (SIGNAL_RIGHT if sr else 0))
             if cmd is None and type(c) is ParkedController:
@@ -1199,8 +1207,8 @@ def populate(cs: Cosim, demand, block: Block, pset, park_automaton, leave_automa
     (``entry:<stub>:0``) under `park_automaton` (mode "search"; event ``enter``); each
     leaver is handed at its time to `leave_automata[exit stub]` (mode "drive"), with the
     constant inputs ``leave_inputs(exit stub)`` when one automaton serves every exit.
-    Through traffic is not scheduled here. Returns the policy mapping used (default
-    `DeployedPolicies(pset)`).
+    Through traffic is the simulator's own (`courteous.article.schedule_through`), not
+    scheduled here. Returns the policy mapping used (default `DeployedPolicies(pset)`).
     """
     from courteous.scenario import parked_car_id
 

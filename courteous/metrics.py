@@ -450,6 +450,9 @@ def outcomes_from_courteous_run(run_dir: str | Path, v_max: float = 5.0) -> list
                     per_car.setdefault(str(other), [])
     clear = min_clearances(t, car, x, y, theta, len(car_ids)) if t.size else np.array([])
     index = {c: i for i, c in enumerate(car_ids)}
+    # SUMO-driven through cars (SUMO simulator): their trips from SUMO's tripinfo output
+    trips = ({a["id"]: a for a in _parse_xml(run / SUMO_TRIPINFO, "tripinfo")}
+             if (run / SUMO_TRIPINFO).is_file() else {})
 
     records: list[CarOutcome] = []
     for cid in sorted(set(per_car) | set(roles)):
@@ -497,6 +500,9 @@ def outcomes_from_courteous_run(run_dir: str | Path, v_max: float = 5.0) -> list
         n_coll = len({(round(float(e["t"]), 6), tuple(sorted(str(c) for c in e["cars"])))
                       for e in events if e["type"] == "collision"
                       and cid in [str(c) for c in e.get("cars", [])]})
+        if role == "through" and cid in trips:     # SUMO drove it: SUMO's own record
+            records.append(_through_from_trip(cid, horizon, trips[cid], n_coll))
+            continue
         records.append(CarOutcome(
             cid, role, horizon, t_enter=t_enter, t_manoeuvre=t_man, t_parked=t_parked,
             space=str(parked.get("space", "")) if parked and role == "parker" else "",
@@ -505,3 +511,15 @@ def outcomes_from_courteous_run(run_dir: str | Path, v_max: float = 5.0) -> list
             target_changes=types.count("replan"), time_loss=loss, min_clearance=mc,
             collisions=float(n_coll), deadlocks=float(types.count("deadlock"))))
     return records
+
+
+def _through_from_trip(cid: str, horizon: float, trip: dict[str, str],
+                       collisions: int) -> CarOutcome:
+    """Return the record of a SUMO-driven through car from its tripinfo attributes (times
+    [s], distance [m]; SUMO's waiting count and time, time loss)."""
+    return CarOutcome(cid, "through", horizon, t_enter=_f(trip, "depart"),
+                      t_exit=_f(trip, "arrival"), distance=_f(trip, "routeLength"),
+                      n_stops=int(trip.get("waitingCount", 0)),
+                      time_stopped=float(trip.get("waitingTime", 0.0)),
+                      time_loss=_f(trip, "timeLoss"), collisions=float(collisions),
+                      deadlocks=0.0)

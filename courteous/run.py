@@ -87,6 +87,8 @@ def parse_args(argv: list[str] | None) -> argparse.Namespace:
                    help="fraction of spaces occupied at t=0 (default 0.875 = 35 of 40)")
     p.add_argument("--parkers", default="8", help="cars entering to look for a space (8)")
     p.add_argument("--leavers", default="3", help="parked cars leaving during the run (3)")
+    p.add_argument("--through", default="0",
+                   help="SUMO-driven through cars crossing the block (0; SUMO only)")
     p.add_argument("--window", default="120",
                    help="arrivals and leave times are drawn in [0, WINDOW] s (120)")
     p.add_argument("--simulator", default="sumo", choices=("sumo", "fake"),
@@ -126,6 +128,9 @@ def parse_args(argv: list[str] | None) -> argparse.Namespace:
         raise ConfigError(f"--occupancy must be <= 1, got {args.occupancy:g}")
     args.parkers = _number("--parkers", args.parkers, int, 0, strict=False)
     args.leavers = _number("--leavers", args.leavers, int, 0, strict=False)
+    args.through = _number("--through", args.through, int, 0, strict=False)
+    if args.through and args.simulator != "sumo":
+        raise ConfigError("--through cars are SUMO's: they need --simulator sumo")
     args.window = _number("--window", args.window, float, 0.0, strict=False)
     args.fcd_period = (None if args.fcd_period is None
                        else _number("--fcd-period", args.fcd_period, float, 0.0, strict=False))
@@ -276,7 +281,7 @@ def run_scenario(args: argparse.Namespace, block: Block, run_dir: Path) -> list[
         out = run_dir if args.seeds == 1 else run_dir / f"seed-{seed}"
         demand = make_demand(block, occupancy=args.occupancy, n_parkers=args.parkers,
                              n_leavers=args.leavers, seed=seed,
-                             arrival_window=(0.0, args.window))
+                             arrival_window=(0.0, args.window), n_through=args.through)
         if len(demand.leavers) < args.leavers:
             print(f"{PROG}: note: seed {seed}: {len(demand.leavers)} leavers, not "
                   f"{args.leavers}: only {len(demand.occupied)} spaces are occupied at "

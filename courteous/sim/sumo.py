@@ -23,7 +23,7 @@ from __future__ import annotations
 import math
 import os
 from collections import deque
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 from types import ModuleType, TracebackType
@@ -361,6 +361,10 @@ class SumoSimulation:
 CONTROLLED_TYPE = "courteous_minivan"
 
 
+#: how near [m] a lot must be to a car that has parked for SUMO to keep it parked there
+SETTLE_NEAR = 1.0
+
+
 def to_sumo_pose(x: float, y: float, theta: float, front: float) -> tuple[float, float, float]:
     """Convert a rear-axle pose (x [m], y [m], theta [rad] CCW from +x) to SUMO's convention.
 
@@ -446,7 +450,9 @@ class SumoPort:
     """
 
     def __init__(self, sim: SumoSimulation, vehicle=None, match_threshold: float = 5.0,
-                 lots: Sequence[Lot] = ()) -> None:
+                 lots: Sequence[Lot] = (), lane_edges: Mapping[str, Sequence[str]] | None = None,
+                 space_lanes: Mapping[str, tuple[str, float, float]] | None = None,
+                 space_margin: float = 2.0) -> None:
         from courteous.vehicle import MINIVAN
 
         self.simulation = sim
@@ -493,6 +499,18 @@ class SumoPort:
             raise SimulationError("the network has no edges")
         self._fallback_edge = edges[0]
         self._closed = False
+        # what SUMO's own cars must see of ours (`intend`)
+        self._lane_edges = {k: tuple(v) for k, v in (lane_edges or {}).items()}
+        self._space_lanes = dict(space_lanes or {})
+        self.space_margin = float(space_margin)
+        self._intent: dict[str, tuple] = {}              # car -> (route, space) last told
+        self._route_set: dict[str, tuple[str, ...]] = {}  # car -> SUMO route last set
+        self._claims: dict[str, str] = {}              # car -> lane it claims now
+        self._claim_args: dict[str, tuple] = {}          # car -> its moveToXY there
+        self._want_claim: dict[str, tuple[str, float, float]] = {}  # car -> (lane, from, to)
+        self._next_edges: dict[str, frozenset[str]] = {}
+        self._background: set[str] = set()               # SUMO-driven cars added by us
+        self.route_failures = 0                          # routes SUMO refused (`intend`)
 
     # -- time ---------------------------------------------------------------------------------
     @property
@@ -512,11 +530,20 @@ class SumoPort:
                 self.vanished.append(cid)
         self._written.clear()
         self._tls_now.clear()
+        if len(self._want_claim) != len(self._claims):
+            self._place_claims()
         self.simulation.step()
         self._inserted = False
 
     # -- controlled cars ------------------------------------------------------------------------
     def _move(self, car_id: str, x: float, y: float, theta: float, lane: str | None) -> None:
+        claim = self._claim_args.get(car_id)
+        if claim is not None:           # claiming a lane stretch (`intend`): shown there
+            try:
+                self._move_to_xy(*claim)
+            except Exception as exc:
+                raise SimulationError(f"moveToXY({car_id}) failed: {exc}") from exc
+            return
         key = (x, y, theta, lane)
         hit = self._moves.get(car_id)
         if hit is not None and hit[0] == key:
@@ -590,7 +617,12 @@ class SumoPort:
         pose = self._parked.get(car_id)
         if pose is None:
             self._move(car_id, x, y, theta, lane)
-        elif pose != (x, y, theta):
+        elif pose != (x, y, theta) and not (
+                car_id in self._want_claim and car_id not in self._claims
+                and math.hypot(x - pose[0], y - pose[1]) < SETTLE_NEAR):
+            # (a car leaving its space stays parked in SUMO until it claims its lane
+            # stretch: moved at its parked pose, SUMO would put it on its lane, where the
+            # SUMO cars it waits for would wait for it)
             # it drives off: a new SUMO vehicle of the same id, moved from now on (ending
             # the parking stop instead leaves SUMO checking a stop behind the moved car)
             del self._parked[car_id]
@@ -624,6 +656,10 @@ class SumoPort:
         self._written.update(car_ids)
 
     def _drop(self, car_id: str) -> None:
+        self._unblock(car_id)
+        self._want_claim.pop(car_id, None)
+        self._intent.pop(car_id, None)
+        self._route_set.pop(car_id, None)
         del self._cars[car_id]
         self._others = None
         self._moves.pop(car_id, None)
@@ -639,6 +675,208 @@ class SumoPort:
         if car_id not in self._cars:
             raise SimulationError(f"unknown controlled car {car_id!r}")
         self._drop(car_id)
+
+    # -- what SUMO's own cars see of ours ----------------------------------------------------
+    def intend(self, car_id: str, route: Sequence[str], space: str | None) -> None:
+        """Tell SUMO what a controlled car will do, so that SUMO's cars react to it.
+
+        route: the lanes ahead (world lane ids, current first; those of `lane_edges` are
+        mapped to SUMO edges, others, e.g. paths through intersections, skipped): the car's
+        SUMO route becomes them from its current edge on, as far as they connect, so that
+        SUMO's cars yield to it at junctions (they ignore a moved car whose route ends on
+        its current edge). space: the space it is parking into or leaving (None: none):
+        while set, the car claims the space's stretch of its lane, from `space_margin` [m]
+        before the space's start to its end: as soon as no SUMO car is in it, the car's SUMO
+        vehicle stands on the lane there, as long as the stretch, so that SUMO's cars stop
+        behind it, as ours do (`courteous.sensors` ``parking_ahead``), and do not drive
+        into it while the car swings over the lane (SUMO keeps a moved car on a lane only
+        while its centre is within half the lane's and half its SUMO width of the lane's
+        centre line, and a car in a manoeuvre crosses that line back and forth). SUMO's fcd
+        output shows the car there, as that stretch, until the claim ends
+        (trajectories.npz has its true pose). Costs SUMO calls only when the route or the
+        space changed.
+        """
+        key = (tuple(route), space)
+        if self._intent.get(car_id) == key or car_id not in self._cars:
+            return
+        self._intent[car_id] = key
+        if car_id not in self._parked:
+            self._set_route(car_id, route)
+        want = self._space_lanes.get(space) if space is not None else None
+        if want is None:
+            self._want_claim.pop(car_id, None)
+            self._unblock(car_id)
+        else:
+            lane, start, end = want
+            self._want_claim[car_id] = (lane, max(0.0, start - self.space_margin), end)
+
+    def _set_route(self, car_id: str, route: Sequence[str]) -> None:
+        """Set a car's SUMO route to the edges of `route` from its current edge on."""
+        edges: list[str] = []
+        for lid in route:
+            for e in self._lane_edges.get(lid, ()):
+                if not edges or edges[-1] != e:
+                    edges.append(e)
+        api = self._api
+        try:
+            cur = api.vehicle.getRoute(car_id)[api.vehicle.getRouteIndex(car_id)]
+        except Exception:
+            return
+        if cur in edges:
+            edges = edges[edges.index(cur):]
+        else:
+            edges = [cur, *edges]
+        out = [edges[0]]
+        for e in edges[1:]:               # as far as they connect
+            if e not in self._successors(out[-1]):
+                break
+            out.append(e)
+        new = tuple(out)
+        if self._route_set.get(car_id) == new or (len(new) == 1 and car_id not in
+                                                  self._route_set):
+            return
+        try:
+            api.vehicle.setRoute(car_id, list(new))
+        except Exception:
+            self.route_failures += 1
+            return
+        self._route_set[car_id] = new
+
+    def _successors(self, edge: str) -> frozenset[str]:
+        """Return the edges SUMO connects `edge` to."""
+        hit = self._next_edges.get(edge)
+        if hit is None:
+            api = self._api
+            nxt: set[str] = set()
+            for k in range(int(api.edge.getLaneNumber(edge))):
+                for link in api.lane.getLinks(f"{edge}_{k}"):
+                    nxt.add(str(link[0]).rpartition("_")[0])
+            hit = self._next_edges[edge] = frozenset(nxt)
+        return hit
+
+    def _place_claims(self) -> None:
+        """Claim each wanted lane stretch that no SUMO car is in now (see `intend`)."""
+        api = self._api
+        for cid, (lane, a, b) in list(self._want_claim.items()):
+            if cid in self._claims:
+                continue
+            busy = False
+            for vid in api.lane.getLastStepVehicleIDs(lane):
+                if vid in self._cars:
+                    continue
+                front = float(api.vehicle.getLanePosition(vid))
+                if front > a - 0.5 and front - float(api.vehicle.getLength(vid)) < b + 0.5:
+                    busy = True
+                    break
+            if busy:
+                continue
+            edge, _, idx = lane.rpartition("_")
+            if cid in self._parked:         # still parked in SUMO (leaving): drive off
+                del self._parked[cid]
+                c = self._cars[cid]
+                try:
+                    api.vehicle.remove(cid)
+                except Exception as exc:
+                    raise SimulationError(f"cannot take {cid} out of its lot: {exc}") from exc
+                self._insert(cid, c.x, c.y, c.theta, None, None)
+            try:
+                x, y = api.simulation.convert2D(edge, b, int(idx))
+                angle = float(api.lane.getAngle(lane, b))
+                api.vehicle.setLength(cid, max(0.1, b - a))
+            except Exception as exc:
+                raise SimulationError(f"cannot claim {lane} for {cid}: {exc}") from exc
+            self._claims[cid] = lane
+            # from now on written there (`_move`), standing: the front at b, the rear at a
+            self._moves[cid] = ((math.nan,), (cid, edge, int(idx), float(x), float(y), angle,
+                                              2, self.match_threshold))
+            self._claim_args[cid] = self._moves[cid][1]
+            self._move_to_xy(*self._claim_args[cid])
+
+    def _unblock(self, car_id: str) -> None:
+        """End a car's claim on a lane stretch, if any: its body length and true pose again."""
+        if self._claims.pop(car_id, None) is not None:
+            self._claim_args.pop(car_id, None)
+            self._moves.pop(car_id, None)
+            try:
+                self._api.vehicle.setLength(car_id, self.vehicle.length)
+            except Exception:   # already gone from SUMO
+                pass
+
+    def settle(self, car_id: str, x: float, y: float, theta: float) -> None:
+        """Take a controlled car that has just parked at rear-axle pose (x, y, theta) [m, m,
+        rad] off SUMO's lanes: its claim ends, and at a lot within `SETTLE_NEAR` of the pose
+        SUMO keeps it parked (as a car parked from the start), so SUMO's cars drive past it.
+        (Moved there, SUMO would keep it on its lane: a parked minivan's centre is 2.49 m
+        off the lane's centre, within SUMO's 2.5 m = (3.0 m lane + 2.0 m car) / 2; giving
+        SUMO a narrower car instead crashed SUMO when the car drove off again.)"""
+        self._intent.pop(car_id, None)
+        self._want_claim.pop(car_id, None)
+        self._unblock(car_id)
+        if car_id not in self._cars or car_id in self._parked:
+            return
+        best, lot = SETTLE_NEAR, None
+        for cand in self._lots.values():
+            d = math.hypot(cand.x - x, cand.y - y)
+            if d < best and abs(math.remainder(cand.theta - theta, 2.0 * math.pi)) < 0.2:
+                best, lot = d, cand
+        if lot is None:
+            return
+        try:
+            self._api.vehicle.remove(car_id)
+        except Exception as exc:
+            raise SimulationError(f"cannot park {car_id} in SUMO: {exc}") from exc
+        self._moves.pop(car_id, None)
+        self._route_set.pop(car_id, None)
+        self._insert(car_id, x, y, theta, None, lot)
+
+    def claims(self) -> dict[str, str]:
+        """Return car id -> the SUMO lane whose stretch it claims now (see `intend`)."""
+        return dict(self._claims)
+
+    def add_background(self, vehicle_id: str, from_edge: str, to_edge: str, depart: float,
+                       type_id: str = "DEFAULT_VEHTYPE") -> None:
+        """Add a SUMO-driven car from one edge to another by SUMO's fastest route, departing
+        at `depart` [s] (SUMO inserts it when its entry is free and drives it)."""
+        api = self._api
+        try:
+            stage = api.simulation.findRoute(from_edge, to_edge)
+            if not stage.edges:
+                raise SimulationError(f"no route from {from_edge} to {to_edge}")
+            rid = f"courteous_bg_{vehicle_id}"
+            api.route.add(rid, list(stage.edges))
+            api.vehicle.add(vehicle_id, rid, typeID=type_id, depart=repr(float(depart)),
+                            departLane="best", departSpeed="max")
+        except SimulationError:
+            raise
+        except Exception as exc:
+            raise SimulationError(f"cannot add SUMO car {vehicle_id}: {exc}") from exc
+        self._background.add(vehicle_id)
+
+    def define_type(self, type_id: str, attrs: Mapping[str, str]) -> None:
+        """Define a vType for SUMO-driven cars from SUMO vType attributes (id, length, width,
+        minGap, maxSpeed, accel, decel, sigma, speedFactor, speedDev as in a route file)."""
+        api = self._api
+        vt = api.vehicletype
+        api.vehicletype.copy("DEFAULT_VEHTYPE", type_id)
+        setters = {"length": vt.setLength, "width": vt.setWidth, "minGap": vt.setMinGap,
+                   "maxSpeed": vt.setMaxSpeed, "accel": vt.setAccel, "decel": vt.setDecel,
+                   "sigma": vt.setImperfection, "speedFactor": vt.setSpeedFactor,
+                   "speedDev": vt.setSpeedDeviation}
+        for k, v in attrs.items():
+            if k == "id":
+                continue
+            if k not in setters:
+                raise SimulationError(f"vType attribute {k!r} not supported here")
+            setters[k](type_id, float(v))
+
+    def background_left(self) -> int:
+        """Return how many SUMO-driven cars added by `add_background` have not yet arrived
+        (waiting to depart or driving)."""
+        if not self._background:
+            return 0
+        # SUMO's running and pending vehicles, less ours
+        n = int(self._api.simulation.getMinExpectedNumber())
+        return max(0, n - len(self._cars))
 
     def sidecar(self) -> RemoteLibsumo | None:
         """Return SUMO's child process (`SumoSimulation`'s `process`), where work that only
