@@ -8,9 +8,10 @@ steps the loop until every parker has parked and every leaver is gone, or the ho
 
 Outputs in ``out_dir`` (see `courteous.runlog`): ``events.jsonl``, ``trajectories.npz``,
 ``summary.json`` (the loop's figures plus the per-car outcomes and per-run figures of
-`courteous.metrics`), ``demand.json``, SUMO's own ``fcd.xml`` (SUMO simulator only) and
-snapshots ``snapshot-<t>.png`` when asked. Events are flushed as they happen, so a crash loses
-nothing already finished.
+`courteous.metrics`), ``demand.json``, SUMO's own ``fcd.xml`` (SUMO simulator only),
+snapshots ``snapshot-<t>.png`` when asked and ``snapshot-end.png`` at the end (`snapshot_end`);
+with `gui`, sumo-gui's own pictures ``sumo-gui-<t>.png`` and ``sumo-gui-end.png`` beside
+them. Events are flushed as they happen, so a crash loses nothing already finished.
 """
 
 from __future__ import annotations
@@ -30,6 +31,8 @@ SPECS = REPO / "specs"
 STEP_LENGTH = 0.05  # [s]
 FCD_PERIOD = 0.5  # [s] between SUMO's fcd.xml records (trajectories.npz has every step)
 CHECK_EVERY = 5.0  # [s] of simulated time between checks for the end of the scenario
+#: sumo-gui's window [px] (its pictures have the window's view size)
+GUI_ARGS = ("--window-size", "1100,1000", "--window-pos", "0,0")
 
 
 def _snapshot_times(duration: float, every: float | None, at: Iterable[float]) -> list[float]:
@@ -69,12 +72,41 @@ def lots_for_block(block, out: Path):
     return lots, path
 
 
+def gui_cars(cs: Any) -> dict[str, tuple[str, float, float, float]]:
+    """Return car id -> (state, x [m], y [m], theta [rad]) of every car `cs` (a
+    `courteous.cosim.Cosim`) controls, for `courteous.sim.gui.GuiView.paint`: parked, hazard
+    (its hazard held in the last step) or moving."""
+    from courteous.cosim import ParkedController
+    from courteous.sim.gui import HAZARD, MOVING, PARKED
+
+    hz = cs.hazard_cars
+    out = {}
+    for cid, c in cs.controllers.items():
+        state = (PARKED if isinstance(c, ParkedController) else HAZARD if cid in hz
+                 else MOVING)
+        x, y, th = c.state[:3].tolist()
+        out[cid] = (state, x, y, th)
+    return out
+
+
+def _run_shown(cs: Any, view: Any, until: float, picture: Path | None) -> None:
+    """Step `cs` one step at a time to `until` [s], showing the cars in sumo-gui after each
+    step; `picture`: sumo-gui's view saved at the end of the last step."""
+    sim = cs.sim
+    while sim.time() < until - 1e-9:
+        if picture is not None and sim.time() + sim.dt >= until - 1e-9:
+            view.screenshot(picture)
+        cs.run(until=sim.time() + sim.dt, summary=False)
+        view.paint(gui_cars(cs))
+
+
 def run(net: str | Path, demand: Any, duration: float, out_dir: str | Path, *,
         parking: str | Path | None = None, simulator: str = "sumo", seed: int = 0,
         snapshot_every: float | None = None, snapshot_at: Sequence[float] = (),
         cache_dir: str | Path | None = None, progress: bool = False,
         stop_when_done: bool = True, fcd_period: float = FCD_PERIOD,
-        sumo_process: bool | None = None) -> dict:
+        sumo_process: bool | None = None, snapshot_end: bool = False, gui: bool = False,
+        gui_delay: float | None = None) -> dict:
     """Run `demand` on the block of `net` for at most `duration` [s]; return the summary.
 
     simulator: 'sumo' (libsumo, one per process) or 'fake' (pure Python, no SUMO);
@@ -89,7 +121,12 @@ def run(net: str | Path, demand: Any, duration: float, out_dir: str | Path, *,
     None: when this process may use two cores or more and other processes keep no more
     than `courteous.sim.remote.OTHERS_BUSY_MAX` of a core busy during the set-up
     (`CpuProbe`; beside a busy process the child's pipes wait on the scheduler; the load is
-    in the summary's ``timing.others_busy_cores``).
+    in the summary's ``timing.others_busy_cores``); snapshot_end: a snapshot of the last
+    step, ``snapshot-end.png``; gui: show the run in sumo-gui (TraCI, SUMO simulator only,
+    needs a display; SUMO in this process): the cars coloured by state, hazard ellipses
+    (`courteous.sim.gui.GuiView`), a sumo-gui picture at each snapshot time and at the end
+    (taken by one more SUMO step with every car held, after the run's outputs are
+    written); gui_delay: sumo-gui's delay per step [ms] (50: about real time).
     """
     from courteous.controllers import load_controller
     from courteous.cosim import (
@@ -107,6 +144,8 @@ def run(net: str | Path, demand: Any, duration: float, out_dir: str | Path, *,
         raise ConfigError(f"simulator must be 'sumo' or 'fake', got {simulator!r}")
     if not (math.isfinite(duration) and duration > 0):
         raise ConfigError(f"duration must be a positive number of seconds, got {duration!r}")
+    if gui and simulator != "sumo":
+        raise ConfigError("gui needs simulator 'sumo'")
     if not (isinstance(fcd_period, (int, float)) and math.isfinite(fcd_period)
             and fcd_period >= 0):
         raise ConfigError(f"fcd_period must be a number of seconds >= 0, got {fcd_period!r}")
@@ -114,7 +153,7 @@ def run(net: str | Path, demand: Any, duration: float, out_dir: str | Path, *,
     out.mkdir(parents=True, exist_ok=True)
     wall0 = time.perf_counter()
     probe = None
-    if simulator == "sumo" and sumo_process is None:
+    if simulator == "sumo" and sumo_process is None and not gui:
         from courteous.sim.remote import CpuProbe
 
         probe = CpuProbe().start()          # the other processes' load over the set-up
@@ -136,6 +175,7 @@ def run(net: str | Path, demand: Any, duration: float, out_dir: str | Path, *,
     infos, junction_lanes = policy_views(pset)
     lanes.update(junction_lanes)
     sidecar = None
+    view = None
     if simulator == "sumo":
         from courteous.sim.sumo import SumoPort, SumoSimulation
 
@@ -153,9 +193,15 @@ def run(net: str | Path, demand: Any, duration: float, out_dir: str | Path, *,
                                           "--device.fcd.begin",
                                           repr(max(float(fcd_period), STEP_LENGTH)),
                                           "--time-to-teleport", "-1",
-                                          "--collision.action", "none"],
+                                          "--collision.action", "none",
+                                          *(GUI_ARGS if gui else ())],
+                              gui=gui,
                               process=probe.choose() if probe is not None else sumo_process)
         sim = SumoPort(sumo, lots=lots)
+        if gui:
+            from courteous.sim.gui import GuiView
+
+            view = GuiView(sumo, block.bounds, delay=gui_delay)
         sidecar = sim.sidecar()
     else:
         sim = fake_simulator(block)
@@ -181,7 +227,11 @@ def run(net: str | Path, demand: Any, duration: float, out_dir: str | Path, *,
             target = min(duration, t + CHECK_EVERY)
             if shots and shots[0] <= target + 1e-9:
                 target = shots[0]
-            cs.run(until=target, summary=False)
+            if view is None:
+                cs.run(until=target, summary=False)
+            else:
+                _run_shown(cs, view, target, out / f"sumo-gui-{target:07.1f}.png"
+                           if shots and abs(shots[0] - target) < 1e-9 else None)
             if bar is not None:
                 bar.update(round(sim.time()) - bar.n)
             t = sim.time()
@@ -190,8 +240,14 @@ def run(net: str | Path, demand: Any, duration: float, out_dir: str | Path, *,
             if stop_when_done and not cs.pending and not any(
                     isinstance(c, AutomatonController) for c in cs.controllers.values()):
                 break
+        if snapshot_end:
+            cs.snapshot(out / "snapshot-end.png", block)
         summary = cs.close()
         sim_time = float(sim.time())
+        if view is not None:                # one more step, every car held, for the picture
+            view.screenshot(out / "sumo-gui-end.png")
+            sim.hold(tuple(cs.controllers))
+            sim.step()
     finally:
         if freeze:
             gc.unfreeze()

@@ -4,14 +4,15 @@ Drawn: the roads (ring lanes and stubs of a `courteous.sim.net.Block`, else the 
 `WorldView`), the parking spaces, stop lines coloured by their light (red / amber / green),
 parked cars in grey, moving cars as body polygons in one colour per car with a notch at the
 front, a red ellipse around every car whose hazard is true, and amber markers on the side of
-an active turn signal.
+an active turn signal, and arrows along every lane in its direction of travel. The pieces
+(`draw_roads`, `draw_stop_lines`, `draw_car`) are shared with `courteous.animate`.
 """
 
 from __future__ import annotations
 
 import math
 import zlib
-from collections.abc import Iterable, Mapping
+from collections.abc import Iterable, Mapping, Sequence
 from pathlib import Path
 from typing import TYPE_CHECKING
 
@@ -20,10 +21,21 @@ from courteous.sensors import CarView, WorldView
 if TYPE_CHECKING:
     from courteous.sim.net import Block
 
-__all__ = ["LIGHT_COLOURS", "car_colour", "lane_light_states", "snapshot"]
+__all__ = ["HAZARD_RED", "LIGHT_COLOURS", "PARKED_GREY", "car_colour", "draw_car", "draw_roads",
+           "draw_stop_lines", "lane_light_states", "snapshot"]
 
 #: stop-line colour per light state ('r' red, 'y' amber, 'g' green)
 LIGHT_COLOURS = {"r": "#d62728", "y": "#ffb000", "g": "#2ca02c"}
+#: the hazard ellipse's colour (the article's red ellipses)
+HAZARD_RED = "#ff0000"
+#: parked cars' body colour
+PARKED_GREY = "#8c8c8c"
+#: arrows along the lanes: spacing [m] and size [m]
+ARROW_SPACING = 24.0
+ARROW_SIZE = 2.2
+#: label sizes [pt]
+LABEL_SIZE = 8
+TITLE_SIZE = 12
 _PALETTE = ("#1f77b4", "#ff7f0e", "#8c564b", "#9467bd", "#17becf", "#bcbd22", "#e377c2",
             "#2f4f4f", "#000080", "#6b8e23", "#b8860b", "#4682b4")
 
@@ -57,10 +69,71 @@ def lane_light_states(block: Block, light_states: Mapping[str, str]) -> dict[str
     return out
 
 
-def _draw_block(ax, block: Block, lane_states: Mapping[str, str]) -> None:
+def lane_arrows(shape: Sequence[tuple[float, float]], spacing: float = ARROW_SPACING,
+                size: float = ARROW_SIZE) -> list[tuple[tuple[float, float], ...]]:
+    """Return arrow-head triangles along a lane's centre line, pointing in its direction of
+    travel: one every `spacing` [m] from half a spacing on (one at the middle of a lane
+    shorter than that), each `size` [m] long; corners in metres."""
+    from shapely.geometry import LineString
+
+    line = LineString(shape)
+    n = int(line.length // spacing)
+    at = [spacing * (k + 0.5) for k in range(n)] or [0.5 * line.length]
+    out = []
+    for s in at:
+        p = line.interpolate(s)
+        q = line.interpolate(min(line.length, s + 0.5))
+        r = line.interpolate(max(0.0, s - 0.5))
+        h = math.atan2(q.y - r.y, q.x - r.x)
+        c, sn = math.cos(h), math.sin(h)
+        half = 0.5 * size
+        tip = (p.x + c * half, p.y + sn * half)
+        back = [(p.x - c * half - sn * b, p.y - sn * half + c * b) for b in (-0.45 * size,
+                                                                              0.45 * size)]
+        out.append((tip, back[0], back[1]))
+    return out
+
+
+def _road_band(ax, shape, width: float) -> None:
     from matplotlib.patches import Polygon as MplPolygon
     from shapely.geometry import LineString
 
+    band = LineString(shape).buffer(width / 2, cap_style="flat")
+    for poly in getattr(band, "geoms", [band]):
+        ax.add_patch(MplPolygon(list(poly.exterior.coords), closed=True, fc="0.82",
+                                ec="none", zorder=1))
+
+
+def _arrows(ax, shape) -> None:
+    from matplotlib.patches import Polygon as MplPolygon
+
+    for tri in lane_arrows(shape):
+        ax.add_patch(MplPolygon(tri, closed=True, fc="0.45", ec="none", alpha=0.8, zorder=1.5))
+
+
+def _space(ax, corners) -> None:
+    from matplotlib.patches import Polygon as MplPolygon
+
+    ax.add_patch(MplPolygon(corners, closed=True, fc="#eef2f7", ec="0.3", lw=0.4, zorder=2))
+
+
+def draw_roads(ax, block: Block | None = None, world: WorldView | None = None) -> None:
+    """Draw what does not move: roads (the block's ring lanes and stubs, else the world's
+    lanes), the block's inner green, parking spaces, and arrows along each lane in its
+    direction of travel, in dark grey (not on the paths through junctions)."""
+    from matplotlib.patches import Polygon as MplPolygon
+
+    if block is None:
+        if world is None:
+            raise ValueError("draw_roads needs a block or a world")
+        for ln in world.lanes.values():
+            _road_band(ax, ln.shape, ln.width)
+        for ln in world.lanes.values():
+            if not ln.junction:
+                _arrows(ax, ln.shape)
+        for sp in world.spaces.values():
+            _space(ax, sp.corners)
+        return
     xs = sorted({x for x, _ in block.junctions.values()})
     ys = sorted({y for _, y in block.junctions.values()})
     if len(xs) >= 2 and len(ys) >= 2:
@@ -71,83 +144,97 @@ def _draw_block(ax, block: Block, lane_states: Mapping[str, str]) -> None:
     shapes = [r.shape for r in block.ring_lanes.values()]
     shapes += [s.shape for s in (*block.entries.values(), *block.exits.values())]
     for shape in shapes:
-        band = LineString(shape).buffer(1.5, cap_style="flat")
-        for poly in getattr(band, "geoms", [band]):
-            ax.add_patch(MplPolygon(list(poly.exterior.coords), closed=True, fc="0.82",
-                                    ec="none", zorder=1))
+        _road_band(ax, shape, 3.0)
     for shape in block.junction_shapes.values():
         if len(shape) >= 3:
             ax.add_patch(MplPolygon(shape, closed=True, fc="0.82", ec="none", zorder=1))
+    for shape in shapes:
+        _arrows(ax, shape)
     for sp in block.spaces.values():
-        ax.add_patch(MplPolygon(sp.corners, closed=True, fc="#eef2f7", ec="0.3", lw=0.4,
-                                zorder=2))
-    for tl in block.lights.values():
-        for lane, (x, y, heading) in tl.stop_lines.items():
-            colour = LIGHT_COLOURS.get(lane_states.get(lane, ""), "0.4")
-            dx, dy = 1.5 * math.sin(heading), -1.5 * math.cos(heading)
-            ax.plot([x - dx, x + dx], [y - dy, y + dy], color=colour, lw=3, zorder=3,
-                    solid_capstyle="butt")
+        _space(ax, sp.corners)
 
 
-def _draw_lanes(ax, world: WorldView) -> None:
-    from matplotlib.patches import Polygon as MplPolygon
-
+def draw_stop_lines(ax, block: Block | None = None, lane_states: Mapping[str, str] | None = None,
+                    world: WorldView | None = None) -> list:
+    """Draw the stop lines coloured by their light (the block's, by `lane_states`: lane ->
+    'r' | 'y' | 'g'; else the world's lanes, red when in its red lanes); return the artists."""
+    out = []
+    if block is not None:
+        states = lane_states or {}
+        for tl in block.lights.values():
+            for lane, (x, y, heading) in tl.stop_lines.items():
+                colour = LIGHT_COLOURS.get(states.get(lane, ""), "0.4")
+                dx, dy = 1.5 * math.sin(heading), -1.5 * math.cos(heading)
+                out += ax.plot([x - dx, x + dx], [y - dy, y + dy], color=colour, lw=3,
+                               zorder=3, solid_capstyle="butt")
+        return out
+    if world is None:
+        raise ValueError("draw_stop_lines needs a block or a world")
     for ln in world.lanes.values():
-        band = ln.line.buffer(ln.width / 2, cap_style="flat")
-        for poly in getattr(band, "geoms", [band]):
-            ax.add_patch(MplPolygon(list(poly.exterior.coords), closed=True, fc="0.82",
-                                    ec="none", zorder=1))
         if ln.stop_line is not None:
             p = ln.line.interpolate(ln.stop_line)
             q = ln.line.interpolate(max(0.0, ln.stop_line - 0.5))
             h = math.atan2(p.y - q.y, p.x - q.x)
             dx, dy = ln.width / 2 * math.sin(h), -ln.width / 2 * math.cos(h)
             colour = LIGHT_COLOURS["r" if ln.id in world.red_lanes else "g"]
-            ax.plot([p.x - dx, p.x + dx], [p.y - dy, p.y + dy], color=colour, lw=3, zorder=3,
-                    solid_capstyle="butt")
-    for sp in world.spaces.values():
-        ax.add_patch(MplPolygon(sp.corners, closed=True, fc="#eef2f7", ec="0.3", lw=0.4,
-                                zorder=2))
+            out += ax.plot([p.x - dx, p.x + dx], [p.y - dy, p.y + dy], color=colour, lw=3,
+                           zorder=3, solid_capstyle="butt")
+    return out
 
 
-def _draw_car(ax, c: CarView, hazard: bool) -> None:
+def draw_car(ax, c: CarView, hazard: bool, label: bool = True,
+             label_size: float = LABEL_SIZE) -> list:
+    """Draw one car: its body (grey when parked, else its own colour) with a white notch at
+    the front, amber dots at the corners of an active turn signal, a red ellipse when its
+    hazard holds, and (moving cars, `label`) its id on a white tag beside it; return the
+    artists."""
     from matplotlib.patches import Ellipse
     from matplotlib.patches import Polygon as MplPolygon
 
+    out: list = []
     corners = list(c.body.exterior.coords)[:4]
     parked = c.mode == "parked"
-    colour = "0.55" if parked else car_colour(c.id)
-    ax.add_patch(MplPolygon(corners, closed=True, fc=colour, ec="k", lw=0.5, zorder=5))
+    colour = PARKED_GREY if parked else car_colour(c.id)
+    out.append(ax.add_patch(MplPolygon(corners, closed=True, fc=colour, ec="k", lw=0.5,
+                                       zorder=5)))
     ct, st = math.cos(c.theta), math.sin(c.theta)
     f = c.length - c.rear_overhang
     nose = [(c.x + ct * (f - 0.9) - st * s, c.y + st * (f - 0.9) + ct * s) for s in (-0.6, 0.6)]
-    ax.add_patch(MplPolygon([*nose, (c.x + ct * f, c.y + st * f)], closed=True, fc="w",
-                            ec="none", alpha=0.7, zorder=6))
+    out.append(ax.add_patch(MplPolygon([*nose, (c.x + ct * f, c.y + st * f)], closed=True,
+                                       fc="w", ec="none", alpha=0.7, zorder=6)))
     for on, side in ((c.signal_l, 1.0), (c.signal_r, -1.0)):
         if on:
             for a in (f, -c.rear_overhang):
                 px = c.x + ct * a - st * side * c.width / 2
                 py = c.y + st * a + ct * side * c.width / 2
-                ax.plot(px, py, "o", ms=3.5, color="#ffb000", mec="k", mew=0.3, zorder=7)
+                out += ax.plot(px, py, "o", ms=4.5, color="#ffb000", mec="k", mew=0.4,
+                               zorder=7)
     if hazard:
         cx, cy = c.body.centroid.x, c.body.centroid.y
-        ax.add_patch(Ellipse((cx, cy), c.length + 2.5, c.width + 2.5,
-                             angle=math.degrees(c.theta), fill=False, ec="red", lw=1.8,
-                             zorder=8))
-    if not parked:
-        ax.text(c.x, c.y, c.id, fontsize=5, ha="center", va="center", zorder=9)
+        out.append(ax.add_patch(Ellipse((cx, cy), c.length + 2.5, c.width + 2.5,
+                                        angle=math.degrees(c.theta), fill=False, ec=HAZARD_RED,
+                                        lw=2.0, zorder=8)))
+    if label and not parked:
+        cx, cy = c.body.centroid.x, c.body.centroid.y
+        out.append(ax.annotate(c.id, (cx, cy), xytext=(0, 11),
+                               textcoords="offset points", fontsize=label_size,
+                               fontweight="bold", ha="center", va="bottom", zorder=9,
+                               bbox={"boxstyle": "round,pad=0.15", "fc": "white", "ec": colour,
+                                     "lw": 0.8, "alpha": 0.85}))
+    return out
 
 
 def snapshot(path: str | Path, world: WorldView, hazard_cars: Iterable[str] = (),
              block: Block | None = None, light_states: Mapping[str, str] | None = None,
              title: str | None = None, extent: tuple[float, float, float, float] | None = None,
-             dpi: int = 110) -> Path:
+             dpi: int = 110, label_size: float = LABEL_SIZE) -> Path:
     """Draw one step of the world to a PNG file and return its path.
 
     world: the step's `WorldView`; hazard_cars: ids of cars whose hazard is true (drawn with
     a red ellipse); block: the network (roads, spaces, stop lines) when available, else the
     world's lanes and spaces are drawn; light_states: light id -> state string (with a block);
-    extent: (xmin, ymin, xmax, ymax) [m] to show (default: the block's bounds or the data).
+    extent: (xmin, ymin, xmax, ymax) [m] to show (default: the block's bounds or the data);
+    label_size: the cars' id labels [pt].
     """
     import matplotlib
 
@@ -155,16 +242,21 @@ def snapshot(path: str | Path, world: WorldView, hazard_cars: Iterable[str] = ()
     import matplotlib.pyplot as plt
 
     hz = set(hazard_cars)
-    fig, ax = plt.subplots(figsize=(10, 8.5))
-    if block is not None:
-        _draw_block(ax, block, lane_light_states(block, light_states or {}))
-    else:
-        _draw_lanes(ax, world)
-    for cid in sorted(world.cars):
-        _draw_car(ax, world.cars[cid], cid in hz)
-    ax.set_aspect("equal")
     if extent is None and block is not None:
         extent = block.bounds
+    size = (10.0, 8.5)
+    if extent is not None:              # the figure's shape follows the extent's
+        w, h = extent[2] - extent[0] + 4, extent[3] - extent[1] + 4
+        size = (10.0, max(3.0, min(10.0, 10.0 * h / w + 1.2)))
+    fig, ax = plt.subplots(figsize=size)
+    draw_roads(ax, block, world)
+    if block is not None:
+        draw_stop_lines(ax, block, lane_light_states(block, light_states or {}))
+    else:
+        draw_stop_lines(ax, world=world)
+    for cid in sorted(world.cars):
+        draw_car(ax, world.cars[cid], cid in hz, label_size=label_size)
+    ax.set_aspect("equal")
     if extent is not None:
         ax.set_xlim(extent[0] - 2, extent[2] + 2)
         ax.set_ylim(extent[1] - 2, extent[3] + 2)
@@ -172,9 +264,10 @@ def snapshot(path: str | Path, world: WorldView, hazard_cars: Iterable[str] = ()
         ax.autoscale_view()
     moving = sum(c.mode not in ("parked",) for c in world.cars.values())
     ax.set_title(title or f"t = {world.t:.1f} s: {moving} cars moving, {len(hz)} with hazard "
-                 "(red ellipse)", fontsize=9)
-    ax.set_xlabel("x [m]")
-    ax.set_ylabel("y [m]")
+                 "(red ellipse)", fontsize=TITLE_SIZE)
+    ax.set_xlabel("x [m]", fontsize=LABEL_SIZE + 3)
+    ax.set_ylabel("y [m]", fontsize=LABEL_SIZE + 3)
+    ax.tick_params(labelsize=LABEL_SIZE + 2)
     p = Path(path)
     p.parent.mkdir(parents=True, exist_ok=True)
     fig.savefig(p, dpi=dpi, bbox_inches="tight")

@@ -6,12 +6,16 @@ parked cars leaving through given exits; every car runs its synthesized automato
 sensor inputs, driven by the verified tube policies, its pose written into SUMO (libsumo,
 headless) every 0.05 s step. Outputs go to `<out>/<timestamp>/` (`events.jsonl`,
 `trajectories.npz` (every step), SUMO's own `fcd.xml` (every `--fcd-period` s, default 0.5),
-`summary.json`, `demand.json`, snapshots); `--seeds N` runs N
+`summary.json`, `demand.json`, `snapshot-end.png` of the last step and any snapshots
+asked for); `--seeds N` runs N
 seeds (`--seed`, `--seed`+1, ...) into `seed-<k>/` folders and prints one line per seed.
 The run stops once every parker has parked and every leaver is gone, or at --duration.
 
 `--skeleton` instead runs plain SUMO with a few SUMO-driven cars (the network check).
-`--gui` opens sumo-gui when a display exists.
+`--gui` shows the run in sumo-gui (TraCI; needs a display): the courteous cars in their
+colours, red with a red ellipse while their hazard holds, grey when parked; the lights and
+turn signals as sumo-gui draws them; sumo-gui's own pictures `sumo-gui-<t>.png` at the
+snapshot times and `sumo-gui-end.png` at the end go beside the snapshots.
 
 User mistakes (missing or malformed net, bad numbers, no display for --gui) print one line
 `python -m courteous.run: message` to stderr and exit with code 2.
@@ -107,7 +111,13 @@ def parse_args(argv: list[str] | None) -> argparse.Namespace:
                    help="plain SUMO with SUMO-driven cars instead of the scenario")
     p.add_argument("--cars", default=None,
                    help=f"--skeleton: SUMO-driven cars (default {DEFAULT_CARS})")
-    p.add_argument("--gui", action="store_true", help="open sumo-gui (needs a display)")
+    p.add_argument("--snapshot-end", action=argparse.BooleanOptionalAction, default=True,
+                   help="snapshot-end.png of the run's last step (default: on)")
+    p.add_argument("--gui", action="store_true",
+                   help="show the run in sumo-gui (needs a display)")
+    p.add_argument("--gui-delay", default=None,
+                   help="--gui: sumo-gui's delay per 0.05 s step [ms] (50: about real time; "
+                        "default: none)")
     args = p.parse_args(argv)
     args.seed = _number("--seed", args.seed, int, 0, strict=False)
     args.seeds = _number("--seeds", args.seeds, int, 0, strict=True)
@@ -146,6 +156,12 @@ def parse_args(argv: list[str] | None) -> argparse.Namespace:
                           f"--duration {args.duration:g} s")
     if args.gui and args.simulator != "sumo":
         raise ConfigError("--gui needs --simulator sumo")
+    if args.gui and args.sumo_process:
+        raise ConfigError("--gui runs sumo-gui from this process: not with --sumo-process")
+    if args.gui_delay is not None:
+        if not args.gui:
+            raise ConfigError("--gui-delay is sumo-gui's delay: it needs --gui")
+        args.gui_delay = _number("--gui-delay", args.gui_delay, float, 0.0, strict=False)
     args.net = Path(args.net)
     args.out = Path(args.out)
     return args
@@ -285,7 +301,8 @@ def run_scenario(args: argparse.Namespace, block: Block, run_dir: Path) -> list[
                         seed=seed, snapshot_every=args.snapshot_every,
                         snapshot_at=args.snapshot_at, cache_dir=args.cache_dir,
                         progress=sys.stderr.isatty(), sumo_process=args.sumo_process,
-                        **fcd)
+                        snapshot_end=args.snapshot_end, gui=args.gui,
+                        gui_delay=args.gui_delay, **fcd)
         summaries.append(s)
         missed = s.get("snapshots", {}).get("not_reached", [])
         if missed:

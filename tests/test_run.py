@@ -221,4 +221,24 @@ def test_snapshots_after_the_horizon_or_after_the_end_are_said(tmp_path, capsys)
     (run_dir,) = [p for p in tmp_path.iterdir() if p.is_dir()]
     assert json.loads((run_dir / "summary.json").read_text())["snapshots"] == {
         "not_reached": [at]}
-    assert not list(run_dir.glob("snapshot-*.png"))
+    assert [p.name for p in run_dir.glob("snapshot-*.png")] == ["snapshot-end.png"]
+
+
+def test_a_default_run_ends_with_a_snapshot_and_no_snapshot_end_writes_none(tmp_path):
+    """Every run writes snapshot-end.png of its last step by default (a PNG of the block:
+    several colours, the parked cars' grey among them); --no-snapshot-end writes none."""
+    import matplotlib.image as mpimg
+    import numpy as np
+
+    from courteous.render import PARKED_GREY
+
+    for flag, out in (([], tmp_path / "a"), (["--no-snapshot-end"], tmp_path / "b")):
+        assert run.main(["--net", str(NET), "--simulator", "fake", "--duration", "2",
+                         "--parkers", "1", "--leavers", "0", "--out", str(out), *flag]) == 0
+    (with_end,) = [p for p in (tmp_path / "a").iterdir() if p.is_dir()]
+    (without,) = [p for p in (tmp_path / "b").iterdir() if p.is_dir()]
+    assert not list(without.glob("*.png"))
+    img = mpimg.imread(with_end / "snapshot-end.png")[..., :3]
+    grey = np.array([int(PARKED_GREY[k:k + 2], 16) / 255 for k in (1, 3, 5)])
+    assert np.sum(np.all(np.abs(img - grey) < 0.02, axis=-1)) > 500     # 35 parked cars
+    assert len(np.unique((img * 255).astype(np.uint8).reshape(-1, 3), axis=0)) > 20
