@@ -2,15 +2,19 @@
 
 This is the courteous model of a run (the counterpart of `courteous.baseline` for SUMO's own
 parking model): it deploys the policies on the block, loads (or synthesizes once, then caches)
-the parking automaton of ``specs/parking.spec`` and one leaving automaton per exit used
-(``specs/leaving_per_exit.spec``), schedules the demand with `courteous.cosim.populate`, and
-steps the loop until every parker has parked and every leaver is gone, or the horizon.
+the parking automaton of the shipped ``specs/parking.spec`` and one leaving automaton per exit
+used (``specs/leaving_per_exit.spec``; `courteous.resources`), schedules the demand with
+`courteous.cosim.populate`, and steps the loop until every parker has parked and every leaver
+is gone, or the horizon.
 
 Outputs in ``out_dir`` (see `courteous.runlog`): ``events.jsonl``, ``trajectories.npz``,
 ``summary.json`` (the loop's figures plus the per-car outcomes and per-run figures of
-`courteous.metrics`), ``demand.json``, SUMO's own ``fcd.xml`` (SUMO simulator only) and
-snapshots ``snapshot-<t>.png`` when asked. Events are flushed as they happen, so a crash loses
-nothing already finished.
+`courteous.metrics`), ``demand.json``, SUMO's own ``fcd.xml`` (SUMO simulator only; its time
+stamps are the trajectories', its x, y the centre of the front bumper, its angle
+navigational: see `courteous.sim.fcd`), snapshots ``snapshot-<t>.png`` when asked and
+``snapshot-end.png`` at the end (`snapshot_end`); with `gui`, sumo-gui's own pictures
+``sumo-gui-<t>.png`` and ``sumo-gui-end.png`` beside them. Events are flushed as they
+happen, so a crash loses nothing already finished.
 """
 
 from __future__ import annotations
@@ -24,12 +28,13 @@ from pathlib import Path
 from typing import Any
 
 from courteous.errors import ConfigError
+from courteous.resources import spec
 
-REPO = Path(__file__).resolve().parents[1]
-SPECS = REPO / "specs"
 STEP_LENGTH = 0.05  # [s]
 FCD_PERIOD = 0.5  # [s] between SUMO's fcd.xml records (trajectories.npz has every step)
 CHECK_EVERY = 5.0  # [s] of simulated time between checks for the end of the scenario
+#: sumo-gui's window [px] (its pictures have the window's view size)
+GUI_ARGS = ("--window-size", "1100,1000", "--window-pos", "0,0")
 
 
 def _snapshot_times(duration: float, every: float | None, at: Iterable[float]) -> list[float]:
@@ -41,6 +46,14 @@ def _snapshot_times(duration: float, every: float | None, at: Iterable[float]) -
             times.add(round(k * every, 6))
             k += 1
     return sorted(times)
+
+
+def fcd_begin(period: float, step_length: float = STEP_LENGTH) -> float:
+    """Return SUMO's ``--device.fcd.begin`` [s] for records every `period` [s] (0: every
+    step) at the trajectories' times period, 2 period, ... (SUMO's stamps are one step
+    earlier, `courteous.sim.fcd`), never before 2 steps: SUMO parks the cars standing at
+    lots one step after inserting them, and shows them on lanes before."""
+    return round(max(float(period) - step_length, step_length), 6)
 
 
 def fake_simulator(block: Any, step_length: float = STEP_LENGTH) -> Any:
@@ -69,29 +82,93 @@ def lots_for_block(block, out: Path):
     return lots, path
 
 
+def sumo_roads(block: Any) -> dict[str, Any]:
+    """Return what `courteous.sim.sumo.SumoPort` needs to show our cars to SUMO's
+    (`SumoPort.intend`): ``lane_edges`` (lane id of the sensors -> its SUMO edges: a ring
+    lane's chain, a stub's edge) and ``space_lanes`` (space id -> (SUMO lane, start, end
+    along it [m]))."""
+    lane_edges = {r.id: tuple(r.edges) for r in block.ring_lanes.values()}
+    for st in (*block.entries.values(), *block.exits.values()):
+        lane_edges[st.id] = (st.edge,)
+    space_lanes = {sid: (sp.lane, float(sp.start_pos), float(sp.end_pos))
+                   for sid, sp in block.spaces.items()}
+    return {"lane_edges": lane_edges, "space_lanes": space_lanes}
+
+
+def schedule_through(sim: Any, demand: Any, block: Any) -> None:
+    """Hand the demand's through cars to SUMO (`SumoPort.add_background`): each departs at
+    its time from its entry stub towards its exit stub by SUMO's fastest route, as vType
+    `courteous.baseline.VTYPE` (the minivan SUMO's parking model drives), and is driven by
+    SUMO's car-following, junction and light models; our cars sense them as simulator-driven
+    cars (mode ``other``)."""
+    if not demand.through:
+        return
+    from courteous.baseline import VTYPE
+
+    sim.define_type(VTYPE["id"], VTYPE)
+    for t in demand.through:
+        sim.add_background(t.car_id, block.entries[t.entry].edge, block.exits[t.exit].edge,
+                           t.time, type_id=VTYPE["id"])
+
+
+def gui_cars(cs: Any) -> dict[str, tuple[str, float, float, float]]:
+    """Return car id -> (state, x [m], y [m], theta [rad]) of every car `cs` (a
+    `courteous.cosim.Cosim`) controls, for `courteous.sim.gui.GuiView.paint`: parked, hazard
+    (its hazard held in the last step) or moving."""
+    from courteous.cosim import ParkedController
+    from courteous.sim.gui import HAZARD, MOVING, PARKED
+
+    hz = cs.hazard_cars
+    out = {}
+    for cid, c in cs.controllers.items():
+        state = (PARKED if isinstance(c, ParkedController) else HAZARD if cid in hz
+                 else MOVING)
+        x, y, th = c.state[:3].tolist()
+        out[cid] = (state, x, y, th)
+    return out
+
+
+def _run_shown(cs: Any, view: Any, until: float, picture: Path | None) -> None:
+    """Step `cs` one step at a time to `until` [s], showing the cars in sumo-gui after each
+    step; `picture`: sumo-gui's view saved at the end of the last step."""
+    sim = cs.sim
+    while sim.time() < until - 1e-9:
+        if picture is not None and sim.time() + sim.dt >= until - 1e-9:
+            view.screenshot(picture)
+        cs.run(until=sim.time() + sim.dt, summary=False)
+        view.paint(gui_cars(cs))
+
+
 def run(net: str | Path, demand: Any, duration: float, out_dir: str | Path, *,
         parking: str | Path | None = None, simulator: str = "sumo", seed: int = 0,
         snapshot_every: float | None = None, snapshot_at: Sequence[float] = (),
         cache_dir: str | Path | None = None, progress: bool = False,
         stop_when_done: bool = True, fcd_period: float = FCD_PERIOD,
-        sumo_process: bool | None = None) -> dict:
+        sumo_process: bool | None = None, snapshot_end: bool = False, gui: bool = False,
+        gui_delay: float | None = None) -> dict:
     """Run `demand` on the block of `net` for at most `duration` [s]; return the summary.
 
     simulator: 'sumo' (libsumo, one per process) or 'fake' (pure Python, no SUMO);
     snapshot_every [s] / snapshot_at [s]: times of PNG snapshots; cache_dir: the automaton
-    cache (default ``runs/cache``); stop_when_done: end as soon as no car is searching or
-    leaving any more and none is still to come; fcd_period [s]: sampling period of SUMO's
-    own fcd.xml (SUMO's ``--device.fcd.period``; 0: every step; from the first period on, not
-    t = 0), which costs SUMO time per record (our trajectories.npz has every step
-    regardless); sumo_process: run SUMO in a child process, so that its step, the
-    moveToXY writes and the safety monitor run on a second core while the cars decide
-    (`SumoSimulation`'s `process`; the same calls in the same order, the same outputs);
-    None: when this process may use two cores or more and other processes keep no more
-    than `courteous.sim.remote.OTHERS_BUSY_MAX` of a core busy during the set-up
-    (`CpuProbe`; beside a busy process the child's pipes wait on the scheduler; the load is
-    in the summary's ``timing.others_busy_cores``).
+    cache (default ``runs/cache`` in the current folder); stop_when_done: end as soon as no car
+    is searching or leaving any more and none is still to come; fcd_period [s]: sampling period
+    of SUMO's own fcd.xml (SUMO's ``--device.fcd.period``; 0: every step; records at the
+    multiples of the period from the first on, not at t = 0, with the trajectories' time
+    stamps: `courteous.sim.fcd.align_fcd`), which costs SUMO time per record (our
+    trajectories.npz has every step regardless); sumo_process: run SUMO in a child process, so
+    that its step, the moveToXY writes and the safety monitor run on a second core while the
+    cars decide (`SumoSimulation`'s `process`; the same calls in the same order, the same
+    outputs); None: when this process may use two cores or more and other processes keep no
+    more than `courteous.sim.remote.OTHERS_BUSY_MAX` of a core busy during the set-up
+    (`CpuProbe`; beside a busy process the child's pipes wait on the scheduler; the load is in
+    the summary's ``timing.others_busy_cores``); snapshot_end: a snapshot of the last
+    step, ``snapshot-end.png``; gui: show the run in sumo-gui (TraCI, SUMO simulator only,
+    needs a display; SUMO in this process): the cars coloured by state, hazard ellipses
+    (`courteous.sim.gui.GuiView`), a sumo-gui picture at each snapshot time and at the end
+    (taken by one more SUMO step with every car held, after the run's outputs are
+    written); gui_delay: sumo-gui's delay per step [ms] (50: about real time).
     """
-    from courteous.controllers import load_controller
+    from courteous.controllers import DEFAULT_CACHE, load_controller
     from courteous.cosim import (
         AutomatonController,
         Cosim,
@@ -107,6 +184,8 @@ def run(net: str | Path, demand: Any, duration: float, out_dir: str | Path, *,
         raise ConfigError(f"simulator must be 'sumo' or 'fake', got {simulator!r}")
     if not (math.isfinite(duration) and duration > 0):
         raise ConfigError(f"duration must be a positive number of seconds, got {duration!r}")
+    if gui and simulator != "sumo":
+        raise ConfigError("gui needs simulator 'sumo'")
     if not (isinstance(fcd_period, (int, float)) and math.isfinite(fcd_period)
             and fcd_period >= 0):
         raise ConfigError(f"fcd_period must be a number of seconds >= 0, got {fcd_period!r}")
@@ -114,12 +193,12 @@ def run(net: str | Path, demand: Any, duration: float, out_dir: str | Path, *,
     out.mkdir(parents=True, exist_ok=True)
     wall0 = time.perf_counter()
     probe = None
-    if simulator == "sumo" and sumo_process is None:
+    if simulator == "sumo" and sumo_process is None and not gui:
         from courteous.sim.remote import CpuProbe
 
         probe = CpuProbe().start()          # the other processes' load over the set-up
-    cache = Path(cache_dir) if cache_dir is not None else REPO / "runs" / "cache"
-    park_aut, pset = load_controller(SPECS / "parking.spec", net, cache_dir=cache)
+    cache = Path(cache_dir) if cache_dir is not None else DEFAULT_CACHE
+    park_aut, pset = load_controller(spec("parking.spec"), net, cache_dir=cache)
     block = pset.block
     if parking is not None and Path(parking).resolve() != Path(block.parking_path).resolve():
         from courteous.sim.net import read_block
@@ -128,7 +207,7 @@ def run(net: str | Path, demand: Any, duration: float, out_dir: str | Path, *,
     leave_auts = {}
     for exit_stub in sorted({lv.exit for lv in demand.leavers}):
         leave_auts[exit_stub], _ = load_controller(
-            SPECS / "leaving_per_exit.spec", net, cache_dir=cache, exit=exit_stub,
+            spec("leaving_per_exit.spec"), net, cache_dir=cache, exit=exit_stub,
             policy_set=pset)
     setup_wall = time.perf_counter() - wall0
 
@@ -136,6 +215,7 @@ def run(net: str | Path, demand: Any, duration: float, out_dir: str | Path, *,
     infos, junction_lanes = policy_views(pset)
     lanes.update(junction_lanes)
     sidecar = None
+    view = None
     if simulator == "sumo":
         from courteous.sim.sumo import SumoPort, SumoSimulation
 
@@ -147,17 +227,31 @@ def run(net: str | Path, demand: Any, duration: float, out_dir: str | Path, *,
                               step_length=STEP_LENGTH, seed=seed,
                               extra_args=["--fcd-output", str(out / "fcd.xml"),
                                           "--device.fcd.period", repr(float(fcd_period)),
-                                          # from the first record after t = 0: SUMO parks
-                                          # the cars standing at lots one step after
-                                          # inserting them (at t = 0 it shows them on lanes)
+                                          # SUMO stamps a step's state with the step's
+                                          # start (align_fcd adds one step): records at
+                                          # the multiples of the period from the first
+                                          # on; not at t = dt, where SUMO has not yet
+                                          # parked the cars standing at lots
                                           "--device.fcd.begin",
-                                          repr(max(float(fcd_period), STEP_LENGTH)),
+                                          repr(fcd_begin(fcd_period)),
                                           "--time-to-teleport", "-1",
-                                          "--collision.action", "none"],
+                                          "--collision.action", "none",
+                                          # the through cars' trips (SUMO drives them)
+                                          "--tripinfo-output", str(out / "tripinfo.xml"),
+                                          "--tripinfo-output.write-unfinished", "true",
+                                          *(GUI_ARGS if gui else ())],
+                              gui=gui,
                               process=probe.choose() if probe is not None else sumo_process)
-        sim = SumoPort(sumo, lots=lots)
+        sim = SumoPort(sumo, lots=lots, **sumo_roads(block))
+        if gui:
+            from courteous.sim.gui import GuiView
+
+            view = GuiView(sumo, block.bounds, delay=gui_delay)
         sidecar = sim.sidecar()
+        schedule_through(sim, demand, block)
     else:
+        if demand.through:
+            raise ConfigError("through traffic is SUMO's: it needs simulator 'sumo'")
         sim = fake_simulator(block)
     demand.to_json(out / "demand.json")
     cs = Cosim(sim, lanes, spaces, RunLog(out), CosimConfig(horizon=duration), light_lanes)
@@ -181,17 +275,28 @@ def run(net: str | Path, demand: Any, duration: float, out_dir: str | Path, *,
             target = min(duration, t + CHECK_EVERY)
             if shots and shots[0] <= target + 1e-9:
                 target = shots[0]
-            cs.run(until=target, summary=False)
+            if view is None:
+                cs.run(until=target, summary=False)
+            else:
+                _run_shown(cs, view, target, out / f"sumo-gui-{target:07.1f}.png"
+                           if shots and abs(shots[0] - target) < 1e-9 else None)
             if bar is not None:
                 bar.update(round(sim.time()) - bar.n)
             t = sim.time()
             while shots and shots[0] <= t + 1e-9:
                 cs.snapshot(out / f"snapshot-{shots.pop(0):07.1f}.png", block)
             if stop_when_done and not cs.pending and not any(
-                    isinstance(c, AutomatonController) for c in cs.controllers.values()):
+                    isinstance(c, AutomatonController) for c in cs.controllers.values()) \
+                    and not getattr(sim, "background_left", lambda: 0)():
                 break
+        if snapshot_end:
+            cs.snapshot(out / "snapshot-end.png", block)
         summary = cs.close()
         sim_time = float(sim.time())
+        if view is not None:                # one more step, every car held, for the picture
+            view.screenshot(out / "sumo-gui-end.png")
+            sim.hold(tuple(cs.controllers))
+            sim.step()
     finally:
         if freeze:
             gc.unfreeze()
@@ -201,6 +306,10 @@ def run(net: str | Path, demand: Any, duration: float, out_dir: str | Path, *,
         closer = getattr(sim, "close", None)
         if closer is not None:
             closer()
+        if simulator == "sumo":             # SUMO's file, closed: on the trajectories' times
+            from courteous.sim.fcd import align_fcd
+
+            align_fcd(out / "fcd.xml", STEP_LENGTH)
     loop_wall = time.perf_counter() - loop0
     outcomes = outcomes_from_courteous_run(out)
     figures = summarize(outcomes)

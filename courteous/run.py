@@ -1,4 +1,4 @@
-"""Run the article's scenario on the block: `python -m courteous.run --net sumo_net/block.net.xml`.
+"""Run the article's scenario on the block: `python -m courteous.run [--net NET]`.
 
 By default (Kress-Gazit et al. 2008, "Results"): 35 of the 40 spaces occupied at random
 (seeded), 8 cars entering at different times from different entries looking for a space, 3
@@ -6,12 +6,18 @@ parked cars leaving through given exits; every car runs its synthesized automato
 sensor inputs, driven by the verified tube policies, its pose written into SUMO (libsumo,
 headless) every 0.05 s step. Outputs go to `<out>/<timestamp>/` (`events.jsonl`,
 `trajectories.npz` (every step), SUMO's own `fcd.xml` (every `--fcd-period` s, default 0.5),
-`summary.json`, `demand.json`, snapshots); `--seeds N` runs N
+`summary.json`, `demand.json`, `snapshot-end.png` of the last step and any snapshots
+asked for); `--seeds N` runs N
 seeds (`--seed`, `--seed`+1, ...) into `seed-<k>/` folders and prints one line per seed.
 The run stops once every parker has parked and every leaver is gone, or at --duration.
+`--net` defaults to the block this package ships (`courteous.resources`; in a clone,
+`sumo_net/block.net.xml`), so the command runs from any folder.
 
 `--skeleton` instead runs plain SUMO with a few SUMO-driven cars (the network check).
-`--gui` opens sumo-gui when a display exists.
+`--gui` shows the run in sumo-gui (TraCI; needs a display): the courteous cars in their
+colours, red with a red ellipse while their hazard holds, grey when parked; the lights and
+turn signals as sumo-gui draws them; sumo-gui's own pictures `sumo-gui-<t>.png` at the
+snapshot times and `sumo-gui-end.png` at the end go beside the snapshots.
 
 User mistakes (missing or malformed net, bad numbers, no display for --gui) print one line
 `python -m courteous.run: message` to stderr and exit with code 2.
@@ -38,6 +44,7 @@ from courteous.errors import (
     make_output_dir,
 )
 from courteous.net import write_atomic
+from courteous.resources import block_net
 from courteous.sim.net import Block, read_block
 from courteous.sim.sumo import SumoSimulation, has_display
 
@@ -76,7 +83,9 @@ def _number(name: str, text: str, kind: type, minimum: float, strict: bool) -> f
 def parse_args(argv: list[str] | None) -> argparse.Namespace:
     """Parse and validate the command line; ConfigError naming the bad argument."""
     p = ArgumentParser(prog=PROG, description=__doc__.split("\n")[0])
-    p.add_argument("--net", required=True, help="SUMO network (parking file beside it)")
+    p.add_argument("--net", default=None,
+                   help="SUMO network, its parking file beside it (default: the shipped "
+                        "block, sumo_net/block.net.xml)")
     p.add_argument("--seed", default="0", help="random seed of demand and SUMO (default 0)")
     p.add_argument("--seeds", default="1", help="number of seeds to run from --seed (default 1)")
     p.add_argument("--out", default="runs", help="output root; the run goes to OUT/<timestamp>/")
@@ -87,6 +96,8 @@ def parse_args(argv: list[str] | None) -> argparse.Namespace:
                    help="fraction of spaces occupied at t=0 (default 0.875 = 35 of 40)")
     p.add_argument("--parkers", default="8", help="cars entering to look for a space (8)")
     p.add_argument("--leavers", default="3", help="parked cars leaving during the run (3)")
+    p.add_argument("--through", default="0",
+                   help="SUMO-driven through cars crossing the block (0; SUMO only)")
     p.add_argument("--window", default="120",
                    help="arrivals and leave times are drawn in [0, WINDOW] s (120)")
     p.add_argument("--simulator", default="sumo", choices=("sumo", "fake"),
@@ -107,7 +118,13 @@ def parse_args(argv: list[str] | None) -> argparse.Namespace:
                    help="plain SUMO with SUMO-driven cars instead of the scenario")
     p.add_argument("--cars", default=None,
                    help=f"--skeleton: SUMO-driven cars (default {DEFAULT_CARS})")
-    p.add_argument("--gui", action="store_true", help="open sumo-gui (needs a display)")
+    p.add_argument("--snapshot-end", action=argparse.BooleanOptionalAction, default=True,
+                   help="snapshot-end.png of the run's last step (default: on)")
+    p.add_argument("--gui", action="store_true",
+                   help="show the run in sumo-gui (needs a display)")
+    p.add_argument("--gui-delay", default=None,
+                   help="--gui: sumo-gui's delay per 0.05 s step [ms] (50: about real time; "
+                        "default: none)")
     args = p.parse_args(argv)
     args.seed = _number("--seed", args.seed, int, 0, strict=False)
     args.seeds = _number("--seeds", args.seeds, int, 0, strict=True)
@@ -126,6 +143,9 @@ def parse_args(argv: list[str] | None) -> argparse.Namespace:
         raise ConfigError(f"--occupancy must be <= 1, got {args.occupancy:g}")
     args.parkers = _number("--parkers", args.parkers, int, 0, strict=False)
     args.leavers = _number("--leavers", args.leavers, int, 0, strict=False)
+    args.through = _number("--through", args.through, int, 0, strict=False)
+    if args.through and args.simulator != "sumo":
+        raise ConfigError("--through cars are SUMO's: they need --simulator sumo")
     args.window = _number("--window", args.window, float, 0.0, strict=False)
     args.fcd_period = (None if args.fcd_period is None
                        else _number("--fcd-period", args.fcd_period, float, 0.0, strict=False))
@@ -146,7 +166,13 @@ def parse_args(argv: list[str] | None) -> argparse.Namespace:
                           f"--duration {args.duration:g} s")
     if args.gui and args.simulator != "sumo":
         raise ConfigError("--gui needs --simulator sumo")
-    args.net = Path(args.net)
+    if args.gui and args.sumo_process:
+        raise ConfigError("--gui runs sumo-gui from this process: not with --sumo-process")
+    if args.gui_delay is not None:
+        if not args.gui:
+            raise ConfigError("--gui-delay is sumo-gui's delay: it needs --gui")
+        args.gui_delay = _number("--gui-delay", args.gui_delay, float, 0.0, strict=False)
+    args.net = Path(args.net) if args.net is not None else block_net()
     args.out = Path(args.out)
     return args
 
@@ -276,7 +302,7 @@ def run_scenario(args: argparse.Namespace, block: Block, run_dir: Path) -> list[
         out = run_dir if args.seeds == 1 else run_dir / f"seed-{seed}"
         demand = make_demand(block, occupancy=args.occupancy, n_parkers=args.parkers,
                              n_leavers=args.leavers, seed=seed,
-                             arrival_window=(0.0, args.window))
+                             arrival_window=(0.0, args.window), n_through=args.through)
         if len(demand.leavers) < args.leavers:
             print(f"{PROG}: note: seed {seed}: {len(demand.leavers)} leavers, not "
                   f"{args.leavers}: only {len(demand.occupied)} spaces are occupied at "
@@ -285,7 +311,8 @@ def run_scenario(args: argparse.Namespace, block: Block, run_dir: Path) -> list[
                         seed=seed, snapshot_every=args.snapshot_every,
                         snapshot_at=args.snapshot_at, cache_dir=args.cache_dir,
                         progress=sys.stderr.isatty(), sumo_process=args.sumo_process,
-                        **fcd)
+                        snapshot_end=args.snapshot_end, gui=args.gui,
+                        gui_delay=args.gui_delay, **fcd)
         summaries.append(s)
         missed = s.get("snapshots", {}).get("not_reached", [])
         if missed:

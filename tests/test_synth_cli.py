@@ -66,6 +66,11 @@ def test_unrealizable_prints_reason_and_counter_play(tmp_path, capsys):
     text = capsys.readouterr().out
     assert rc == 1
     assert "UNREALIZABLE" in text and "cannot force goal" in text and "counter-play" in text
+    # by default no clause search (it is the costly part); --explain names the clause
+    assert "[SYS_TRANS]" not in text and "run again with --explain" in text
+    assert main([str(_write(tmp_path, UNREALIZABLE)), "--explain"]) == 1
+    text = capsys.readouterr().out
+    assert "responsible clauses:" in text and "[SYS_TRANS] y' <-> x'" in text
 
 
 @pytest.mark.parametrize(("text", "name", "where"), [
@@ -161,7 +166,7 @@ def test_small_budget_and_one_state_limit_are_valid(tmp_path, capsys):
     assert main([str(spec), "--max-states", "1"]) == 3
     assert "strategy exceeds 1 states" in capsys.readouterr().err
     assert main([str(_write(tmp_path, UNREALIZABLE, "u.structuredslugs")),
-                 "--budget", "0.5"]) == 1
+                 "--explain", "--budget", "0.5"]) == 1
     assert "responsible clauses:" in capsys.readouterr().out
 
 
@@ -237,3 +242,69 @@ def test_named_sets_without_net_hint_at_net(capsys):
         f"courteous.synth: {spec}:{line}:10: expected a range LO...HI or a bound set "
         "('Policies' is unbound; bound sets: none) after ':' (named sets and functions are "
         "bound from a network: add --net sumo_net/block.net.xml)\n")
+
+
+def _wide_inputs_spec(n: int) -> str:
+    """Return a realizable spec with `n` free Boolean inputs (2**n moves from every state)."""
+    ins = "\n".join(f"i{k}" for k in range(n))
+    init = "\n".join(f"!i{k}" for k in range(n))        # one initial state
+    return (f"[INPUT]\n{ins}\n[OUTPUT]\ny\n[ENV_INIT]\n{init}\n[SYS_TRANS]\ny' <-> i0'\n"
+            "[SYS_LIVENESS]\ny | !i0\n")
+
+
+def test_input_space_beyond_the_memory_bound_is_exit_3_one_line(tmp_path):
+    """2**40 admissible inputs per state: the bound stops extraction before enumerating any
+    (the old code listed every minterm, filling the memory)."""
+    spec = _write(tmp_path, _wide_inputs_spec(40))
+    p = subprocess.run([sys.executable, "-m", "courteous.synth", str(spec), "--out",
+                        str(tmp_path / "a.json")], capture_output=True, text=True, timeout=60)
+    assert p.returncode == 3, p.stderr
+    assert p.stderr.count("\n") == 1 and "1.1e+12 input valuations" in p.stderr
+    assert not (tmp_path / "a.json").exists()
+
+
+def test_memory_error_anywhere_is_exit_3_never_1(tmp_path, capsys, monkeypatch):
+    """A MemoryError inside strategy extraction (as in genbuf_realizable_40) is exit 3 with
+    one line, not the 'unrealizable' code 1."""
+    import courteous.gr1.strategy as strategy
+
+    def boom(*a: object, **k: object) -> list:
+        raise MemoryError
+
+    monkeypatch.setattr(strategy, "_sorted_minterms", boom)
+    rc = main([str(_write(tmp_path, REALIZABLE))])
+    err = capsys.readouterr().err
+    assert rc == 3 and err == "courteous.synth: out of memory (synthesis stopped)\n"
+
+
+def test_max_cpu_stops_with_exit_3(tmp_path, capsys):
+    """--max-cpu below the CPU already used by the process: exit 3, one line."""
+    import time
+
+    limit = max(time.process_time() / 2, 0.001)
+    rc = main([str(_write(tmp_path, REALIZABLE)), "--max-cpu", f"{limit:.6f}"])
+    err = capsys.readouterr().err
+    assert rc == 3 and err.startswith("courteous.synth: out of time: --max-cpu") \
+        and err.count("\n") == 1
+
+
+HEAVY = ("numpy", "scipy", "shapely", "matplotlib", "networkx", "sumolib", "libsumo", "omega",
+         "courteous.controllers", "courteous.gr1.explain", "courteous.gr1.parse")
+
+
+def test_synth_start_up_imports_no_heavy_module(tmp_path):
+    """Synthesis of a tiny realizable slugsin spec (read, solve, extract, check) imports none
+    of the heavy modules (networkx alone cost 0.3 s CPU of start-up, through dd and the
+    checker), nor the explanation or the infix parser it does not need."""
+    spec = tmp_path / "s.slugsin"
+    spec.write_text("[INPUT]\nx\n\n[OUTPUT]\ny\n\n[SYS_TRANS]\n| ! y' x'\n| y' ! x'\n\n"
+                    "[ENV_LIVENESS]\nx\n\n[SYS_LIVENESS]\ny\n")
+    code = ("import sys\nfrom courteous.synth import main\n"
+            f"rc = main([{str(spec)!r}, '--out', {str(tmp_path / 'a.json')!r}])\n"
+            "print('RC', rc)\nprint('MODULES', ' '.join(sorted(sys.modules)))\n")
+    p = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                       timeout=60)
+    assert "RC 0" in p.stdout and "check: passed" in p.stdout, p.stdout + p.stderr
+    loaded = set(p.stdout.split("MODULES ", 1)[1].split())
+    assert "dd.cudd" in loaded        # the work was really done with CUDD
+    assert not {m for m in loaded if m.split(".")[0] in HEAVY or m in HEAVY}
