@@ -144,9 +144,9 @@ class Animator:
         return bool(k) and on[k - 1]
 
     def cars(self, t: float) -> list:
-        """Return the `courteous.sensors.CarView` of every car at time `t` [s] (its row of
+        """Return the `courteous.sense.CarView` of every car at time `t` [s] (its row of
         the last step at or before t; the first step's before it)."""
-        from courteous.sensors import CarView
+        from courteous.sense import CarView
 
         k = max(0, int(np.searchsorted(self.times, t + 1e-9, side="right")) - 1)
         tr, a, b = self._tr, self._first[k], self._last[k]

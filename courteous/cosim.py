@@ -42,7 +42,7 @@ from courteous.executive import Decision, Executive
 from courteous.policy.tube import CompositePolicy
 from courteous.runlog import RunLog, format_summary
 from courteous.safety import DeadlockWatchdog, SafetyMonitor
-from courteous.sensors import (
+from courteous.sense import (
     DEFAULT_PARAMS,
     NO_HAZARD,
     CarView,
@@ -175,7 +175,7 @@ class AutomatonController:
     ordinary policies ("search" for a car looking for a space, "drive" otherwise);
     constants: constant inputs (e.g. the leaving automaton's exit inputs); sensor_params;
     vehicle: `VehicleParams`; hazard_input / park_input: input names in the automaton;
-    hazard_fn: the hazard sensor (default `courteous.sensors.first_hazard`; returns the
+    hazard_fn: the hazard sensor (default `courteous.sense.first_hazard`; returns the
     hazards that hold, or the first of them, each with its cause and the car it waits
     for); route_depth: how many planned policies ahead the sensed route extends
     (`planned_route`).

@@ -16,7 +16,7 @@ from collections.abc import Iterable, Mapping, Sequence
 from pathlib import Path
 from typing import TYPE_CHECKING
 
-from courteous.sensors import CarView, WorldView
+from courteous.sense import CarView, WorldView
 
 if TYPE_CHECKING:
     from courteous.sim.net import Block

@@ -31,7 +31,7 @@ from courteous.cosim import (
 from courteous.executive import Executive
 from courteous.gr1.automaton import Automaton, State, VarInfo
 from courteous.policy import cells
-from courteous.sensors import LaneView, SpaceView
+from courteous.sense import LaneView, SpaceView
 
 W = cells.SPACE_LENGTH      # space length and flow-cell spacing [m]
 Y = cells.LANE_Y            # lane E's centre [m]

@@ -26,7 +26,7 @@ from courteous.geometry import Line
 from courteous.gr1.automaton import Automaton, State, VarInfo
 from courteous.policy.tube import TubeParams, TubePolicy
 from courteous.runlog import RunLog, read_events, read_trajectories
-from courteous.sensors import LaneView
+from courteous.sense import LaneView
 from courteous.sim.fake import BackgroundCar, FakeSimulator, FixedTimeProgram, Link
 
 N_CELLS = 10
@@ -293,7 +293,7 @@ def test_batched_step_equals_car_by_car_step(policies):
 def test_watchdog_catches_the_articles_bad_sensor(tmp_path, policies):
     """A proximity sensor that also reacts to cars behind stops two cars forever (article,
     "Guarantees of Correctness"); the watchdog reports it once the timeout has passed."""
-    from courteous.sensors import Hazard
+    from courteous.sense import Hazard
 
     def radius_sensor(me, world, params):
         return [Hazard(True, "proximity", c.id) for c in world.cars.values()
@@ -344,7 +344,7 @@ def test_a_car_standing_for_a_hazard_senses_every_recheck_seconds(policies, rech
     most `recheck` after the light turns green."""
     from dataclasses import replace
 
-    from courteous.sensors import first_hazard
+    from courteous.sense import first_hazard
 
     sensed: list[float] = []
 

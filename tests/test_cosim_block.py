@@ -302,7 +302,7 @@ def test_a_car_crossing_a_turner_already_in_its_path_stops_for_it(setup):
     p14's next stretch, so p14 stops for it (whatever their priorities), and p03, already on
     p14's claim ahead of p14's front, does not wait for p14: the pair never waits both
     ways (poses from that run's trajectories)."""
-    from courteous.sensors import CarView, WorldView, hazards
+    from courteous.sense import CarView, WorldView, hazards
 
     block, pset, lanes, spaces, light_lanes, infos = setup
     p03 = CarView("p03", 45.70, -28.86, 3.8155, v=0.0, route=("turnR:SE:from_N:2", "S_in"),

@@ -132,7 +132,7 @@ def test_opposite_parkers_later_one_pauses(tmp_path, pols):
     waits = {(e["car"], e["cause"], e["other"]) for e in ev if e["type"] == "hazard_on"}
     assert ("B", "parking_conflict", "A") in waits
     # A waits at most for B driving past in the opposite lane before B's own manoeuvre
-    # (`sensors.oncoming`), never for B's manoeuvre
+    # (`courteous.sense.oncoming`), never for B's manoeuvre
     a_on = [e for e in ev if e["type"] == "hazard_on" and e["car"] == "A"]
     assert {(e["cause"], e["other"]) for e in a_on} <= {("passing", "B")}
     assert all(e["t"] < starts["B"] for e in a_on)

@@ -100,7 +100,7 @@ def test_ef_opposite_parkers_later_one_pauses(tmp_path, pols):
     assert {(e["cause"], e["other"]) for e in on_b} == {("parking_conflict", "A")}
     assert all(starts["B"] <= e["t"] < parked["A"][0] for e in on_b)
     # A (not yet reversing) may only wait for B driving past in the opposite lane, before
-    # B starts its own manoeuvre (`sensors.oncoming`)
+    # B starts its own manoeuvre (`courteous.sense.oncoming`)
     on_a = [e for e in on if e["car"] == "A"]
     assert {(e["cause"], e["other"]) for e in on_a} <= {("passing", "B")}
     assert all(e["t"] < starts["B"] for e in on_a)

@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 from courteous.render import LIGHT_COLOURS, car_colour, lane_light_states, snapshot
-from courteous.sensors import CarView, LaneView, SpaceView, WorldView
+from courteous.sense import CarView, LaneView, SpaceView, WorldView
 
 REPO = Path(__file__).resolve().parents[1]
 LANES = {"E": LaneView("E", ((0.0, 0.0), (60.0, 0.0)), stop_line=58.0),

@@ -14,7 +14,7 @@ import random
 import numpy as np
 import pytest
 
-from courteous.sensors import (
+from courteous.sense import (
     CarView,
     LaneView,
     SensorParams,
@@ -176,7 +176,7 @@ def test_wait_behind_a_car_backing_into_a_space():
 
 
 def test_a_manoeuvre_waits_while_a_car_drives_alongside_in_the_opposite_lane():
-    from courteous.sensors import oncoming
+    from courteous.sense import oncoming
 
     me = CarView("me", 43.0, 0.0, 0.0, v=1.0, mode="park", space="P_E_2", route=("E",))
     w = CarView("w", 50.0, 3.0, PI, v=5.0, route=("W",))          # u = 16 beyond the start
@@ -517,21 +517,25 @@ def test_random_pairs_never_wait_for_each_other():
 
 
 def _first_of_all(me, w, params=None):
-    """The hazard as the first of every condition, each asked (no shortcut)."""
-    from courteous.sensors import CONDITIONS, NO_HAZARD
+    """The hazard as the first of every condition, each asked under the rule of right of
+    way (no shortcut)."""
+    from courteous.sense import CONDITIONS, NO_HAZARD, holds
 
     params = SensorParams() if params is None else params
     if me.mode in ("parked", "other"):
         return NO_HAZARD
-    return next((h for h in (c(me, w, params) for c in CONDITIONS) if h.value), NO_HAZARD)
+    return next((h for h in (holds(c, me, w, params) for c in CONDITIONS) if h.value),
+                NO_HAZARD)
 
 
 def test_without_a_visible_moving_car_the_mover_conditions_all_say_no():
-    """The conditions `hazard` skips when I see no moving car return NO_HAZARD then, in
-    every mode, beside parked cars, in and before intersections, at red and green lights,
-    signalling or not; and `hazard` answers as the first of every condition does (the red
-    light and the parked cars in my corridor still count)."""
-    from courteous.sensors import _NEEDS_MOVERS, NO_HAZARD
+    """What the registry declares of each condition is true: a condition that needs a
+    moving car returns NO_HAZARD when I see none, and one not declared for my mode returns
+    NO_HAZARD in it, in every mode, beside parked cars, in and before intersections, at
+    red and green lights, signalling or not; and `hazard` (which asks only the declared
+    ones) answers as the first of every condition does (the red light and the parked cars
+    in my corridor still count)."""
+    from courteous.sense import NO_HAZARD, REGISTRY
 
     rng = random.Random(11)
     causes = set()
@@ -556,8 +560,22 @@ def test_without_a_visible_moving_car_the_mover_conditions_all_say_no():
                       signal_l=True)
         w = world(me, *{c.id: c for c in others}.values(), far,
                   red=("A",) if rng.random() < 0.5 else ())
-        for cond in _NEEDS_MOVERS:
-            assert cond(me, w, SensorParams()) == NO_HAZARD, (cond.__name__, me)
+        for cond in REGISTRY:
+            if cond.needs_movers or me.mode not in cond.modes:
+                assert cond.test(me, w, SensorParams()) == NO_HAZARD, (cond.name, me)
+        # with a moving car near me (any mode, heading, signal): the mode declarations hold
+        o_lane = rng.choice(["E", "W", "T"])
+        ox, oy = LANES[o_lane].poly.point_at_1(rng.uniform(0.0, LANES[o_lane].poly.length))
+        o_mode = rng.choice(["drive", "search", "park", "leave"])
+        o = CarView("o", ox, oy, LANES[o_lane].poly.heading_at(0.0), v=rng.choice([0.0, 3.0]),
+                    signal_l=rng.random() < 0.5, mode=o_mode, route=(o_lane,),
+                    space=rng.choice(list(SPACES)) if o_mode in ("park", "leave") else None,
+                    since=rng.choice([0.0, 2.0]))
+        w2 = world(me, *{c.id: c for c in others}.values(), o)
+        for cond in REGISTRY:
+            if me.mode not in cond.modes:
+                assert cond.test(me, w2, SensorParams()) == NO_HAZARD, (cond.name, me, o)
+        assert hazard(me, w2) == _first_of_all(me, w2), (me, o)
         got, want = hazard(me, w), _first_of_all(me, w)
         assert got == want, (me, got, want)
         causes.add(got.cause)
@@ -570,23 +588,24 @@ def test_the_shortcut_answers_as_every_condition_along_a_block_run(tmp_path, mon
     sight."""
     from pathlib import Path
 
-    from courteous import article, sensors
+    from courteous import article
     from courteous.scenario import make_demand
+    from courteous.sense import index, registry
     from courteous.sim.net import read_block
 
     net = Path(__file__).resolve().parents[1] / "sumo_net" / "block.net.xml"
     seen = {"alone": 0, "with movers": 0}
-    orig = sensors.hazard
+    orig = registry.hazard
 
     def checked(me, w, params=None):
         params = SensorParams() if params is None else params
         got = orig(me, w, params)
         if me.mode not in ("parked", "other"):
-            seen["with movers" if sensors._ctx(me, w, params).mover_idx else "alone"] += 1
+            seen["with movers" if index._ctx(me, w, params).mover_idx else "alone"] += 1
             assert got == _first_of_all(me, w, params), (w.t, me.id)
         return got
 
-    monkeypatch.setattr(sensors, "hazard", checked)
+    monkeypatch.setattr(registry, "hazard", checked)
     demand = make_demand(read_block(net), n_parkers=3, n_leavers=1, seed=3,
                          arrival_window=(0.0, 20.0))
     article.run(net, demand, 60.0, tmp_path, simulator="fake", seed=3)
@@ -596,7 +615,7 @@ def test_the_shortcut_answers_as_every_condition_along_a_block_run(tmp_path, mon
 def test_polyline_projection_closed_form():
     import numpy as np
 
-    from courteous.sensors import Polyline
+    from courteous.sense import Polyline
 
     pl = Polyline(np.array([[0, 0], [10, 0], [10, 10], [0, 10.0]]))
     s, lat = pl.project(np.array([[5, 1], [11, 5], [5, 9.5], [-1, -1]]))
@@ -626,7 +645,7 @@ def test_polyline_single_point_paths_equal_the_array_paths():
     headings_at the same for a few arc lengths (bisection) as for many (numpy)."""
     import numpy as np
 
-    from courteous.sensors import Polyline
+    from courteous.sense import Polyline
 
     rng = np.random.default_rng(4)
     line = Polyline(np.cumsum(rng.normal(size=(30, 2)) * 3.0, axis=0))
@@ -648,7 +667,8 @@ def test_polyline_single_point_paths_equal_the_array_paths():
 
 def test_route_through_a_t_section_never_doubles_back():
     # a ring lane R passes through a T-intersection whose straight path S lies on it
-    from courteous.sensors import _join, ahead
+    from courteous.sense import ahead
+    from courteous.sense.index import _join
 
     ring = LaneView("R", ((-41.0, 0.0), (-9.0, 0.0), (9.0, 0.0), (41.0, 0.0)))
     straight = LaneView("S", ((-9.0, 0.0), (9.0, 0.0)), junction=True)
@@ -669,7 +689,7 @@ def test_shared_projections_equal_each_cars_own(n_cars):
     """Projecting every moving car on a path at once (shared by the cars sensing along it)
     gives bit for bit the values of projecting each car's candidates alone, and the same
     hazards."""
-    import courteous.sensors as sensors
+    import courteous.sense.index as sensors
 
     rng = np.random.default_rng(n_cars)
     lane = LaneView("L", ((0.0, 0.0), (40.0, 0.0), (80.0, 6.0), (400.0, 6.0)))
@@ -705,7 +725,8 @@ def test_standing_cars_table_equals_the_table_built_from_scratch():
     over steps: the table (ids, rows, mover rows, movers) is the one built from all cars,
     step after step, as movers come and go; a standing mapping that does not match the
     world's cars (or holds a car that is not parked) falls back to building it all."""
-    from courteous.sensors import CarView, WorldView, _cars_table
+    from courteous.sense import CarView, WorldView
+    from courteous.sense.index import _cars_table
 
     parked = {f"p{i:02d}": CarView(f"p{i:02d}", 6.5 * i, 0.0, 0.0, mode="parked")
               for i in range(12)}
@@ -753,7 +774,7 @@ def test_cars_maybe_in_my_corridor_are_those_parked_clear_does_not_rule_out():
     once per layout and path: they are the cars `parked_clear` does not rule out, for
     parked cars near, on and far from my lane, at several half-widths, as the layout
     changes."""
-    from courteous.sensors import _ctx
+    from courteous.sense.index import _ctx
 
     rng = random.Random(7)
     for trial in range(30):
@@ -780,7 +801,7 @@ def test_space_holders_kept_for_standing_cars_equal_those_of_every_car():
     cars kept over steps plus the other cars: each space free or held as found from every
     car, for each car asking, as cars park, leave and pass, with standing mappings that do
     and do not match the world."""
-    from courteous.sensors import _held_by_other
+    from courteous.sense.park import _held_by_other
 
     sids = list(SPACES)
     parked_v = {f"p{k}": CarView(f"p{k}", 0.0, 5.0 * k, 0.0, mode="parked", space=sids[k])

@@ -112,7 +112,7 @@ def _setup(n_cars: int, sim, n_parked: int = 0):
     from courteous.executive import Executive
     from courteous.geometry import Line
     from courteous.policy.tube import TubeParams, TubePolicy
-    from courteous.sensors import LaneView
+    from courteous.sense import LaneView
 
     template = TubePolicy(Line(0.0, 0.0, 0.0, 13.4), 1, TubeParams.from_degrees(
         0.3, 6.0, 10.0, 0.5, 8.0), name="cell")

@@ -688,7 +688,7 @@ class SumoPort:
         while set, the car claims the space's stretch of its lane, from `space_margin` [m]
         before the space's start to its end: as soon as no SUMO car is in it, the car's SUMO
         vehicle stands on the lane there, as long as the stretch, so that SUMO's cars stop
-        behind it, as ours do (`courteous.sensors` ``parking_ahead``), and do not drive
+        behind it, as ours do (`courteous.sense` ``parking_ahead``), and do not drive
         into it while the car swings over the lane (SUMO keeps a moved car on a lane only
         while its centre is within half the lane's and half its SUMO width of the lane's
         centre line, and a car in a manoeuvre crosses that line back and forth). SUMO's fcd

@@ -223,7 +223,7 @@ class _Straight:
         self.state = np.array([x0, y0, 0.0 if v >= 0 else math.pi, 0.0])
 
     def view(self, t: float):
-        from courteous.sensors import CarView
+        from courteous.sense import CarView
 
         x, y, th = self.state[:3].tolist()
         return CarView(self.car_id, x, y, th, abs(self.v))

@@ -1,0 +1,480 @@
+"""The per-step neighbour index: one table of every car per step, the cars each car sees,
+and each car's sensing context (its route window and its neighbours projected on it).
+
+Everything here is memoised in the step's `WorldView.cache` (and, for what does not change
+while cars stand, on the lanes' and paths' own memos), so that the conditions of all cars
+in one step share one table, one visibility matrix and one projection of the moving cars
+per path.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Iterable, Sequence
+
+import numpy as np
+
+from courteous.sense.world import (
+    DEFAULT_PARAMS,
+    CarView,
+    LaneView,
+    Polyline,
+    SensorParams,
+    WorldView,
+    cached_property,
+)
+
+
+def in_junction(car: CarView, world: WorldView) -> bool:
+    """Return whether the car's current lane is a path inside an intersection."""
+    return bool(car.route) and car.route[0] in world.lanes and world.lanes[car.route[0]].junction
+
+
+def _junction_movers(world: WorldView) -> frozenset[str]:
+    """Return the ids of this step's moving (not parked) cars in an intersection
+    (`in_junction`), memoised in the world: the conditions that look for such cars skip
+    every car not in it, and return at once when there is none."""
+    hit = world.cache.get("_jn")
+    if hit is None:
+        hit = world.cache["_jn"] = frozenset(c.id for c in _cars_table(world)[3]
+                                             if in_junction(c, world))
+    return hit
+
+
+def _join(lanes: Sequence[LaneView], s_me: float, tol: float = 0.5
+          ) -> tuple[Polyline, tuple[tuple[str, float, float], ...]]:
+    """Return the path along consecutive lanes and each lane's span (id, offset of its s = 0,
+    offset of its end) on it [m].
+
+    A lane may run on past the point where the next one leaves it, or start before the point
+    where the previous one joins it (a ring lane passes through a T-intersection that a
+    junction path crosses): each lane is cut where the next starts on it (within `tol` [m],
+    and not behind s_me [m] on the first lane), and each next lane starts where the path so
+    far ends on it, so the path never doubles back.
+    """
+    pieces: list[np.ndarray] = []
+    spans: list[tuple[str, float, float]] = []
+    total = 0.0
+    polys = [ln.poly for ln in lanes]
+    for i, (ln, poly) in enumerate(zip(lanes, polys, strict=True)):
+        start, end = 0.0, poly.length
+        if i > 0:
+            px, py = pieces[-1][-1]
+            s0, d0 = poly.project_1(float(px), float(py))
+            if abs(d0) < tol and 1e-6 < s0 < end - 1e-6:
+                start = s0
+        if i + 1 < len(polys):
+            nx, ny = polys[i + 1].points[0]
+            s1, d1 = poly.project_1(float(nx), float(ny))
+            if abs(d1) < tol and start + 1e-6 < s1 < end - 1e-6 and (i > 0 or s1 >= s_me):
+                end = s1
+        inner = poly.points[(poly.cum > start + 1e-9) & (poly.cum < end - 1e-9)]
+        pts = np.vstack([poly.point_at_1(start), inner, poly.point_at_1(end)])
+        if pieces and np.hypot(*(pieces[-1][-1] - pts[0])) < 1e-6:
+            pts = pts[1:]
+        pieces.append(pts)
+        spans.append((ln.id, total - start, total + end - start))
+        total += end - start
+    return Polyline(np.concatenate(pieces)), tuple(spans)
+
+
+def _cars_table(world: WorldView) -> tuple[list[str], np.ndarray, np.ndarray, list]:
+    """Return this step's (ids sorted, (x, y, length, reach radius, |v|) per id, mover row
+    per id (-1 for a parked car), movers in id order), memoised in the world."""
+    arr = world.cache.get("_xy")
+    if arr is None and world.standing is not None:
+        arr = _cars_table_standing(world)
+    if arr is None:
+        ids = sorted(world.cars)
+        cars = [world.cars[i] for i in ids]
+        xy = np.array([c.table_row for c in cars], dtype=float).reshape(-1, 5)
+        movers = [c for c in cars if c.mode != "parked"]
+        rows = np.full(len(ids), -1, dtype=int)
+        mv = np.array([k for k, c in enumerate(cars) if c.mode != "parked"], dtype=int)
+        rows[mv] = np.arange(len(movers))
+        arr = world.cache["_xy"] = (ids, xy, rows, movers)
+        world.cache["_pos"] = {i: k for k, i in enumerate(ids)}
+        world.cache["_mv"] = (mv, np.arange(len(mv)))
+    return arr
+
+
+#: the last `_cars_table_standing` layout: (standing mapping, its other cars' ids, ids,
+#: positions of the others, the table with the standing rows filled, mover rows,
+#: id -> table row, (the others' rows, 0..M-1) as arrays, the standing cars' space holders
+#: (`_space_holders`))
+_STANDING: list[tuple] = []
+
+
+def _cars_table_standing(world: WorldView) -> tuple[list[str], np.ndarray, np.ndarray, list
+                                                   ] | None:
+    """Return `_cars_table` of a world with `standing` cars (the same table, in id order):
+    the standing cars' rows are kept from the last world with the same standing mapping and
+    other car ids; None when a standing car is not what the mapping holds, or not parked."""
+    cars, standing = world.cars, world.standing
+    others = [k for k in cars if k not in standing]
+    others.sort()
+    key = tuple(others)
+    views = [cars[k] for k in others]
+    if not all(v.mode != "parked" for v in views):
+        return None
+    hit = _STANDING[0] if _STANDING else None
+    if hit is None or hit[0] is not standing or hit[1] != key:
+        if len(cars) != len(standing) + len(others) or not all(
+                cars.get(k) is v and v.mode == "parked" for k, v in standing.items()):
+            return None
+        ids = sorted(cars)
+        pos = {i: k for k, i in enumerate(ids)}
+        sp = [pos[k] for k in standing]
+        op = [pos[k] for k in others]
+        base = np.zeros((len(ids), 5))
+        if sp:
+            base[sp] = [v.table_row for v in standing.values()]
+        rows = np.full(len(ids), -1, dtype=int)
+        rows[op] = np.arange(len(op))
+        hit = (standing, key, ids, op, base, rows, pos,
+               (np.array(op, dtype=int), np.arange(len(op))), _holders(standing.values()))
+        _STANDING[:] = [hit]
+    _, _, ids, op, base, rows, pos, mv, holders = hit
+    xy = base.copy()
+    if len(op) <= 4:                # a few rows one by one beat a fancy assignment
+        for k, v in zip(op, views, strict=True):
+            xy[k] = v.table_row
+    else:
+        xy[op] = [v.table_row for v in views]
+    arr = world.cache["_xy"] = (ids, xy, rows, views)
+    world.cache["_pos"] = pos
+    world.cache["_mv"] = mv                     # the mover rows, and 0..M-1
+    world.cache["_standing_holders"] = holders
+    world.cache["_layout"] = hit
+    return arr
+
+
+def _visible_idx(me: CarView, world: WorldView, params: SensorParams) -> np.ndarray:
+    """Return the table rows of the cars within `range` (+ their length) of me, not me;
+    for the cars of this step, from one mover-by-car matrix per step and range."""
+    ids, xy, rows, movers = _cars_table(world)
+    if not ids:
+        return np.zeros(0, dtype=int)
+    k = world.cache["_pos"].get(me.id)
+    if k is not None and world.cars[me.id] is me:
+        key = ("_vis", params.range)
+        got = world.cache.get(key)
+        if got is None:
+            mv, order = world.cache["_mv"]
+            d = np.hypot(xy[mv, 0:1] - xy[:, 0], xy[mv, 1:2] - xy[:, 1])
+            mat = d <= params.range + xy[:, 2]
+            mat[order, mv] = False
+            got = world.cache[key] = (mat, {})
+        mat, per = got
+        hit = per.get(k)
+        if hit is None:
+            r = rows[k]
+            if r >= 0:
+                hit = per[k] = mat[r].nonzero()[0]
+        if hit is not None:
+            return hit
+    near = np.hypot(xy[:, 0] - me.x, xy[:, 1] - me.y) <= params.range + xy[:, 2]
+    if k is not None:
+        near[k] = False
+    return _nonzero(near)
+
+
+def visible(me: CarView, world: WorldView, params: SensorParams = DEFAULT_PARAMS) -> list[CarView]:
+    """Return the other cars within sensing range of `me`, by id."""
+    ids = _cars_table(world)[0]
+    return [world.cars[ids[i]] for i in _visible_idx(me, world, params).tolist()]
+
+
+def _nonzero(mask: np.ndarray) -> np.ndarray:
+    """Return the indices where a 1-D boolean array is true (`np.flatnonzero` without its
+    ravel and dispatch)."""
+    return mask.nonzero()[0]
+
+
+#: up to this many moving cars in a step, all of them are projected on a path at once (one
+#: call, shared by every further car sensing along it) once a second car senses along it;
+#: otherwise only each car's candidates (shared too). Sharing still pays at 200 cars in
+#: dense queues: `courteous.benches.cosim.run_one("cosim", 200, 20)` (the benchmark's
+#: 200-car run) gave 8.3-9.1 CPU steps/s at 400 against 6.8-7.2 at 100
+_SHARE_ALL = 400
+
+
+class _Ctx:
+    """One car's sensing context for one step: its route window and projected neighbours."""
+
+    def __init__(self, me: CarView, world: WorldView, params: SensorParams) -> None:
+        self.me, self.world, self.params = me, world, params
+        self.vis_idx = _visible_idx(me, world, params)
+        self.path: Polyline | None = None
+        self.spans: tuple[tuple[str, float, float], ...] = ()
+        self.s_ref = self.s_front = 0.0
+        lanes = []
+        for lid in me.route:
+            if lid not in world.lanes:
+                break
+            lanes.append(world.lanes[lid])
+        if not lanes:
+            return
+        first = lanes[0].poly
+        if me.s is None:
+            s_me = first.project_1(me.x, me.y)[0]
+        else:
+            s_me = float(me.s)
+        front = me.length - me.rear_overhang
+        n = 1
+        total = first.length
+        for ln in lanes[1:]:
+            if total > s_me + front + params.range:
+                break
+            n += 1
+            total += ln.poly.length
+        key = tuple(me.route[:n])       # = the ids of lanes[:n]
+        hit = lanes[0].routes.get(key)
+        if hit is None:
+            hit = lanes[0].routes[key] = _join(lanes[:n], s_me)
+        self.path, spans = hit
+        self.spans = spans
+        self.s_ref = s_me
+        self.s_front = s_me + front
+
+    @cached_property
+    def vis(self) -> list[CarView]:
+        """Return the visible cars, in table (id) order."""
+        ids, cars = _cars_table(self.world)[0], self.world.cars
+        return [cars[ids[i]] for i in self.vis_idx.tolist()]
+
+    @cached_property
+    def movers(self) -> list[CarView]:
+        """Return the visible cars that are not parked (most conditions look at these)."""
+        ids, cars, vi = _cars_table(self.world)[0], self.world.cars, self.vis_idx
+        return [cars[ids[vi[i]]] for i in self.mover_idx]
+
+    @cached_property
+    def mover_idx(self) -> list[int]:
+        """Return the indices into `vis` of the visible cars that are not parked."""
+        rows = _cars_table(self.world)[2]
+        return _nonzero(rows[self.vis_idx] >= 0).tolist() if len(self.vis_idx) else []
+
+    @cached_property
+    def corridor_half(self) -> float:
+        """Return half the width of my forward corridor [m]."""
+        return self.me.width / 2 + self.params.corridor_margin
+
+    def neighbours(self) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+        """Return (s, lat) of every visible car's outline samples (V, 16) and of its rear
+        axle (V,), projected on my route (`project_some` of all of them)."""
+        if self.path is None:
+            z = np.zeros((0, 16))
+            return z, z, np.zeros(0), np.zeros(0)
+        return self.project_some(range(len(self.vis)))
+
+    def maybe_in_band(self, half: float) -> list[int]:
+        """Return the visible cars (indices into `vis`, in order) that `parked_clear` does
+        not rule out at half-width `half` [m]: the moving ones and the parked ones with an
+        outline sample within `half` of my path. With a standing layout (its parked cars
+        the same objects step after step) the parked ones not clear are found once per
+        layout and path, from one projection of all of them (projection is per point: the
+        values of `parked_clear`)."""
+        layout = self.world.cache.get("_layout")
+        if layout is None:
+            return [i for i in range(len(self.vis)) if not self.parked_clear(i, half)]
+        memo = self.path.layout_memo
+        got = memo.get(half)
+        if got is None or got[0] is not layout:
+            cars = list(layout[0].values())
+            rows: frozenset[int] = frozenset()
+            if cars:
+                _, lat = self.path.project(np.concatenate([c.samples for c in cars]))
+                far = np.abs(lat.reshape(-1, 16)).min(axis=1) > half + 1e-9
+                pos = layout[6]
+                rows = frozenset(pos[c.id] for c, f in zip(cars, far.tolist(), strict=True)
+                                 if not f)
+            got = memo[half] = (layout, rows)
+        rows = got[1]
+        if not rows:
+            return self.mover_idx
+        table_rows = _cars_table(self.world)[2]
+        return [i for i, k in enumerate(self.vis_idx.tolist())
+                if table_rows[k] >= 0 or k in rows]
+
+    def near(self, idx: Sequence[int], cx: float, cy: float, r: float,
+             predict: float) -> list[int]:
+        """Return those of the visible cars idx (indices into `vis`, in order) whose body,
+        swept `predict` [s] ahead at its speed, may reach within r [m] of (cx, cy) [m]: rear
+        axle within r + |v| predict + the body's reach radius (a conservative circle
+        test)."""
+        vis, hypot = self.vis, math.hypot
+        out = []
+        for i in idx:
+            x, y, _, reach, speed = vis[i].table_row
+            if hypot(x - cx, y - cy) <= r + speed * predict + reach:
+                out.append(i)
+        return out
+
+    def project_some(self, idx: Sequence[int]
+                     ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+        """Return `neighbours` for the visible cars idx only (rows in the order of idx),
+        the same values (projection is per point); memoised per car for this step, and
+        for a parked car (its view object is reused while it stands) on the path."""
+        if len(idx) > 1 and self._shares_all():
+            # every car moving, and every moving car of this step projected on this path at
+            # once (a second car senses along it): slices of that projection
+            rows = _cars_table(self.world)[2][self.vis_idx[list(idx)]]
+            if rows.min() >= 0:
+                ms, ml = _movers_on(self.path, self.world)
+                return ms[rows, :16], ml[rows, :16], ms[rows, 16], ml[rows, 16]
+        memo = self.__dict__.setdefault("_some", {})
+        todo = [i for i in idx if i not in memo]
+        if todo:
+            cmemo = self.path.car_memo
+            # moving cars' projections on this path, shared this step by every car
+            # sensing along the same path (a queue on one lane projects each once)
+            step = self.world.cache.setdefault(("_proj_on", id(self.path)), {})
+            table = _cars_table(self.world)
+            every = self._shares_all()
+            fresh = []
+            for i in todo:
+                c = self.vis[i]
+                if c.mode != "parked" and every:
+                    ms, ml = _movers_on(self.path, self.world)
+                    k = table[2][self.vis_idx[i]]
+                    memo[i] = (ms[k, :16], ml[k, :16], ms[k, 16], ml[k, 16])
+                    continue
+                if c.mode != "parked":
+                    hit = step.get(c.id)
+                    if hit is not None and hit[0] is c:
+                        memo[i] = hit[1]
+                    else:
+                        fresh.append(i)
+                    continue
+                hit = cmemo.get(id(c))
+                if hit is not None and hit[0] is c:
+                    memo[i] = hit[1]
+                else:
+                    fresh.append(i)
+            if fresh:
+                cars = [self.vis[i] for i in fresh]
+                pts = np.concatenate([c.samples for c in cars]
+                                     + [np.array([[c.x, c.y] for c in cars])])
+                ss, ll = self.path.project(pts)
+                n = 16 * len(cars)
+                s16, l16 = ss[:n].reshape(-1, 16), ll[:n].reshape(-1, 16)
+                for j, i in enumerate(fresh):
+                    row = memo[i] = (s16[j], l16[j], ss[n + j], ll[n + j])
+                    c = cars[j]
+                    if c.mode == "parked":
+                        cmemo[id(c)] = (c, row, {})     # + corridor half -> clear of it
+                    else:
+                        step[c.id] = (c, row)
+        if not idx:
+            z = np.zeros((0, 16))
+            return z, z, np.zeros(0), np.zeros(0)
+        if len(idx) == 1:               # one car: its memoised rows as (1, 16) views
+            r = memo[idx[0]]
+            return r[0][None, :], r[1][None, :], np.array([r[2]]), np.array([r[3]])
+        rows = [memo[i] for i in idx]
+        return (np.stack([r[0] for r in rows]), np.stack([r[1] for r in rows]),
+                np.array([r[2] for r in rows]), np.array([r[3] for r in rows]))
+
+    def _shares_all(self) -> bool:
+        """Count me as a car sensing along my path this step; return whether every moving
+        car is projected on it at once (`_movers_on`): once a second car senses along it,
+        up to `_SHARE_ALL` moving cars."""
+        users = self.world.cache.setdefault(("_path_users", id(self.path)), set())
+        users.add(self.me.id)
+        return len(users) >= 2 and len(_cars_table(self.world)[3]) <= _SHARE_ALL
+
+    def axle(self, i: int) -> tuple[float, float]:
+        """Return (s, lat) [m] of visible car i's rear axle on my path: the value
+        `project_some` gives (the same arithmetic, `Polyline.project_1`), taken from a
+        projection already made this step where there is one."""
+        c = self.vis[i]
+        if c.mode != "parked":
+            made = _movers_on_made(self.path, self.world)
+            if made is not None:
+                k = _cars_table(self.world)[2][self.vis_idx[i]]
+                return float(made[0][k, 16]), float(made[1][k, 16])
+            step = self.world.cache.get(("_proj_on", id(self.path)))
+            got = step.get(c.id) if step is not None else None
+            if got is not None and got[0] is c:
+                return float(got[1][2]), float(got[1][3])
+        else:
+            got = self.path.car_memo.get(id(c))
+            if got is not None and got[0] is c:
+                return float(got[1][2]), float(got[1][3])
+        return self.path.project_1(c.x, c.y)
+
+    def parked_clear(self, i: int, half: float) -> bool:
+        """Return whether visible car i is a parked car whose every outline sample lies
+        farther than `half` [m] from my path (so it is in no corridor band of mine): the
+        projection is memoised on the path while the car stands."""
+        c = self.vis[i]
+        if c.mode != "parked":
+            return False
+        hit = self.path.car_memo.get(id(c))
+        if hit is None or hit[0] is not c:
+            self.project_some([i])
+            hit = self.path.car_memo[id(c)]
+        clear = hit[2]
+        if half not in clear:
+            clear[half] = bool(np.abs(hit[1][1]).min() > half + 1e-9)
+        return clear[half]
+
+    def in_band(self, s0: float, s1: float, half: float) -> np.ndarray:
+        """Return, per visible car, the smallest s of its outline inside the band
+        s in [s0, s1], |lat| <= half (inf where none)."""
+        s, lat, _, _ = self.neighbours()
+        inside = (s >= s0) & (s <= s1) & (np.abs(lat) <= half) & (s < self.path.length - 1e-6)
+        return np.where(inside, s, np.inf).min(axis=1) if len(s) else np.zeros(0)
+
+
+def _movers_on(path: Polyline, world: WorldView) -> tuple[np.ndarray, np.ndarray]:
+    """Return (s, lat), each (M, 17), of every car of this step that is not parked (in id
+    order), projected on `path` in one call (16 outline samples, then the rear axle); shared
+    by all cars sensing along the same path (projection is per point, so the values are
+    those of projecting each car alone)."""
+    made = _movers_on_made(path, world)
+    if made is not None:
+        return made
+    cars = _cars_table(world)[3]
+    pts = np.concatenate([c.samples for c in cars] + [np.array([[c.x, c.y] for c in cars])])
+    s, lat = path.project(pts)
+    n = 16 * len(cars)
+    out = (np.concatenate([s[:n].reshape(-1, 16), s[n:, None]], axis=1),
+           np.concatenate([lat[:n].reshape(-1, 16), lat[n:, None]], axis=1))
+    world.cache[("_movers_on", id(path))] = (path, out)
+    return out
+
+
+def _movers_on_made(path: Polyline, world: WorldView) -> tuple[np.ndarray, np.ndarray] | None:
+    """Return `_movers_on` if it was already made this step, else None."""
+    hit = world.cache.get(("_movers_on", id(path)))
+    return hit[1] if hit is not None and hit[0] is path else None
+
+
+def _ctx(me: CarView, world: WorldView, params: SensorParams) -> _Ctx:
+    key = ("ctx", me.id, id(params))
+    hit = world.cache.get(key)
+    if hit is not None and hit.me is me and hit.params is params:
+        return hit
+    ctx = world.cache[key] = _Ctx(me, world, params)
+    return ctx
+
+
+
+
+def _s_of(ctx: _Ctx, p: tuple[float, float]) -> float:
+    memo = ctx.path.memo
+    hit = memo.get(p)
+    if hit is None:
+        hit = memo[p] = ctx.path.project_1(float(p[0]), float(p[1]))[0]
+    return hit
+
+
+def _holders(cars: Iterable[CarView]) -> dict[str, list[str]]:
+    """Return space id -> the ids of those of `cars` in, parking into or leaving it."""
+    out: dict[str, list[str]] = {}
+    for c in cars:
+        if c.space is not None and c.mode in ("parked", "park", "leave"):
+            out.setdefault(c.space, []).append(c.id)
+    return out

@@ -1,0 +1,323 @@
+"""Conditions at intersections (``yield_turn``): a turning car already inside one whose
+claimed path crosses mine, a U-turn in progress, a car standing where my body would sweep
+through the intersection or just beyond it, and, inside one, a car with priority whose
+path crosses mine ahead.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import shapely
+from shapely.geometry import LineString, Polygon
+
+from courteous.sense.index import _Ctx, _ctx, _join, _junction_movers, _s_of, in_junction
+from courteous.sense.order import priority
+from courteous.sense.world import (
+    DEFAULT_PARAMS,
+    NO_HAZARD,
+    CarView,
+    Hazard,
+    LaneView,
+    Polyline,
+    SensorParams,
+    WorldView,
+    _radius,
+    _wrap,
+)
+
+
+def yield_turn(me: CarView, world: WorldView, params: SensorParams = DEFAULT_PARAMS) -> Hazard:
+    """Return a hazard when a car in an intersection turns across my path.
+
+    Outside an intersection I yield to a signalling car already in one (turn in progress)
+    whose remaining path crosses my path ahead, I keep out of an intersection with a U-turn
+    in progress (`_uturn_ahead`), and I do not enter one while a car outside it stands (or
+    drives) in the area my body sweeps through it, or stands on my lane just beyond it so
+    that I could not clear it (`_box_blocked`). Inside an intersection I
+    yield only to a car also inside with priority over me (`priority`: it entered earlier)
+    whose remaining path crosses mine ahead of my front (two cars that entered on the same
+    green from opposite approaches). The wait-for relation goes one way in each case. A car
+    turning ahead of me along my own path is a leader (`ahead` keeps the gap), not a car to
+    yield to.
+    """
+    if me.mode in ("park", "leave", "parked", "other"):
+        return NO_HAZARD
+    ctx = _ctx(me, world, params)
+    if ctx.path is None:
+        return NO_HAZARD
+    inside = in_junction(me, world)
+    if not inside:
+        uturner = _uturn_ahead(me, world, ctx.movers, params)
+        if uturner is not None:
+            return Hazard(True, "yield_turn", uturner)
+        blocker = _box_blocked(ctx, params) or _into_sweep(ctx, params)
+        if blocker is not None:
+            return Hazard(True, "yield_turn", blocker)
+    a, b = ctx.s_front, min(ctx.path.length - 1e-6, ctx.s_front + params.yield_range)
+    jn = _junction_movers(world)
+    if not jn:
+        return NO_HAZARD
+    if inside:
+        mine = priority(me, world)
+        turning = [i for i in ctx.mover_idx
+                   if ctx.vis[i].id in jn and priority(ctx.vis[i], world) < mine]
+    else:
+        turning = [i for i in ctx.mover_idx if (ctx.vis[i].signal_l or ctx.vis[i].signal_r)
+                   and ctx.vis[i].id in jn]
+    if not turning:
+        return NO_HAZARD
+    for i in turning:
+        c = ctx.vis[i]
+        s_ref, lat_ref = ctx.axle(i)
+        if abs(lat_ref) <= ctx.corridor_half and abs(_wrap(
+                c.theta - ctx.path.heading_at(s_ref))) < params.aligned:
+            continue                 # turning ahead of me along my own path: a leader
+        claim = _claim(c, world)
+        if claim is None:
+            continue
+        jl, s_c = claim
+        pts = np.concatenate([jl.sample(s_c, jl.length, 1.0), c.samples])
+        s, lat = ctx.path.project(pts)
+        if ((s >= a) & (s <= b) & (np.abs(lat) <= ctx.corridor_half + c.width / 2)).any() \
+                and not _in_claim(me, c, claim, params):
+            return Hazard(True, "yield_turn", c.id)
+    return NO_HAZARD
+
+
+def _claim(c: CarView, world: WorldView) -> tuple[Polyline, float] | None:
+    """Return the path a car in an intersection claims, and its rear axle's arc length on
+    it [m]: its route through the intersection (every junction path of its route from the
+    current one on) and one car length of the lane it leaves it by (where its body will
+    be as it clears the intersection); None when it has passed its end. Memoised for this
+    step's world."""
+    key = ("_claim", c.id)
+    hit = world.cache.get(key)
+    if hit is not None and hit[0] is c:
+        return hit[1]
+    lanes = []
+    for lid in c.route:
+        ln = world.lanes.get(lid)
+        if ln is None:
+            break
+        lanes.append(ln)
+        if not ln.junction:
+            break
+    out = None
+    if lanes:
+        first = lanes[0].poly
+        s0 = first.project_1(c.x, c.y)[0] if c.s is None else float(c.s)
+        memo = lanes[0].routes
+        rkey = ("_claim_path", tuple(ln.id for ln in lanes))
+        path = memo.get(rkey)
+        if path is None:
+            joined, spans = _join(lanes, s0)
+            end = spans[-1][2]
+            if not lanes[-1].junction and len(spans) > 1:
+                end = min(end, spans[-2][2] + c.length)   # a car length into the lane beyond
+            path = memo[rkey] = (Polyline(joined.sample(0.0, end, 1.0)) if end > 1e-6
+                                 else None)
+        if path is not None and s0 < path.length - 1e-6:
+            out = (path, s0)
+    world.cache[key] = (c, out)
+    return out
+
+
+def _in_claim(me: CarView, c: CarView, claim: tuple[Polyline, float],
+              params: SensorParams) -> bool:
+    """Return whether my body already lies on the path car c claims, ahead of its front
+    bumper and within its half width plus `corridor_margin` of it: then I am inside the
+    conflict area, I go on (I do not wait there in its way), and c's own corridor
+    (`ahead`) stops it short of my body."""
+    path, s_c = claim
+    s, lat = path.project(me.samples)
+    front = s_c + c.length - c.rear_overhang
+    return bool(((s >= front) & (s < path.length - 1e-6)
+                 & (np.abs(lat) <= c.width / 2 + params.corridor_margin)).any())
+
+
+def _swept_area(lane: LaneView, length: float, width: float, rear_overhang: float,
+                margin: float = 0.3):
+    """Return the area [m] a body of this size sweeps driving along a junction path: body
+    rectangles at its rear-axle points every 0.5 m (heading of the path there), their
+    union grown by `margin` [m] (the car tracks the path within its tube); memoised on the
+    lane (a prepared shapely geometry)."""
+    key = ("_swept_area", length, width, rear_overhang, margin)
+    hit = lane.routes.get(key)
+    if hit is None:
+        poly = lane.poly
+        s = np.linspace(0.0, poly.length, max(2, int(math.ceil(poly.length / 0.5)) + 1))
+        pts, th = poly.point_at(s), poly.headings_at(np.minimum(s, poly.length - 1e-9))
+        c, sn = np.cos(th)[:, None], np.sin(th)[:, None]
+        lx = np.array([-rear_overhang, length - rear_overhang, length - rear_overhang,
+                       -rear_overhang])
+        ly = np.array([-width / 2, -width / 2, width / 2, width / 2])
+        xs = pts[:, 0:1] + c * lx - sn * ly
+        ys = pts[:, 1:2] + sn * lx + c * ly
+        boxes = shapely.polygons(np.stack([xs, ys], axis=-1))
+        hit = shapely.union_all(boxes).buffer(margin)
+        shapely.prepare(hit)
+        lane.routes[key] = hit
+    return hit
+
+
+def _swept_box(lane: LaneView, length: float, width: float, rear_overhang: float
+               ) -> tuple[float, float, float, float]:
+    """Return the bounding box (xmin, ymin, xmax, ymax) [m] of `_swept_area`, memoised."""
+    key = ("_swept_box", length, width, rear_overhang)
+    hit = lane.routes.get(key)
+    if hit is None:
+        b = _swept_area(lane, length, width, rear_overhang).bounds
+        hit = lane.routes[key] = tuple(float(v) for v in b)
+    return hit
+
+
+def _exit_band(lane: LaneView, start: tuple[float, float], reach: float
+               ) -> tuple[Polygon, tuple[float, ...]]:
+    """Return the band of `lane` from the point nearest `start` (x, y) [m] (where a path
+    through an intersection joins it) `reach` [m] on, the lane's width wide, and its
+    bounding box (xmin, ymin, xmax, ymax) [m]; memoised on the lane."""
+    key = ("_exit_band", start, reach)
+    hit = lane.routes.get(key)
+    if hit is None:
+        poly = lane.poly
+        s0 = poly.project_1(*start)[0]
+        s1 = min(s0 + reach, poly.length)
+        pts = (poly.sample(s0, s1, 0.5) if s1 - s0 > 0.5
+               else poly.point_at(np.array([s0, max(s1, s0 + 1e-3)])))
+        band = LineString(pts).buffer(lane.width / 2, cap_style="flat")
+        shapely.prepare(band)
+        hit = lane.routes[key] = (band, tuple(float(v) for v in band.bounds))
+    return hit
+
+
+def _box_blocked(ctx: _Ctx, params: SensorParams) -> str | None:
+    """Return the id of a car outside every intersection whose body lies in the area I
+    will sweep through the next intersection on my route, or that stands on my lane beyond
+    it within my length and `safe_gap` of where I leave it (I could not clear it:
+    I do not enter it, so that no queue blocks it), once my front is within `stop_window`
+    of its first path (None otherwise; parked cars never are, the cells are verified clear
+    of them)."""
+    me, world = ctx.me, ctx.world
+    if not ctx.mover_idx:
+        return None                 # only moving cars can block it
+    paths = []
+    beyond = None
+    for lid in me.route[1:]:
+        ln = world.lanes.get(lid)
+        if ln is None:
+            break
+        if ln.junction:
+            paths.append(ln)
+        elif paths:
+            beyond = ln
+            break
+    window = params.stop_window + (params.release if me.stop else 0.0)   # hysteresis
+    if not paths or _s_of(ctx, paths[0].shape[0]) - ctx.s_front > window:
+        return None
+    areas = [_swept_area(ln, me.length, me.width, me.rear_overhang) for ln in paths]
+    boxes = [_swept_box(ln, me.length, me.width, me.rear_overhang) for ln in paths]
+    jn = _junction_movers(world)
+    for c in ctx.movers:
+        if c.id in jn:
+            continue
+        r = _radius(c)
+        for area, (x0, y0, x1, y1) in zip(areas, boxes, strict=True):
+            if c.x + r < x0 or c.x - r > x1 or c.y + r < y0 or c.y - r > y1:
+                continue             # the body lies outside the area's bounding box
+            if area.intersects(c.body):
+                return c.id
+    if beyond is None:
+        return None
+    band, (x0, y0, x1, y1) = _exit_band(beyond, paths[-1].shape[-1],
+                                        me.length + params.safe_gap)
+    for c in ctx.movers:
+        if c.id in jn or abs(c.v) > params.moving:
+            continue                 # a car driving on will clear the way
+        r = _radius(c)
+        if c.x + r < x0 or c.x - r > x1 or c.y + r < y0 or c.y - r > y1:
+            continue
+        if band.intersects(c.body):
+            return c.id
+    return None
+
+
+def _into_sweep(ctx: _Ctx, params: SensorParams) -> str | None:
+    """Return the id of a car in an intersection (on another path than mine) whose body
+    sweep along its path I would enter within `stop_window` ahead of my front: the strip
+    of my width from my front bumper that far ahead (None otherwise). A car already in an
+    intersection has priority over me (I am outside one), and it never waits for me on
+    this rule; a car behind me that drives my way or turns onto my lane is a follower, not
+    one to wait for."""
+    me, world = ctx.me, ctx.world
+    jn = _junction_movers(world)
+    if not jn:
+        return None
+    idx = [i for i in ctx.mover_idx if ctx.vis[i].id in jn
+           and ctx.vis[i].route[0] not in me.route]
+    if not idx:
+        return None
+    window = params.stop_window + (params.release if me.stop else 0.0)
+    th = me.theta
+    c, sn = math.cos(th), math.sin(th)
+    r = me.length - me.rear_overhang              # from my front bumper on: only ahead
+    f, h = r + window, me.width / 2
+    corners = [(me.x + c * a - sn * b, me.y + sn * a + c * b)
+               for a, b in ((r, -h), (f, -h), (f, h), (r, h))]
+    bx0, bx1 = min(p[0] for p in corners), max(p[0] for p in corners)
+    by0, by1 = min(p[1] for p in corners), max(p[1] for p in corners)
+    band = None
+    for i in idx:
+        o = ctx.vis[i]
+        lane = world.lanes[o.route[0]]
+        x0, y0, x1, y1 = _swept_box(lane, o.length, o.width, o.rear_overhang)
+        if x0 > bx1 or x1 < bx0 or y0 > by1 or y1 < by0:
+            continue                # bounding boxes apart: the areas are too
+        if ctx.axle(i)[0] <= ctx.s_ref and (abs(_wrap(o.theta - me.theta)) < params.aligned
+                                            or me.route[0] in o.route[1:]):
+            continue                # a car behind me, my way or turning onto my lane: a
+            # follower (its own sensors keep it behind me)
+        band = Polygon(corners) if band is None else band
+        if _swept_area(lane, o.length, o.width, o.rear_overhang).intersects(band):
+            return o.id
+    return None
+
+
+def _junction_of(lane_id: str) -> str | None:
+    """Return the intersection of a junction path id (``turnL:NW:from_E:1`` -> ``NW``)."""
+    parts = lane_id.split(":")
+    return parts[1] if len(parts) >= 3 else None
+
+
+#: id of a route tuple -> (the route, the lanes, the intersection of the first junction path
+#: on it after its first lane, or None): routes are the same tuple objects over many steps
+_NEXT_JUNCTION: dict[int, tuple] = {}
+
+
+def _uturn_ahead(me: CarView, world: WorldView, vis, params: SensorParams) -> str | None:
+    """Return the id of a car making a U-turn in the next intersection on my route, if near.
+
+    A U-turn sweeps most of its intersection (its path bends back across every approach), so
+    while one is in progress no other car enters that intersection: the cars outside wait,
+    the U-turning car never waits for them (the wait-for relation goes one way).
+    """
+    hit = _NEXT_JUNCTION.get(id(me.route))
+    if hit is None or hit[0] is not me.route or hit[1] is not world.lanes:
+        nxt = next((r for r in me.route[1:] if r in world.lanes and world.lanes[r].junction),
+                   None)
+        hit = _NEXT_JUNCTION[id(me.route)] = (me.route, world.lanes,
+                                              _junction_of(nxt) if nxt is not None else None)
+        if len(_NEXT_JUNCTION) > 4096:
+            _NEXT_JUNCTION.clear()
+            _NEXT_JUNCTION[id(me.route)] = hit
+    j = hit[2]
+    if j is None:
+        return None
+    reach = params.uturn_range + (params.release if me.stop else 0.0)   # hysteresis
+    for c in vis:
+        r = c.route[0] if c.route else ""
+        if (r.startswith("uturn:") and _junction_of(r) == j and c.id != me.id
+                and math.hypot(c.x - me.x, c.y - me.y) <= reach):
+            return c.id
+    return None

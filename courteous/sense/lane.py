@@ -1,0 +1,137 @@
+"""Conditions along my lane: the red light, and the car ahead (``safe_distance``, or a car
+with priority crossing my path, ``crossing``).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from courteous.sense.index import _Ctx, _ctx, _nonzero
+from courteous.sense.order import _in_next_stretch, _keeps_corridor, priority
+from courteous.sense.world import (
+    DEFAULT_PARAMS,
+    NO_HAZARD,
+    CarView,
+    Hazard,
+    SensorParams,
+    WorldView,
+    _radius,
+)
+
+
+def red_light(me: CarView, world: WorldView, params: SensorParams = DEFAULT_PARAMS) -> Hazard:
+    """Return a hazard when a red light's stop line is within `stop_window` ahead of my front."""
+    ctx = _ctx(me, world, params)
+    for lid, a, _b in ctx.spans:
+        ln = world.lanes[lid]
+        if ln.stop_line is None or lid not in world.red_lanes:
+            continue
+        ahead_m = a + ln.stop_line - ctx.s_front
+        if 0.0 <= ahead_m <= params.stop_window:
+            return Hazard(True, "red_light", None)
+    return NO_HAZARD
+
+
+def _swept(c: CarView, horizon: float) -> np.ndarray:
+    """Return outline samples of a car now and after driving straight on at its speed for
+    1/3, 2/3 and 1 of `horizon` [s], shape (64, 2) [m]."""
+    d = c.v * horizon
+    step = np.array([math.cos(c.theta), math.sin(c.theta)]) * d
+    return np.concatenate([c.samples + step * k / 3.0 for k in range(4)])
+
+
+def _swept_of(c: CarView, horizon: float, world: WorldView) -> np.ndarray:
+    """Return `_swept` of a car, memoised for this step's world."""
+    key = ("_swept", c.id, horizon)
+    hit = world.cache.get(key)
+    if hit is None or hit[0] is not c:
+        hit = world.cache[key] = (c, _swept(c, horizon))
+    return hit[1]
+
+
+def _band_circle(ctx: _Ctx, reach: float) -> tuple[float, float, float]:
+    """Return a circle (x, y, r) [m] holding every point within the corridor half-width of
+    my path between my front (s_front) and `reach` [m] (arc length bounds the chord)."""
+    a, b = ctx.s_front, max(reach, ctx.s_front)
+    mx, my = ctx.path.point_at_1(0.5 * (a + b))
+    return mx, my, 0.5 * (b - a) + ctx.corridor_half + 1e-6
+
+
+def ahead(me: CarView, world: WorldView, params: SensorParams = DEFAULT_PARAMS) -> Hazard:
+    """Return a hazard for a car ahead in my forward corridor.
+
+    A car heading along my path (within `aligned`) is a leader: I keep `safe_gap` to its
+    body. A car at any other heading whose body already lies in my corridor within
+    `safe_gap` of my front stops me too, whatever its priority: it is inside the area I
+    would sweep next, and no order lets me drive into a body. A car crossing my path
+    further on stops me only when it has priority over me (`priority`), and then as soon
+    as its body, swept straight ahead over `predict` seconds at its speed, comes within
+    `cross_range` of my front (so that I stop before its path, not on it).
+    """
+    ctx = _ctx(me, world, params)
+    if not len(ctx.vis_idx) or not _keeps_corridor(ctx):
+        return NO_HAZARD
+    extra = params.release if me.stop else 0.0
+    keep = params.safe_gap + extra
+    reach = min(ctx.path.length - 1e-6, ctx.s_front + params.cross_range + extra)
+    # only cars that can reach the band [s_front, max(reach, s_front + keep)] of my
+    # corridor matter (every band point lies in this circle: arc length bounds the chord),
+    # and no parked car that lies clear of my corridor
+    some = ctx.maybe_in_band(ctx.corridor_half)
+    if not some:
+        return NO_HAZARD
+    a, b = ctx.s_front, max(reach, ctx.s_front + keep)
+    mx, my = ctx.path.point_at_1(0.5 * (a + b))
+    cand = ctx.near(some, mx, my, 0.5 * (b - a) + ctx.corridor_half + 1e-6, params.predict)
+    if not cand:
+        return NO_HAZARD
+    s_out, lat_out, s_ref, _ = ctx.project_some(cand)
+    inside = ((s_out >= ctx.s_front) & (s_out <= ctx.s_front + keep)
+              & (np.abs(lat_out) <= ctx.corridor_half) & (s_out < ctx.path.length - 1e-6))
+    first = np.where(inside, s_out, np.inf).min(axis=1)
+    mine = None
+    near_band: tuple[float, float, float] | None = None
+    best: tuple[float, Hazard] | None = None
+    thetas = np.array([ctx.vis[i].theta for i in cand])
+    diff = np.abs((thetas - ctx.path.headings_at(s_ref) + math.pi) % (2 * math.pi) - math.pi)
+    aligned = diff < params.aligned
+    for r in _nonzero(~aligned | np.isfinite(first)).tolist():
+        i = r
+        c = ctx.vis[cand[r]]
+        if aligned[i]:
+            if s_ref[i] <= ctx.s_ref and c.mode != "parked":
+                continue            # beside or behind me on a merging path: not a leader
+            gap = max(0.0, float(first[i]) - ctx.s_front)
+            h = Hazard(True, "safe_distance", c.id)
+        elif math.isfinite(float(first[i])):
+            # its body is already in my next stretch (the corridor within `safe_gap`):
+            # it is inside the conflict area, whatever its heading or priority
+            gap = max(0.0, float(first[i]) - ctx.s_front)
+            h = Hazard(True, "safe_distance", c.id)
+        else:
+            if near_band is None:
+                near_band = _band_circle(ctx, reach)
+            bx, by, br = near_band
+            # cheap exact-conservative test: every swept sample lies within |v| predict +
+            # the body's radius of its rear axle, every corridor point within br of (bx, by)
+            sweep = abs(c.v) * params.predict
+            if math.hypot(c.x - bx, c.y - by) > br + sweep + _radius(c):
+                continue
+            # every swept sample is within `sweep` of an outline sample: one in my corridor
+            # needs an outline sample within sweep + half of my path
+            if float(np.abs(lat_out[i]).min()) > sweep + ctx.corridor_half + 1e-9:
+                continue
+            mine = priority(me, world) if mine is None else mine
+            if not priority(c, world) < mine or _in_next_stretch(me, c, world, params):
+                continue
+            s, lat = ctx.path.project(_swept_of(c, params.predict, world))
+            hit = (s >= ctx.s_front) & (s <= reach) & (np.abs(lat) <= ctx.corridor_half)
+            if not hit.any():
+                continue
+            gap = max(0.0, float(s[hit].min()) - ctx.s_front)
+            h = Hazard(True, "crossing", c.id)
+        if best is None or gap < best[0]:
+            best = (gap, h)
+    return best[1] if best else NO_HAZARD

@@ -1,0 +1,142 @@
+"""Right of way: one strict order, and the rule that a car inside the conflict area goes first.
+
+**The order.** `priority(car)` = (rank, since, id), smaller first: rank 0 for parked and
+simulator-driven cars (they never yield to ours), 1 for a car in a manoeuvre (parking,
+leaving) or inside an intersection, 2 for the others; ties by the time the car entered its
+current mode or intersection (`since`), then by id. The key is a total strict order on the
+cars of a step.
+
+**The waits.** A car waits (its `hazard` holds for another car) in two ways:
+
+- *physically*: another body lies in my next stretch, my corridor from my front bumper
+  over `safe_gap` (`ahead`'s ``safe_distance``, whatever the other's heading or priority);
+  no order may let me drive into a body;
+- *by order*: every other condition that names a car (``crossing``, ``yield_turn``,
+  ``parking_conflict``, ``passing``, ``parking_ahead``, ``space_leaving``) makes me wait
+  only for a car ahead of me in the order, or for a car that by construction never waits
+  for me by that condition: a car inside an intersection for one outside it, a manoeuvre
+  for the traffic behind it, a moving car for a car not yet in its lane
+  (`courteous.sense.manoeuvre._waits_for` checks the other car's own conditions).
+
+**Inside the conflict area first** (`holds`). When my body already lies in car c's next
+stretch, c waits for me physically; then no order-wait of mine for c counts (it would hold
+us both), and the condition is asked again without c.
+
+**Why no cycle forms among our cars.** Order-waits go strictly down the order, so a cycle
+of them alone is impossible. A physical wait and an order-wait between the same two cars
+in opposite directions cannot both hold (`holds`). A cycle of physical waits alone is a
+closed ring of bodies, each within `safe_gap` ahead of the one behind it: a gridlocked
+queue, which only the amount of traffic can make. What this argument does not exclude, a
+longer cycle mixing the two kinds of wait, and any ring, the deadlock watchdog
+(`courteous.safety`) reports; the stress campaign (`python -m courteous.stress`) measures
+how often that happens.
+
+**Assumptions** (the article's "correct modulo environment assumptions"): every controlled
+car senses and obeys these conditions each step; SUMO's own cars keep their lanes and
+their car-following and junction models (they are rank 0: ours yield to them, they do not
+wait by our rules); every car that matters is within `SensorParams.range`; a car's body
+stays within its tube around its path (the verified policies), so its corridor and claimed
+path cover where it goes.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from courteous.sense.index import _Ctx, _ctx, in_junction
+from courteous.sense.world import CarView, Hazard, SensorParams, WorldView, _wrap
+
+
+def priority(car: CarView, world: WorldView) -> tuple[int, float, str]:
+    """Return the priority key of a car: smaller goes first (a total order; module doc)."""
+    if car.mode in ("parked", "other"):
+        rank = 0
+    elif car.mode in ("park", "leave") or in_junction(car, world):
+        rank = 1
+    else:
+        rank = 2
+    return (rank, car.since, car.id)
+
+
+def _on_lane(ctx: _Ctx) -> bool:
+    me = ctx.me
+    if abs(ctx.path.project_1(me.x, me.y)[1]) > 1.0:
+        return False
+    return abs(_wrap(me.theta - ctx.path.heading_at(ctx.s_ref))) < math.radians(20.0)
+
+
+def _keeps_corridor(ctx: _Ctx) -> bool:
+    """Return whether the car of `ctx` keeps its forward corridor clear (`ahead` applies):
+    it is on a route, not reversing, and not in a manoeuvre off its lane (a leaving car
+    once committed to its lane keeps it again)."""
+    me = ctx.me
+    if ctx.path is None or me.is_reversing or me.mode in ("parked", "other"):
+        return False
+    return me.mode not in ("park", "leave") or _on_lane(ctx) or (
+        me.mode == "leave" and _committed(me, ctx.world))
+
+
+def _in_next_stretch(me: CarView, c: CarView, world: WorldView, params: SensorParams
+                     ) -> bool:
+    """Return whether my body lies in car c's next stretch: its corridor from its front
+    bumper over `safe_gap` (plus `release` while it stands), where `ahead` stops c for me
+    whatever my heading (c keeps its corridor: `_keeps_corridor`). Then I am inside the
+    conflict area and must not wait for c: right of way puts a car already inside first."""
+    cc = _ctx(c, world, params)
+    if not _keeps_corridor(cc):
+        return False
+    keep = params.safe_gap + (params.release if c.stop else 0.0)
+    s, lat = cc.path.project(me.samples)
+    return bool(((s >= cc.s_front) & (s <= cc.s_front + keep) & (s < cc.path.length - 1e-6)
+                 & (np.abs(lat) <= cc.corridor_half)).any())
+
+
+def _committed(me: CarView, world: WorldView) -> bool:
+    """Return whether a leaving car's body is already in its lane (it no longer yields);
+    memoised for this step's world."""
+    key = ("_committed", me.id)
+    hit = world.cache.get(key)
+    if hit is not None and hit[0] is me:
+        return hit[1]
+    out = False
+    if me.route and me.route[0] in world.lanes:
+        ln = world.lanes[me.route[0]]
+        s, lat = ln.poly.project(me.samples)
+        inside = (np.abs(lat) < ln.width / 2 - 0.2) & (s > 1e-6) & (s < ln.poly.length - 1e-6)
+        out = bool(inside.any())
+    world.cache[key] = (me, out)
+    return out
+
+
+def _physical(h: Hazard) -> bool:
+    """Return whether a hazard is for a body in my next stretch (`ahead`'s
+    ``safe_distance``) or for no car (a red light): waits that right of way never lifts."""
+    return h.other is None or h.cause == "safe_distance"
+
+
+def _without(world: WorldView, cid: str) -> WorldView:
+    """Return the world without car `cid` (a fresh per-step memo)."""
+    cars = {k: v for k, v in world.cars.items() if k != cid}
+    standing = world.standing
+    if standing is not None and cid in standing:
+        standing = None
+    return WorldView(world.t, cars, world.lanes, world.spaces, world.red_lanes,
+                     standing=standing)
+
+
+def holds(cond, me: CarView, world: WorldView, params: SensorParams) -> Hazard:
+    """Return condition `cond` for me under the rule of right of way: a car whose next
+    stretch my body already lies in (`_in_next_stretch`) waits for me by its own corridor,
+    so no other condition makes me wait for it (I am inside the conflict area; waiting
+    there would hold us both). Such a car is taken out of my view and the condition asked
+    again, until it holds for a car I may wait for, or not at all."""
+    h = cond(me, world, params)
+    while h.value and not _physical(h):
+        other = world.cars.get(h.other)
+        if other is None or not _in_next_stretch(me, other, world, params):
+            return h
+        world = _without(world, h.other)
+        h = cond(me, world, params)
+    return h
