@@ -3,7 +3,8 @@
 ``python -m courteous.stress --runs 1000`` draws each run's demand from its own seed
 (run index + ``--seed-base``): initial occupancy uniform in [0, 0.95], 8-40 searchers,
 an arrival window of 0, 15, 60, 120 or 300 s (0: every car due at once, queued at the
-entries), 0-8 leavers and a horizon drawn in ``--horizon LO,HI`` [s] (whole 10 s). Each run
+entries), 0-8 leavers, 0-10 SUMO through cars (in SUMO only) and a horizon drawn in
+``--horizon LO,HI`` [s] (whole 10 s). Each run
 is the courteous co-simulation (`courteous.article.run`) in the fake world or in SUMO
 (``--simulator``), one process per run, ``--workers`` at a time. One JSON line per finished
 run goes to OUT/stress.jsonl (a killed campaign keeps every finished run; ``--resume``
@@ -62,9 +63,11 @@ def draw_run(index: int, seed_base: int, horizon: tuple[float, float], simulator
     rng = random.Random(f"stress:{seed}")
     lo, hi = horizon
     return StressRun(index=index, seed=seed, occupancy=round(rng.uniform(0.0, 0.95), 3),
-                     parkers=rng.randint(8, 40), leavers=rng.randint(0, 8), through=0,
+                     parkers=rng.randint(8, 40), leavers=rng.randint(0, 8),
                      window=rng.choice(WINDOWS),
-                     horizon=float(10 * round(rng.uniform(lo, hi) / 10)), simulator=simulator)
+                     horizon=float(10 * round(rng.uniform(lo, hi) / 10)), simulator=simulator,
+                     # SUMO's own through cars (the fake world has none)
+                     through=rng.randint(0, 10) if simulator == "sumo" else 0)
 
 
 def sweep_runs(seeds: int) -> list[StressRun]:
@@ -185,8 +188,9 @@ def build_parser() -> argparse.ArgumentParser:
     from courteous.errors import ArgumentParser
 
     p = ArgumentParser(prog="python -m courteous.stress", description=__doc__.split("\n\n")[0])
-    p.add_argument("--net", default="sumo_net/block.net.xml",
-                   help="SUMO network (default: sumo_net/block.net.xml)")
+    p.add_argument("--net", default=None,
+                   help="SUMO block network (default: the shipped block, "
+                        "sumo_net/block.net.xml)")
     p.add_argument("--runs", type=int, default=100, help="randomised runs (default 100)")
     p.add_argument("--seed-base", type=int, default=0, help="seed of run 0 (default 0)")
     p.add_argument("--horizon", default="300,600", help="LO,HI of the horizon [s] (300,600)")
@@ -223,7 +227,9 @@ def main(argv: list[str] | None = None) -> int:
                 raise ConfigError(f"--{name} must be at least 1, got {getattr(args, name)}")
         if args.seed_base < 0:
             raise ConfigError(f"--seed-base must be >= 0, got {args.seed_base}")
-        net = str(Path(args.net))
+        from courteous.resources import block_net
+
+        net = str(Path(args.net) if args.net is not None else block_net())
         if not Path(net).is_file():
             raise ConfigError(f"--net: no such file: {net}")
         if args.preset == "sweep":

@@ -1,0 +1,107 @@
+"""The stress campaign (`courteous.stress`): its draw, its metrics on hand-made events, its
+resumable log, its exit status, and a small slice of it run for real (slow)."""
+
+from __future__ import annotations
+
+import json
+
+import pytest
+
+from courteous import stress
+from courteous.errors import ConfigError
+
+
+def test_draws_are_reproducible_and_within_the_documented_ranges():
+    runs = [stress.draw_run(i, 7, (300.0, 600.0), "fake") for i in range(300)]
+    assert runs == [stress.draw_run(i, 7, (300.0, 600.0), "fake") for i in range(300)]
+    assert all(0.0 <= r.occupancy <= 0.95 and 8 <= r.parkers <= 40 and 0 <= r.leavers <= 8
+               and r.window in stress.WINDOWS and 300.0 <= r.horizon <= 600.0
+               and r.horizon % 10 == 0 and r.through == 0 for r in runs)
+    assert {r.window for r in runs} == set(stress.WINDOWS)     # every window is drawn
+    sumo = [stress.draw_run(i, 7, (300.0, 600.0), "sumo") for i in range(300)]
+    assert all(0 <= r.through <= 10 for r in sumo) and any(r.through for r in sumo)
+    # the through draw comes last: the rest of a SUMO run's demand is the fake run's
+    assert [(r.occupancy, r.parkers, r.window) for r in sumo] == \
+        [(r.occupancy, r.parkers, r.window) for r in runs]
+
+
+def test_sweep_preset_is_eight_levels_by_seeds_at_the_sweep_defaults():
+    runs = stress.sweep_runs(5)
+    assert len(runs) == 40 and len({r.index for r in runs}) == 40
+    assert sorted({r.occupancy for r in runs}) == list(stress.SWEEP_OCCUPANCIES)
+    assert {(r.parkers, r.through, r.horizon, r.simulator) for r in runs} == \
+        {(20, 10, 1500.0, "sumo")}
+
+
+def test_unparked_while_free_counts_only_searchers_in_the_block_beside_a_long_free_space():
+    spaces, occupied = {"a", "b", "c"}, {"a", "b"}
+    events = [{"type": "enter", "car": "p0", "t": 0.0},
+              {"type": "enter", "car": "p1", "t": 0.0},
+              {"type": "enter", "car": "p2", "t": 590.0},      # entered too late to count
+              {"type": "manoeuvre_start", "car": "p0", "t": 30.0, "space": "c"},
+              {"type": "parked", "car": "p0", "t": 50.0, "space": "c"},
+              {"type": "leave_start", "car": "l0", "t": 100.0, "space": "a"}]
+    summary = {"cars_outcome": [{"car_id": c, "role": "parker"} for c in ("p0", "p1", "p2")]}
+    assert stress.free_spaces_at_end(events, spaces, occupied, 600.0) == {"a": 100.0}
+    assert stress.unparked_while_free(events, summary, spaces, occupied, 600.0) == 1
+    # a space free for less than FREE_WINDOW does not count
+    end = 100.0 + stress.FREE_WINDOW - 1.0
+    assert stress.unparked_while_free(events, summary, spaces, occupied, end) == 0
+
+
+def test_a_torn_last_line_is_run_again_and_a_bad_line_is_named(tmp_path):
+    log = tmp_path / "stress.jsonl"
+    log.write_text(json.dumps({"index": 0, "status": "ok"}) + "\n" + '{"index": 1, "sta')
+    assert list(stress.read_rows(log)) == [0]
+    log.write_text('{"index": 0\n' + json.dumps({"index": 1}) + "\n")
+    with pytest.raises(ConfigError, match=r"stress.jsonl:1: not a stress row"):
+        stress.read_rows(log)
+
+
+@pytest.mark.parametrize("argv, msg", [
+    (["--runs", "0"], "--runs must be at least 1"),
+    (["--horizon", "600,300"], "--horizon must be 0 < LO <= HI"),
+    (["--horizon", "x"], "--horizon must be LO,HI seconds"),
+    (["--net", "no/such.net.xml"], "--net: no such file"),
+])
+def test_bad_arguments_are_one_line_and_exit_2(argv, msg, capsys, tmp_path):
+    assert stress.main([*argv, "--out", str(tmp_path / "o")]) == 2
+    err = capsys.readouterr().err.strip()
+    assert err.count("\n") == 0 and msg in err and err.startswith("python -m courteous.stress:")
+
+
+def _collide(run, net, out):
+    """A stand-in for `stress.execute`: run 1 has a collision."""
+    return {**stress.asdict(run), "status": "ok", "collisions": int(run.index == 1),
+            "deadlocks": 0, "errors": 0, "min_clearance": -0.1 if run.index == 1 else 0.5,
+            "parked": 1, "exited": 0, "unparked_while_free": 0, "wall_s": 0.0}
+
+
+def test_a_collision_is_loud_and_exits_1_and_resume_runs_only_the_missing(tmp_path, capsys,
+                                                                         monkeypatch):
+    monkeypatch.setattr(stress, "execute", _collide)      # the pool forks: children see it
+    out = tmp_path / "c"
+    assert stress.main(["--runs", "3", "--out", str(out), "--no-progress"]) == 1
+    line = capsys.readouterr().out.strip()
+    assert line.startswith("FAILED: 3 runs") and "1 collisions in 1 runs" in line
+    assert json.loads((out / "totals.json").read_text())["runs_with_collisions"] == 1
+    assert stress.main(["--runs", "3", "--out", str(out), "--no-progress"]) == 2  # no --resume
+    capsys.readouterr()
+    assert stress.main(["--runs", "4", "--out", str(out), "--no-progress", "--resume"]) == 1
+    rows = [json.loads(x) for x in (out / "stress.jsonl").read_text().splitlines()]
+    assert sorted(r["index"] for r in rows) == [0, 1, 2, 3]           # run 3 added once
+
+
+@pytest.mark.slow
+def test_a_slice_of_the_campaign_has_no_collision_and_no_deadlock(tmp_path, capsys):
+    """Three randomised fake-world runs of 200 s (seeds 1-3) and one SUMO run with through
+    traffic: 0 collisions, 0 deadlocks, 0 failed."""
+    out = tmp_path / "s"
+    rc = stress.main(["--runs", "3", "--seed-base", "1", "--horizon", "200,200",
+                      "--out", str(out), "--no-progress", "--workers", "2"])
+    assert rc == 0, capsys.readouterr()
+    rc = stress.main(["--runs", "1", "--simulator", "sumo", "--horizon", "200,200",
+                      "--out", str(tmp_path / "sumo"), "--no-progress"])
+    assert rc == 0, capsys.readouterr()
+    tot = json.loads((out / "totals.json").read_text())
+    assert tot["runs"] == 3 and tot["collisions"] == 0 and tot["deadlocks"] == 0
