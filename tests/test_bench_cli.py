@@ -157,7 +157,7 @@ def test_bench_without_a_name_is_a_usage_error_on_stderr(capsys):
     assert main([]) == 2
     cap = capsys.readouterr()
     assert cap.out == "" and cap.err == ("courteous.bench: no benchmark given; choose one of: "
-                                         "policy, synth, cosim, sweep (--help: what they "
+                                         "policy, synth, gr1, cosim, sweep (--help: what they "
                                          "measure)\n")
     assert main(["--help"]) == 0
     cap = capsys.readouterr()
