@@ -45,6 +45,7 @@ from courteous.errors import (
 )
 from courteous.net import write_atomic
 from courteous.resources import block_net
+from courteous.runlog import read_events
 from courteous.sim.net import Block, read_block
 from courteous.sim.sumo import SumoSimulation, has_display
 
@@ -328,12 +329,32 @@ def run_scenario(args: argparse.Namespace, block: Block, run_dir: Path) -> list[
               f"{r['errors']}, min clearance {_clearance(r['min_clearance'])}, "
               f"{tm['sim_time_s']:g} s simulated, real-time factor {tm['real_time_factor']}x"
               f"{_where_sumo(tm, args.simulator)}")
+        if r["collisions"] or r["deadlocks"]:
+            print(f"{PROG}: {unsafe_line(read_events(out))}: seed {seed}, {out}",
+                  file=sys.stderr)
     return summaries
 
 
+def unsafe_line(events: list[dict], most: int = 3) -> str:
+    """Return the loud line of a run's collisions and deadlocks: their counts and the first
+    `most` of each, by cars and time [s] (collisions with their depth [m])."""
+    cols = [e for e in events if e.get("type") == "collision"]
+    dls = [e for e in events if e.get("type") == "deadlock"]
+    parts = []
+    if cols:
+        parts.append(f"COLLISION x{len(cols)}: " + "; ".join(
+            f"{'/'.join(e.get('cars', []))} at {e['t']:.2f} s (depth {e.get('depth', 0):.2f} m)"
+            for e in cols[:most]) + (" ..." if len(cols) > most else ""))
+    if dls:
+        parts.append(f"DEADLOCK x{len(dls)}: " + "; ".join(
+            f"{','.join(e.get('cars', []))} at {e['t']:.2f} s" for e in dls[:most])
+            + (" ..." if len(dls) > most else ""))
+    return "; ".join(parts) if parts else "no collision, no deadlock"
+
+
 def main(argv: list[str] | None = None) -> int:
-    """Run the command line; return the exit code (0 ok, 2 user mistake, 1 simulator failure,
-    130 interrupted by Ctrl-C)."""
+    """Run the command line; return the exit code (0 ok, 2 user mistake, 1 simulator failure
+    or a run with a collision or a deadlock, 130 interrupted by Ctrl-C)."""
     run_dir = None
     try:
         args = parse_args(argv)
@@ -344,9 +365,11 @@ def main(argv: list[str] | None = None) -> int:
             make_output_dir("--cache-dir", args.cache_dir)
         run_dir = make_run_dir(args.out)
         if not args.skeleton:
-            run_scenario(args, block, run_dir)
+            summaries = run_scenario(args, block, run_dir)
             print(f"{PROG}: wrote {run_dir}")
-            return 0
+            # a collision or a deadlock is a failed run: exit 1 (the line above names it)
+            return 1 if any(s["run"]["collisions"] or s["run"]["deadlocks"]
+                            for s in summaries) else 0
         plans = plan_cars(block, args.cars, args.seed)
         summary = simulate(block, plans, args.duration, args.seed, gui=args.gui)
         summary["run_dir"] = str(run_dir)

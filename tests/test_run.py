@@ -241,3 +241,40 @@ def test_a_default_run_ends_with_a_snapshot_and_no_snapshot_end_writes_none(tmp_
     grey = np.array([int(PARKED_GREY[k:k + 2], 16) / 255 for k in (1, 3, 5)])
     assert np.sum(np.all(np.abs(img - grey) < 0.02, axis=-1)) > 500     # 35 parked cars
     assert len(np.unique((img * 255).astype(np.uint8).reshape(-1, 3), axis=0)) > 20
+
+
+def test_unsafe_line_names_the_cars_times_and_depths():
+    events = [{"t": 254.8, "type": "collision", "car": "p03", "cars": ["p03", "p14"],
+               "depth": 2.0},
+              {"t": 300.0, "type": "deadlock", "car": "a", "cars": ["a", "b", "c"]}]
+    assert run.unsafe_line(events) == ("COLLISION x1: p03/p14 at 254.80 s (depth 2.00 m); "
+                                       "DEADLOCK x1: a,b,c at 300.00 s")
+    assert run.unsafe_line(events[:1] * 5, most=2).endswith("(depth 2.00 m) ...")
+    assert run.unsafe_line([]) == "no collision, no deadlock"
+
+
+def test_a_run_with_a_collision_says_so_loudly_and_exits_1(tmp_path, capsys, monkeypatch):
+    """The run's outputs record a collision (here added to a real short run's): the seed's
+    line counts it, one stderr line names the cars and the time, and the exit status is 1."""
+    from courteous import article
+
+    real = article.run
+
+    def colliding(net, demand, duration, out_dir, **kw):
+        summary = real(net, demand, duration, out_dir, **kw)
+        with open(Path(out_dir) / "events.jsonl", "a", encoding="utf-8") as f:
+            f.write(json.dumps({"t": 1.5, "type": "collision", "car": "p00",
+                                "cars": ["p00", "x"], "depth": 0.3}) + "\n")
+        summary["run"]["collisions"] = 1
+        return summary
+
+    monkeypatch.setattr(article, "run", colliding)
+    rc = run.main(["--net", str(NET), "--simulator", "fake", "--parkers", "1", "--leavers",
+                   "0", "--duration", "3", "--out", str(tmp_path)])
+    out = capsys.readouterr()
+    assert rc == 1
+    assert "collisions 1," in next(ln for ln in out.out.splitlines()
+                                   if ln.startswith("seed 0:"))
+    (loud,) = [ln for ln in out.err.splitlines() if "COLLISION" in ln]
+    assert loud.startswith("python -m courteous.run: COLLISION x1: p00/x at 1.50 s "
+                           "(depth 0.30 m): seed 0, ")
