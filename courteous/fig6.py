@@ -15,6 +15,12 @@ from the scene's event log. `tests/test_fig6.py` asserts each behaviour from the
 (ef) two cars park at once in opposite lanes, the later one pauses (`parking_conflict`);
 (g) a car parks in the space another car has just left.
 
+Each snapshot is taken at the first step of its behaviour's moment: (a) L stopping for C;
+(b) B waiting while A backs in; (c) O waiting while G is at least 35 degrees into its left
+turn; (d) D2 waiting behind D1 at the red light; (e, f) B pausing for A while A, backing into
+S0, has no hazard (one ellipse); (g) A starting its manoeuvre into S0, the street drawn wide
+enough to hold the leaving car L whole.
+
 Street scenes (a, b, ef, g) use `courteous.scenes`' street; junction scenes (c, d) use the
 block network with the deployed policies, its light programs running. Cars run chain
 automata along fixed paths (`courteous.scenes`), so each scene shows the sensors and the
@@ -68,8 +74,9 @@ STREET_EXTENT = (-28.0, -0.5, 28.0, 9.0)
 @dataclass(frozen=True)
 class SceneRun:
     """One scene's outcome: its summary (`Cosim.close`), its events (events.jsonl, in
-    order), the run's folder, its snapshot (None if the moment never came) and the step
-    at which the snapshot was taken [s]."""
+    order), the run's folder, its snapshot (None if the moment never came), the step
+    at which the snapshot was taken [s] and the extent it shows (xmin, ymin, xmax, ymax)
+    [m] (None: the block's bounds)."""
 
     name: str
     summary: dict
@@ -77,6 +84,7 @@ class SceneRun:
     run: Path
     png: Path | None
     shot_at: float | None
+    extent: tuple[float, float, float, float] | None = None
 
 
 @dataclass(frozen=True)
@@ -101,25 +109,53 @@ def hazard_event(car: str, cause: str, other: str | None = None):
     return moment
 
 
+#: (b, ef): how far below the lane's centre line [m] the parking car's rear axle is when
+#: the snapshot is taken (it is backing into its space)
+BACKING = 0.5
+
+#: the cars' id labels in the scenes' snapshots [pt] (read at the gallery's scale)
+LABEL_SIZE = 13
+Extent = tuple[float, float, float, float]
+
+
+def covering(extent: Extent, margin: float = 2.0) -> Callable[[Cosim], Extent]:
+    """Return an extent for `run_with_snapshot`: `extent` [m] widened along x to hold every
+    moving car's body, `margin` [m] beyond it, so that no car is cut at the frame's edge."""
+    def at(cs: Cosim) -> Extent:
+        xmin, ymin, xmax, ymax = extent
+        for c in cs.controllers.values():
+            if isinstance(c, ParkedController):
+                continue
+            b = c.view(cs.sim.time()).body.bounds
+            if b[3] >= ymin and b[1] <= ymax:       # on the street shown
+                xmin, xmax = min(xmin, b[0] - margin), max(xmax, b[2] + margin)
+        return (xmin, ymin, xmax, ymax)
+    return at
+
+
 def run_with_snapshot(cs: Cosim, run: Path, horizon: float,
                       moment: Callable[[Cosim, list[dict]], bool], png: Path,
                       block=None, done: Callable[[Cosim], bool] | None = None,
-                      extent: tuple[float, float, float, float] | None = None,
-                      title: str | None = None) -> tuple[dict, float | None]:
+                      extent: Extent | Callable[[Cosim], Extent] | None = None,
+                      title: str | None = None
+                      ) -> tuple[dict, float | None, Extent | None]:
     """Step `cs` to `horizon` [s] (or until `done`), saving `png` the first step at which
-    `moment(cs, events so far)` holds (drawn over `extent` [m] of `block` if given); close the
-    run; return its summary and the time of the snapshot (None if the moment never came)."""
+    `moment(cs, events so far)` holds (drawn over `extent` [m] of `block` if given; a
+    callable extent is asked then, of `cs`); close the run; return its summary, the time
+    of the snapshot (None if the moment never came) and the extent drawn."""
     shot = None
+    drawn = None
     while cs.sim.time() < horizon - 1e-9:
         cs.step()
         if shot is None and moment(cs, read_events(run)):
             t = cs.sim.time()
-            cs.snapshot(png, block, extent=extent,
+            drawn = extent(cs) if callable(extent) else extent
+            cs.snapshot(png, block, extent=drawn, label_size=LABEL_SIZE,
                         title=None if title is None else f"{title} (t = {t:.1f} s)")
             shot = t
         if done is not None and done(cs):
             break
-    return cs.close(), shot
+    return cs.close(), shot, drawn
 
 
 def _street(run: Path, horizon: float, lanes=None, spaces=None) -> Cosim:
@@ -167,7 +203,7 @@ def _b(run: Path, pols) -> tuple[Cosim, Callable, dict]:
     def moment(cs, ev):
         a = cs.controllers.get("A")
         return hazard_event("B", "parking_ahead", "A")(cs, ev) and isinstance(
-            a, AutomatonController) and a.state[1] < Y - 0.5     # A is backing in
+            a, AutomatonController) and a.state[1] < Y - BACKING  # A is backing in
     return cs, moment, {"horizon": 70.0, "extent": STREET_EXTENT}
 
 
@@ -179,7 +215,12 @@ def _ef(run: Path, pols) -> tuple[Cosim, Callable, dict]:
     cs.add(AutomatonController("B", Executive(aut_w, domain_test(wp)), wp,
                                (X0_T + 4 * W + 0.5, WY, math.pi, 0.0), info_w,
                                base_mode="search"), at=3.0)
-    return cs, hazard_event("B", "parking_conflict", "A"), {
+    def moment(cs, ev):         # B pauses for A, A backs in with no hazard of its own
+        a = cs.controllers.get("A")
+        return (hazard_event("B", "parking_conflict", "A")(cs, ev)
+                and "A" not in cs.hazard_cars and isinstance(a, AutomatonController)
+                and a.state[1] < Y - BACKING)
+    return cs, moment, {
         "horizon": 60.0, "extent": (STREET_EXTENT[0], STREET_EXTENT[1], STREET_EXTENT[2],
                                     WY + Y + 0.5)}
 
@@ -194,7 +235,7 @@ def _g(run: Path, pols) -> tuple[Cosim, Callable, dict]:
 
     def moment(cs, ev):
         return any(e["type"] == "manoeuvre_start" and e["car"] == "A" for e in ev)
-    return cs, moment, {"horizon": 70.0, "extent": STREET_EXTENT,
+    return cs, moment, {"horizon": 70.0, "extent": covering(STREET_EXTENT),
                         "done": lambda cs: isinstance(cs.controllers.get("A"),
                                                       ParkedController)}
 
@@ -204,8 +245,22 @@ def _c(run: Path, setup) -> tuple[Cosim, Callable, dict]:
     pg = drive_path(pset, "entry:entry_NT_N:0", "exit:exit_NE_N:4")
     po = drive_path(pset, "flow:N_out:1", "flow:N_out:9")
     cs = _block(run, setup, (("G", pg, 0.0), ("O", po, 4.0)), 22.0)
-    return cs, hazard_event("O", "yield_turn", "G"), {
-        "horizon": 22.0, "block": setup[0], "extent": (-25.0, 12.0, 25.0, 52.0)}
+
+    def moment(cs, ev):         # O waits while G is well into its left turn
+        g = cs.controllers.get("G")
+        return (hazard_event("O", "yield_turn", "G")(cs, ev) and g is not None
+                and abs(_turned(float(g.state[2]), -math.pi / 2)) >= TURNED)
+    return cs, moment, {
+        "horizon": 22.0, "block": setup[0], "extent": (-30.0, 19.0, 30.0, 49.0)}
+
+
+#: (c): how far G has turned from heading south [rad] when the snapshot is taken
+TURNED = math.radians(35.0)
+
+
+def _turned(theta: float, start: float) -> float:
+    """Return theta - start wrapped to [-pi, pi) [rad]."""
+    return (theta - start + math.pi) % (2 * math.pi) - math.pi
 
 
 def _d(run: Path, setup) -> tuple[Cosim, Callable, dict]:
@@ -243,9 +298,10 @@ def run_scene(key: str, out: str | Path, context=None) -> SceneRun:
     png = out / f"fig6{key}.png"
     cs, moment, kw = scene.build(run, context)
     horizon = kw.pop("horizon")
-    summary, shot = run_with_snapshot(cs, run, horizon, moment, png, title=scene.caption, **kw)
+    summary, shot, drawn = run_with_snapshot(cs, run, horizon, moment, png,
+                                             title=scene.caption, **kw)
     return SceneRun(key, summary, read_events(run), run, png if shot is not None else None,
-                    shot)
+                    shot, drawn)
 
 
 def story(r: SceneRun) -> list[str]:
@@ -294,13 +350,13 @@ def gallery(runs: list[SceneRun], path: str | Path) -> Path:
         raise CourteousError("no scene reached its moment: nothing to draw")
     ncol = 2 if len(shots) > 1 else 1
     nrow = math.ceil(len(shots) / ncol)
-    fig, axes = plt.subplots(nrow, ncol, figsize=(6.5 * ncol, 3.6 * nrow), squeeze=False)
+    fig, axes = plt.subplots(nrow, ncol, figsize=(8.0 * ncol, 4.4 * nrow), squeeze=False)
     for ax in axes.flat:
         ax.axis("off")
     for ax, r in zip(axes.flat, shots, strict=False):
         ax.imshow(mpimg.imread(r.png))
     fig.suptitle("The article's Fig. 6 behaviours (python -m courteous.fig6): red ellipses "
-                 "mark the cars whose hazard holds", fontsize=10)
+                 "mark the cars whose hazard holds", fontsize=14)
     fig.tight_layout()
     p = Path(path)
     fig.savefig(p, dpi=110)

@@ -45,12 +45,38 @@ def block_setup():
     return block_world()
 
 
-def scene(key: str, tmp_path, context):
-    """Run scene `key` into tmp_path; return (summary, events), its snapshot checked."""
+def scene_run(key: str, tmp_path, context):
+    """Run scene `key` into tmp_path; return its `SceneRun`, its snapshot checked."""
     r = run_scene(key, tmp_path, context)
     assert r.png is not None and r.png.is_file() and r.png == tmp_path / f"fig6{key}.png"
     assert r.shot_at is not None
+    return r
+
+
+def scene(key: str, tmp_path, context):
+    """Run scene `key` into tmp_path; return (summary, events), its snapshot checked."""
+    r = scene_run(key, tmp_path, context)
     return r.summary, r.events
+
+
+def hazard_at(ev: list[dict], car: str, t: float, dt: float = 0.05) -> bool:
+    """Return whether `car`'s hazard held in the step that led to time `t` [s] (what the
+    snapshot at t draws): its last hazard_on / hazard_off at or before t - dt is an on."""
+    last = [e["type"] for e in ev if e["car"] == car and e["t"] <= t - dt + 1e-9
+            and e["type"] in ("hazard_on", "hazard_off")]
+    return bool(last) and last[-1] == "hazard_on"
+
+
+def pose_at(run, car: str, t: float) -> tuple[float, float, float]:
+    """Return `car`'s rear-axle pose (x [m], y [m], theta [rad]) at time t [s] of a run."""
+    import numpy as np
+
+    from courteous.runlog import read_trajectories
+
+    tr = read_trajectories(run)
+    k = list(tr["car_ids"]).index(car)
+    (i,) = np.flatnonzero((tr["car"] == k) & (np.abs(tr["t"] - t) < 1e-6))
+    return float(tr["x"][i]), float(tr["y"][i]), float(tr["theta"][i])
 
 
 def test_a_leaving_car_stops_for_a_passing_car_then_leaves(tmp_path, pols):
@@ -88,8 +114,13 @@ def test_b_follower_waits_behind_a_parking_car_then_passes(tmp_path, pols):
 
 def test_ef_opposite_parkers_later_one_pauses(tmp_path, pols):
     """Fig. 6e-f: A parks in S0 (lane E), B later in T0 across the street (lane W); B
-    pauses (cause `parking_conflict`, for A) until A is done."""
-    s, ev = scene("ef", tmp_path, pols)
+    pauses (cause `parking_conflict`, for A) until A is done; the snapshot shows B pausing
+    while A, backing into S0, has no hazard (one ellipse, B's)."""
+    from courteous.fig6 import BACKING
+    from courteous.scenes import Y
+
+    r = scene_run("ef", tmp_path, pols)
+    s, ev = r.summary, r.events
     assert_clean(s, ev)
     starts = {e["car"]: e["t"] for e in ev if e["type"] == "manoeuvre_start"}
     parked = {e["car"]: (e["t"], e["space"]) for e in ev if e["type"] == "parked"}
@@ -104,12 +135,18 @@ def test_ef_opposite_parkers_later_one_pauses(tmp_path, pols):
     on_a = [e for e in on if e["car"] == "A"]
     assert {(e["cause"], e["other"]) for e in on_a} <= {("passing", "B")}
     assert all(e["t"] < starts["B"] for e in on_a)
+    assert hazard_at(ev, "B", r.shot_at) and not hazard_at(ev, "A", r.shot_at)
+    assert starts["A"] < r.shot_at < parked["A"][0]
+    assert pose_at(r.run, "A", r.shot_at)[1] < Y - BACKING       # A is backing in
 
 
 def test_g_car_parks_in_the_space_another_car_just_left(tmp_path, pols):
     """Fig. 6c (white and brown cars): L leaves S0; A, searching behind, parks in S0 after L
-    has left it."""
-    s, ev = scene("g", tmp_path, pols)
+    has left it; the snapshot, when A starts its manoeuvre, holds L's whole body."""
+    from courteous.vehicle import body_corners
+
+    r = scene_run("g", tmp_path, pols)
+    s, ev = r.summary, r.events
     assert_clean(s, ev)
     leave = [e for e in ev if e["type"] == "leave_start"]
     parked = [e for e in ev if e["type"] == "parked"]
@@ -120,13 +157,21 @@ def test_g_car_parks_in_the_space_another_car_just_left(tmp_path, pols):
     start_a = next(e for e in ev if e["type"] == "manoeuvre_start" and e["car"] == "A")
     assert start_a["space"] == "S0"
     assert leave[0]["t"] < t_out < start_a["t"] < parked[0]["t"]
+    assert r.shot_at == pytest.approx(start_a["t"] + 0.05)
+    xs = body_corners(pose_at(r.run, "L", r.shot_at))[:, 0]
+    xmin, _ymin, xmax, _ymax = r.extent
+    assert xmin <= xs.min() and xs.max() <= xmax         # not cut at the frame's edge
 
 
 def test_c_car_yields_to_a_left_turn_in_progress(tmp_path, block_setup):
     """Fig. 6c: G comes down the NT_N stub and turns left onto N_in at the T-junction NT
     (0, 32); O, westbound on N_out, reaches NT while G is turning and stops (cause
-    `yield_turn`, for G) until G has completed its turn, then drives straight on."""
-    s, ev = scene("c", tmp_path, block_setup)
+    `yield_turn`, for G) until G has completed its turn, then drives straight on. The
+    snapshot shows O waiting while G is well into its turn (35 degrees or more)."""
+    import math
+
+    r = scene_run("c", tmp_path, block_setup)
+    s, ev = r.summary, r.events
     assert_clean(s, ev)
     tr = {}
     for e in ev:
@@ -139,6 +184,10 @@ def test_c_car_yields_to_a_left_turn_in_progress(tmp_path, block_setup):
     assert any(e["type"] == "stop_on" and e["car"] == "O" and e["t"] == on[0]["t"] for e in ev)
     # O enters the junction only after G has completed its turn (is on N_in)
     assert tr[("G", "flow:N_in:5")] < tr[("O", "straight:NT:from_E")]
+    assert tr[("G", "turnL:NT:from_N:1")] < r.shot_at < tr[("G", "flow:N_in:5")]
+    assert hazard_at(ev, "O", r.shot_at)
+    th = pose_at(r.run, "G", r.shot_at)[2]
+    assert abs((th + math.pi / 2 + math.pi) % (2 * math.pi) - math.pi) >= math.radians(35)
     # G never waited for O (the wait-for relation goes one way)
     assert not [e for e in ev if e["type"] == "hazard_on" and e["car"] == "G"
                 and e["other"] == "O"]
