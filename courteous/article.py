@@ -324,6 +324,8 @@ def run(net: str | Path, demand: Any, duration: float, out_dir: str | Path, *,
         "steps_per_s": round(sim_time / STEP_LENGTH / loop_wall, 1) if loop_wall > 0 else None,
         # SUMO (and the safety monitor) in a child process, on another core
         "sumo_process": sidecar is not None,
+        # SUMO as sumo-gui, driven over TraCI (`gui`)
+        "sumo_gui": bool(gui),
         # chosen by the load other processes put on the CPUs during the set-up [cores]
         # (None: given by the caller, or not measured)
         "others_busy_cores": (round(probe.others_busy_cores, 2)

@@ -283,7 +283,8 @@ def _where_sumo(timing: dict, simulator: str) -> str:
     console line of a run (empty for the fake world)."""
     if simulator != "sumo":
         return ""
-    where = "SUMO in a child process" if timing.get("sumo_process") else "SUMO in-process"
+    where = ("sumo-gui over TraCI" if timing.get("sumo_gui") else "SUMO in a child process"
+             if timing.get("sumo_process") else "SUMO in-process")
     busy = timing.get("others_busy_cores")
     return f" ({where}" + ("" if busy is None else f"; other processes {busy:.2f} cores busy") \
         + ")"

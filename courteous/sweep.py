@@ -782,6 +782,12 @@ def claim_sweep_dir(out: Path, settings: dict[str, Any], keys: set[str],
 # --------------------------------------------------------------------------- CLI
 
 
+#: the answer to ``--gui``: a sweep runs headless, so one run is watched with ``courteous.run``
+GUI_REFUSED = ("--gui: a sweep runs headless, its runs in parallel; watch one of its runs in "
+               "sumo-gui with python -m courteous.run --gui --occupancy X --seed N (and the "
+               "sweep's --parkers, --leavers, --through, --window, --duration)")
+
+
 class _Parser(argparse.ArgumentParser):
     """An ArgumentParser whose errors are one line `prog: message` and exit code 2."""
 
@@ -921,6 +927,9 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--plot", action="store_true",
                    help="draw the plots and the table into the sweep directory at the end")
     p.add_argument("--no-progress", action="store_true", help="no progress bar")
+    p.add_argument("--gui", action="store_true",
+                   help="not for a sweep (its runs are headless, in parallel): watch one of "
+                        "its runs with python -m courteous.run --gui --occupancy X --seed N")
     return p
 
 
@@ -960,6 +969,8 @@ def main(argv: list[str] | None = None) -> int:
                 print(path)
             return 0
         args = build_parser().parse_args(args_list)
+        if args.gui:
+            raise ConfigError(GUI_REFUSED)
         check_run_count(len(args.models), len(args.occupancy), args.seeds)
         needs_net = any(MODELS[m][1] for m in args.models)
         seeds = list(range(args.seed_base, args.seed_base + args.seeds))

@@ -113,6 +113,7 @@ def test_courteous_run_that_raises_is_a_recorded_failure(tmp_path) -> None:
     (["--net", "missing/none.net.xml", "--models", "sumo"], "--net"),
     (["--net", ".", "--models", "sumo"], "--net: a directory, not a network file: ."),
     (["--frobnicate"], "frobnicate"),
+    (["--gui", "--models", "dummy"], "python -m courteous.run --gui"),
 ])
 def test_bad_cli_arguments_exit_2_with_one_line(argv, word, capsys) -> None:
     with pytest.raises(SystemExit) as e:

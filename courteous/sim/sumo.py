@@ -20,6 +20,8 @@ Units: time [s], positions [m] in the net frame, speeds [m/s].
 
 from __future__ import annotations
 
+import contextlib
+import io
 import math
 import os
 from collections import deque
@@ -137,7 +139,11 @@ class SumoSimulation:
                     "(libsumo allows one at a time): close it first or use another process"
                 )
         try:
-            api.start(self.command())
+            # traci prints "Could not connect ... Retrying" while sumo-gui loads: not for
+            # the user (a failure is raised, with its reason)
+            with contextlib.redirect_stdout(io.StringIO()) if self.gui else \
+                    contextlib.nullcontext():
+                api.start(self.command())
         except Exception as exc:  # libsumo/traci raise TraCIException / FatalTraCIError
             raise SimulationError(f"SUMO failed to start on {self.net_path}: {exc}") from exc
         self._api = api

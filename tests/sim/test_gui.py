@@ -2,15 +2,21 @@
 
 The test starts its own Xvfb on a free display, runs a short scenario with --gui and reads
 sumo-gui's own picture of its window (traci gui.screenshot, `courteous.sim.gui.GuiView`):
-the window's view must be there, not blank, and show every courteous car moving at that
-moment in its own colour (or red, while its hazard holds) and the parked cars in grey.
+the command must start sumo-gui (a child process, not libsumo), whose window is mapped on the
+display (xwininfo) and drawn there, not blank (Xvfb's screen, read from its -fbdir file);
+sumo-gui's pictures must show every courteous car moving at that moment in its own colour
+(or red, while its hazard holds) and the parked cars in grey.
 """
 
 from __future__ import annotations
 
 import os
+import re
 import shutil
+import struct
 import subprocess
+import sys
+import time
 from pathlib import Path
 
 import numpy as np
@@ -35,14 +41,55 @@ def test_rgba_and_the_hazard_ellipse_are_closed_form():
                                               [0.0, 1.45 - 3.8], [2.25, 1.45]]))
 
 
+def read_xwd(path: Path) -> np.ndarray:
+    """Return the picture of an XWD file (Xvfb's -fbdir screen: ZPixmap, 32 bits per pixel)
+    as an (h, w, 3) uint8 RGB array."""
+    raw = path.read_bytes()
+    head = struct.unpack(">25I", raw[:100])
+    size, w, h, byte_order, bpp, per_line, ncolours = (head[0], head[4], head[5], head[7],
+                                                       head[11], head[12], head[19])
+    assert bpp == 32, f"{path}: {bpp} bits per pixel"
+    px = np.frombuffer(raw, np.uint8, per_line * h, size + 12 * ncolours)
+    px = px.reshape(h, per_line)[:, :4 * w].reshape(h, w, 4)
+    return px[:, :, [2, 1, 0]] if byte_order == 0 else px[:, :, [1, 2, 3]]
+
+
+def children(pid: int) -> dict[int, str]:
+    """Return the processes whose parent is `pid`: pid -> command name (Linux /proc)."""
+    out = {}
+    for d in Path("/proc").iterdir():
+        if not d.name.isdigit():
+            continue
+        try:
+            stat = (d / "stat").read_text()
+        except OSError:
+            continue
+        name, rest = stat[stat.index("(") + 1:stat.rindex(")")], stat[stat.rindex(")") + 2:]
+        if int(rest.split()[1]) == pid:
+            out[int(d.name)] = name
+    return out
+
+
+def sumo_windows(display: str) -> list[tuple[str, int, int]]:
+    """Return sumo-gui's top-level windows on `display` with a title: (title, width [px],
+    height [px]), from xwininfo."""
+    tree = subprocess.run(["xwininfo", "-root", "-tree", "-display", display],
+                          capture_output=True, text=True, timeout=20).stdout
+    return [(m[1], int(m[2]), int(m[3])) for m in re.finditer(
+        r'"([^"]+)": \("SUMO GUI" "sumo-gui"\)\s+(\d+)x(\d+)', tree)]
+
+
 @pytest.fixture
-def display():
-    """Start Xvfb on a free display; yield its name; stop it."""
+def display(tmp_path_factory):
+    """Start Xvfb on a free display, its screen in a file (-fbdir); yield (display name,
+    the screen's XWD file); stop it."""
     if shutil.which("Xvfb") is None:
         pytest.skip("Xvfb is not installed (apt-get install xvfb): no display for sumo-gui")
+    fbdir = tmp_path_factory.mktemp("xvfb")
     r, w = os.pipe()
     proc = subprocess.Popen(["Xvfb", "-displayfd", str(w), "-screen", "0", "1280x1024x24",
-                             "-nolisten", "tcp"], pass_fds=(w,), stderr=subprocess.DEVNULL)
+                             "-nolisten", "tcp", "-fbdir", str(fbdir)], pass_fds=(w,),
+                            stderr=subprocess.DEVNULL)
     os.close(w)
     number = b""
     with os.fdopen(r, "rb") as f:
@@ -55,30 +102,61 @@ def display():
         proc.kill()
         pytest.skip("Xvfb did not start")
     try:
-        yield f":{number.decode().strip()}"
+        yield f":{number.decode().strip()}", fbdir / "Xvfb_screen0"
     finally:
         proc.terminate()
         proc.wait(timeout=10)
 
 
+#: the "real world" scheme's grass, behind the net in sumo-gui's view (r, g, b)
+GRASS = (51, 128, 51)
+
+
 @pytest.mark.slow
 @pytest.mark.sumo
-def test_gui_run_shows_the_courteous_cars_in_sumo_gui(display, tmp_path, monkeypatch):
+def test_gui_run_shows_the_courteous_cars_in_sumo_gui(display, tmp_path):
+    """`python -m courteous.run --gui` runs sumo-gui (a child process, its window up on the
+    display and drawn, not blank) and its pictures show the courteous cars."""
     from PIL import Image
 
-    from courteous import run
+    from courteous.article import GUI_ARGS
     from courteous.runlog import read_trajectories
 
-    monkeypatch.setenv("DISPLAY", display)
+    if shutil.which("xwininfo") is None:
+        pytest.skip("xwininfo is not installed (apt-get install x11-utils)")
+    name, screen = display
     at = 30.0
-    assert run.main(["--net", str(NET), "--gui", "--duration", f"{at:g}", "--snapshot-at",
-                     f"{at:g}", "--out", str(tmp_path)]) == 0
-    (run_dir,) = [p for p in tmp_path.iterdir() if p.is_dir()]
+    env = {**os.environ, "DISPLAY": name, "PYTHONPATH": str(REPO)}
+    cmd = [sys.executable, "-m", "courteous.run", "--net", str(NET), "--gui", "--duration",
+           f"{at:g}", "--snapshot-at", f"{at:g}", "--out", str(tmp_path / "out")]
+    proc = subprocess.Popen(cmd, cwd=tmp_path, env=env, stdout=subprocess.PIPE,
+                            stderr=subprocess.PIPE, text=True)
+    w, h = (int(v) for v in GUI_ARGS[GUI_ARGS.index("--window-size") + 1].split(","))
+    seen_gui, windows, shown = False, [], None
+    t0 = time.monotonic()
+    while proc.poll() is None and time.monotonic() - t0 < 600:
+        seen_gui = seen_gui or "sumo-gui" in children(proc.pid).values()
+        windows = windows or [v for v in sumo_windows(name) if "block.net.xml" in v[0]]
+        if windows and shown is None:
+            img = read_xwd(screen)[:h, :w].astype(int)      # the window, at --window-pos 0,0
+            grass = np.all(img == GRASS, axis=-1).mean()
+            if grass > 0.3 and len(np.unique(img.reshape(-1, 3), axis=0)) >= 20:
+                shown = img
+                Image.fromarray(shown.astype(np.uint8)).save(tmp_path / "x-screen.png")
+        time.sleep(0.5)
+    out, err = proc.communicate(timeout=60)
+    assert proc.returncode == 0, err
+    assert seen_gui                                       # sumo-gui, not libsumo
+    assert windows and windows[0][1:] == (w, h), windows  # its window, mapped at its size
+    assert shown is not None                              # drawn: the net on its grass
+    assert "(sumo-gui over TraCI)" in out
+    assert "Could not connect" not in out + err           # traci's retries kept quiet
+    (run_dir,) = [p for p in (tmp_path / "out").iterdir() if p.is_dir()]
     assert "Eclipse SUMO GUI" in (run_dir / "fcd.xml").read_text()[:300]
-    for name in (f"sumo-gui-{at:07.1f}.png", "sumo-gui-end.png"):
-        img = np.asarray(Image.open(run_dir / name).convert("RGB")).astype(int)
-        h, w, _ = img.shape
-        assert w >= 800 and h >= 600                      # the window's view
+    for pic in (f"sumo-gui-{at:07.1f}.png", "sumo-gui-end.png"):
+        img = np.asarray(Image.open(run_dir / pic).convert("RGB")).astype(int)
+        ih, iw, _ = img.shape
+        assert iw >= 800 and ih >= 600                    # the window's view
         assert len(np.unique(img.reshape(-1, 3), axis=0)) >= 20      # not blank
 
         def pixels(rgb, img=img):
