@@ -18,10 +18,12 @@ seconds of the run. The axes fill the whole frame: the point (x, y) [m] is at pi
 ``(x - xmin) / (xmax - xmin) * width`` and row ``(ymax - y) / (ymax - ymin) * height`` of
 `Animator.extent` (xmin, ymin, xmax, ymax).
 
-``.mp4`` is written with the ffmpeg that the imageio-ffmpeg wheel brings (H.264; no system
-ffmpeg needed), ``.gif`` with Pillow. A user mistake (no such folder, a folder that holds no
-run, an unknown suffix, a speed or fps <= 0, a time range outside the run) prints one line
-``python -m courteous.animate: message`` and exits with code 2.
+An animation of ``PROGRESS_FRAMES`` (50) frames or more shows a progress bar on stderr when
+stderr is a terminal (``--no-progress``: none). ``.mp4`` is written with the ffmpeg that the
+imageio-ffmpeg wheel brings (H.264; no system ffmpeg needed), ``.gif`` with Pillow. A user
+mistake (no such folder, a file, a folder that holds no run or only runs in its folders, an
+unreadable trajectories.npz, an unknown suffix, a speed or fps <= 0, a time range outside
+the run) prints one line ``python -m courteous.animate: message`` and exits with code 2.
 """
 
 from __future__ import annotations
@@ -30,6 +32,7 @@ import bisect
 import json
 import math
 import sys
+import zipfile
 from collections.abc import Iterator
 from pathlib import Path
 
@@ -42,8 +45,40 @@ SUFFIXES = (".mp4", ".gif")
 DEFAULT_FPS = 10.0  # [frames/s]
 DEFAULT_WIDTH = 900  # [px]
 MARGIN = 2.0  # [m] around the block's bounds
+PROGRESS_FRAMES = 50  # a progress bar from this many frames on (on a terminal)
 
 __all__ = ["Animator", "main", "write_animation"]
+
+
+#: the trajectory columns a frame is drawn from
+TRAJECTORY_COLUMNS = ("t", "car", "x", "y", "theta", "v", "signal_l", "signal_r", "policy",
+                      "car_ids")
+
+
+def _is_run(d: Path) -> bool:
+    return (d / "trajectories.npz").is_file() and (d / "events.jsonl").is_file()
+
+
+def check_run_dir(d: Path) -> None:
+    """ConfigError naming RUN_DIR unless `d` is a finished run's folder (trajectories.npz and
+    events.jsonl); for a folder of runs (``--out`` of `courteous.run`), the message names
+    its newest run."""
+    if not d.exists():
+        raise ConfigError(f"RUN_DIR: no such folder: {d}")
+    if not d.is_dir():
+        raise ConfigError(f"RUN_DIR: {d} is a file, not a run's folder (the folder holding "
+                          "trajectories.npz and events.jsonl)")
+    if _is_run(d):
+        return
+    try:
+        runs = sorted(p for p in d.iterdir() if p.is_dir() and _is_run(p))
+    except OSError:
+        runs = []
+    if runs:
+        raise ConfigError(f"RUN_DIR: {d} holds no run itself but {len(runs)} run folder"
+                          f"{'s' if len(runs) > 1 else ''}: give one, e.g. {runs[-1]}")
+    raise ConfigError(f"RUN_DIR: {d} holds no finished run (no trajectories.npz and "
+                      "events.jsonl; a run of python -m courteous.run writes them)")
 
 
 def _positive(name: str, text: str) -> float:
@@ -72,14 +107,21 @@ class Animator:
         from courteous.runlog import read_events, read_trajectories
 
         d = Path(run_dir)
-        if not d.is_dir():
-            raise ConfigError(f"RUN_DIR: no such folder: {d}")
-        if not (d / "trajectories.npz").is_file() or not (d / "events.jsonl").is_file():
-            raise ConfigError(f"RUN_DIR: {d} holds no finished run (no trajectories.npz and "
-                              "events.jsonl; a run of python -m courteous.run writes them)")
+        check_run_dir(d)
         self.run_dir = d
         self.block = self._read_block(d, net)
-        tr = read_trajectories(d)
+        try:
+            tr = read_trajectories(d)
+            missing = [c for c in TRAJECTORY_COLUMNS if c not in tr]
+        except OSError as exc:
+            raise ConfigError(f"RUN_DIR: {d / 'trajectories.npz'}: cannot read: "
+                              f"{exc.strerror or exc}") from None
+        except (ValueError, EOFError, zipfile.BadZipFile):     # numpy: not an .npz archive
+            raise ConfigError(f"RUN_DIR: {d / 'trajectories.npz'}: not a run's trajectories "
+                              "(not a NumPy .npz archive)") from None
+        if missing:
+            raise ConfigError(f"RUN_DIR: {d / 'trajectories.npz'}: not a run's trajectories "
+                              f"(no {missing[0]!r} column)")
         if not len(tr["t"]):
             raise ConfigError(f"RUN_DIR: {d}: trajectories.npz has no rows")
         order = np.argsort(tr["t"], kind="stable")
@@ -303,8 +345,8 @@ class Animator:
 
     def frames(self, times: np.ndarray, speed: float | None = None,
                progress: bool = False) -> Iterator[np.ndarray]:
-        """Yield the frame at each time of `times` [s] (a tqdm bar on stderr if
-        `progress`)."""
+        """Yield the frame at each time of `times` [s] (if `progress`, a tqdm bar on stderr
+        when it is a terminal: frames done, of how many, the rate and the time left)."""
         it = times
         if progress:
             from tqdm import tqdm
@@ -375,6 +417,8 @@ def parse_args(argv: list[str] | None):
                    help=f"frame width [px] (default {DEFAULT_WIDTH})")
     p.add_argument("--net", default=None, help="the run's SUMO net (default: the one named "
                    "in its summary.json)")
+    p.add_argument("--no-progress", action="store_true", help="no progress bar (the bar is "
+                   f"shown on a terminal for {PROGRESS_FRAMES} frames or more)")
     args = p.parse_args(argv)
     args.run_dir = Path(args.run_dir)
     args.out = args.run_dir / "run.mp4" if args.out is None else Path(args.out)
@@ -404,7 +448,8 @@ def main(argv: list[str] | None = None) -> int:
         times = anim.frame_times(args.speed, args.fps, args.start, args.end)
         make_output_dir("--out", args.out.parent)
         try:
-            n = write_animation(anim.frames(times, args.speed, progress=len(times) >= 50),
+            bar = not args.no_progress and len(times) >= PROGRESS_FRAMES
+            n = write_animation(anim.frames(times, args.speed, progress=bar),
                                 args.out, anim.size, args.fps)
         finally:
             anim.close()

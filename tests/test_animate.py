@@ -3,6 +3,8 @@ is drawn (closed form from the axes' extent), lights as SUMO gives them, one-lin
 
 from __future__ import annotations
 
+import io
+import sys
 from pathlib import Path
 
 import numpy as np
@@ -118,12 +120,52 @@ def test_hazard_ellipse_follows_the_events(run_dir):
     (["{run}", "--speed", "-2"], "--speed must be > 0"),
     (["{run}", "--fps", "nan"], "--fps must be > 0"),
     (["{run}", "--end", "999", "--out", "{tmp}/a.gif"], "--start/--end: the run covers"),
+    (["{run}/summary.json"], "summary.json is a file, not a run's folder"),
+    (["{root}"], "holds no run itself but 1 run folder: give one, e.g. {run}"),
+    (["{garbage}"], "garbage/trajectories.npz: not a run's trajectories (not a NumPy .npz"),
+    (["{no_car}"], "no_car/trajectories.npz: not a run's trajectories (no 'car' column)"),
 ])
 def test_user_mistakes_are_one_line_and_exit_2(run_dir, tmp_path, capsys, args, message):
+    import shutil
+
     (tmp_path / "empty").mkdir()
+    for bad in ("garbage", "no_car"):           # a run's files, its trajectories broken
+        d = tmp_path / bad
+        d.mkdir()
+        for f in ("events.jsonl", "summary.json"):
+            shutil.copy(run_dir / f, d / f)
+    (tmp_path / "garbage" / "trajectories.npz").write_text("not an archive\n")
+    np.savez(tmp_path / "no_car" / "trajectories.npz", t=np.zeros(3))
     names = {"missing": str(tmp_path / "nope"), "empty": str(tmp_path / "empty"),
-             "run": str(run_dir), "tmp": str(tmp_path)}
+             "run": str(run_dir), "tmp": str(tmp_path), "root": str(run_dir.parent),
+             "garbage": str(tmp_path / "garbage"), "no_car": str(tmp_path / "no_car")}
+    message = message.format(**names)
     assert animate.main([a.format(**names) for a in args]) == 2
     err = capsys.readouterr().err
     assert err.count("\n") == 1 and err.startswith("python -m courteous.animate: ")
     assert message in err
+
+
+class _Terminal(io.StringIO):
+    """A stderr that says it is a terminal (tqdm draws its bar only on one)."""
+
+    def isatty(self) -> bool:
+        return True
+
+
+@pytest.mark.parametrize("speed, extra, bar", [
+    (1.0, [], True),                    # 12 s at 1x, 5 frames/s: 60 frames
+    (4.0, [], False),                   # 15 frames: too short for a bar
+    (1.0, ["--no-progress"], False),
+])
+def test_a_long_animation_shows_a_progress_bar_on_a_terminal(run_dir, tmp_path, monkeypatch,
+                                                             speed, extra, bar):
+    fps = 5.0
+    n = round(DURATION / speed * fps)
+    assert (n >= animate.PROGRESS_FRAMES) is (speed == 1.0)
+    err = _Terminal()
+    monkeypatch.setattr(sys, "stderr", err)
+    assert animate.main([str(run_dir), "--out", str(tmp_path / "a.gif"), "--speed",
+                         f"{speed:g}", "--fps", f"{fps:g}", "--width", "64", *extra]) == 0
+    assert (f"{n}/{n}" in err.getvalue()) is bar, err.getvalue()
+    assert ("animate:" in err.getvalue()) is bar
