@@ -3,7 +3,8 @@
 The test starts its own Xvfb on a free display, runs a short scenario with --gui and reads
 sumo-gui's own picture of its window (traci gui.screenshot, `courteous.sim.gui.GuiView`):
 the command must start sumo-gui (a child process, not libsumo), whose window is mapped on the
-display (xwininfo) and drawn there, not blank (Xvfb's screen, read from its -fbdir file);
+display (xwininfo) and drawn there, not blank, late in the run with a courteous car in its
+colour (Xvfb's screen, read from its -fbdir file; saved as x-screen.png in the test's folder);
 sumo-gui's pictures must show every courteous car moving at that moment in its own colour
 (or red, while its hazard holds) and the parked cars in grey.
 """
@@ -110,6 +111,13 @@ def display(tmp_path_factory):
 
 #: the "real world" scheme's grass, behind the net in sumo-gui's view (r, g, b)
 GRASS = (51, 128, 51)
+#: the parked cars' grey (`courteous.sim.gui.GuiView`) (r, g, b)
+PARKED = (140, 140, 140)
+
+
+def pixels(img: np.ndarray, rgb: tuple[int, int, int], tol: int = 12) -> int:
+    """Return how many pixels of `img` (h, w, 3) are within `tol` of colour `rgb`."""
+    return int(np.sum(np.abs(img - np.array(rgb)).max(axis=-1) <= tol))
 
 
 @pytest.mark.slow
@@ -132,40 +140,44 @@ def test_gui_run_shows_the_courteous_cars_in_sumo_gui(display, tmp_path):
     proc = subprocess.Popen(cmd, cwd=tmp_path, env=env, stdout=subprocess.PIPE,
                             stderr=subprocess.PIPE, text=True)
     w, h = (int(v) for v in GUI_ARGS[GUI_ARGS.index("--window-size") + 1].split(","))
-    seen_gui, windows, shown = False, [], None
+    seen_gui, windows, shown, last = False, [], None, None
     t0 = time.monotonic()
     while proc.poll() is None and time.monotonic() - t0 < 600:
-        seen_gui = seen_gui or "sumo-gui" in children(proc.pid).values()
+        gui_up = "sumo-gui" in children(proc.pid).values()
+        seen_gui = seen_gui or gui_up
         windows = windows or [v for v in sumo_windows(name) if "block.net.xml" in v[0]]
-        if windows and shown is None:
+        if windows and gui_up:
             img = read_xwd(screen)[:h, :w].astype(int)      # the window, at --window-pos 0,0
             grass = np.all(img == GRASS, axis=-1).mean()
             if grass > 0.3 and len(np.unique(img.reshape(-1, 3), axis=0)) >= 20:
-                shown = img
-                Image.fromarray(shown.astype(np.uint8)).save(tmp_path / "x-screen.png")
+                shown = shown if shown is not None else img     # first drawn
+                if pixels(img, PARKED) > 300:       # the run still loaded (its parked cars)
+                    last = img
         time.sleep(0.5)
     out, err = proc.communicate(timeout=60)
     assert proc.returncode == 0, err
     assert seen_gui                                       # sumo-gui, not libsumo
     assert windows and windows[0][1:] == (w, h), windows  # its window, mapped at its size
     assert shown is not None                              # drawn: the net on its grass
+    assert last is not None                               # ... and the run's cars on it
+    Image.fromarray(last.astype(np.uint8)).save(tmp_path / "x-screen.png")
     assert "(sumo-gui over TraCI)" in out
     assert "Could not connect" not in out + err           # traci's retries kept quiet
     (run_dir,) = [p for p in (tmp_path / "out").iterdir() if p.is_dir()]
     assert "Eclipse SUMO GUI" in (run_dir / "fcd.xml").read_text()[:300]
+    tr = read_trajectories(run_dir)
+    late = tr["t"] >= tr["t"].max() - 10.0
+    moving = {str(tr["car_ids"][k]) for k in tr["car"][late & (tr["policy"] >= 0)]}
+    # on the display, late in the run: a courteous car that drove then, in its colour
+    assert max(pixels(last, rgba(car_colour(c))[:3]) for c in moving) > 40, moving
     for pic in (f"sumo-gui-{at:07.1f}.png", "sumo-gui-end.png"):
         img = np.asarray(Image.open(run_dir / pic).convert("RGB")).astype(int)
         ih, iw, _ = img.shape
         assert iw >= 800 and ih >= 600                    # the window's view
         assert len(np.unique(img.reshape(-1, 3), axis=0)) >= 20      # not blank
-
-        def pixels(rgb, img=img):
-            return int(np.sum(np.abs(img - np.array(rgb)).max(axis=-1) <= 12))
-
-        assert pixels((140, 140, 140)) > 300              # the parked cars, grey
-        tr = read_trajectories(run_dir)
-        last = tr["t"] == tr["t"].max()
-        moving = {str(tr["car_ids"][k]) for k in tr["car"][last & (tr["policy"] >= 0)]}
-        assert moving                                     # a car drives at the end
-        for cid in moving:                                # its own colour, or hazard red
-            assert pixels(rgba(car_colour(cid))[:3]) + pixels((255, 0, 0)) > 40, cid
+        assert pixels(img, PARKED) > 300                  # the parked cars, grey
+        end = tr["t"] == tr["t"].max()
+        now = {str(tr["car_ids"][k]) for k in tr["car"][end & (tr["policy"] >= 0)]}
+        assert now                                        # a car drives at the end
+        for cid in now:                                   # its own colour, or hazard red
+            assert pixels(img, rgba(car_colour(cid))[:3]) + pixels(img, (255, 0, 0)) > 40, cid
