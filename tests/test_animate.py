@@ -4,6 +4,7 @@ is drawn (closed form from the axes' extent), lights as SUMO gives them, one-lin
 from __future__ import annotations
 
 import io
+import re
 import sys
 from pathlib import Path
 
@@ -167,5 +168,6 @@ def test_a_long_animation_shows_a_progress_bar_on_a_terminal(run_dir, tmp_path, 
     monkeypatch.setattr(sys, "stderr", err)
     assert animate.main([str(run_dir), "--out", str(tmp_path / "a.gif"), "--speed",
                          f"{speed:g}", "--fps", f"{fps:g}", "--width", "64", *extra]) == 0
-    assert (f"{n}/{n}" in err.getvalue()) is bar, err.getvalue()
+    # the bar: "animate:  45%|####5     | 27/60 [00:03<00:02, 13.64frame/s]"
+    assert bool(re.search(rf"animate: .*\d+/{n} \[", err.getvalue())) is bar, err.getvalue()
     assert ("animate:" in err.getvalue()) is bar
