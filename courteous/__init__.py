@@ -6,7 +6,7 @@ for Ackermann-steered minivans, composed through a prepares graph and switched b
 synthesized from GR(1) specifications, executed on local sensor inputs inside SUMO.
 
 The Python API (`courteous.api`) is re-exported here and imported on first use, so that
-``import courteous`` stays light: `load_net`, `random_demand`, `custom_demand`, `run`,
+``import courteous`` stays light: `load_net`, `random_demand`, `custom_demand`, `simulate`,
 `load_run`, `RunResult` and the demand's records `Arrival`, `Leaver`, `Through`, `Demand`.
 """
 
@@ -17,7 +17,7 @@ from typing import Any
 __version__ = "0.1.0"
 
 _API = ("Arrival", "Block", "CarOutcome", "Demand", "Leaver", "RunResult", "Through",
-        "custom_demand", "load_net", "load_run", "random_demand", "run")
+        "custom_demand", "load_net", "load_run", "random_demand", "simulate")
 __all__ = ["__version__", *_API]
 
 

@@ -11,15 +11,16 @@ The same code as ``python -m courteous.run``, as functions::
         parkers=[courteous.Arrival("p00", 0.0, "entry_NW_W")],
         leavers=[courteous.Leaver("l00", "P_E_in_1", 20.0, "exit_SE_S")],
     )
-    result = courteous.run(demand, net=block, duration=300.0, out_dir="runs/mine")
+    result = courteous.simulate(demand, net=block, duration=300.0, out_dir="runs/mine")
     print(result.figures["n_parked"], result.outcome("p00").space)
     track = result.trajectory("p00")      # numpy arrays: t [s], x, y [m], theta [rad], ...
 
 `random_demand` draws the article's kind of demand (`courteous.scenario.make_demand`);
 `custom_demand` takes the cars one by one and checks them against the net (space, entry and
-exit ids, times). `run` is `courteous.article.run`: the cars' automata, sensors and tube
-policies on SUMO (``simulator="sumo"``, libsumo: one simulation at a time per process) or on
-the pure-Python world (``simulator="fake"``). Its `RunResult` holds the run's folder, its
+exit ids, times). `simulate` is `courteous.article.run` (not named ``run``: ``courteous.run``
+is the command's module): the cars' automata, sensors and tube policies on SUMO
+(``simulator="sumo"``, libsumo: one simulation at a time per process) or on the pure-Python
+world (``simulator="fake"``). Its `RunResult` holds the run's folder, its
 ``summary.json`` and one `courteous.metrics.CarOutcome` per moving car; `load_run` reads a
 finished run's folder (one written by ``python -m courteous.run`` too).
 
@@ -54,7 +55,7 @@ __all__ = [
     "load_net",
     "load_run",
     "random_demand",
-    "run",
+    "simulate",
 ]
 
 
@@ -225,7 +226,7 @@ def load_run(run_dir: str | Path) -> RunResult:
     return RunResult(d, summary, tuple(outcomes_from_courteous_run(d)))
 
 
-def run(demand: Demand, *, net: Block | str | Path | None = None,
+def simulate(demand: Demand, *, net: Block | str | Path | None = None,
         parking: str | Path | None = None, duration: float = 600.0,
         out_dir: str | Path | None = None, simulator: str = "sumo", seed: int | None = None,
         snapshot_at: Sequence[float] = (), snapshot_every: float | None = None,
@@ -247,7 +248,7 @@ def run(demand: Demand, *, net: Block | str | Path | None = None,
     from courteous import article
 
     if not isinstance(demand, Demand):
-        raise ConfigError(f"run needs a courteous.Demand (from random_demand or "
+        raise ConfigError(f"simulate needs a courteous.Demand (from random_demand or "
                           f"custom_demand), got {type(demand).__name__}")
     if isinstance(net, Block):
         parking = net.parking_path if parking is None else parking

@@ -847,7 +847,9 @@ def main(argv: list[str] | None = None, prog: str = "courteous.controllers") -> 
         print(f"policy set: {len(policy_set.ids)} policies, "
               f"{policy_set.graph.number_of_edges()} prepares edges, deploy {t_deploy:.3f} s CPU")
         code = 0
-        for spec_path in args.spec:
+        from courteous.resources import find
+
+        for spec_path in map(find, args.spec):
             exits: list[str | None] = [args.exit]
             if args.exit == "all":
                 exits = list(policy_set.groups.get("ExitPolicies", ()))

@@ -9,7 +9,10 @@ package data: a wheel (``pip install .``) carries copies of them, an editable in
 through the repository's layout.
 
 A user's own net or spec is a path argument of the command or function that reads it; the
-functions here only give the defaults.
+functions here give the defaults, and `find` reads a relative ``sumo_net/...`` or
+``specs/...`` path that names no file in the current folder as the shipped file of that
+name, so that the README's commands (``--net sumo_net/block.net.xml``,
+``specs/parking.spec``) work from any folder with an installed package.
 """
 
 from __future__ import annotations
@@ -57,6 +60,18 @@ def shipped(*parts: str) -> Path:
                           f"{'/'.join(parts)} (reinstall it; in a clone, courteous/data/ "
                           f"must hold links to sumo_net/ and specs/)")
     return _on_disk(res)
+
+
+def find(path: str | Path) -> Path:
+    """Return `path` as given, or the shipped file it names: when nothing is at `path`, and
+    `path` is relative and starts with ``sumo_net/`` or ``specs/``, the shipped file or
+    folder of that name if the package has one (else `path`, for the reader to report)."""
+    p = Path(path)
+    if p.exists() or p.is_absolute() or len(p.parts) < 2 or p.parts[0] not in (NET_DIR,
+                                                                                SPECS_DIR):
+        return p
+    res = files("courteous").joinpath("data", *p.parts)
+    return _on_disk(res) if (res.is_file() or res.is_dir()) else p
 
 
 def net_dir() -> Path:

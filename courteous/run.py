@@ -44,7 +44,7 @@ from courteous.errors import (
     make_output_dir,
 )
 from courteous.net import write_atomic
-from courteous.resources import block_net
+from courteous.resources import block_net, find
 from courteous.sim.net import Block, read_block
 from courteous.sim.sumo import SumoSimulation, has_display
 
@@ -172,7 +172,7 @@ def parse_args(argv: list[str] | None) -> argparse.Namespace:
         if not args.gui:
             raise ConfigError("--gui-delay is sumo-gui's delay: it needs --gui")
         args.gui_delay = _number("--gui-delay", args.gui_delay, float, 0.0, strict=False)
-    args.net = Path(args.net) if args.net is not None else block_net()
+    args.net = find(args.net) if args.net is not None else block_net()
     args.out = Path(args.out)
     return args
 

@@ -67,7 +67,7 @@ from typing import Any
 
 from courteous.errors import ConfigError, CourteousError, SimulationError, make_output_dir
 from courteous.metrics import FIGURES, CarOutcome, outcome_to_dict, summarize
-from courteous.resources import block_net
+from courteous.resources import block_net, find
 
 PROG = "courteous.sweep"
 RESULTS = "results.csv"
@@ -965,6 +965,10 @@ def main(argv: list[str] | None = None) -> int:
         seeds = list(range(args.seed_base, args.seed_base + args.seeds))
         counts = dict(parkers=args.parkers, leavers=args.leavers, through=args.through,
                       duration=args.duration, window=args.window)
+        if needs_net:       # the README's sumo_net/... from any folder: the shipped file
+            args.net = str(find(args.net))
+            if args.parking:
+                args.parking = str(find(args.parking))
         net = str(Path(args.net).resolve()) if needs_net else ""
         parking = str(Path(args.parking).resolve()) if needs_net and args.parking else ""
         specs = make_specs(args.models, args.occupancy, seeds, net=net, parking=parking,

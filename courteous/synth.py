@@ -216,6 +216,9 @@ def _run(args: argparse.Namespace) -> int:
     try:
         check_output_files(("--out", args.out), ("--dot", args.dot),   # before the work
                            ("--emit-slugsin", args.emit_slugsin))
+        from courteous.resources import find
+
+        args.spec = str(find(args.spec))     # specs/... from any folder: the shipped spec
         spec = read_any(args.spec)
         if args.emit_slugsin:
             from courteous.gr1.slugsin import write_slugsin

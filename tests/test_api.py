@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import functools
 import math
+import pkgutil
 import re
 import subprocess
 import sys
@@ -52,7 +53,7 @@ def one_free_space(block: api.Block) -> api.Demand:
 @pytest.fixture(scope="module")
 def fake_run(block, tmp_path_factory) -> api.RunResult:
     out = tmp_path_factory.mktemp("api") / "run"
-    return courteous.run(one_free_space(block), net=block, duration=300.0, out_dir=out,
+    return courteous.simulate(one_free_space(block), net=block, duration=300.0, out_dir=out,
                          simulator="fake", cache_dir=CACHE)
 
 
@@ -64,6 +65,12 @@ def test_import_courteous_stays_light():
                          check=True, cwd=REPO).stdout.split()
     assert out == ["False", "True"]
     assert set(api.__all__) <= set(dir(courteous))
+    # no API name hides a module of the package: `from courteous import run` is the command
+    modules = {m.name for m in pkgutil.iter_modules(courteous.__path__)}
+    assert not set(api.__all__) & modules
+    from courteous import run
+
+    assert run.__name__ == "courteous.run" and courteous.simulate is api.simulate
     with pytest.raises(AttributeError):
         courteous.no_such_name  # noqa: B018
 
@@ -99,8 +106,8 @@ def test_custom_demand_checks_the_cars(block):
     for kwargs, message in bad:
         with pytest.raises(ConfigError, match=re.escape(message)):
             courteous.custom_demand(block, **kwargs)
-    with pytest.raises(ConfigError, match="run needs a courteous.Demand"):
-        courteous.run(d.to_dict(), net=block, simulator="fake")
+    with pytest.raises(ConfigError, match="simulate needs a courteous.Demand"):
+        courteous.simulate(d.to_dict(), net=block, simulator="fake")
 
 
 def test_run_parks_the_parker_in_the_free_space(block, fake_run):
@@ -149,7 +156,7 @@ def _exec_readme_example(tmp_path, monkeypatch, simulator: str) -> dict:
     monkeypatch.chdir(tmp_path)
     monkeypatch.setattr(controllers, "DEFAULT_CACHE", CACHE)
     if simulator != "sumo":
-        monkeypatch.setattr(api, "run", functools.partial(api.run, simulator=simulator))
+        monkeypatch.setattr(api, "simulate", functools.partial(api.simulate, simulator=simulator))
     namespace: dict = {}
     exec(compile(readme_example(), "README.md example", "exec"), namespace)
     return namespace

@@ -104,12 +104,34 @@ def test_run_defaults_to_the_shipped_block():
     assert args.net.samefile(REPO / "sumo_net" / "block.net.xml")
 
 
+def test_find_reads_the_readme_paths_as_the_shipped_files_elsewhere(tmp_path, monkeypatch):
+    """From a folder without sumo_net/ or specs/, the README's relative paths name the shipped
+    files (read_block and the commands go through `find`); a file that is there wins, and
+    any other path is left for its reader to report."""
+    from courteous import run
+    from courteous.sim.net import read_block
+
+    monkeypatch.chdir(tmp_path)
+    assert resources.find("sumo_net/block.net.xml") == resources.block_net()
+    assert resources.find("specs/parking.spec") == resources.spec("parking.spec")
+    assert resources.find("sumo_net/nope.net.xml") == Path("sumo_net/nope.net.xml")
+    assert resources.find("block.net.xml") == Path("block.net.xml")
+    block = read_block("sumo_net/block.net.xml")
+    assert Path(block.net_path) == resources.block_net() and len(block.spaces) == 40
+    assert run.parse_args(["--net", "sumo_net/block.net.xml"]).net == resources.block_net()
+    mine = tmp_path / "sumo_net" / "block.net.xml"
+    mine.parent.mkdir()
+    mine.write_text("<net/>")
+    assert resources.find("sumo_net/block.net.xml") == Path("sumo_net/block.net.xml")
+
+
 @pytest.mark.slow
 @pytest.mark.sumo
 def test_wheel_ships_the_block_and_runs_from_another_folder(tmp_path):
     """Build the wheel (`pip wheel --no-deps`), check that it lists the net, the parking file,
     the sumocfg and the specs, install it (not editable) into a folder and run the installed
-    package's README command from another folder, for 20 s of the article's scenario."""
+    package's README command (``--net sumo_net/block.net.xml``) from another folder, for 20 s
+    of the article's scenario."""
     whl_dir = tmp_path / "wheel"
     subprocess.run([sys.executable, "-m", "pip", "wheel", "--no-deps", "--no-build-isolation",
                     "-q", "-w", str(whl_dir), str(REPO)], check=True, timeout=300,
@@ -131,7 +153,9 @@ def test_wheel_ships_the_block_and_runs_from_another_folder(tmp_path):
                             "print(r.block_net())"], cwd=elsewhere, env=env, text=True,
                            capture_output=True, check=True, timeout=60)
     assert Path(where.stdout.strip()).is_relative_to(site)
-    proc = subprocess.run([sys.executable, "-m", "courteous.run", "--duration", "20",
+    # the README's main command, its relative --net naming the shipped block
+    proc = subprocess.run([sys.executable, "-m", "courteous.run", "--net",
+                           "sumo_net/block.net.xml", "--duration", "20",
                            "--no-sumo-process"], cwd=elsewhere, env=env, text=True,
                           capture_output=True, timeout=600, check=False)
     assert proc.returncode == 0, proc.stderr

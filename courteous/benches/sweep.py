@@ -35,10 +35,10 @@ def main(argv: list[str] | None = None) -> int:
     try:
         make_output_dir("--out", args.out)
         needs_net = any(sweep.MODELS[m][1] for m in args.model)
-        if needs_net and args.net is None:
-            from courteous.resources import block_net
+        if needs_net:
+            from courteous.resources import block_net, find
 
-            args.net = str(block_net())
+            args.net = str(block_net() if args.net is None else find(args.net))
         if needs_net and not Path(args.net).is_file():
             print(f"courteous.bench sweep: argument --net: not found: {args.net}",
                   file=sys.stderr)

@@ -264,11 +264,15 @@ def _concat(shapes: list[tuple[Point, ...]]) -> tuple[Point, ...]:
 def read_block(net_path: str | Path, parking_path: str | Path | None = None) -> Block:
     """Read the block network and its parking spaces; NetworkError on missing/malformed files.
 
-    parking_path defaults to the `*.parking.add.xml` beside the net.
+    parking_path defaults to the `*.parking.add.xml` beside the net. A relative
+    ``sumo_net/...`` path that names no file here is the shipped file of that name
+    (`courteous.resources.find`).
     """
-    npath = Path(net_path)
+    from courteous.resources import find
+
+    npath = find(net_path)
     net = _read_net(npath)
-    ppath = Path(parking_path) if parking_path is not None else default_parking_path(npath)
+    ppath = find(parking_path) if parking_path is not None else default_parking_path(npath)
     chains = _ring_lanes(net, npath)
     lanes_by_id = {}
     ring_of_lane = {}
