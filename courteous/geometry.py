@@ -1,4 +1,4 @@
-"""Path segments (straight lines and circular arcs) behind one abstract interface.
+"""Path segments (straight lines, circular arcs, polylines) behind one abstract interface.
 
 A segment is parameterised by arc length ``s`` in [0, length] in the *body-forward* direction:
 its tangent heading ``psi(s)`` is the heading a car has when driving forward along it. Forward
@@ -18,7 +18,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-__all__ = ["Arc", "Line", "Segment", "wrap_angle"]
+__all__ = ["Arc", "Line", "Polyline", "Segment", "wrap_angle"]
 
 
 def wrap_angle(a: np.ndarray | float) -> np.ndarray:
@@ -249,3 +249,104 @@ class Arc(Segment):
         """Return this arc moved rigidly by the frame ``(x [m], y [m], theta [rad])``."""
         px, py = _rigid(x, y, theta, self.x0, self.y0)
         return Arc(px, py, self.psi0 + theta, self.kappa, self.seg_length)
+
+
+@dataclass(frozen=True)
+class Polyline(Segment):
+    """A chain of straight pieces through ``points`` [m] (at least 2, consecutive ones distinct).
+
+    The path of a SUMO lane shape that is neither one line nor one arc. Its heading is the
+    heading of the piece at ``s`` (piecewise constant, so ``curvature`` is 0 on every piece);
+    positions before the start and after the end extrapolate the first and last piece.
+    """
+
+    points: tuple[tuple[float, float], ...]
+
+    def __post_init__(self) -> None:
+        pts = np.asarray(self.points, dtype=float)
+        if pts.ndim != 2 or pts.shape[0] < 2 or pts.shape[1] != 2:
+            raise ValueError(f"Polyline needs at least 2 points (x, y), got {self.points!r}")
+        steps = np.hypot(*np.diff(pts, axis=0).T)
+        if not np.all(steps > 0):
+            raise ValueError("Polyline points must be distinct from their predecessor")
+        object.__setattr__(self, "_pts", pts)
+        object.__setattr__(self, "_steps", steps)
+        object.__setattr__(self, "_cum", np.concatenate([[0.0], np.cumsum(steps)]))
+        d = np.diff(pts, axis=0)
+        object.__setattr__(self, "_psi", np.unwrap(np.arctan2(d[:, 1], d[:, 0])))
+
+    @property
+    def x0(self) -> float:  # type: ignore[override]
+        """Return the x of the first point [m]."""
+        return float(self._pts[0, 0])
+
+    @property
+    def y0(self) -> float:  # type: ignore[override]
+        """Return the y of the first point [m]."""
+        return float(self._pts[0, 1])
+
+    @property
+    def psi0(self) -> float:  # type: ignore[override]
+        """Return the heading of the first piece [rad]."""
+        return float(self._psi[0])
+
+    @property
+    def length(self) -> float:
+        """Return the summed length of the pieces [m]."""
+        return float(self._cum[-1])
+
+    @property
+    def curvature(self) -> float:
+        """Return 0: every piece is straight [1/m]."""
+        return 0.0
+
+    def _piece(self, s: np.ndarray) -> np.ndarray:
+        return np.clip(np.searchsorted(self._cum, s, side="right") - 1, 0, len(self._steps) - 1)
+
+    def heading_at(self, s: np.ndarray | float) -> np.ndarray:
+        """Return the heading [rad] of the piece at arc length(s) s [m]."""
+        return self._psi[self._piece(np.asarray(s, dtype=float))]
+
+    def position(self, s: np.ndarray | float, d: np.ndarray | float = 0.0) -> np.ndarray:
+        """Return the point(s) at arc length s [m] and left offset d [m], shape (..., 2)."""
+        s, d = np.broadcast_arrays(np.asarray(s, float), np.asarray(d, float))
+        i = self._piece(s)
+        psi = self._psi[i]
+        t = s - self._cum[i]
+        c, sn = np.cos(psi), np.sin(psi)
+        p = self._pts[i]
+        return np.stack([p[..., 0] + c * t - sn * d, p[..., 1] + sn * t + c * d], axis=-1)
+
+    def local_coordinates(
+        self, poses: np.ndarray
+    ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Return ``(s [m], d [m], e_tilde [rad])`` of pose(s) ``(x, y, theta, ...)``.
+
+        The closest piece wins; the first piece extends backwards and the last forwards.
+        """
+        poses = np.asarray(poses, dtype=float)
+        x, y = poses[..., 0][..., None], poses[..., 1][..., None]
+        c, sn = np.cos(self._psi), np.sin(self._psi)
+        dx, dy = x - self._pts[:-1, 0], y - self._pts[:-1, 1]
+        t = c * dx + sn * dy
+        lo = np.full(len(self._steps), 0.0)
+        hi = self._steps.copy()
+        lo[0], hi[-1] = -np.inf, np.inf
+        tc = np.clip(t, lo, hi)
+        off = -sn * dx + c * dy
+        dist = np.hypot(t - tc, off)
+        i = np.argmin(dist, axis=-1)
+        take = np.take_along_axis
+        tt = take(tc, i[..., None], axis=-1)[..., 0]
+        dd = take(off, i[..., None], axis=-1)[..., 0]
+        s = self._cum[i] + tt
+        return s, dd, wrap_angle(poses[..., 2] - self._psi[i])
+
+    def local_coordinates_1(self, x: float, y: float, theta: float) -> tuple[float, float, float]:
+        """Return ``(s [m], d [m], e_tilde [rad])`` of one pose."""
+        s, d, e = self.local_coordinates(np.array([x, y, theta]))
+        return float(s), float(d), float(e)
+
+    def transformed(self, x: float, y: float, theta: float) -> Polyline:
+        """Return this polyline moved rigidly by the frame ``(x [m], y [m], theta [rad])``."""
+        return Polyline(tuple(_rigid(x, y, theta, px, py) for px, py in self.points))

@@ -1,0 +1,1 @@
+"""The road network: one model of any road layout (`model`), read from a SUMO net (`read`)."""
