@@ -1,0 +1,145 @@
+"""Tests of the deployment over a road model (courteous.policy.deploy_road): on the block it
+is today's deployment (same cells at the same frames, the same prepares graph); on a city the
+closed-form counts; on a net it cannot serve, one line per lane, junction or space left out."""
+
+from __future__ import annotations
+
+import math
+import re
+from pathlib import Path
+
+import pytest
+
+from courteous.policy.deploy_road import deploy_road, main
+from courteous.road.read import read_network
+
+NET_DIR = Path(__file__).resolve().parents[2] / "sumo_net"
+NET = NET_DIR / "block.net.xml"
+N_GOAL = 64
+
+
+def signature(p) -> tuple:
+    """Return what places a policy, without its id: kind, template, frame, lanes, space."""
+    return (p.kind, p.template, tuple(round(v, 9) for v in p.frame), p.lanes, p.space)
+
+
+@pytest.fixture(scope="module")
+def block_pair():
+    from courteous.policy.deploy import deploy
+    from courteous.sim.net import read_block
+
+    return deploy(read_block(NET), n_goal=N_GOAL), deploy_road(read_network(NET), n_goal=N_GOAL)
+
+
+def test_on_the_block_it_is_todays_deployment(block_pair):
+    old, dep = block_pair
+    new = dep.pset
+    assert dep.unserved == [] and len(dep.lanes) == 32
+    assert new.counts() == old.counts() and new.counts()["total"] == 390
+    by_old = {signature(old[pid]): pid for pid in old.ids}
+    by_new = {signature(new[pid]): pid for pid in new.ids}
+    assert len(by_old) == len(by_new) == 390
+    assert set(by_old) == set(by_new)                     # the same cells at the same frames
+    rename = {by_new[s]: by_old[s] for s in by_new}
+    edges = {(rename[a], rename[b]) for a, b in new.graph.edges}
+    assert edges == set(old.graph.edges) and len(edges) == 498
+    for name in ("InitialPolicy", "ExitPolicies", "ParkPolicy", "PreparesParkPolicy",
+                 "LeftTurnPolicies", "RightTurnPolicies", "LeavePolicy", "Initial"):
+        assert {rename[p] for p in new.groups[name]} == set(old.groups[name]), name
+    # visit goals: one mid-lane flow cell per lane with spaces (12 SUMO lanes: the N and S
+    # ring lanes are 2 lanes each), where the block's deployment has one per ring lane
+    assert len(new.groups["VisitPolicy"]) == 12
+    with_spaces = {lid for lid, st in dep.lanes.items() if st.spaces}
+    assert len(with_spaces) == 12
+    assert {new[p].lanes[0] for p in new.groups["VisitPolicy"]} == with_spaces
+
+
+def test_the_cli_reports_counts_and_exits_0_when_all_is_deployed(capsys):
+    assert main(["--net", str(NET)]) == 0
+    out = capsys.readouterr().out
+    assert "  total      390" in out and "prepares edges: 498" in out
+    assert "not deployed: 0" in out
+
+
+def test_a_missing_net_is_one_line_exit_2(tmp_path, capsys):
+    assert main(["--net", str(tmp_path / "no.net.xml")]) == 2
+    err = capsys.readouterr().err
+    assert err == (f"python -m courteous.policy.deploy_road: {tmp_path / 'no.net.xml'}: "
+                   "network file not found\n")
+
+
+def test_a_narrow_lane_and_a_short_space_are_reported(tmp_path, capsys):
+    net = tmp_path / "narrow.net.xml"
+    text = NET.read_text()
+    lane = '<lane id="exit_NT_N_0" index="0" speed="5.00" length="41.00" width="3.00"'
+    assert lane in text
+    net.write_text(text.replace(lane, lane.replace('width="3.00"', 'width="2.50"')))
+    parking = tmp_path / "narrow.parking.add.xml"
+    ptext = (NET_DIR / "block.parking.add.xml").read_text()
+    area = 'id="P_E_in_4" lane="E_in_0" startPos="32.00" endPos="39.00"'
+    assert area in ptext
+    parking.write_text(ptext.replace(area, area.replace('endPos="39.00"', 'endPos="37.00"')))
+    dep = deploy_road(read_network(net, parking), n_goal=N_GOAL)
+    assert dep.unserved == [
+        "space P_E_in_4: 5.00 m long, too short for the parking manoeuvre (6.7 m)",
+        "lane exit_NT_N_0: 2.50 m wide, narrower than the cells' 3.0 m",
+    ]
+    c = dep.pset.counts()
+    assert (c["park"], c["leave"], c["exit"]) == (39, 39, 45)
+    assert main(["--net", str(net), "--parking", str(parking)]) == 1   # the CLI: exit 1
+    out = capsys.readouterr().out
+    assert "not deployed: 2\n  space P_E_in_4: 5.00 m long" in out
+
+
+def netgenerate(out: Path, *args: str) -> Path:
+    import os
+    import subprocess
+
+    import sumo
+
+    env = dict(os.environ, SUMO_HOME=str(sumo.SUMO_HOME))
+    subprocess.run([str(Path(sumo.SUMO_HOME) / "bin" / "netgenerate"), "--grid", *args, "-o",
+                    str(out)], check=True, env=env, capture_output=True)
+    return out
+
+
+@pytest.mark.sumo
+def test_a_netgenerate_grid_reports_every_turn_it_cannot_serve(tmp_path):
+    """netgenerate's junctions are smaller than the block's: its turns (R 5.6 m right, 8.8 m
+    left) are not the cache's templates. Every movement is deployed or reported by name."""
+    net = netgenerate(tmp_path / "grid.net.xml", "--grid.number", "4",
+                      "--grid.attach-length", "50")
+    road = read_network(net)
+    dep = deploy_road(road, n_goal=16)
+    c = dep.pset.counts()
+    movements = [x for x in road.connections if x.direction != "t"]
+    assert c["straight"] + (c["turnL"] + c["turnR"]) // 2 + len(dep.unserved) == len(movements)
+    assert c["turnL"] == c["turnR"] == c["park"] == 0 and len(dep.unserved) == 128
+    pattern = re.compile(r"^junction \S+: the (left|right) turn from \S+ to \S+ has R "
+                         r"(5\.60|8\.80) m, the turn template R (7\.5|10\.5) m$")
+    assert all(pattern.match(u) for u in dep.unserved), dep.unserved[:3]
+
+
+@pytest.mark.sumo
+def test_a_two_by_two_city_deploys_fully_with_closed_form_counts(tmp_path):
+    """Per block what the block has (ring flow 68, turns 40 + 40, straight 20, 40 spaces);
+    6 entry cells per 41 m entry and 5 per exit, 6C + 4R of each; 12 cells on each 82 m link
+    lane (11 pitches and a 5 m lead); a U-turn (4 cells) at every corner arm off the fringe:
+    2 ring arms per corner and the 2 ends of every link between corners."""
+    from courteous import net as netbuild
+
+    rows = cols = 2
+    paths = netbuild.build_city(rows, cols, NET_DIR, tmp_path)
+    dep = deploy_road(read_network(paths["net"]), n_goal=N_GOAL)
+    assert dep.unserved == []
+    c = dep.pset.counts()
+    blocks, fringe = rows * cols, 6 * cols + 4 * rows
+    link_pairs = 2 * rows * (cols - 1) + 3 * cols * (rows - 1)
+    corner_links = 2 * rows * (cols - 1) + 2 * cols * (rows - 1)
+    assert c["entry"] == 6 * fringe and c["exit"] == 5 * fringe
+    assert math.ceil(41.0 / 7.0) == 6 and (82.0 - 5.0) / 7.0 == 11
+    assert c["flow"] == 68 * blocks + 12 * 2 * link_pairs
+    assert (c["turnL"], c["turnR"], c["straight"]) == (40 * blocks, 40 * blocks, 20 * blocks)
+    assert c["uturn"] == 4 * (2 * 4 * blocks + 2 * corner_links)
+    assert c["park"] == c["leave"] == 40 * blocks
+    assert c["total"] == 1644
