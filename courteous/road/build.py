@@ -21,13 +21,17 @@ structure from the compiled net, not from them.
 
 World frame [m]: x east, y north; the city is centred at (0, 0) (block (i, j) at
 ((j - (C-1)/2) PITCH_X, ((R-1)/2 - i) PITCH_Y)).
+
+`curb_spaces` lays out parking areas along the straight curbs of any road network that has
+none (`python -m courteous.net parking NET`).
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass
 
-__all__ = ["City", "PITCH_X", "PITCH_Y", "city", "edges_xml", "nodes_xml", "parse_blocks"]
+__all__ = ["City", "PITCH_X", "PITCH_Y", "city", "curb_spaces", "edges_xml", "nodes_xml",
+           "parse_blocks"]
 
 HALF_X = 50.0  # [m] block centre -> west / east street centre line
 HALF_Y = 32.0  # [m] block centre -> north / south street centre line
@@ -192,3 +196,36 @@ def edges_xml(c: City) -> str:
         lines.append(f'    <edge id="{e.id}" from="{e.src}" to="{e.dst}" type="{e.type}"/>')
     lines.append("</edges>")
     return "\n".join(lines) + "\n"
+
+
+def curb_spaces(road, length: float = 7.0, start_gap: float = 4.0, end_gap: float = 7.0,
+                curb_offset: float = 3.9, min_width: float = 2.0) -> list[dict[str, str]]:
+    """Return parkingArea definitions for a net that has none, along its straight curbs.
+
+    road: a `courteous.road.model.RoadNetwork`. Every straight rightmost lane (index 0, a
+    `Line` path) that is neither an entry nor an exit of the net's fringe (those carry the
+    traffic in and out) gets as many spaces of ``length`` [m] as fit, contiguous, from
+    ``start_gap`` [m] after its start (room for a car coming out of a turn) to ``end_gap``
+    [m] before its end (room for the parking manoeuvre's forward overshoot). A space is
+    ``curb_offset - lane width / 2`` wide, so that the curb is ``curb_offset`` [m] (the
+    verified parking manoeuvre's 3.9 m) from the lane centre; a lane whose strip would be
+    narrower than ``min_width`` [m] gets none. Ids: ``P_<lane>_<k>``, k = 0.. in travel
+    order; one space per area (roadsideCapacity 1).
+    """
+    from courteous.geometry import Line
+
+    fringe = set(road.entries) | set(road.exits)
+    areas: list[dict[str, str]] = []
+    for lid, lane in road.lanes.items():
+        if lane.index != 0 or lane.edge in fringe or not isinstance(lane.path, Line):
+            continue
+        width = curb_offset - lane.width / 2.0
+        if width < min_width:
+            continue
+        n = int((lane.length - start_gap - end_gap) // length + 1e-9)
+        for k in range(max(0, n)):
+            start = start_gap + k * length
+            areas.append({"id": f"P_{lid}_{k}", "lane": lid, "startPos": f"{start:.2f}",
+                          "endPos": f"{start + length:.2f}", "roadsideCapacity": "1",
+                          "width": f"{width:.2f}", "length": f"{length:.2f}"})
+    return areas

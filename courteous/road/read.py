@@ -196,9 +196,11 @@ def _parking(path: Path, lanes: dict[str, Lane]) -> dict[str, Space]:
     return spaces
 
 
-def read_network(net_path: str | Path, parking_path: str | Path | None = None) -> RoadNetwork:
-    """Return the road network of a SUMO net and its parking file (module docstring);
-    NetworkError naming the file on a missing, malformed or inconsistent one."""
+def read_network(net_path: str | Path, parking_path: str | Path | None = None, *,
+                 with_parking: bool = True) -> RoadNetwork:
+    """Return the road network of a SUMO net and its parking file (module docstring; none
+    read without ``with_parking``); NetworkError naming the file on a missing, malformed or
+    inconsistent one."""
     npath = Path(net_path)
     net = _load(npath)
     lanes: dict[str, Lane] = {}
@@ -258,7 +260,9 @@ def read_network(net_path: str | Path, parking_path: str | Path | None = None) -
             id=tid, junctions=tuple(sorted({c.junction for _, c in links})), links=links,
             programs=programs, program=sorted(programs)[0])
     ppath: Path | None
-    if parking_path is not None:
+    if not with_parking:
+        ppath = None
+    elif parking_path is not None:
         ppath = Path(parking_path)
     else:
         ppath = default_parking_path(npath)
