@@ -318,8 +318,9 @@ def _groups(policies: dict[str, DeployedPolicy], graph: nx.DiGraph,
     }
 
 
-def format_report(dep: RoadDeployment, t_read: float, t_total: float) -> str:
-    """Return the CLI's text: counts by kind, the groups, what was left out, the timings."""
+def format_report(dep: RoadDeployment, checks, t_read: float, t_total: float) -> str:
+    """Return the CLI's text: counts by kind, the groups, what was left out, the prepares
+    graph's checks, the timings [s]."""
     from courteous.policy.deploy import KINDS
 
     pset = dep.pset
@@ -332,19 +333,26 @@ def format_report(dep: RoadDeployment, t_read: float, t_total: float) -> str:
     lines.append("groups: " + ", ".join(f"{k} {len(v)}" for k, v in pset.groups.items()))
     lines.append(f"not deployed: {len(dep.unserved)}")
     lines += [f"  {u}" for u in dep.unserved]
+    lines.append("checks:")
+    for ch in checks:
+        flag = "PASS" if ch.ok else "FAIL" if ch.required else "NOTE"
+        lines.append(f"  {flag}  {ch.name}: {ch.detail}")
     tm = pset.timings
     lines.append(f"time: read {t_read:.2f} s, place {tm['place']:.2f} s, prepares tests "
-                 f"{tm['prepares']:.2f} s, total {t_total:.2f} s")
+                 f"{tm['prepares']:.2f} s, checks {tm.get('checks', 0.0):.2f} s, "
+                 f"total {t_total:.2f} s")
     return "\n".join(lines)
 
 
 def main(argv: list[str] | None = None) -> int:
-    """Deploy the cache over any SUMO net; print counts and what could not be deployed.
+    """Deploy the cache over any SUMO net; print counts, what could not be deployed and the
+    prepares graph's checks (`prepares.run_checks`, without the block's collision check).
 
-    Exit 0 when everything was deployed, 1 when something was left out (the report names
-    it), 2 on a bad argument or file.
+    Exit 0 when everything was deployed and the required checks pass, 1 when something was
+    left out (the report names it) or a check failed, 2 on a bad argument or file.
     """
     from courteous.errors import ArgumentParser
+    from courteous.policy import prepares as prep
     from courteous.road.read import read_network
 
     parser = ArgumentParser(
@@ -360,11 +368,15 @@ def main(argv: list[str] | None = None) -> int:
         road = read_network(args.net, args.parking)
         t_read = time.perf_counter() - t0
         dep = deploy_road(road)
-        print(format_report(dep, t_read, time.perf_counter() - t0))
+        t1 = time.perf_counter()
+        checks = prep.run_checks(dep.pset, collisions=False)
+        dep.pset.timings["checks"] = time.perf_counter() - t1
+        print(format_report(dep, checks, t_read, time.perf_counter() - t0))
     except CourteousError as exc:
         print(f"{parser.prog}: {exc}", file=sys.stderr)
         return 2
-    return 1 if dep.unserved else 0
+    failed = any(not c.ok for c in checks if c.required)
+    return 1 if dep.unserved or failed else 0
 
 
 if __name__ == "__main__":

@@ -59,6 +59,8 @@ def test_the_cli_reports_counts_and_exits_0_when_all_is_deployed(capsys):
     out = capsys.readouterr().out
     assert "  total      390" in out and "prepares edges: 498" in out
     assert "not deployed: 0" in out
+    assert out.count("  PASS  ") == 4 and "FAIL" not in out    # the prepares graph's checks
+    assert "visit policies in one strong component: all 12 in one component" in out
 
 
 def test_a_missing_net_is_one_line_exit_2(tmp_path, capsys):
