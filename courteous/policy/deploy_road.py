@@ -45,7 +45,7 @@ from pathlib import Path
 
 import networkx as nx
 
-from courteous.errors import CourteousError, PolicyError
+from courteous.errors import CourteousError, PolicyError, check_picture_file
 from courteous.geometry import Arc, Line
 from courteous.policy import cells
 from courteous.policy.cache import PolicyCache, build_cache, exit_junction
@@ -362,8 +362,12 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--parking", type=Path, default=None,
                         help="parking additional file (default: X.parking.add.xml beside "
                              "X.net.xml when there is one)")
+    parser.add_argument("--picture", type=Path, default=None,
+                        help="write a picture of the net and its policies (png, pdf, svg)")
     try:
         args = parser.parse_args(argv)
+        if args.picture is not None:
+            check_picture_file("--picture", args.picture)      # before the work
         t0 = time.perf_counter()
         road = read_network(args.net, args.parking)
         t_read = time.perf_counter() - t0
@@ -372,6 +376,10 @@ def main(argv: list[str] | None = None) -> int:
         checks = prep.run_checks(dep.pset, collisions=False)
         dep.pset.timings["checks"] = time.perf_counter() - t1
         print(format_report(dep, checks, t_read, time.perf_counter() - t0))
+        if args.picture is not None:
+            from courteous.road.draw import draw
+
+            print(f"wrote {draw(road, args.picture, dep.pset)}")
     except CourteousError as exc:
         print(f"{parser.prog}: {exc}", file=sys.stderr)
         return 2
