@@ -23,8 +23,14 @@ Ids: ``entry:<edge>:k``, ``exit:<edge>:k``, ``flow:<lane>:k``,
 ``turnL|turnR:<junction>:<from lane>:<half>``, ``straight:<junction>:<from lane>``,
 ``uturn:<junction>:<from lane>:<k>``, ``park:<space>``, ``leave:<space>``: built from the
 net's ids, never read back. The visit goals (VisitPolicy) are one flow cell in the middle of
-every lane with spaces, in lane order: a searching car's search area is every lane with
-spaces.
+every lane with spaces, in lane order: by default a searching car's search area is every lane
+with spaces. `with_search_area(pset, search_lanes(road, centre, radius))` narrows it to the
+lanes with spaces whose middle lies within ``radius`` of ``centre`` (a car's destination
+block and, with a larger radius, the blocks next to it): the parking spec's goal becomes
+"visit every lane of the search area", and since the groups are part of the synthesis cache
+key there is one automaton per search area. On a 2 x 2 city the parking spec with the 48
+lanes of the whole city takes 17,600 automaton states, with the 12 lanes of one block (radius
+60 m around its centre) 3,230.
 
 What cannot be deployed is left out and reported, one line each, naming the lane, junction or
 space and the reason (`RoadDeployment.unserved`): a lane that is not straight, narrower than
@@ -62,7 +68,7 @@ from courteous.policy.deploy import (
 from courteous.road.model import Lane, RoadNetwork, Space
 from courteous.vehicle import MINIVAN
 
-__all__ = ["RoadDeployment", "deploy_road", "main"]
+__all__ = ["RoadDeployment", "deploy_road", "main", "search_lanes", "with_search_area"]
 
 MIN_LANE_WIDTH = cells.LANE_WIDTH  # [m] the cross-section the cells were verified on
 CURB_TO_LANE_CENTRE = cells.LANE_Y  # [m] the parking manoeuvre's curb -> lane centre
@@ -316,6 +322,32 @@ def _groups(policies: dict[str, DeployedPolicy], graph: nx.DiGraph,
         "LeavePolicy": tuple(p for p in ids if policies[p].kind == "leave"),
         "Initial": tuple(p for p in ids if policies[p].kind != "leave"),
     }
+
+
+def search_lanes(road: RoadNetwork, centre: tuple[float, float], radius: float
+                 ) -> tuple[str, ...]:
+    """Return the lanes with spaces whose middle lies within ``radius`` [m] of ``centre``
+    [m], in lane order."""
+    out = []
+    for lid, lane in road.lanes.items():
+        if lane.spaces:
+            x, y, _ = lane.path.pose_at(0.5 * lane.path.length)
+            if math.dist((float(x), float(y)), centre) <= radius:
+                out.append(lid)
+    return tuple(out)
+
+
+def with_search_area(pset: PolicySet, lanes) -> PolicySet:
+    """Return ``pset`` with VisitPolicy narrowed to the visit cells on ``lanes`` (policies,
+    graph and the other groups shared); PolicyError when none of them has a visit cell."""
+    mine = set(lanes)
+    visit = tuple(p for p in pset.groups["VisitPolicy"] if pset[p].lanes[0] in mine)
+    if not visit:
+        raise PolicyError(f"no visit cell on the search area's lanes {sorted(mine)}")
+    out = PolicySet(pset.policies, pset.graph, {**pset.groups, "VisitPolicy": visit},
+                    pset.block, pset.cache)
+    out.timings = dict(pset.timings)
+    return out
 
 
 def format_report(dep: RoadDeployment, checks, t_read: float, t_total: float) -> str:

@@ -145,3 +145,33 @@ def test_a_two_by_two_city_deploys_fully_with_closed_form_counts(tmp_path):
     assert c["uturn"] == 4 * (2 * 4 * blocks + 2 * corner_links)
     assert c["park"] == c["leave"] == 40 * blocks
     assert c["total"] == 1644
+
+
+def test_a_search_area_narrows_the_visit_goals(block_pair):
+    """Around the north street's T-junction (0, 32), 30 m: the 4 lanes of the north street
+    (middles at x = +-25 m, 1.5 m off its centre line); the E/W lanes' middles are 58 m away."""
+    from courteous.errors import PolicyError
+    from courteous.policy.deploy_road import search_lanes, with_search_area
+
+    _, dep = block_pair
+    road = read_network(NET)
+    lanes = search_lanes(road, (0.0, 32.0), 30.0)
+    assert sorted(lanes) == ["N_in_0_0", "N_in_1_0", "N_out_0_0", "N_out_1_0"]
+    area = with_search_area(dep.pset, lanes)
+    assert sorted(area[p].lanes[0] for p in area.groups["VisitPolicy"]) == sorted(lanes)
+    assert {k: v for k, v in area.groups.items() if k != "VisitPolicy"} == {
+        k: v for k, v in dep.pset.groups.items() if k != "VisitPolicy"}
+    assert area.ids == dep.pset.ids and area.graph is dep.pset.graph
+    with pytest.raises(PolicyError):
+        with_search_area(dep.pset, ["exit_NT_N_0"])
+
+
+@pytest.mark.slow
+def test_the_parking_spec_on_a_search_area_is_realizable_with_its_goals(block_pair):
+    from courteous.controllers import synthesize
+    from courteous.policy.deploy_road import search_lanes, with_search_area
+
+    _, dep = block_pair
+    area = with_search_area(dep.pset, search_lanes(read_network(NET), (0.0, 32.0), 30.0))
+    report = synthesize(NET_DIR.parent / "specs" / "parking.spec", area, cache_dir=None)
+    assert report.realizable and report.sizes["goals"] == 4
