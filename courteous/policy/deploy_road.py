@@ -250,8 +250,8 @@ def _junction_cells(road: RoadNetwork, served: dict[str, Stretch], cache: Policy
             if abs(abs(turn) - math.pi / 2) > _ANGLE_TOL:
                 if abs(abs(turn) - math.pi) > _ANGLE_TOL:  # SUMO's turnarounds: below
                     unserved.append(f"junction {jid}: the path from {a.id} to {b.id} turns by "
-                                    f"{math.degrees(turn):.0f} deg; the cache has turns of "
-                                    "+-90 deg only")
+                                    f"{math.degrees(turn):.0f} deg; the cache has straight "
+                                    "paths and turns of +-90 deg only")
                 continue
             side = "left" if turn > 0 else "right"
             halves = [cache.turn(side, 1), cache.turn(side, 2)]
@@ -405,7 +405,12 @@ def main(argv: list[str] | None = None) -> int:
         t_read = time.perf_counter() - t0
         dep = deploy_road(road)
         t1 = time.perf_counter()
-        checks = prep.run_checks(dep.pset, collisions=False)
+        if dep.pset.groups["VisitPolicy"]:
+            checks = prep.run_checks(dep.pset, collisions=False)
+        else:
+            checks = [prep.Check("a lane with spaces is deployed", False,
+                                 "no visit goal: no space was deployed (`python -m "
+                                 "courteous.net parking NET` adds spaces to a net without)")]
         dep.pset.timings["checks"] = time.perf_counter() - t1
         print(format_report(dep, checks, t_read, time.perf_counter() - t0))
         if args.picture is not None:

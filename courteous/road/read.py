@@ -24,6 +24,7 @@ import xml.sax
 from pathlib import Path
 
 from courteous.errors import NetworkError
+from courteous.geometry import Line
 from courteous.road.model import (
     Connection,
     Edge,
@@ -123,8 +124,8 @@ def _connection(net, conn, lanes: dict[str, Lane], internal: dict[str, Lane],
     if len(shape) < 2:  # no internal lane (or a zero-length one): stop line to lane start
         shape = [lanes[a].shape[-1], lanes[b].shape[0]]
     h0, h1 = lanes[a].end_pose[2], lanes[b].start_pose[2]
-    if math.dist(shape[0], shape[-1]) < 1e-9:
-        fitted = lanes[a].path  # degenerate: both lanes meet at one point
+    if math.dist(shape[0], shape[-1]) < 1e-9:  # the lanes meet at one point: no length
+        fitted = Line(shape[0][0], shape[0][1], h0, 1e-9)
     else:
         fitted = fit_path(shape, h0, h1)
     tls = conn.getTLSID() or None
