@@ -579,6 +579,13 @@ def main(argv: list[str] | None = None) -> int:
     args = parser.parse_args(argv)
     try:
         if args.cmd == "build":
+            if args.blocks is not None:                 # before any folder is made
+                from courteous.road.build import parse_blocks
+
+                try:
+                    rows, cols = parse_blocks(args.blocks)
+                except ValueError as exc:
+                    raise ConfigError(f"--blocks: {exc}") from None
             if args.out_dir is not None:
                 make_output_dir("--out-dir", args.out_dir)
             target = args.out_dir or args.src or default_net_dir()
@@ -587,12 +594,6 @@ def main(argv: list[str] | None = None) -> int:
             if target.is_dir():                     # writable? before netconvert runs
                 check_output_file("--out-dir", target / NET_NAME)
             if args.blocks is not None:
-                from courteous.road.build import parse_blocks
-
-                try:
-                    rows, cols = parse_blocks(args.blocks)
-                except ValueError as exc:
-                    raise ConfigError(f"--blocks: {exc}") from None
                 paths = build_city(rows, cols, args.src, args.out_dir)
             else:
                 paths = build(args.src, args.out_dir)

@@ -74,11 +74,11 @@ def test_blocks_argument_forms():
 
 
 def test_a_bad_blocks_argument_is_one_line_exit_2(tmp_path, capsys):
-    rc = netbuild.main(["build", "--blocks", "2y2", "--out-dir", str(tmp_path)])
+    rc = netbuild.main(["build", "--blocks", "2y2", "--out-dir", str(tmp_path / "new")])
     err = capsys.readouterr().err
     assert rc == 2 and err.count("\n") == 1
     assert err == "python -m courteous.net: --blocks: expected RxC (e.g. 2x3), got '2y2'\n"
-    assert list(tmp_path.iterdir()) == []
+    assert list(tmp_path.iterdir()) == []                 # no output folder made
 
 
 @pytest.mark.sumo
