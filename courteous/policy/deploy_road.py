@@ -32,9 +32,10 @@ key there is one automaton per search area. On a 2 x 2 city the parking spec wit
 lanes of the whole city takes 17,600 automaton states, with the 12 lanes of one block (radius
 60 m around its centre) 3,230.
 
-What cannot be deployed is left out and reported, one line each, naming the lane, junction or
-space and the reason (`RoadDeployment.unserved`): a lane that is not straight, narrower than
-the cells' 3.0 m, or an exit lane shorter than one pitch; a junction path that turns by an
+Lanes closed to passenger cars (sidewalks, bike lanes) are not the cars' and are left out
+silently. What else cannot be deployed is left out and reported, one line each, naming the
+lane, junction or space and the reason (`RoadDeployment.unserved`): a lane that is not
+straight, narrower than the cells' 3.0 m, or an exit lane shorter than one pitch; a junction path that turns by an
 angle the cache has no template for, or whose turn radius differs from the template's (too
 tight for the steering limit when below the car's minimum radius); a space of another length
 than the pitch, left of its lane, or whose curb is not 3.9 m from the lane centre.
@@ -143,6 +144,8 @@ def deploy_road(road: RoadNetwork, *, include_leave: bool = True,
         else:
             good_spaces[s.lane].append(s)
     for lid, lane in road.lanes.items():
+        if not lane.cars:
+            continue  # a sidewalk, bike or bus lane: not a car's
         if not isinstance(lane.path, Line):
             unserved.append(f"lane {lid}: not straight (a {type(lane.path).__name__}); the "
                             "deployment needs straight lanes")

@@ -203,7 +203,8 @@ def curb_spaces(road, length: float = 7.0, start_gap: float = 4.0, end_gap: floa
     """Return parkingArea definitions for a net that has none, along its straight curbs.
 
     road: a `courteous.road.model.RoadNetwork`. Every straight rightmost lane (index 0, a
-    `Line` path) that is neither an entry nor an exit of the net's fringe (those carry the
+    `Line` path, open to passenger cars: no sidewalk right of it) that is neither an entry nor
+    an exit of the net's fringe (those carry the
     traffic in and out) gets as many spaces of ``length`` [m] as fit, contiguous, from
     ``start_gap`` [m] after its start (room for a car coming out of a turn) to ``end_gap``
     [m] before its end (room for the parking manoeuvre's forward overshoot). A space is
@@ -217,7 +218,8 @@ def curb_spaces(road, length: float = 7.0, start_gap: float = 4.0, end_gap: floa
     fringe = set(road.entries) | set(road.exits)
     areas: list[dict[str, str]] = []
     for lid, lane in road.lanes.items():
-        if lane.index != 0 or lane.edge in fringe or not isinstance(lane.path, Line):
+        if (lane.index != 0 or not lane.cars or lane.edge in fringe
+                or not isinstance(lane.path, Line)):
             continue
         width = curb_offset - lane.width / 2.0
         if width < min_width:

@@ -18,8 +18,9 @@ of an id (which lane is a ring, which edge an entry); that meaning is in the fie
 - A `TrafficLight` holds its links (link index -> connection) and its fixed-time programs.
 - A `Space` is one parallel-parking space: a rectangle right of (or, for a left-hand parking
   area, left of) its lane, bounded by the curb.
-- `entries` / `exits` are the fringe edges: an entry has no incoming connection and an exit no
-  outgoing one, turnarounds not counted (sumolib's `Edge.is_fringe`).
+- `entries` / `exits` are the fringe edges of the car network: an edge open to passenger cars
+  is an entry when no connection between car lanes leads into it and an exit when none leads
+  out of it, turnarounds not counted (sumolib's `Edge.is_fringe`).
 
 Lengths and coordinates [m] in the net frame, angles [rad] counter-clockwise from +x.
 """
@@ -147,7 +148,8 @@ class Lane:
     centre line, travel order [m]; path: the fitted path (`fit_path`); width, length [m]
     (SUMO's length, measured along the shape); speed [m/s]; from_junction / to_junction: the
     junctions at its start and end; junction: the junction an internal lane lies in (None for
-    a driving lane); spaces: the ids of the spaces along its curb, travel order.
+    a driving lane); spaces: the ids of the spaces along its curb, travel order; vclasses:
+    SUMO's vehicle classes allowed on it (``cars``: passenger cars among them).
     """
 
     id: str
@@ -162,6 +164,12 @@ class Lane:
     to_junction: str
     junction: str | None = None
     spaces: tuple[str, ...] = ()
+    vclasses: tuple[str, ...] = ("passenger",)
+
+    @property
+    def cars(self) -> bool:
+        """Return whether passenger cars may drive on the lane."""
+        return "passenger" in self.vclasses
 
     @property
     def start_pose(self) -> Pose:
@@ -324,11 +332,12 @@ def space_geometry(shape: Sequence[Point], lane_width: float, start: float, end:
 def fringe(edges: dict[str, Edge], connections: Iterable[Connection],
            lane_edge: dict[str, str]) -> tuple[tuple[str, ...], tuple[str, ...]]:
     """Return (entries, exits): the edges (in ``edges`` order) no connection other than a
-    turnaround leads into, and those none leads out of. lane_edge: lane id -> edge id."""
+    turnaround leads into, and those none leads out of. lane_edge: lane id -> edge id (of
+    the lanes that count: a connection from or to another lane is ignored)."""
     fed: set[str] = set()
     feeding: set[str] = set()
     for c in connections:
-        if c.direction == TURNAROUND:
+        if c.direction == TURNAROUND or c.from_lane not in lane_edge or c.to_lane not in lane_edge:
             continue
         feeding.add(lane_edge[c.from_lane])
         fed.add(lane_edge[c.to_lane])

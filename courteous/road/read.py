@@ -88,7 +88,8 @@ def _lane(lane, path: Path, junction: str | None = None) -> Lane:
     return Lane(id=lane.getID(), edge=edge.getID(), index=int(lane.getIndex()), shape=shape,
                 path=fitted, width=float(lane.getWidth()), length=float(lane.getLength()),
                 speed=float(lane.getSpeed()), from_junction=edge.getFromNode().getID(),
-                to_junction=edge.getToNode().getID(), junction=junction)
+                to_junction=edge.getToNode().getID(), junction=junction,
+                vclasses=tuple(sorted(lane.getPermissions())))
 
 
 def _via_chain(net, conn, path: Path) -> tuple[str, ...]:
@@ -274,8 +275,9 @@ def read_network(net_path: str | Path, parking_path: str | Path | None = None, *
         mine = sorted((s.start_pos, s.left, s.id) for s in spaces.values() if s.lane == lid)
         if mine:
             lanes[lid] = _with_spaces(ln, tuple(sid for _, _, sid in mine))
-    lane_edge = {lid: ln.edge for lid, ln in lanes.items()}
-    entries, exits = fringe(edges, connections, lane_edge)
+    lane_edge = {lid: ln.edge for lid, ln in lanes.items() if ln.cars}
+    car_edges = {eid: e for eid, e in edges.items() if any(lid in lane_edge for lid in e.lanes)}
+    entries, exits = fringe(car_edges, connections, lane_edge)
     xmin, ymin, xmax, ymax = net.getBoundary()
     road = RoadNetwork(source=str(npath), lanes=lanes, edges=edges, junctions=junctions,
                        connections=tuple(connections), lights=lights, spaces=spaces,

@@ -136,8 +136,10 @@ def grids(tmp_path_factory):
                            "--grid.attach-length", "50")
     lit = netgenerate(d / "gridt.net.xml", "--grid.number", str(N),
                       "--default-junction-type", "traffic_light")
+    walks = netgenerate(d / "grids.net.xml", "--grid.number", str(N), "--grid.attach-length",
+                        "50", "--sidewalks.guess")
     return {"plain": read_network(plain), "attached": read_network(attached),
-            "lit": read_network(lit)}
+            "lit": read_network(lit), "sidewalks": read_network(walks)}
 
 
 def degree(road, jid: str) -> int:
@@ -258,3 +260,15 @@ def test_a_net_without_a_parking_file_has_no_spaces(tmp_path):
     net.write_text(NET.read_text())
     road = read_network(net)
     assert road.spaces == {} and road.parking_source is None and len(road.entries) == 10
+
+
+@pytest.mark.sumo
+def test_sidewalks_are_lanes_closed_to_cars_and_leave_the_fringe_alone(grids):
+    """--sidewalks.guess adds a sidewalk (lane 0) to every edge: twice the lanes, half of
+    them open to cars, the same 4n entries and exits as without sidewalks."""
+    g, bare = grids["sidewalks"], grids["attached"]
+    assert len(g.lanes) == 2 * len(bare.lanes)
+    assert sum(ln.cars for ln in g.lanes.values()) == len(bare.lanes)
+    assert all(ln.index == 0 for ln in g.lanes.values() if not ln.cars)
+    assert (g.entries, g.exits) == (bare.entries, bare.exits)
+    assert len(g.entries) == 4 * N
