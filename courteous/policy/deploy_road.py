@@ -35,10 +35,11 @@ lanes of the whole city takes 17,600 automaton states, with the 12 lanes of one 
 Lanes closed to passenger cars (sidewalks, bike lanes) are not the cars' and are left out
 silently. What else cannot be deployed is left out and reported, one line each, naming the
 lane, junction or space and the reason (`RoadDeployment.unserved`): a lane that is not
-straight, narrower than the cells' 3.0 m, or an exit lane shorter than one pitch; a junction path that turns by an
-angle the cache has no template for, or whose turn radius differs from the template's (too
-tight for the steering limit when below the car's minimum radius); a space of another length
-than the pitch, left of its lane, or whose curb is not 3.9 m from the lane centre.
+straight, narrower than the cells' 3.0 m, or an exit lane shorter than one pitch; a junction
+path that turns by an angle the cache has no template for, or whose turn radius differs from
+the template's (too tight for the steering limit when below the car's minimum radius); a
+space of another length than the pitch, left of its lane, or whose curb is not 3.9 m from
+the lane centre.
 """
 
 from __future__ import annotations
