@@ -3,6 +3,12 @@
 What SUMO gets, per run (all files in the run's directory, then ``sumo -c run.sumocfg`` from
 the eclipse-sumo wheel in a subprocess — one simulation per process, no libsumo needed):
 
+- ``net.xml``: the block with the U-turns the courteous cars have (`write_uturn_net`): at
+  each signalised corner, from every ring lane to the opposite ring lane (SUMO connections,
+  permissive green in the light's program; the programs' phases and times stay the block's).
+  The block itself is built without turnarounds, and without these SUMO's cars could not
+  get from the counter-clockwise ring to the clockwise one or back: a searcher on one ring
+  circled it while the other ring's spaces stayed free.
 - ``routes.rou.xml``: every car of the demand, sorted by departure.
   - cars parked at t = 0 that stay: ``o_<space>``, ``depart="0" departPos="stop"`` with a
     parking stop in their space lasting past the horizon (as `tools/route/addStops2Routes.py`
@@ -10,22 +16,48 @@ the eclipse-sumo wheel in a subprocess — one simulation per process, no libsum
   - leavers: the same, with the stop ending ``until`` their leave time, then the shortest
     route (sumolib) from their space's edge to their exit;
   - parkers: depart at their arrival time on their entry edge, with a parking stop
-    ``<stop parkingArea=... parking="true">`` at a destination space drawn uniformly at random
-    (seeded from the demand's seed and the car id: the driver's destination, unknown to be
-    free or not) and the shortest route to it;
+    ``<stop parkingArea=... parking="true">`` at their destination space (`destination`) and
+    the shortest route to it;
   - through cars: the shortest route from entry to exit.
 - ``rerouters.add.xml``: one rerouter per approach edge (every ring edge and every entry
-  stub) whose ``parkingAreaReroute`` alternatives are all 40 spaces; spaces on the rerouter's
-  own ring lane are ``visible="true"`` (the driver sees that curb), the others not (SUMO then
-  assumes a random occupancy for them). This is an equivalent of SUMO's
-  `tools/generateParkingAreaRerouters.py`, written here because that tool places rerouters
-  only on the parking areas' own edges (none on the entry stubs, so a car would learn that its
-  target is full only on arriving at its edge), caps alternatives by number and distance and
-  sets visibility by capacity and distance thresholds that do not fit 1-car areas 7 m apart.
+  stub) whose ``parkingAreaReroute`` alternatives are all 40 spaces, with the visibility of
+  the model (`MODELS`). This is an equivalent of SUMO's `tools/generateParkingAreaRerouters.py`,
+  written here because that tool places rerouters only on the parking areas' own edges (none
+  on the entry stubs, so a car would learn that its target is full only on arriving at its
+  edge), caps alternatives by number and distance and sets visibility by capacity and
+  distance thresholds that do not fit 1-car areas 7 m apart.
 - ``run.sumocfg``: net, parking areas and rerouters, the horizon, ``--parking.maneuver`` for
   the ``sumo+maneuver`` model (vType ``maneuverAngleTimes`` left at SUMO's default: 3 s in,
   4 s out for parallel spaces), outputs ``--stop-output``, ``--tripinfo-output``,
-  ``--vehroute-output`` (all with write-unfinished), ``--statistic-output``, the demand seed.
+  ``--vehroute-output`` (all with write-unfinished), ``--statistic-output``, the parkers'
+  ``fcd.xml`` (every 0.5 s, for `courteous.metrics.free_space_seconds`), the demand seed.
+
+The models: what each assumes about the driver
+-----------------------------------------------
+
+SUMO's parking search (its rerouter, ``MSTriggeredRerouter::rerouteParkingArea``) acts when
+a searcher enters a rerouter edge, or reaches its target and finds it full. Every model's
+driver (vType `VTYPE`) drives the same minivan at the same 5 m/s, chooses among the spaces it
+can reach by road distance only (``parking.distanceto.weight`` 1, SUMO's default), remembers
+a space it found full for 600 s (``parking.memory``, SUMO's default) and takes a free space
+it sees on the street it has just entered, ahead of it, instead of its target
+(``parking.anywhere`` 0; SUMO's default -1 never does, so a searcher heading for a space it
+cannot see drove past free spaces it could).
+
+- ``sumo``: the driver heads for a space drawn uniformly over all 40 (its destination, not
+  known to be free; seeded from the demand's seed and the car id). It sees the occupancy of
+  the spaces along the ring lane it is on (``visible="true"``) and nowhere else: it learns
+  that an unseen target is full only on reaching it, and, choosing a new one, takes an
+  unseen space's occupancy for a random number in [0, 1) (SUMO: unseen areas always look
+  possible).
+- ``sumo+maneuver``: ``sumo`` plus SUMO's manoeuvre times (``--parking.maneuver``): the car
+  stands on its lane 3 s to park and 4 s to leave; no path geometry.
+- ``sumo+informed``: a driver with a perfect parking-information system, the best SUMO's
+  model can do: every space's occupancy is known everywhere (every alternative
+  ``visible="true"``), and the driver heads for the free space nearest its entry by road at
+  t = 0 (the drawn destination where none is free); when that space is taken before it
+  arrives, the next rerouter edge sends it to the nearest free one. It drives past a free
+  space only when one frees or is taken while it is on that street.
 
 Figures come from those outputs through `courteous.metrics.outcomes_from_sumo_outputs`.
 Target changes are SUMO's per-vehicle ``rerouteNo`` (SUMO resets ``parking.rerouteCount`` on
@@ -43,9 +75,10 @@ from pathlib import Path
 from typing import TYPE_CHECKING
 from xml.sax.saxutils import quoteattr
 
-from courteous.errors import NetworkError, SimulationError
+from courteous.errors import ConfigError, NetworkError, SimulationError
 from courteous.metrics import (
     RUN_INFO,
+    SUMO_FCD,
     SUMO_STATISTICS,
     SUMO_STOPINFO,
     SUMO_TRIPINFO,
@@ -63,6 +96,18 @@ if TYPE_CHECKING:
 #: courteous cars' 5 m/s and the two models differ in how they park, not how fast they drive.
 VTYPE = dict(id="minivan", length="5.10", width="2.00", minGap="1.50", maxSpeed="5.00",
              accel="1.5", decel="3.0", sigma="0", speedFactor="1.0", speedDev="0")
+#: The driver's parking-search parameters (SUMO vType params; see the module docstring).
+SEARCH_PARAMS = {"parking.anywhere": "0", "parking.memory": "600",
+                 "parking.distanceto.weight": "1"}
+#: The SUMO models: name -> (manoeuvre times, informed: every space visible and the
+#: nearest free space as destination).
+MODELS: dict[str, tuple[bool, bool]] = {
+    "sumo": (False, False),
+    "sumo+maneuver": (True, False),
+    "sumo+informed": (False, True),
+}
+#: Period of the parkers' fcd output [s].
+FCD_PERIOD = 0.5
 #: SUMO's default entry / exit manoeuvre times for parallel (0-10 deg) spaces [s].
 MANOEUVRE_IN = 3.0
 MANOEUVRE_OUT = 4.0
@@ -80,6 +125,21 @@ def sumo_binary(name: str = "sumo") -> str:
 def destination(demand: Demand, car_id: str, spaces: list[str]) -> str:
     """Return the destination space of a parker: uniform over `spaces`, seeded per car."""
     return random.Random(f"{demand.seed}/{car_id}").choice(sorted(spaces))
+
+
+def nearest_free(block: Block, demand: Demand, entry: str, router: _Router) -> str | None:
+    """Return the space free at t = 0 of `demand` nearest the entry stub `entry` by road
+    (route length to the space's end [m]; ties by id), None if every space is occupied."""
+    free = sorted(set(block.spaces) - set(demand.occupied))
+    start = block.entries[entry].edge
+    best: tuple[float, str] | None = None
+    for sid in free:
+        sp = block.spaces[sid]
+        edges = router.route(start, _space_edge(block, sid))
+        length = sum(router.net.getEdge(e).getLength() for e in edges[:-1]) + sp.end_pos
+        if best is None or (length, sid) < best:
+            best = (length, sid)
+    return None if best is None else best[1]
 
 
 class _Router:
@@ -107,14 +167,19 @@ def _space_edge(block: Block, space: str) -> str:
     return lane.rsplit("_", 1)[0]
 
 
-def write_routes(block: Block, demand: Demand, path: Path, duration: float) -> Path:
-    """Write the route file of `demand` on `block` (see the module docstring)."""
-    router = _Router(block.net_path)
+def write_routes(block: Block, demand: Demand, path: Path, duration: float,
+                 informed: bool = False, net_path: str | Path | None = None) -> Path:
+    """Write the route file of `demand` on `block` (see the module docstring); `informed`:
+    each parker heads for the nearest free space (`nearest_free`). Routes are shortest on
+    `net_path` (default: the block's net)."""
+    router = _Router(str(net_path or block.net_path))
     spaces = sorted(block.spaces)
     forever = f"{duration + 1e6:.1f}"
     leaving = {v.space: v for v in demand.leavers}
     items: list[tuple[float, int, str]] = []  # (depart, order, xml)
     vt = " ".join(f"{k}={quoteattr(v)}" for k, v in VTYPE.items())
+    params = "".join(f'        <param key="{k}" value="{v}"/>\n'
+                     for k, v in SEARCH_PARAMS.items())
     for n, space in enumerate(sorted(demand.occupied)):
         edge = _space_edge(block, space)
         if space in leaving:
@@ -133,7 +198,8 @@ def write_routes(block: Block, demand: Demand, path: Path, duration: float) -> P
                    f'duration="{forever}"/>\n    </vehicle>\n')
         items.append((0.0, n, xml))
     for n, a in enumerate(demand.parkers):
-        target = destination(demand, a.car_id, spaces)
+        target = (nearest_free(block, demand, a.entry, router) if informed else None) \
+            or destination(demand, a.car_id, spaces)
         edges = router.route(block.entries[a.entry].edge, _space_edge(block, target))
         xml = (f'    <vehicle id="{a.car_id}" type="minivan" depart="{a.time:.2f}" '
                f'departLane="best" departSpeed="max">\n'
@@ -151,7 +217,7 @@ def write_routes(block: Block, demand: Demand, path: Path, duration: float) -> P
     with path.open("w") as f:
         f.write('<?xml version="1.0" encoding="UTF-8"?>\n'
                 f"<!-- courteous.baseline: demand seed {demand.seed} -->\n<routes>\n")
-        f.write(f"    <vType {vt}/>\n")
+        f.write(f"    <vType {vt}>\n{params}    </vType>\n")
         for _, _, xml in items:
             f.write(xml)
         f.write("</routes>\n")
@@ -165,8 +231,9 @@ def approach_edges(block: Block) -> list[str]:
     return sorted(set(edges))
 
 
-def write_rerouters(block: Block, path: Path, duration: float) -> Path:
-    """Write one parkingAreaReroute rerouter per approach edge (see the module docstring)."""
+def write_rerouters(block: Block, path: Path, duration: float, informed: bool = False) -> Path:
+    """Write one parkingAreaReroute rerouter per approach edge (see the module docstring):
+    visible are the spaces of the edge's own ring lane, or every space when `informed`."""
     ring_of_edge = {e: r.id for r in block.ring_lanes.values() for e in r.edges}
     spaces = sorted(block.spaces)
     with path.open("w") as f:
@@ -176,19 +243,90 @@ def write_rerouters(block: Block, path: Path, duration: float) -> Path:
             f.write(f'    <rerouter id="rr_{edge}" edges="{edge}">\n'
                     f'        <interval begin="0" end="{duration + 1.0:.1f}">\n')
             for s in spaces:
-                visible = "true" if block.spaces[s].ring_lane == ring else "false"
+                visible = ("true" if informed or block.spaces[s].ring_lane == ring
+                           else "false")
                 f.write(f'            <parkingAreaReroute id="{s}" visible="{visible}"/>\n')
             f.write("        </interval>\n    </rerouter>\n")
         f.write("</additional>\n")
     return path
 
 
+def uturn_connections(net_path: str | Path) -> list[tuple[str, str]]:
+    """Return the U-turns (from edge, to edge) of the courteous cars missing from a block net:
+    at every signalised junction, from each ring edge arriving there to the ring edge running
+    back to where it came from (not from or to a stub)."""
+    import sumolib
+
+    net = sumolib.net.readNet(str(net_path))
+    stub = ("entry_", "exit_")
+    out = []
+    for e in net.getEdges():
+        to = e.getToNode()
+        if to.getType() != "traffic_light" or e.getID().startswith(stub):
+            continue
+        for o in to.getOutgoing():
+            if o.getToNode() == e.getFromNode() and not o.getID().startswith(stub) \
+                    and o not in e.getOutgoing():
+                out.append((e.getID(), o.getID()))
+    return sorted(out)
+
+
+def _tls_options(net_path: Path) -> list[str]:
+    """Return netconvert's light-building options that rebuild the programs of `net_path`:
+    type, green, yellow and all-red times [s] from its first program (the block's are all
+    built by the same options)."""
+    logic = next(ET.parse(net_path).getroot().iter("tlLogic"), None)
+    if logic is None:
+        return []
+    green = yellow = red = 0.0
+    for ph in logic.iter("phase"):
+        st, dur = ph.get("state", ""), float(ph.get("duration", 0))
+        if "G" in st:
+            green = max(green, dur)
+        elif "y" in st:
+            yellow = max(yellow, dur)
+        elif set(st) <= {"r"}:
+            red = max(red, dur)
+    return ["--tls.default-type", logic.get("type", "static"), "--tls.green.time", f"{green:g}",
+            "--tls.yellow.time", f"{yellow:g}", "--tls.allred.time", f"{red:g}",
+            "--tls.left-green.time", "0"]
+
+
+def write_uturn_net(block: Block, out: Path) -> Path:
+    """Write ``net.xml`` into `out`: the block's net plus `uturn_connections` (netconvert of
+    the eclipse-sumo wheel; the light programs rebuilt with the block's times, the U-turns on
+    a permissive green). Returns its path (the block's own net when nothing is missing)."""
+    src = Path(block.net_path).resolve()
+    pairs = uturn_connections(src)
+    if not pairs:
+        return src
+    con = out / "uturns.con.xml"
+    con.write_text('<?xml version="1.0" encoding="UTF-8"?>\n<connections>\n' + "".join(
+        f'    <connection from="{a}" to="{b}" fromLane="0" toLane="0"/>\n' for a, b in pairs)
+        + "</connections>\n")
+    path = out / "net.xml"
+    proc = subprocess.run([sumo_binary("netconvert"), "-s", str(src), "-x", con.name,
+                           "-o", path.name, *_tls_options(src)],
+                          cwd=out, capture_output=True, text=True, check=False)
+    if proc.returncode != 0:
+        lines = [ln for ln in (proc.stderr or proc.stdout).splitlines() if ln.strip()]
+        raise SimulationError(f"netconvert exited with {proc.returncode}: "
+                              f"{lines[-1] if lines else 'no message'}")
+    return path
+
+
 def write_config(block: Block, out: Path, demand: Demand, duration: float,
-                 maneuver: bool) -> Path:
-    """Write run.sumocfg (inputs, horizon, parking options, outputs) into `out`."""
-    net = Path(block.net_path).resolve()
+                 maneuver: bool, net_path: str | Path | None = None) -> Path:
+    """Write run.sumocfg (inputs, horizon, parking options, outputs) into `out`; the net is
+    `net_path` (default: the block's)."""
+    net = Path(net_path or block.net_path).resolve()
     parking = Path(block.parking_path).resolve()
     flag = "true" if maneuver else "false"
+    parkers = ",".join(a.car_id for a in demand.parkers)
+    fcd = (f"""        <fcd-output value="{SUMO_FCD}"/>
+        <device.fcd.explicit value="{parkers}"/>
+        <device.fcd.period value="{FCD_PERIOD:g}"/>
+""" if parkers else "")
     text = f"""<?xml version="1.0" encoding="UTF-8"?>
 <configuration>
     <input>
@@ -216,7 +354,7 @@ def write_config(block: Block, out: Path, demand: Demand, duration: float,
         <vehroute-output value="{SUMO_VEHROUTES}"/>
         <vehroute-output.write-unfinished value="true"/>
         <statistic-output value="{SUMO_STATISTICS}"/>
-    </output>
+{fcd}    </output>
     <report>
         <no-step-log value="true"/>
         <duration-log.disable value="true"/>
@@ -229,28 +367,42 @@ def write_config(block: Block, out: Path, demand: Demand, duration: float,
     return path
 
 
+def _model(model: str | None, maneuver: bool) -> str:
+    """Return the model name of `model` or, when None, of the `maneuver` flag."""
+    name = model or ("sumo+maneuver" if maneuver else "sumo")
+    if name not in MODELS:
+        raise ConfigError(f"unknown SUMO model {name!r}; choose from {', '.join(MODELS)}")
+    return name
+
+
 def prepare_run(block: Block, demand: Demand, out_dir: str | Path, duration: float,
-                maneuver: bool) -> Path:
-    """Write every input file of a baseline run into `out_dir`; return the config path."""
+                maneuver: bool = False, model: str | None = None) -> Path:
+    """Write every input file of a baseline run of `model` (one of `MODELS`; default
+    ``sumo``, or ``sumo+maneuver`` when `maneuver`) into `out_dir`; return the config path."""
+    name = _model(model, maneuver)
+    maneuver, informed = MODELS[name]
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
     demand.to_json(out / "demand.json")
-    write_routes(block, demand, out / "routes.rou.xml", duration)
-    write_rerouters(block, out / "rerouters.add.xml", duration)
+    net = write_uturn_net(block, out)
+    write_routes(block, demand, out / "routes.rou.xml", duration, informed=informed,
+                 net_path=net)
+    write_rerouters(block, out / "rerouters.add.xml", duration, informed=informed)
     (out / RUN_INFO).write_text(json.dumps({
-        "model": "sumo+maneuver" if maneuver else "sumo", "horizon": duration,
+        "model": name, "horizon": duration,
         "manoeuvre_in": MANOEUVRE_IN if maneuver else 0.0,
         "manoeuvre_out": MANOEUVRE_OUT if maneuver else 0.0,
-        "step_length": STEP_LENGTH, "net": str(block.net_path),
+        "step_length": STEP_LENGTH, "net": str(block.net_path), "sumo_net": str(net),
         "parking": str(block.parking_path)}, indent=1) + "\n")
-    return write_config(block, out, demand, duration, maneuver)
+    return write_config(block, out, demand, duration, maneuver, net_path=net)
 
 
 def run_baseline(block: Block, demand: Demand, out_dir: str | Path, duration: float = 1500.0,
-                 maneuver: bool = False) -> list[CarOutcome]:
-    """Run SUMO's parking model on `demand` for `duration` [s]; return the per-car records."""
+                 maneuver: bool = False, model: str | None = None) -> list[CarOutcome]:
+    """Run SUMO's parking model `model` (see `prepare_run`) on `demand` for `duration` [s];
+    return the per-car records."""
     out = Path(out_dir)
-    cfg = prepare_run(block, demand, out, duration, maneuver)
+    cfg = prepare_run(block, demand, out, duration, maneuver, model)
     proc = subprocess.run([sumo_binary(), "-c", cfg.name], cwd=out, capture_output=True,
                           text=True, check=False)
     (out / "sumo.log").write_text(proc.stdout + proc.stderr)
@@ -275,21 +427,27 @@ def count_parking_reroutes(vehroutes: str | Path) -> dict[str, int]:
 
 
 def _run(net: str, parking: str, demand: Demand, duration: float, out_dir: Path,
-         maneuver: bool) -> list[CarOutcome]:
+         model: str) -> list[CarOutcome]:
     """Read the block and run the baseline (the sweep's entry point)."""
     from courteous.sim.net import read_block
 
     block = read_block(net, parking or None)
-    return run_baseline(block, demand, out_dir, duration=duration, maneuver=maneuver)
+    return run_baseline(block, demand, out_dir, duration=duration, model=model)
 
 
 def run_sumo(net: str, parking: str, demand: Demand, duration: float,
              out_dir: Path) -> list[CarOutcome]:
     """Run model ``sumo``: SUMO's parking model without manoeuvre times."""
-    return _run(net, parking, demand, duration, Path(out_dir), maneuver=False)
+    return _run(net, parking, demand, duration, Path(out_dir), "sumo")
 
 
 def run_sumo_maneuver(net: str, parking: str, demand: Demand, duration: float,
                       out_dir: Path) -> list[CarOutcome]:
     """Run model ``sumo+maneuver``: SUMO's parking model with ``--parking.maneuver``."""
-    return _run(net, parking, demand, duration, Path(out_dir), maneuver=True)
+    return _run(net, parking, demand, duration, Path(out_dir), "sumo+maneuver")
+
+
+def run_sumo_informed(net: str, parking: str, demand: Demand, duration: float,
+                      out_dir: Path) -> list[CarOutcome]:
+    """Run model ``sumo+informed``: SUMO's parking model, every space's occupancy known."""
+    return _run(net, parking, demand, duration, Path(out_dir), "sumo+informed")

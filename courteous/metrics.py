@@ -53,6 +53,7 @@ NAN = float("nan")
 #: File names of the SUMO outputs and the run description written by `courteous.baseline`.
 SUMO_TRIPINFO = "tripinfo.xml"
 SUMO_STOPINFO = "stopinfo.xml"
+SUMO_FCD = "fcd.xml"
 SUMO_VEHROUTES = "vehroutes.xml"
 SUMO_STATISTICS = "statistics.xml"
 RUN_INFO = "run.json"

@@ -29,7 +29,8 @@ TABLE = (
     "distance_median", "n_stops_mean", "target_changes_mean", "exit_time_median",
     "through_delay_mean", "min_clearance", "collisions", "deadlocks",
 )
-MODEL_COLOURS = {"courteous": "tab:green", "sumo": "tab:blue", "sumo+maneuver": "tab:orange"}
+MODEL_COLOURS = {"courteous": "tab:green", "sumo": "tab:blue", "sumo+maneuver": "tab:orange",
+                 "sumo+informed": "tab:purple"}
 
 
 def group_figures(rows: list[dict[str, Any]]) -> dict[str, dict[float, dict[str, np.ndarray]]]:

@@ -1,7 +1,7 @@
 """Headless sweeps over parking occupancy x seeds x models, in parallel or on a dask cluster.
 
     python -m courteous.sweep --net sumo_net/block.net.xml --occupancy 0,0.25,0.5,0.75,0.9 \\
-        --seeds 5 --models courteous,sumo,sumo+maneuver --out runs/sweep-occ
+        --seeds 5 --models courteous,sumo,sumo+maneuver,sumo+informed --out runs/sweep-occ
     python -m courteous.sweep plot runs/sweep-occ/results.csv
 
 Each run (one model on one seeded `Demand`) executes in its own process — libsumo allows one
@@ -32,8 +32,9 @@ directory holding one of other settings are refused before any run. The network 
 files are read (and one demand drawn) before the first run too, so a wrong --net or
 --parking is a one-line error, not a sweep of failed runs.
 
-Models are dispatched by name to run functions resolved lazily (``MODELS``): ``sumo`` and
-``sumo+maneuver`` (SUMO's own parking model, `courteous.baseline`), ``courteous`` (the
+Models are dispatched by name to run functions resolved lazily (``MODELS``): ``sumo``,
+``sumo+maneuver`` and ``sumo+informed`` (SUMO's own parking model, `courteous.baseline`, whose
+docstring says what each assumes about the driver), ``courteous`` (the
 co-simulation, `courteous.article.run`), and ``dummy`` / ``dummy-fail`` (deterministic
 stand-ins without a network that exercise the sweep machinery; ``dummy-fail`` raises on odd
 seeds); the stand-ins for faults ``dummy-slow`` (takes 1 s), ``dummy-hang`` (hangs on odd
@@ -81,6 +82,7 @@ MODELS: dict[str, tuple[str, bool]] = {
     "courteous": ("courteous.sweep:run_courteous", True),
     "sumo": ("courteous.baseline:run_sumo", True),
     "sumo+maneuver": ("courteous.baseline:run_sumo_maneuver", True),
+    "sumo+informed": ("courteous.baseline:run_sumo_informed", True),
     "dummy": ("courteous.sweep:run_dummy", False),
     "dummy-fail": ("courteous.sweep:run_dummy_fail", False),
     "dummy-slow": ("courteous.sweep:run_dummy_slow", False),
@@ -889,9 +891,10 @@ def build_parser() -> argparse.ArgumentParser:
                    help="number of seeds per occupancy (default: %(default)s)")
     p.add_argument("--seed-base", type=_count, default=0,
                    help="first seed; seeds are seed-base .. seed-base+seeds-1 (default: 0)")
-    p.add_argument("--models", type=_models, default=["courteous", "sumo", "sumo+maneuver"],
+    p.add_argument("--models", type=_models,
+                   default=["courteous", "sumo", "sumo+maneuver", "sumo+informed"],
                    help=f"comma list of models from {', '.join(MODELS)} "
-                        "(default: courteous,sumo,sumo+maneuver)")
+                        "(default: courteous,sumo,sumo+maneuver,sumo+informed)")
     p.add_argument("--parkers", type=_count, default=20,
                    help="cars entering to look for a space (default: %(default)s)")
     p.add_argument("--leavers", type=_count, default=3,

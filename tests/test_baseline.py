@@ -145,3 +145,43 @@ def test_search_time_rises_steeply_past_75_percent(block, tmp_path) -> None:
             assert s["target_changes_mean"] > 5
     assert med[0.9] > 2.0 * med[0.0]
     assert med[0.5] < med[0.9]
+
+
+def test_uturn_net_joins_the_rings_at_the_corners_with_the_blocks_light_times(block,
+                                                                              tmp_path) -> None:
+    import sumolib
+
+    from courteous.baseline import uturn_connections, write_uturn_net
+
+    pairs = uturn_connections(NET)
+    # 2 ring lanes arrive at each of the 4 signalised corners, each turns back onto the
+    # opposite ring (as the courteous cars' U-turn policies do)
+    assert len(pairs) == 8 and ("E_out", "E_in") in pairs and ("N_in_1", "N_out_0") in pairs
+    net = sumolib.net.readNet(str(write_uturn_net(block, tmp_path)))
+    assert net.getShortestPath(net.getEdge("E_out"), net.getEdge("S_in_0"))[0]
+    old = sumolib.net.readNet(str(NET))
+    assert old.getShortestPath(old.getEdge("E_out"), old.getEdge("S_in_0"))[0] is None
+
+    def phases(path):
+        return {tl.get("id"): [float(p.get("duration")) for p in tl.iter("phase")]
+                for tl in ET.parse(path).getroot().iter("tlLogic")}
+
+    assert phases(tmp_path / "net.xml") == phases(NET)
+
+
+@pytest.mark.sumo
+def test_no_searcher_is_left_circling_while_spaces_are_free(block, tmp_path) -> None:
+    # occupancy 0.5, seed 0: 20 free spaces + 3 freed for 20 searchers. Without the U-turns
+    # 4 searchers circled the outer ring for 1500 s (~4 km, 47-51 targets each) while
+    # inner-ring spaces stayed free
+    d = make_demand(block, occupancy=0.5, n_parkers=20, n_leavers=3, seed=0,
+                    arrival_window=(0.0, 300.0), n_through=10)
+    for model in ("sumo", "sumo+informed"):
+        s = summarize(run_baseline(block, d, tmp_path / model, duration=1500.0, model=model))
+        assert s["n_parked"] == 20, model
+        assert s["target_changes_mean"] < 3.0, model
+    routes = ET.parse(tmp_path / "sumo" / "routes.rou.xml").getroot()
+    params = {p.get("key"): p.get("value") for p in routes.find("vType").iter("param")}
+    assert params["parking.anywhere"] == "0"
+    informed = ET.parse(tmp_path / "sumo+informed" / "rerouters.add.xml").getroot()
+    assert {p.get("visible") for p in informed.iter("parkingAreaReroute")} == {"true"}

@@ -4,8 +4,9 @@ One parker enters the block (every space occupied but P_N_in_4, on N_in_1 just p
 T-intersection NT) while SUMO drives six through cars from entry_NW_W along N_in to
 exit_NE_E, 2 s apart. Entering at t = 0 from entry_NT_N, the parker is in its manoeuvre
 (it claims P_N_in_4's stretch of N_in_1_0) when the first SUMO car comes up behind it;
-entering at t = 11 s, it reaches NT as the SUMO cars pass along the main road. A SUMO car made to drive through
-whatever is ahead of it shows that the safety monitor counts its overlap with our car.
+entering at t = 11 s, it reaches NT as the SUMO cars pass along the main road. A SUMO car made
+to drive through whatever is ahead of it shows that the safety monitor counts its overlap
+with ours.
 """
 
 from __future__ import annotations
