@@ -54,10 +54,12 @@ cannot see drove past free spaces it could).
   stands on its lane 3 s to park and 4 s to leave; no path geometry.
 - ``sumo+informed``: a driver with a perfect parking-information system, the best SUMO's
   model can do: every space's occupancy is known everywhere (every alternative
-  ``visible="true"``), and the driver heads for the free space nearest its entry by road at
-  t = 0 (the drawn destination where none is free); when that space is taken before it
-  arrives, the next rerouter edge sends it to the nearest free one. It drives past a free
-  space only when one frees or is taken while it is on that street.
+  ``visible="true"``), and on entering the block the driver is sent to the free space
+  nearest it by road (its route target is a space that stays occupied,
+  `informed_destination`, so the rerouter on its entry stub reroutes it at once); when that
+  space is taken before it arrives, the next rerouter edge sends it to the nearest free one
+  then. SUMO keeps a target that is free and visible, so the driver drives past a space that
+  frees on its way to its target.
 
 Figures come from those outputs through `courteous.metrics.outcomes_from_sumo_outputs`.
 Target changes are SUMO's per-vehicle ``rerouteNo`` (SUMO resets ``parking.rerouteCount`` on
@@ -106,6 +108,10 @@ MODELS: dict[str, tuple[bool, bool]] = {
     "sumo+maneuver": (True, False),
     "sumo+informed": (False, True),
 }
+#: vType of the cars parked at t = 0 (stayers and leavers): `VTYPE` without the search
+#: parameters, and no rerouter acts on it (with ``parking.anywhere`` a car inserted at its
+#: stop takes the next free space ahead instead).
+PARKED_TYPE = "minivan_parked"
 #: Period of the parkers' fcd output [s].
 FCD_PERIOD = 0.5
 #: SUMO's default entry / exit manoeuvre times for parallel (0-10 deg) spaces [s].
@@ -125,21 +131,6 @@ def sumo_binary(name: str = "sumo") -> str:
 def destination(demand: Demand, car_id: str, spaces: list[str]) -> str:
     """Return the destination space of a parker: uniform over `spaces`, seeded per car."""
     return random.Random(f"{demand.seed}/{car_id}").choice(sorted(spaces))
-
-
-def nearest_free(block: Block, demand: Demand, entry: str, router: _Router) -> str | None:
-    """Return the space free at t = 0 of `demand` nearest the entry stub `entry` by road
-    (route length to the space's end [m]; ties by id), None if every space is occupied."""
-    free = sorted(set(block.spaces) - set(demand.occupied))
-    start = block.entries[entry].edge
-    best: tuple[float, str] | None = None
-    for sid in free:
-        sp = block.spaces[sid]
-        edges = router.route(start, _space_edge(block, sid))
-        length = sum(router.net.getEdge(e).getLength() for e in edges[:-1]) + sp.end_pos
-        if best is None or (length, sid) < best:
-            best = (length, sid)
-    return None if best is None else best[1]
 
 
 class _Router:
@@ -167,10 +158,32 @@ def _space_edge(block: Block, space: str) -> str:
     return lane.rsplit("_", 1)[0]
 
 
+def informed_destination(block: Block, demand: Demand, entry: str, router: _Router) -> str:
+    """Return the route target of an informed parker entering at stub `entry`: the space
+    nearest the entry by road (route length to the space's end [m]; ties by id) among those
+    whose car stays parked the whole run, so that the rerouter on the entry stub finds it
+    full at once and sends the car to the free space nearest it then; with no such space,
+    the nearest among those free at t = 0 (or any space)."""
+    leaving = {v.space for v in demand.leavers}
+    stays = sorted(set(demand.occupied) - leaving)
+    pool = stays or sorted(set(block.spaces) - set(demand.occupied)) or sorted(block.spaces)
+    start = block.entries[entry].edge
+    best: tuple[float, str] | None = None
+    for sid in pool:
+        edges = router.route(start, _space_edge(block, sid))
+        length = sum(router.net.getEdge(e).getLength() for e in edges[:-1]) \
+            + block.spaces[sid].end_pos
+        if best is None or (length, sid) < best:
+            best = (length, sid)
+    if best is None:
+        raise NetworkError("the block has no parking spaces", block.parking_path)
+    return best[1]
+
+
 def write_routes(block: Block, demand: Demand, path: Path, duration: float,
                  informed: bool = False, net_path: str | Path | None = None) -> Path:
     """Write the route file of `demand` on `block` (see the module docstring); `informed`:
-    each parker heads for the nearest free space (`nearest_free`). Routes are shortest on
+    each parker's route target is `informed_destination`. Routes are shortest on
     `net_path` (default: the block's net)."""
     router = _Router(str(net_path or block.net_path))
     spaces = sorted(block.spaces)
@@ -185,21 +198,22 @@ def write_routes(block: Block, demand: Demand, path: Path, duration: float,
         if space in leaving:
             v = leaving[space]
             edges = router.route(edge, block.exits[v.exit].edge)
-            xml = (f'    <vehicle id="{v.car_id}" type="minivan" depart="0.00" '
+            xml = (f'    <vehicle id="{v.car_id}" type="{PARKED_TYPE}" depart="0.00" '
                    f'departPos="stop">\n'
                    f'        <route edges="{" ".join(edges)}"/>\n'
                    f'        <stop parkingArea="{space}" parking="true" '
                    f'until="{v.time:.2f}"/>\n    </vehicle>\n')
         else:
-            xml = (f'    <vehicle id="{parked_car_id(space)}" type="minivan" depart="0.00" '
+            xml = (f'    <vehicle id="{parked_car_id(space)}" type="{PARKED_TYPE}" '
+                   f'depart="0.00" '
                    f'departPos="stop">\n'
                    f'        <route edges="{edge}"/>\n'
                    f'        <stop parkingArea="{space}" parking="true" '
                    f'duration="{forever}"/>\n    </vehicle>\n')
         items.append((0.0, n, xml))
     for n, a in enumerate(demand.parkers):
-        target = (nearest_free(block, demand, a.entry, router) if informed else None) \
-            or destination(demand, a.car_id, spaces)
+        target = (informed_destination(block, demand, a.entry, router) if informed
+                  else destination(demand, a.car_id, spaces))
         edges = router.route(block.entries[a.entry].edge, _space_edge(block, target))
         xml = (f'    <vehicle id="{a.car_id}" type="minivan" depart="{a.time:.2f}" '
                f'departLane="best" departSpeed="max">\n'
@@ -218,6 +232,7 @@ def write_routes(block: Block, demand: Demand, path: Path, duration: float,
         f.write('<?xml version="1.0" encoding="UTF-8"?>\n'
                 f"<!-- courteous.baseline: demand seed {demand.seed} -->\n<routes>\n")
         f.write(f"    <vType {vt}>\n{params}    </vType>\n")
+        f.write(f"    <vType {vt.replace(quoteattr(VTYPE['id']), quoteattr(PARKED_TYPE), 1)}/>\n")
         for _, _, xml in items:
             f.write(xml)
         f.write("</routes>\n")
@@ -240,7 +255,7 @@ def write_rerouters(block: Block, path: Path, duration: float, informed: bool = 
         f.write('<?xml version="1.0" encoding="UTF-8"?>\n<additional>\n')
         for edge in approach_edges(block):
             ring = ring_of_edge.get(edge)
-            f.write(f'    <rerouter id="rr_{edge}" edges="{edge}">\n'
+            f.write(f'    <rerouter id="rr_{edge}" edges="{edge}" vTypes="{VTYPE["id"]}">\n'
                     f'        <interval begin="0" end="{duration + 1.0:.1f}">\n')
             for s in spaces:
                 visible = ("true" if informed or block.spaces[s].ring_lane == ring

@@ -18,6 +18,21 @@ records by `summarize`. Definitions (all times [s], distances [m]):
   until the horizon.
 - stops / time stopped: transitions of speed to <= 0.1 m/s and the time spent at <= 0.1 m/s
   while driving (SUMO: tripinfo waitingCount / waitingTime, which exclude scheduled stops).
+  Split into hazard stops (courteous: a stop during which the automaton's ``stop`` output is
+  on: a car ahead, a light, a car to yield to; SUMO: every waiting stop, all for traffic or
+  lights) and manoeuvre halts (courteous: a stop of the policy's own control law, ``stop``
+  off: the halt-and-steer at a manoeuvre's reversal points or where the steering lags; SUMO:
+  none, its manoeuvre has no path).
+- cruising: entry -> manoeuvre start; cruising time = search time, cruising distance = the
+  distance driven in it (to the horizon for a car not parked; SUMO: its distance driven, as
+  it stands still while it parks).
+- free-space-seconds passed (parkers, while cruising): the time [s] its front bumper is
+  alongside a free space, summed over the spaces (`free_space_seconds`; from SUMO's fcd.xml,
+  written by both models: the front bumper's lane and position on it, every 0.5 s). Not its
+  own final space. A space is occupied from t = 0 (if so) until its leaver is out of it
+  (courteous: its leaving composite done; SUMO: its stop ended plus the exit manoeuvre
+  time), and from a parker's manoeuvre start on. A searcher that takes the first free
+  space it passes scores 0.
 - spaces tried / target changes: SUMO: target changes = rerouteNo (parking-search reroutes,
   counted by SUMO per vehicle and not reset on parking), spaces tried = target changes + 1;
   courteous: spaces tried = parking manoeuvres started, target changes = `replan` events.
@@ -91,6 +106,11 @@ class CarOutcome:
     min_clearance: float = NAN
     collisions: float = NAN  # number of collisions; NaN where not observed (SUMO)
     deadlocks: float = NAN   # deadlocks reported with this car first; NaN where not observed
+    hazard_stops: int = 0     # stops for traffic (see the module docstring)
+    manoeuvre_halts: int = 0  # stops of the control law itself
+    cruise_distance: float = NAN  # entry -> manoeuvre start (or horizon) [m]
+    t_left_space: float = NAN     # leaver: out of its space [s]
+    free_space_seconds: float = NAN  # parker: alongside a free space while cruising [s]
 
     @property
     def parked(self) -> bool:
@@ -132,10 +152,15 @@ FIGURES: dict[str, tuple[str, str]] = {
     "not_parked": ("cars not parked by the horizon", "-"),
     "park_time_median": ("entry to parked, median over parked cars", "s"),
     "park_time_censored_median": ("entry to parked, unparked counted to the horizon", "s"),
-    "search_time_median": ("entry to manoeuvre start, median", "s"),
+    "search_time_median": ("cruising time: entry to manoeuvre start, median", "s"),
     "manoeuvre_time_median": ("manoeuvre start to parked, median", "s"),
     "distance_median": ("distance driven by parkers, median", "m"),
+    "cruise_distance_median": ("cruising distance: entry to manoeuvre start, median", "m"),
     "n_stops_mean": ("stops per parker, mean", "-"),
+    "hazard_stops_mean": ("hazard stops (for traffic, lights) per parker, mean", "-"),
+    "manoeuvre_halts_mean": ("manoeuvre halts (the control law's own) per parker, mean", "-"),
+    "free_space_seconds_mean": ("free-space-seconds passed while cruising, per parker, mean",
+                                "s"),
     "time_stopped_median": ("time stopped per parker, median", "s"),
     "spaces_tried_mean": ("spaces tried per parker, mean", "-"),
     "target_changes_mean": ("target changes per parker, mean", "-"),
@@ -179,7 +204,11 @@ def summarize(outcomes: Iterable[CarOutcome]) -> dict[str, float]:
         "search_time_median": _nanmedian([c.search_time for c in parked]),
         "manoeuvre_time_median": _nanmedian([c.manoeuvre_time for c in parked]),
         "distance_median": _nanmedian([c.distance for c in parkers]),
+        "cruise_distance_median": _nanmedian([c.cruise_distance for c in parkers]),
         "n_stops_mean": _nanmean([float(c.n_stops) for c in parkers]),
+        "hazard_stops_mean": _nanmean([float(c.hazard_stops) for c in parkers]),
+        "manoeuvre_halts_mean": _nanmean([float(c.manoeuvre_halts) for c in parkers]),
+        "free_space_seconds_mean": _nanmean([c.free_space_seconds for c in parkers]),
         "time_stopped_median": _nanmedian([c.time_stopped for c in parkers]),
         "spaces_tried_mean": _nanmean([float(c.spaces_tried) for c in parkers]),
         "target_changes_mean": _nanmean([float(c.target_changes) for c in parkers]),
@@ -244,6 +273,7 @@ def outcomes_from_sumo_outputs(out_dir: str | Path, demand: Demand) -> list[CarO
         raise InputFileError("run description not found", str(info_path)) from None
     horizon = float(info["horizon"])
     manoeuvre_in = float(info.get("manoeuvre_in", 0.0))
+    manoeuvre_out = float(info.get("manoeuvre_out", 0.0))
     trips = {a["id"]: a for a in _parse_xml(out / SUMO_TRIPINFO, "tripinfo")}
     stops: dict[str, list[dict[str, str]]] = {}
     for a in _parse_xml(out / SUMO_STOPINFO, "stopinfo"):
@@ -258,6 +288,7 @@ def outcomes_from_sumo_outputs(out_dir: str | Path, demand: Demand) -> list[CarO
             "t_enter": _f(trip, "depart"),
             "distance": _f(trip, "routeLength"),
             "n_stops": int(trip.get("waitingCount", 0)),
+            "hazard_stops": int(trip.get("waitingCount", 0)),
             "time_stopped": float(trip.get("waitingTime", 0.0)),
             "time_loss": _f(trip, "timeLoss"),
             "target_changes": reroutes,
@@ -281,7 +312,8 @@ def outcomes_from_sumo_outputs(out_dir: str | Path, demand: Demand) -> list[CarO
                 space = ""
         records.append(CarOutcome(a.car_id, "parker", horizon, t_manoeuvre=t_man,
                                   t_parked=t_park, space=space,
-                                  spaces_tried=c["target_changes"] + 1, **c))
+                                  spaces_tried=c["target_changes"] + 1,
+                                  cruise_distance=c["distance"], **c))
     for v in demand.leavers:
         c = common(v.car_id)
         first = stops.get(v.car_id, [])
@@ -291,10 +323,107 @@ def outcomes_from_sumo_outputs(out_dir: str | Path, demand: Demand) -> list[CarO
             t_leave = ended if ended <= horizon else NAN
         c["t_enter"] = NAN  # a leaver is in its space from t = 0
         records.append(CarOutcome(v.car_id, "leaver", horizon, t_leave=t_leave, space=v.space,
-                                  **c))
+                                  t_left_space=t_leave + manoeuvre_out, **c))
     for t in demand.through:
         records.append(CarOutcome(t.car_id, "through", horizon, **common(t.car_id)))
+    parking = info.get("parking")
+    if (out / SUMO_FCD).is_file() and parking and Path(parking).is_file():
+        records = with_free_space_seconds(records, demand.occupied, out / SUMO_FCD,
+                                          space_stretches(parking))
     return records
+
+
+# --------------------------------------------------------------------------- free spaces passed
+
+
+def space_stretches(path: str | Path, prefix: str = "courteous_lot_"
+                    ) -> dict[str, tuple[str, float, float]]:
+    """Return space id -> (SUMO lane, start, end along it [m]) of the parkingAreas of a SUMO
+    additional file (ids lose `prefix`: `courteous.sim.sumo.write_lots` names a lot
+    ``courteous_lot_<space>``)."""
+    out: dict[str, tuple[str, float, float]] = {}
+    for a in _parse_xml(Path(path), "parkingArea"):
+        sid = a.get("id", "")
+        if sid.startswith(prefix):
+            sid = sid[len(prefix):]
+        out[sid] = (a.get("lane", ""), float(a.get("startPos", 0.0)), float(a.get("endPos", 0.0)))
+    return out
+
+
+def occupied_intervals(occupied: Iterable[str], outcomes: Iterable[CarOutcome]
+                       ) -> dict[str, list[tuple[float, float]]]:
+    """Return space -> the intervals [t0, t1) [s] in which it is occupied: from t = 0 for the
+    spaces in `occupied` until their leaver is out of it (`CarOutcome.t_left_space`; forever
+    when it never leaves), and from each parker's manoeuvre start on."""
+    left = {c.space: c.t_left_space for c in outcomes
+            if c.role == "leaver" and c.space and not math.isnan(c.t_left_space)}
+    spans: dict[str, list[tuple[float, float]]] = {}
+    for sid in occupied:
+        spans.setdefault(sid, []).append((-math.inf, left.get(sid, math.inf)))
+    for c in outcomes:
+        if c.role == "parker" and c.space and not math.isnan(c.t_manoeuvre):
+            spans.setdefault(c.space, []).append((c.t_manoeuvre, math.inf))
+    return spans
+
+
+def free_space_seconds(fcd: str | Path, stretches: dict[str, tuple[str, float, float]],
+                       occupied: dict[str, list[tuple[float, float]]],
+                       searchers: dict[str, tuple[float, float, str]]) -> dict[str, float]:
+    """Return, per searcher, the free-space-seconds it passed [s].
+
+    fcd: SUMO's fcd output (each record: the vehicle's lane and its front bumper's position
+    on it); stretches: space -> (lane, start, end) [m]; occupied: space -> intervals [t0, t1)
+    [s] (`occupied_intervals`); searchers: car -> (t0, t1, own space) [s]: cruising from t0
+    to t1, the space it parks in (not counted; "" for none). Each record whose front is
+    within a free space's stretch (start < position <= end) counts one fcd period (the
+    smallest step between the file's time stamps).
+    """
+    by_lane: dict[str, list[tuple[str, float, float]]] = {}
+    for sid, (lane, a, b) in stretches.items():
+        by_lane.setdefault(lane, []).append((sid, a, b))
+    hits: dict[str, int] = dict.fromkeys(searchers, 0)
+    times: list[float] = []
+    try:
+        for _, el in ET.iterparse(str(fcd), events=("end",)):
+            if el.tag != "timestep":
+                continue
+            t = float(el.get("time", "nan"))
+            times.append(t)
+            for v in el.iter("vehicle"):
+                cid = v.get("id", "")
+                win = searchers.get(cid)
+                if win is None or not win[0] <= t < win[1]:
+                    continue
+                pos = float(v.get("pos", "nan"))
+                for sid, a, b in by_lane.get(v.get("lane", ""), ()):
+                    if sid != win[2] and a < pos <= b and not any(
+                            t0 <= t < t1 for t0, t1 in occupied.get(sid, ())):
+                        hits[cid] += 1
+            el.clear()
+    except ET.ParseError as e:
+        line, col = e.position
+        raise InputFileError(f"malformed XML ({e})", str(fcd), line, col) from None
+    steps = np.diff(np.unique(np.asarray(times, dtype=float)))
+    period = float(steps[steps > 1e-9].min()) if steps.size and (steps > 1e-9).any() else 0.0
+    return {cid: n * period for cid, n in hits.items()}
+
+
+def with_free_space_seconds(outcomes: Sequence[CarOutcome], occupied: Iterable[str],
+                            fcd: str | Path, stretches: dict[str, tuple[str, float, float]]
+                            ) -> list[CarOutcome]:
+    """Return `outcomes` with each parker's `CarOutcome.free_space_seconds` from `fcd`
+    (cruising: entry to manoeuvre start, or to the horizon when not parked)."""
+    from dataclasses import replace
+
+    spans = occupied_intervals(occupied, outcomes)
+    searchers = {}
+    for c in outcomes:
+        if c.role == "parker" and not math.isnan(c.t_enter):
+            end = c.t_manoeuvre if not math.isnan(c.t_manoeuvre) else c.horizon
+            searchers[c.car_id] = (c.t_enter, end, c.space)
+    passed = free_space_seconds(fcd, stretches, spans, searchers)
+    return [replace(c, free_space_seconds=passed[c.car_id]) if c.car_id in passed else c
+            for c in outcomes]
 
 
 # --------------------------------------------------------------------------- courteous runs
@@ -382,13 +511,16 @@ def min_clearances(t: np.ndarray, car: np.ndarray, x: np.ndarray, y: np.ndarray,
 
 
 def _driving_stats(t: np.ndarray, v: np.ndarray, x: np.ndarray, y: np.ndarray,
-                   t0: float, t1: float, v_max: float) -> tuple[float, int, float, float]:
-    """Return (distance [m], stops, time stopped [s], time loss [s]) of one car on [t0, t1]."""
+                   t0: float, t1: float, v_max: float, stop: np.ndarray | None = None
+                   ) -> tuple[float, int, float, float, int]:
+    """Return (distance [m], stops, time stopped [s], time loss [s], hazard stops) of one car
+    on [t0, t1]; a hazard stop is a stop with the `stop` output on in any of its samples
+    (none without `stop`)."""
     if math.isnan(t0):
-        return NAN, 0, 0.0, NAN
+        return NAN, 0, 0.0, NAN, 0
     sel = (t >= t0) & (t <= t1)
     if sel.sum() < 2:
-        return 0.0, 0, 0.0, 0.0
+        return 0.0, 0, 0.0, 0.0, 0
     order = np.argsort(t[sel], kind="stable")
     ts, vs = t[sel][order], np.abs(v[sel][order])
     xs, ys = x[sel][order], y[sel][order]
@@ -397,10 +529,18 @@ def _driving_stats(t: np.ndarray, v: np.ndarray, x: np.ndarray, y: np.ndarray,
     # each interval [t_k, t_k+1) takes the state of its start sample: the halt on arrival
     # in the space (the last sample) is not a stop, as SUMO's scheduled stops are not
     stopped = vs[:-1] <= STOP_SPEED
-    n_stops = int(np.sum(stopped[1:] & ~stopped[:-1]))
+    starts = np.zeros(stopped.size, dtype=bool)
+    starts[1:] = stopped[1:] & ~stopped[:-1]
+    n_stops = int(starts.sum())
+    hazard = 0
+    if stop is not None and n_stops:
+        flags = stop[sel][order][:-1]
+        episode = np.cumsum(starts)          # samples of the k-th stop: episode == k
+        inside = stopped & (episode > 0)
+        hazard = int(np.unique(episode[inside & flags]).size)
     time_stopped = float(dt[stopped].sum())
     time_loss = float(np.sum(dt * (1.0 - np.minimum(vs[:-1], v_max) / v_max)))
-    return distance, n_stops, time_stopped, time_loss
+    return distance, n_stops, time_stopped, time_loss, hazard
 
 
 def outcomes_from_courteous_run(run_dir: str | Path, v_max: float = 5.0) -> list[CarOutcome]:
@@ -424,6 +564,7 @@ def outcomes_from_courteous_run(run_dir: str | Path, v_max: float = 5.0) -> list
         t, car = tr["t"].astype(float), tr["car"].astype(int)
         x, y, theta = tr["x"].astype(float), tr["y"].astype(float), tr["theta"].astype(float)
         v = tr["v"].astype(float)
+        stop = tr["stop"].astype(bool) if "stop" in tr else None
     except KeyError as e:
         raise InputFileError(f"trajectories lack column {e}", str(npz_path)) from None
 
@@ -484,6 +625,11 @@ def outcomes_from_courteous_run(run_dir: str | Path, v_max: float = 5.0) -> list
         t_enter = float(enter["t"]) if enter else NAN
         t_leave = float(leave["t"]) if leave else NAN
         t_exit = float(exit_["t"]) if exit_ else NAN
+        t_out = NAN                 # a leaver is out of its space: its composite is done
+        if leave is not None:
+            t_out = next((float(e["t"]) for e in evs if e["type"] == "transition"
+                          and e["t"] >= t_leave
+                          and not str(e.get("policy", "")).startswith("leave:")), NAN)
         if role == "leaver":
             t0, t1 = t_leave, (t_exit if not math.isnan(t_exit) else horizon)
         elif role == "parker":
@@ -491,26 +637,40 @@ def outcomes_from_courteous_run(run_dir: str | Path, v_max: float = 5.0) -> list
         else:
             t0, t1 = t_enter, (t_exit if not math.isnan(t_exit) else horizon)
         i = index.get(cid)
+        cruise = NAN
         if i is not None:
             rows = car == i
-            dist, n_stops, t_stop, loss = _driving_stats(t[rows], v[rows], x[rows], y[rows],
-                                                         t0, t1, v_max)
+            st = stop[rows] if stop is not None else None
+            dist, n_stops, t_stop, loss, hazard = _driving_stats(
+                t[rows], v[rows], x[rows], y[rows], t0, t1, v_max, st)
+            if role == "parker":
+                cruise = (dist if math.isnan(t_man) else _driving_stats(
+                    t[rows], v[rows], x[rows], y[rows], t0, t_man, v_max)[0])
             mc = float(clear[i]) if np.isfinite(clear[i]) else NAN
         else:
-            dist, n_stops, t_stop, loss, mc = NAN, 0, 0.0, NAN, NAN
+            dist, n_stops, t_stop, loss, mc, hazard = NAN, 0, 0.0, NAN, NAN, 0
         n_coll = len({(round(float(e["t"]), 6), tuple(sorted(str(c) for c in e["cars"])))
                       for e in events if e["type"] == "collision"
                       and cid in [str(c) for c in e.get("cars", [])]})
         if role == "through" and cid in trips:     # SUMO drove it: SUMO's own record
             records.append(_through_from_trip(cid, horizon, trips[cid], n_coll))
             continue
+        space = ""
+        if parked and role == "parker":
+            space = str(parked.get("space", ""))
+        elif leave is not None and role == "leaver":
+            space = str(leave.get("space", ""))
         records.append(CarOutcome(
             cid, role, horizon, t_enter=t_enter, t_manoeuvre=t_man, t_parked=t_parked,
-            space=str(parked.get("space", "")) if parked and role == "parker" else "",
-            t_leave=t_leave, t_exit=t_exit, distance=dist, n_stops=n_stops,
+            space=space, t_leave=t_leave, t_exit=t_exit, distance=dist, n_stops=n_stops,
             time_stopped=t_stop, spaces_tried=len(mans) if role == "parker" else 0,
             target_changes=types.count("replan"), time_loss=loss, min_clearance=mc,
-            collisions=float(n_coll), deadlocks=float(types.count("deadlock"))))
+            collisions=float(n_coll), deadlocks=float(types.count("deadlock")),
+            hazard_stops=hazard, manoeuvre_halts=n_stops - hazard, cruise_distance=cruise,
+            t_left_space=t_out if role == "leaver" else NAN))
+    fcd, lots = run / SUMO_FCD, run / "lots.add.xml"
+    if fcd.is_file() and lots.is_file() and (run / DEMAND_FILE).is_file():
+        records = with_free_space_seconds(records, d.occupied, fcd, space_stretches(lots))
     return records
 
 

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import math
 import xml.etree.ElementTree as ET
 from pathlib import Path
 
@@ -177,11 +178,22 @@ def test_no_searcher_is_left_circling_while_spaces_are_free(block, tmp_path) -> 
     d = make_demand(block, occupancy=0.5, n_parkers=20, n_leavers=3, seed=0,
                     arrival_window=(0.0, 300.0), n_through=10)
     for model in ("sumo", "sumo+informed"):
-        s = summarize(run_baseline(block, d, tmp_path / model, duration=1500.0, model=model))
+        recs = run_baseline(block, d, tmp_path / model, duration=1500.0, model=model)
+        s = summarize(recs)
         assert s["n_parked"] == 20, model
-        assert s["target_changes_mean"] < 3.0, model
+        assert s["target_changes_mean"] < 3.5, model
+        assert all(math.isfinite(r.free_space_seconds) for r in recs if r.role == "parker")
+        if model == "sumo+informed":   # sent to the nearest free space: it passes none
+            assert s["free_space_seconds_mean"] < 0.1
     routes = ET.parse(tmp_path / "sumo" / "routes.rou.xml").getroot()
     params = {p.get("key"): p.get("value") for p in routes.find("vType").iter("param")}
     assert params["parking.anywhere"] == "0"
     informed = ET.parse(tmp_path / "sumo+informed" / "rerouters.add.xml").getroot()
     assert {p.get("visible") for p in informed.iter("parkingAreaReroute")} == {"true"}
+    # the cars parked at t = 0 are in their own spaces from t = 0 (no rerouter moves them)
+    for model in ("sumo", "sumo+informed"):
+        stops = ET.parse(tmp_path / model / "stopinfo.xml").getroot().iter("stopinfo")
+        pre = {s.get("id"): s for s in stops if s.get("id").startswith("o_")}
+        assert len(pre) == 20 - 3
+        assert all(s.get("parkingArea") == cid[2:] and float(s.get("started")) < 0.5
+                   for cid, s in pre.items()), model

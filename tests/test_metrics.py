@@ -89,8 +89,9 @@ def test_missing_sumo_output_is_a_named_input_error(tmp_path) -> None:
         outcomes_from_sumo_outputs(tmp_path, DEMAND)
 
 
-def write_courteous_run(d) -> None:
-    """Write a synthetic run: c0 drives 5 m/s east, stops 2 s, parks; c1 leaves and exits."""
+def write_courteous_run(d, hazard: bool = False) -> None:
+    """Write a synthetic run: c0 drives 5 m/s east, stops 2 s (its `stop` output on there
+    when `hazard`), parks; c1 leaves and exits."""
     dt = 0.5
     t = np.arange(0.0, 20.0 + dt / 2, dt)
     # c0: 5 m/s on [0, 8) (40 m), stopped on [8, 10), 1 m/s on [10, 12), parked from 12
@@ -113,6 +114,8 @@ def write_courteous_run(d) -> None:
     n = cols["t"].size
     for k in ("phi", "signal_l", "signal_r", "stop", "policy"):
         cols[k] = np.zeros(n)
+    if hazard:
+        cols["stop"] = ((cols["car"] == 0) & (cols["t"] >= 8.0) & (cols["t"] < 10.0))
     np.savez(d / "trajectories.npz", car_ids=np.array(["c0", "c1"]),
              policy_ids=np.array(["a"]), **cols)
     events = [
@@ -137,6 +140,9 @@ def test_courteous_run_gives_the_same_record_type(tmp_path) -> None:
     assert c0.space == "P_N_in_1" and c0.spaces_tried == 1 and c0.target_changes == 1
     assert c0.distance == pytest.approx(40.0 + 2.0)   # 8 s at 5 m/s, then 2 s at 1 m/s
     assert c0.n_stops == 1 and c0.time_stopped == pytest.approx(2.0)
+    # the stop has the `stop` output off: the control law's own halt
+    assert (c0.hazard_stops, c0.manoeuvre_halts) == (0, 1)
+    assert c0.cruise_distance == pytest.approx(40.0)  # entry (0) to manoeuvre start (10)
     # time loss: 0 at 5 m/s, 2 s stopped, 2 s at 1/5 of v_max -> 2 + 2 * 0.8
     assert c0.time_loss == pytest.approx(2.0 + 1.6)
     assert c1.exit_time == 10.0 and c1.distance == pytest.approx(25.0)
@@ -228,3 +234,31 @@ def test_min_clearances_measure_a_pose_pair_again_after_a_car_was_away() -> None
     assert got == pytest.approx([0.5, 0.5], abs=1e-12)
     assert np.isinf(min_clearances(t[:1], car[:1], x[:1], y[:1], th[:1], 2)).all()
     assert np.isinf(min_clearances(t[:3], car[:3], x[:3], y[:3], th[:3], 2)).all()
+
+
+def test_a_stop_with_the_stop_output_on_is_a_hazard_stop(tmp_path) -> None:
+    write_courteous_run(tmp_path, hazard=True)
+    c0 = next(r for r in outcomes_from_courteous_run(tmp_path) if r.car_id == "c0")
+    assert (c0.n_stops, c0.hazard_stops, c0.manoeuvre_halts) == (1, 1, 0)
+    s = summarize([c0])
+    assert s["hazard_stops_mean"] == 1.0 and s["manoeuvre_halts_mean"] == 0.0
+
+
+def test_free_space_seconds_count_the_records_alongside_a_free_space(tmp_path) -> None:
+    from courteous.metrics import free_space_seconds, occupied_intervals
+
+    # p00 drives along lane L_0 at 5 m/s, a record every 0.5 s (front at 0, 2.5, ... 30 m)
+    # past A [4, 11] (free), B [11, 18] (occupied from t = 0 until its leaver is out at
+    # t = 3.5), C [18, 25] (its own space) and D [25, 32] (free, passed after cruising)
+    rows = "\n".join(
+        f'<timestep time="{0.5 * k:.1f}"><vehicle id="p00" lane="L_0" pos="{2.5 * k:.2f}"/>'
+        f'<vehicle id="x" lane="L_0" pos="{2.5 * k:.2f}"/></timestep>' for k in range(13))
+    (tmp_path / "fcd.xml").write_text(f"<fcd-export>\n{rows}\n</fcd-export>\n")
+    stretches = {"A": ("L_0", 4.0, 11.0), "B": ("L_0", 11.0, 18.0),
+                 "C": ("L_0", 18.0, 25.0), "D": ("L_0", 25.0, 32.0)}
+    leaver = CarOutcome("l00", "leaver", 60.0, space="B", t_left_space=3.5)
+    spans = occupied_intervals(["B"], [leaver])
+    got = free_space_seconds(tmp_path / "fcd.xml", stretches, spans, {"p00": (0.0, 5.0, "C")})
+    # A: fronts 5.0, 7.5, 10.0 (3 records); B: 12.5, 15.0 at t = 2.5, 3.0 occupied, 17.5 at
+    # t = 3.5 free (1 record); C its own; D after cruising ended at t = 5 -> 4 x 0.5 s
+    assert got == {"p00": pytest.approx(2.0)}
