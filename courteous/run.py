@@ -322,8 +322,12 @@ def run_scenario(args: argparse.Namespace, block: Block, run_dir: Path) -> list[
         if args.seeds == 1:
             print(format_summary(s))
         r, f, tm = s["run"], s["figures"], s["timing"]
+        through = [c for c in s.get("cars_outcome", []) if c.get("role") == "through"]
+        out_through = (f"through out {sum(c.get('t_exit') is not None for c in through)}/"
+                       f"{len(through)}, delay {f['through_delay_mean']:.1f} s, "
+                       if through else "")
         print(f"seed {seed}: parked {f['n_parked']:.0f}/{f['n_parkers']:.0f}, leavers out "
-              f"{f['n_leavers'] - f['leavers_not_out']:.0f}/{f['n_leavers']:.0f}, "
+              f"{f['n_leavers'] - f['leavers_not_out']:.0f}/{f['n_leavers']:.0f}, {out_through}"
               f"collisions {r['collisions']}, deadlocks {r['deadlocks']}, errors "
               f"{r['errors']}, min clearance {_clearance(r['min_clearance'])}, "
               f"{tm['sim_time_s']:g} s simulated, real-time factor {tm['real_time_factor']}x"

@@ -12,6 +12,7 @@ with ours.
 from __future__ import annotations
 
 import json
+import math
 import xml.etree.ElementTree as ET
 from pathlib import Path
 
@@ -51,6 +52,10 @@ def _run(tmp_path: Path, enter: float, horizon: float) -> tuple[list[dict], dict
     trips = {tr.get("id"): tr.attrib for tr in ET.parse(out / "tripinfo.xml").getroot()
              .iter("tripinfo")}
     return events, fcd, trips
+
+
+def _between(t: float, span: tuple[float, float] | None) -> bool:
+    return span is not None and span[0] <= t < span[1]
 
 
 def _event(events: list[dict], car: str, typ: str) -> float:
@@ -124,3 +129,57 @@ def test_overlap_of_a_sumo_car_and_a_courteous_car_is_a_collision(tmp_path, monk
     hits = [e for e in events if e["type"] == "collision"]
     assert s["run"]["collisions"] >= 1
     assert hits and sorted(hits[0]["cars"]) == ["p00", "t00"] and hits[0]["depth"] > 0.0
+
+
+def test_thirty_sumo_cars_cross_the_block_among_the_courteous_ones(tmp_path):
+    """The article's scenario (35 of 40 spaces occupied, 8 parkers, 3 leavers, seed 0) with
+    30 SUMO through cars: every one enters and leaves the block, some stop behind our cars,
+    some at red lights, and no two bodies of any kind overlap."""
+    import sumolib
+
+    from courteous.scenario import make_demand
+
+    block = read_block(NET)
+    demand = make_demand(block, occupancy=0.875, n_parkers=8, n_leavers=3, seed=0,
+                         arrival_window=(0.0, 120.0), n_through=30)
+    out = tmp_path / "run"
+    s = article.run(NET, demand, 600.0, out, sumo_process=False)
+    assert s["run"]["collisions"] == 0 and s["run"]["deadlocks"] == 0
+    trips = {tr.get("id"): tr.attrib for tr in ET.parse(out / "tripinfo.xml").getroot()
+             .iter("tripinfo")}
+    through = [t.car_id for t in demand.through]
+    assert all(float(trips[c]["arrival"]) > float(trips[c]["depart"]) >= 0 for c in through)
+    assert s["figures"]["through_delay_mean"] == pytest.approx(
+        sum(float(trips[c]["timeLoss"]) for c in through) / 30)
+    # the courteous cars on the road: parkers until parked, leavers from leave start
+    events = [json.loads(x) for x in (out / "events.jsonl").read_text().splitlines()]
+    on_road = {}
+    for a in demand.parkers:
+        on_road[a.car_id] = (a.time, _event(events, a.car_id, "parked"))
+    for lv in demand.leavers:
+        on_road[lv.car_id] = (_event(events, lv.car_id, "leave_start"), math.inf)
+    net = sumolib.net.readNet(str(NET), withInternal=True)
+    steps: dict[float, list] = {}
+    for ts in ET.parse(out / "fcd.xml").getroot().iter("timestep"):
+        steps[float(ts.get("time"))] = [(v.get("id"), v.get("lane", ""), float(v.get("pos")),
+                                         float(v.get("speed"))) for v in ts.iter("vehicle")]
+    behind_ours = at_light = 0
+    moving = dict.fromkeys(through, True)
+    for t, vs in sorted(steps.items()):
+        for vid, lane, pos, speed in vs:
+            if vid not in moving:
+                continue
+            if speed < 0.1 and moving[vid]:
+                moving[vid] = False
+                ahead = [(p - pos, o) for o, ln, p, _ in vs if ln == lane and p > pos
+                         and (o in moving or _between(t, on_road.get(o)))]
+                lead = min(ahead)[1] if ahead and min(ahead)[0] < 5.1 + 1.5 + 2.5 else None
+                if lead is not None and lead in on_road:
+                    behind_ours += 1
+                elif lead is None and not lane.startswith(":") and \
+                        net.getLane(lane).getLength() - pos < 1.6 and \
+                        net.getLane(lane).getEdge().getToNode().getType() == "traffic_light":
+                    at_light += 1
+            elif speed > 0.5:
+                moving[vid] = True
+    assert behind_ours >= 1 and at_light >= 10
