@@ -845,7 +845,8 @@ class Cosim:
             v = cmd.v if cmd is not None else 0.0
             if intend is not None and type(c) is AutomatonController:
                 me = c.view(t1)
-                intend(cid, me.route, me.space if me.mode in ("park", "leave") else None)
+                intend(cid, me.route, me.space if me.mode in ("park", "leave") else None,
+                       stopped=bool(stop))
             sim.set_pose(cid, x, y, th, v,
                          signals=(SIGNAL_LEFT if sl else 0) | (SIGNAL_RIGHT if sr else 0))
             if cmd is None and type(c) is ParkedController:

@@ -183,3 +183,23 @@ def test_thirty_sumo_cars_cross_the_block_among_the_courteous_ones(tmp_path):
             elif speed > 0.5:
                 moving[vid] = True
     assert behind_ours >= 1 and at_light >= 10
+
+
+def test_sumo_cars_do_not_wait_at_a_junction_for_a_car_that_waits_for_them(tmp_path):
+    """Occupancy 0.5, seed 0, 8 parkers, 3 leavers, 10 through cars (the README sweep's
+    run): leaver l00, about to turn right at ST into exit_ST_S, waits while t05 stands at
+    entry_ST_S's stop line in its sweep; t02, turning left into the same exit inside ST,
+    waited for l00 (SUMO saw l00's route through ST), and t05 for t02: with a waiting car's
+    SUMO route ending on its edge, all ten through cars leave the block."""
+    from courteous.scenario import make_demand
+
+    block = read_block(NET)
+    demand = make_demand(block, occupancy=0.5, n_parkers=8, n_leavers=3, seed=0,
+                         arrival_window=(0.0, 120.0), n_through=10)
+    out = tmp_path / "run"
+    s = article.run(NET, demand, 600.0, out, sumo_process=False)
+    assert s["run"]["collisions"] == 0
+    trips = {tr.get("id"): tr.attrib for tr in ET.parse(out / "tripinfo.xml").getroot()
+             .iter("tripinfo")}
+    assert all(float(trips[t.car_id]["arrival"]) > 0 for t in demand.through)
+    assert s["figures"]["through_delay_mean"] < 60.0

@@ -677,7 +677,8 @@ class SumoPort:
         self._drop(car_id)
 
     # -- what SUMO's own cars see of ours ----------------------------------------------------
-    def intend(self, car_id: str, route: Sequence[str], space: str | None) -> None:
+    def intend(self, car_id: str, route: Sequence[str], space: str | None,
+               stopped: bool = False) -> None:
         """Tell SUMO what a controlled car will do, so that SUMO's cars react to it.
 
         route: the lanes ahead (world lane ids, current first; those of `lane_edges` are
@@ -693,15 +694,18 @@ class SumoPort:
         while its centre is within half the lane's and half its SUMO width of the lane's
         centre line, and a car in a manoeuvre crosses that line back and forth). SUMO's fcd
         output shows the car there, as that stretch, until the claim ends
-        (trajectories.npz has its true pose). Costs SUMO calls only when the route or the
-        space changed.
+        (trajectories.npz has its true pose). stopped: the car's stop output is on (it
+        waits, for a light, a car ahead, a car to yield to): its SUMO route ends on its
+        current edge, so that SUMO's cars do not wait at a junction for a car that waits
+        for them (a car on a junction's internal lane keeps its route). Costs SUMO calls
+        only when the route, the space or `stopped` changed.
         """
-        key = (tuple(route), space)
+        key = (tuple(route), space, stopped)
         if self._intent.get(car_id) == key or car_id not in self._cars:
             return
         self._intent[car_id] = key
         if car_id not in self._parked:
-            self._set_route(car_id, route)
+            self._set_route(car_id, route, stopped)
         want = self._space_lanes.get(space) if space is not None else None
         if want is None:
             self._want_claim.pop(car_id, None)
@@ -710,8 +714,9 @@ class SumoPort:
             lane, start, end = want
             self._want_claim[car_id] = (lane, max(0.0, start - self.space_margin), end)
 
-    def _set_route(self, car_id: str, route: Sequence[str]) -> None:
-        """Set a car's SUMO route to the edges of `route` from its current edge on."""
+    def _set_route(self, car_id: str, route: Sequence[str], stopped: bool = False) -> None:
+        """Set a car's SUMO route to the edges of `route` from its current edge on (only its
+        current edge when `stopped`, unless it is on an internal lane)."""
         edges: list[str] = []
         for lid in route:
             for e in self._lane_edges.get(lid, ()):
@@ -731,6 +736,13 @@ class SumoPort:
             if e not in self._successors(out[-1]):
                 break
             out.append(e)
+        if stopped and len(out) > 1:
+            try:
+                internal = str(api.vehicle.getRoadID(car_id)).startswith(":")
+            except Exception:
+                internal = True
+            if not internal:
+                out = out[:1]
         new = tuple(out)
         if self._route_set.get(car_id) == new or (len(new) == 1 and car_id not in
                                                   self._route_set):
