@@ -168,6 +168,7 @@ FIGURES: dict[str, tuple[str, str]] = {
     "exit_time_median": ("leave start to out of the network, median", "s"),
     "leavers_not_out": ("leavers still in the network at the horizon", "-"),
     "through_delay_mean": ("delay to through traffic (time loss), mean", "s"),
+    "through_not_out": ("through cars still in the network at the horizon", "-"),
     "time_loss_mean": ("time loss over all moving cars, mean", "s"),
     "min_clearance": ("minimum body clearance between cars", "m"),
     "collisions": ("collisions (pairs)", "-"),
@@ -216,6 +217,7 @@ def summarize(outcomes: Iterable[CarOutcome]) -> dict[str, float]:
         "exit_time_median": _nanmedian([c.exit_time for c in leavers]),
         "leavers_not_out": float(sum(math.isnan(c.t_exit) for c in leavers)),
         "through_delay_mean": _nanmean([c.time_loss for c in through]),
+        "through_not_out": float(sum(math.isnan(c.t_exit) for c in through)),
         "time_loss_mean": _nanmean([c.time_loss for c in cars]),
         "min_clearance": min(clearances) if clearances else NAN,
         "collisions": (float(np.nansum([c.collisions for c in cars])) / 2.0

@@ -22,14 +22,16 @@ PLOTTED = (
     "manoeuvre_time_median", "not_parked", "distance_median", "cruise_distance_median",
     "n_stops_mean", "hazard_stops_mean", "manoeuvre_halts_mean", "free_space_seconds_mean",
     "time_stopped_median", "spaces_tried_mean", "target_changes_mean", "exit_time_median",
-    "through_delay_mean", "time_loss_mean", "min_clearance", "collisions", "deadlocks",
+    "through_delay_mean", "through_not_out", "time_loss_mean", "min_clearance", "collisions",
+    "deadlocks",
 )
 #: Columns of the comparison table.
 TABLE = (
     "park_time_median", "park_time_censored_median", "not_parked", "search_time_median",
     "cruise_distance_median", "manoeuvre_time_median", "hazard_stops_mean",
     "manoeuvre_halts_mean", "free_space_seconds_mean", "target_changes_mean",
-    "exit_time_median", "through_delay_mean", "min_clearance", "collisions", "deadlocks",
+    "exit_time_median", "through_delay_mean", "through_not_out", "min_clearance",
+    "collisions", "deadlocks",
 )
 MODEL_COLOURS = {"courteous": "tab:green", "sumo": "tab:blue", "sumo+maneuver": "tab:orange",
                  "sumo+informed": "tab:purple"}

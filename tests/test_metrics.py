@@ -71,6 +71,9 @@ def test_sumo_outputs_give_the_defined_figures(tmp_path) -> None:
     assert s["spaces_tried_mean"] == 3.5
     assert s["exit_time_median"] == 25.0 and s["leavers_not_out"] == 0
     assert s["through_delay_mean"] == 6.0
+    assert s["through_not_out"] == 0 and th.t_exit == 60.0
+    assert s["hazard_stops_mean"] == 3.5 and s["manoeuvre_halts_mean"] == 0.0
+    assert s["cruise_distance_median"] == s["distance_median"]
     assert s["time_loss_mean"] == pytest.approx((30 + 100 + 8 + 6) / 4)
     assert math.isnan(s["min_clearance"]) and math.isnan(s["collisions"])
     assert math.isnan(s["deadlocks"])
