@@ -74,6 +74,8 @@ SUMO_STATISTICS = "statistics.xml"
 RUN_INFO = "run.json"
 DEMAND_FILE = "demand.json"
 
+#: How far into a space's stretch a front bumper must be to be alongside it [m].
+INTO_SPACE = 0.5
 #: Speed at or below which a car counts as stopped [m/s] (SUMO's waiting threshold).
 STOP_SPEED = 0.1
 #: Body of the minivan in its rear-axle frame [m]: x in [-1.1, 4.0], y in [-1.0, 1.0].
@@ -377,8 +379,9 @@ def free_space_seconds(fcd: str | Path, stretches: dict[str, tuple[str, float, f
     on it); stretches: space -> (lane, start, end) [m]; occupied: space -> intervals [t0, t1)
     [s] (`occupied_intervals`); searchers: car -> (t0, t1, own space) [s]: cruising from t0
     to t1, the space it parks in (not counted; "" for none). Each record whose front is
-    within a free space's stretch (start < position <= end) counts one fcd period (the
-    smallest step between the file's time stamps).
+    within a free space's stretch (start + `INTO_SPACE` < position <= end: a car standing
+    with its front at its own space's end is not beside the next one) counts one fcd period
+    (the smallest step between the file's time stamps).
     """
     by_lane: dict[str, list[tuple[str, float, float]]] = {}
     for sid, (lane, a, b) in stretches.items():
@@ -398,7 +401,7 @@ def free_space_seconds(fcd: str | Path, stretches: dict[str, tuple[str, float, f
                     continue
                 pos = float(v.get("pos", "nan"))
                 for sid, a, b in by_lane.get(v.get("lane", ""), ()):
-                    if sid != win[2] and a < pos <= b and not any(
+                    if sid != win[2] and a + INTO_SPACE < pos <= b and not any(
                             t0 <= t < t1 for t0, t1 in occupied.get(sid, ())):
                         hits[cid] += 1
             el.clear()
