@@ -686,6 +686,7 @@ def _through_from_trip(cid: str, horizon: float, trip: dict[str, str],
     return CarOutcome(cid, "through", horizon, t_enter=_f(trip, "depart"),
                       t_exit=_f(trip, "arrival"), distance=_f(trip, "routeLength"),
                       n_stops=int(trip.get("waitingCount", 0)),
+                      hazard_stops=int(trip.get("waitingCount", 0)),
                       time_stopped=float(trip.get("waitingTime", 0.0)),
                       time_loss=_f(trip, "timeLoss"), collisions=float(collisions),
                       deadlocks=0.0)
