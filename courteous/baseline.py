@@ -6,9 +6,9 @@ the eclipse-sumo wheel in a subprocess — one simulation per process, no libsum
 - ``net.xml``: the block with the U-turns the courteous cars have (`write_uturn_net`): at
   each signalised corner, from every ring lane to the opposite ring lane (SUMO connections,
   permissive green in the light's program; the programs' phases and times stay the block's).
-  The block itself is built without turnarounds, and without these SUMO's cars could not
-  get from the counter-clockwise ring to the clockwise one or back: a searcher on one ring
-  circled it while the other ring's spaces stayed free.
+  The block itself is built without turnarounds, and without these SUMO's cars cannot get
+  from the counter-clockwise ring to the clockwise one or back: a searcher on a full ring
+  circles it while the other ring's spaces stay free.
 - ``routes.rou.xml``: every car of the demand, sorted by departure.
   - cars parked at t = 0 that stay: ``o_<space>``, ``depart="0" departPos="stop"`` with a
     parking stop in their space lasting past the horizon (as `tools/route/addStops2Routes.py`
@@ -41,8 +41,10 @@ driver (vType `VTYPE`) drives the same minivan at the same 5 m/s, chooses among 
 can reach by road distance only (``parking.distanceto.weight`` 1, SUMO's default), remembers
 a space it found full for 600 s (``parking.memory``, SUMO's default) and takes a free space
 it sees on the street it has just entered, ahead of it, instead of its target
-(``parking.anywhere`` 0; SUMO's default -1 never does, so a searcher heading for a space it
-cannot see drove past free spaces it could).
+(``parking.anywhere`` 0; with SUMO's default -1 a searcher heading for a space it cannot
+see drives past the free spaces it can). A space that starts within the car's braking
+distance of where it enters the space's edge (the first of a curb, 4 m past the junction)
+is not offered there; SUMO re-evaluates a target only when it is full.
 
 - ``sumo``: the driver heads for a space drawn uniformly over all 40 (its destination, not
   known to be free; seeded from the demand's seed and the car id). It sees the occupancy of
@@ -56,7 +58,7 @@ cannot see drove past free spaces it could).
   model can do: every space's occupancy is known everywhere (every alternative
   ``visible="true"``), and on entering the block the driver is sent to the free space
   nearest it by road (its route target is a space that stays occupied,
-  `informed_destination`, so the rerouter on its entry stub reroutes it at once); when that
+  `informed_destination`, so the rerouter of its entry stub reroutes it as it departs); when that
   space is taken before it arrives, the next rerouter edge sends it to the nearest free one
   then. SUMO keeps a target that is free and visible, so the driver drives past a space that
   frees on its way to its target.
