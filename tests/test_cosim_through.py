@@ -183,6 +183,12 @@ def test_thirty_sumo_cars_cross_the_block_among_the_courteous_ones(tmp_path):
             elif speed > 0.5:
                 moving[vid] = True
     assert behind_ours >= 1 and at_light >= 10
+    # our parkers take the first free space they pass (free-space-seconds from fcd.xml)
+    from courteous.metrics import outcomes_from_courteous_run
+
+    passed = [r.free_space_seconds for r in outcomes_from_courteous_run(out)
+              if r.role == "parker"]
+    assert len(passed) == 8 and all(math.isfinite(x) for x in passed) and sum(passed) < 8.0
 
 
 def test_sumo_cars_do_not_wait_at_a_junction_for_a_car_that_waits_for_them(tmp_path):
