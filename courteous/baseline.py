@@ -95,7 +95,7 @@ from courteous.scenario import Demand, parked_car_id
 if TYPE_CHECKING:
     from courteous.sim.net import Block
 
-#: Minivan as a SUMO vType (DESIGN §3): 5.1 m x 2.0 m, <= 5 m/s in lanes. speedFactor 1 with
+#: Minivan as a SUMO vType: 5.1 m x 2.0 m, <= 5 m/s in lanes. speedFactor 1 with
 #: speedDev 0 and sigma 0 (no speed spread, no dawdling) so that SUMO's cars drive at the
 #: courteous cars' 5 m/s and the two models differ in how they park, not how fast they drive.
 VTYPE = dict(id="minivan", length="5.10", width="2.00", minGap="1.50", maxSpeed="5.00",

@@ -7,7 +7,7 @@ records by `summarize`. Definitions (all times [s], distances [m]):
 - entry: the moment the car is in the network (SUMO: actual departure, which may lag the
   demanded time when the entry lane is blocked; courteous: the `enter` event).
 - search time: entry -> manoeuvre start; manoeuvre time: manoeuvre start -> parked;
-  park time: entry -> parked (= search + manoeuvre; DESIGN §10 calls this "search time").
+  park time: entry -> parked (= search + manoeuvre).
   SUMO without `--parking.maneuver` parks instantly on reaching its stop (manoeuvre time 0);
   with it, the car reaches its stop, spends the vType's entry manoeuvre time on the lane, then
   is parked: the stop output's `started` is the end of that manoeuvre (measured: exactly

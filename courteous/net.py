@@ -75,13 +75,13 @@ Geometry (world frame [m], x east, y north, right-hand traffic, axis-aligned)
   the second half edge 2 spaces at [4, 18] m (14.0 m before the corner). No space is within
   13 m of a junction centre, i.e. every space keeps >= 4 m clear of every junction area.
   A space's long side on the lane is 1.5 m right of the lane centre, its curb side 3.9 m;
-  its centre is 2.7 m right of the lane centre (DESIGN section 5: curb y = 0, lane centre y = 3.9).
+  its centre is 2.7 m right of the lane centre (curb y = 0, lane centre y = 3.9).
 - Stubs (10 entry + 10 exit edges, one lane each, 41.0 m long): at every corner the two streets
   continue outwards by 50 m from the junction centre (NW_N, NW_W, NE_N, NE_E, SE_E, SE_S,
   SW_S, SW_W), and one stub leaves each T-intersection outwards (NT_N north, ST_S south).
   Edge ids: `entry_<junction>_<dir>` (towards the block), `exit_<junction>_<dir>` (away).
   Network bounds: x in [-100, 100], y in [-82, 82].
-- Speed limit 5.0 m/s everywhere (DESIGN section 3). No U-turns (`no-turnarounds`).
+- Speed limit 5.0 m/s everywhere (the minivan's lane speed). No U-turns (`no-turnarounds`).
 - Traffic lights (corners, static, one program each): 20 s green for one street pair (left turns
   permissive, yielding to oncoming traffic), 3 s yellow, 2 s all-red, then the other pair:
   cycle 50 s.

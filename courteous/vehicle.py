@@ -69,7 +69,7 @@ class VehicleParams:
 
 
 MINIVAN = VehicleParams()
-"""The article's vehicle, sized like a standard minivan (DESIGN §3)."""
+"""The article's vehicle, sized like a standard minivan."""
 
 
 def clip_input(u: np.ndarray, params: VehicleParams = MINIVAN) -> np.ndarray:

@@ -16,8 +16,8 @@
 # Departures from the article's text (see courteous/controllers.py and the report):
 # - phi_t^e: the article writes \/_i (Exit_i <-> O Exit_i); "the inputs are constant" is the
 #   conjunction /\_i, which is what is encoded (with \/ the environment could switch exits).
-# - phi_t^s line 2: the left signal is also on during the leaving composite (DESIGN §5: "left
-#   signal on from the start"); with the article's line alone, phi_1^s turns it on and the
+# - phi_t^s line 2: the left signal is also on during the leaving composite (the manoeuvre's
+#   "left signal on from the start"); with the article's line alone, phi_1^s turns it on and the
 #   very next step (still leaving the space) would have to turn it off.
 
 [INPUT]

@@ -127,7 +127,7 @@ def test_manoeuvre_model_adds_its_entry_time(block, tmp_path) -> None:
 @pytest.mark.sumo
 @pytest.mark.slow
 def test_search_time_rises_steeply_past_75_percent(block, tmp_path) -> None:
-    """DESIGN §10: all park at low occupancy; search time rises steeply past ~75 %."""
+    """All park at low occupancy; search time rises steeply past ~75 %."""
     med = {}
     for occ in (0.0, 0.5, 0.9):
         d = make_demand(block, occupancy=occ, n_parkers=20, n_leavers=3, seed=1,

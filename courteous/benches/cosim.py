@@ -10,8 +10,7 @@ standing (parked) in a row south of the lanes, 6.5 m apart (the article's scenar
 parked and up to 11 moving):
 
 - ``sumo``: plain SUMO stepping, every car written with moveToXY every step at constant
-  speed, the parked ones where they stand (the peer: the cost of the coupling alone,
-  DESIGN §9);
+  speed, the parked ones where they stand (the peer: the cost of the coupling alone);
 - ``cosim``: the full courteous loop over `SumoPort` (sensors, executive on a chain
   automaton, tube-policy control, Ackermann step, moveToXY, run-log buffering, safety
   monitor, deadlock watchdog);

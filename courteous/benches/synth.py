@@ -11,8 +11,8 @@ forall-exists initial condition, range constraints explicit for omega).
 
 Printed, for both tools, CPU seconds (median of the repeats): realizability (build + solve),
 strategy (ours: explicit automaton; omega: symbolic transducer, and with --enumerate also its
-enumeration to an explicit graph), whole, and the ratio ours / omega. The reference points of
-DESIGN.md section 6 (slugs 0.68 s realizability, 0.77 s explicit strategy) are printed too.
+enumeration to an explicit graph), whole, and the ratio ours / omega. slugs' figures on a similar
+spec (0.68 s realizability, 0.77 s explicit strategy) are printed as a reference too.
 """
 
 from __future__ import annotations
@@ -307,7 +307,7 @@ def main(argv: list[str] | None = None) -> int:
         print(f"  whole incl. explicit strategy: ours {a:.3f} omega "
               f"{_median(theirs, 'whole') + e:.3f} ratio "
               f"{a / (_median(theirs, 'whole') + e):.2f}")
-    print(f"reference (DESIGN.md 6, slugs on a similar spec): realizability "
+    print(f"reference (slugs on a similar spec): realizability "
           f"{SLUGS_REALIZABILITY_S} s, explicit strategy {SLUGS_STRATEGY_S} s")
     return 0
 

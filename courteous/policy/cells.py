@@ -27,7 +27,7 @@ arc left R = 6 m, a 1 m diagonal, forward arc right R = 7 m, merge). The article
 (10 forward, 6 reverse): its sixth parking policy and second reverse leaving policy (a reverse
 "nose-out" arc) are not needed here — a nose-out arc swings the rear to within 0.15 m of the
 car behind in a 6.7 m space, while the short diagonal keeps every junction between thin cells
-provable (see DESIGN §5 for the manoeuvre; our reverse-S uses R = 7.0 / 6.0 m instead of
+provable (our reverse-S uses R = 7.0 / 6.0 m instead of
 6.95 / 6.25 m, which, with the neighbours centred in their spaces, raises the nominal
 clearance to the car ahead from 0.23 m to 0.38 m).
 
@@ -71,7 +71,7 @@ __all__ = [
     "turn_halves",
 ]
 
-# --- layout (DESIGN §5, space frame) ---------------------------------------------------------
+# --- layout (space frame) -------------------------------------------------------------------
 SPACE_LENGTH = 6.7  # [m]
 SPACE_WIDTH = 2.4  # [m]
 LANE_Y = 3.9  # lane centre [m] (parking 2.4 m + half a 3.0 m lane)
@@ -183,7 +183,7 @@ def _deg(D: float, Theta: float, theta_s: float, d_s: float, e_b: float, **kw) -
     return TubeParams.from_degrees(D, Theta, theta_s, d_s, e_b, blend="quadratic", **kw)
 
 
-# Tube parameters (DESIGN §4 conventions; angles in degrees here). Found by a parameter search
+# Tube parameters (`courteous.policy.tube` conventions; angles in degrees here). Found by a parameter search
 # against: margin > 0 (incl. every taper level), valid-input slack >= 0, domain footprint clear of
 # the curb and the neighbouring cars, and prepares across every junction of the chains.
 FLOW = _deg(0.3, 6, 10, 0.5, 6, v_min=0.1, v_max=5.0, goal_length=0.5,

@@ -41,7 +41,7 @@ the corner), 80 cells at the 4 corner junctions (4 arms x (2 + 2 + 1)), 20 at th
 T-junctions (3 + 3 + 4 each), 60 entry cells (6 x 7 m per 41 m entry stub, the first starting
 1 m outside the network), 50 exit cells (5 per exit stub; the exit policy's goal is 35 m down
 the stub), 32 U-turn cells (4 corners x 2 x 4, after the other junction cells): 350 initial
-policies. DESIGN §5's rule set gives the article's 306 with 56 ring-lane cells (7 per lane)
+policies. The article counts 306 with 56 ring-lane cells (7 per lane)
 and no U-turns; the 12 more flow cells here are all on the T-split N and S streets. Plus the
 40 leaving composites (the leaving controller's initial policies), appended last.
 

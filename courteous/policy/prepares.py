@@ -230,7 +230,7 @@ def drivable_surface(block: Block, lane_width: float = 3.0, parking_width: float
                      ) -> shapely.Geometry:
     """Return the drivable surface of the block [m]: lanes, parking strips and junctions.
 
-    Every street, stubs included, has the cross-section of DESIGN section 5 (parking strip
+    Every street, stubs included, has the block's cross-section (parking strip
     2.4 | lane 3.0 | lane 3.0 | parking strip 2.4); the stubs' strips hold no spaces but are
     road, and the junction corners join the curbs of that cross-section (`junction_surface`),
     which lie outside SUMO's lane-edge junction outlines.

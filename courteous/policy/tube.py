@@ -1,4 +1,4 @@
-"""Local feedback control policy over a tube ("cell") around a line or arc (DESIGN §4).
+"""Local feedback control policy over a tube ("cell") around a line or arc.
 
 The article's policy (Kress-Gazit et al. 2008, "Local Continuous Feedback Control Policies"):
 a cell in pose space around a path segment, a sliding surface with a blending zone (eq. 2),
@@ -323,7 +323,7 @@ def control_law(
     s [m] is unused by the law (kept for a uniform signature); d [m], e [rad], phi [rad] are
     arrays; kappa [1/m]; direction +1/-1; margin [rad] is the cell's steering margin (capped).
     Halt-and-steer where ``|phi - phi_des| >= margin``; otherwise move at the largest speed that
-    keeps ``|omega| <= omega_max`` while tracking phi_des (DESIGN §4).
+    keeps ``|omega| <= omega_max`` while tracking phi_des.
     """
     del s
     L = vehicle.L

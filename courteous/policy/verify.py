@@ -1,4 +1,4 @@
-"""Verification of tube cells and their compositions (DESIGN §4, article requirements 1-4).
+"""Verification of tube cells and their compositions (article requirements 1-4).
 
 Per cell: the steering margin over the boundary (> 0), the valid-input condition over the
 domain (``v_min G_max + k_phi margin <= omega_max``), conditional invariance and finite-time

@@ -363,7 +363,7 @@ class SumoSimulation:
 
 
 # -- the simulator port ---------------------------------------------------------------------
-#: vType of the cars courteous drives (the article's minivan, DESIGN §3)
+#: vType of the cars courteous drives (the article's minivan)
 CONTROLLED_TYPE = "courteous_minivan"
 
 
@@ -451,8 +451,8 @@ class SumoPort:
 
     sim: a `SumoSimulation` (started here if not running; pass
     ``extra_args=["--fcd-output", path]`` to it for SUMO's own fcd.xml); vehicle:
-    `VehicleParams`; match_threshold [m]: moveToXY's search radius (DESIGN §9: 5 m is 17x
-    faster than the default 100 m); lots: the lots of the loaded additional files.
+    `VehicleParams`; match_threshold [m]: moveToXY's search radius (5 m is 17x faster
+    than the default 100 m); lots: the lots of the loaded additional files.
     """
 
     def __init__(self, sim: SumoSimulation, vehicle=None, match_threshold: float = 5.0,

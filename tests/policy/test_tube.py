@@ -1,4 +1,4 @@
-"""Tube cell: sliding surface, eq. 2 blend, steering margin (DESIGN §4 figures), control law."""
+"""Tube cell: sliding surface, eq. 2 blend, steering margin (reference figures), control law."""
 
 import math
 
@@ -20,7 +20,7 @@ from courteous.vehicle import MINIVAN, step
 
 DEG = math.radians
 
-# DESIGN §4 table of verified example parameters (smoothstep blend): (kappa, direction,
+# verified example parameters of this formulation (smoothstep blend): (kappa, direction,
 # D, Theta, theta_s, d_s, e_b) -> published margin [deg]
 TABLE = [
     (0.0, 1, 0.3, 6, 10, 0.5, 8, 13.7),
