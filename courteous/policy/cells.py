@@ -183,7 +183,7 @@ def _deg(D: float, Theta: float, theta_s: float, d_s: float, e_b: float, **kw) -
     return TubeParams.from_degrees(D, Theta, theta_s, d_s, e_b, blend="quadratic", **kw)
 
 
-# Tube parameters (`courteous.policy.tube` conventions; angles in degrees here). Found by a parameter search
+# Tube parameters (`tube` conventions; angles in degrees here). Found by a parameter search
 # against: margin > 0 (incl. every taper level), valid-input slack >= 0, domain footprint clear of
 # the curb and the neighbouring cars, and prepares across every junction of the chains.
 FLOW = _deg(0.3, 6, 10, 0.5, 6, v_min=0.1, v_max=5.0, goal_length=0.5,

@@ -78,7 +78,7 @@ ALPHA = math.acos((0.5 * OFFSET + R1) / (R1 + R2))  # [rad] (~51.3 deg)
 UTURN_EXIT = (0.0, OFFSET, math.pi)
 UTURN_CELLS = 4
 
-# Tube parameters (angles in degrees; `courteous.policy.tube` conventions). The right arcs have the turn
+# Tube parameters (angles in degrees; `tube` conventions). The right arcs have the turn
 # halves' cross-section (D = 0.3 m, Theta = 6 deg, same sliding surface) so that a lane flow
 # cell's goal fits into the first and the last one's goal into a flow cell; the bulb halves
 # are a little thinner (Theta = 5 deg, theta_s = 8 deg) for steering margin at R2 = 5.5 m;
