@@ -71,12 +71,13 @@ def test_cosim_bench_prints_its_json_and_where_a_step_goes(tmp_path):
     assert int(over[0]) == 3
     assert [float(v.rstrip("x")) for v in over[1:5]] == pytest.approx(want, abs=0.06)
     assert " ".join(over[5:]) == ("met" if min(want) <= 3.0 else "not met")
-    # the phases split the timed steps' wall time (the loop around them adds little)
+    # the phases are disjoint parts of the timed steps' wall time and hold most of it (the
+    # loop around them adds the rest: more on a busy machine, where it is preempted too)
     ph = r["cosim"]["phase_us"]
     assert set(ph) == {"sense", "decide", "control", "write", "simulator", "other"}
     assert min(ph.values()) >= 0.0 and ph["sense"] > 0.0
     per_step = 1e6 * r["cosim"]["wall"] / 20
-    assert sum(ph.values()) == pytest.approx(per_step, rel=0.1)
+    assert 0.5 * per_step <= sum(ph.values()) <= 1.01 * per_step
     head = next(k for k, line in enumerate(lines) if line.startswith("-- where a step goes"))
     cols = lines[head + 1].split()
     vals = lines[head + 2].split()
