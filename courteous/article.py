@@ -27,7 +27,7 @@ from collections.abc import Iterable, Sequence
 from pathlib import Path
 from typing import Any
 
-from courteous.errors import ConfigError
+from courteous.errors import ConfigError, hold_signals, restore_signals
 from courteous.resources import spec
 
 STEP_LENGTH = 0.05  # [s]
@@ -168,16 +168,19 @@ def run(net: str | Path, demand: Any, duration: float, out_dir: str | Path, *,
     (taken by one more SUMO step with every car held, after the run's outputs are
     written); gui_delay: sumo-gui's delay per step [ms] (50: about real time).
     """
-    from courteous.controllers import DEFAULT_CACHE, load_controller
+    from courteous.controllers import (
+        DEFAULT_CACHE,
+        deploy_block,
+        load_controller,
+        refuse_failed_deployment,
+    )
     from courteous.cosim import (
-        AutomatonController,
         Cosim,
         CosimConfig,
         policy_views,
         populate,
         views_from_block,
     )
-    from courteous.metrics import outcome_to_dict, outcomes_from_courteous_run, summarize
     from courteous.runlog import RunLog
 
     if simulator not in ("sumo", "fake"):
@@ -198,7 +201,10 @@ def run(net: str | Path, demand: Any, duration: float, out_dir: str | Path, *,
 
         probe = CpuProbe().start()          # the other processes' load over the set-up
     cache = Path(cache_dir) if cache_dir is not None else DEFAULT_CACHE
-    park_aut, pset = load_controller(spec("parking.spec"), net, cache_dir=cache)
+    pset, _ = deploy_block(net)
+    refuse_failed_deployment(pset, net, cache)   # before any synthesis
+    park_aut, pset = load_controller(spec("parking.spec"), net, cache_dir=cache,
+                                     policy_set=pset)
     block = pset.block
     if parking is not None and Path(parking).resolve() != Path(block.parking_path).resolve():
         from courteous.sim.net import read_block
@@ -269,31 +275,19 @@ def run(net: str | Path, demand: Any, duration: float, out_dir: str | Path, *,
     if freeze:
         gc.freeze()
     loop0 = time.perf_counter()
+    stopped: KeyboardInterrupt | None = None     # Ctrl-C, or SIGTERM (`errors.Terminated`)
+    held: dict = {}
     try:
-        t = sim.time()
-        while t < duration - 1e-9:
-            target = min(duration, t + CHECK_EVERY)
-            if shots and shots[0] <= target + 1e-9:
-                target = shots[0]
-            if view is None:
-                cs.run(until=target, summary=False)
-            else:
-                _run_shown(cs, view, target, out / f"sumo-gui-{target:07.1f}.png"
-                           if shots and abs(shots[0] - target) < 1e-9 else None)
-            if bar is not None:
-                bar.update(round(sim.time()) - bar.n)
-            t = sim.time()
-            while shots and shots[0] <= t + 1e-9:
-                cs.snapshot(out / f"snapshot-{shots.pop(0):07.1f}.png", block)
-            if stop_when_done and not cs.pending and not any(
-                    isinstance(c, AutomatonController) for c in cs.controllers.values()) \
-                    and not getattr(sim, "background_left", lambda: 0)():
-                break
-        if snapshot_end:
+        try:
+            _loop(cs, sim, view, duration, shots, out, block, bar, stop_when_done)
+        except KeyboardInterrupt as exc:
+            stopped = exc
+            held = hold_signals()           # the outputs of what was done, written whole
+        if snapshot_end and stopped is None:
             cs.snapshot(out / "snapshot-end.png", block)
         summary = cs.close()
         sim_time = float(sim.time())
-        if view is not None:                # one more step, every car held, for the picture
+        if view is not None and stopped is None:   # one more step, every car held
             view.screenshot(out / "sumo-gui-end.png")
             sim.hold(tuple(cs.controllers))
             sim.step()
@@ -302,15 +296,61 @@ def run(net: str | Path, demand: Any, duration: float, out_dir: str | Path, *,
             gc.unfreeze()
         if bar is not None:
             bar.close()
-        cs.release_events()                 # an error: what is known, before SUMO goes
-        closer = getattr(sim, "close", None)
-        if closer is not None:
-            closer()
-        if simulator == "sumo":             # SUMO's file, closed: on the trajectories' times
-            from courteous.sim.fcd import align_fcd
+        try:
+            cs.release_events()             # an error: what is known, before SUMO goes
+        finally:
+            closer = getattr(sim, "close", None)
+            if closer is not None:
+                closer()
+            if simulator == "sumo":         # SUMO's file, closed: on the trajectories' times
+                from courteous.sim.fcd import align_fcd
 
-            align_fcd(out / "fcd.xml", STEP_LENGTH)
-    loop_wall = time.perf_counter() - loop0
+                align_fcd(out / "fcd.xml", STEP_LENGTH)
+    try:
+        _finish(summary, out, demand, simulator, seed, duration, net, shots, setup_wall,
+                time.perf_counter() - loop0, sim_time, sidecar, probe, stopped is not None)
+    finally:
+        restore_signals(held)
+    if stopped is not None:
+        raise stopped
+    return summary
+
+
+def _loop(cs: Any, sim: Any, view: Any, duration: float, shots: list[float], out: Path,
+          block: Any, bar: Any, stop_when_done: bool) -> None:
+    """Step the scenario to `duration` [s], taking the snapshots of `shots` (popped as
+    taken), until every car is done when `stop_when_done`."""
+    from courteous.cosim import AutomatonController
+
+    t = sim.time()
+    while t < duration - 1e-9:
+        target = min(duration, t + CHECK_EVERY)
+        if shots and shots[0] <= target + 1e-9:
+            target = shots[0]
+        if view is None:
+            cs.run(until=target, summary=False)
+        else:
+            _run_shown(cs, view, target, out / f"sumo-gui-{target:07.1f}.png"
+                       if shots and abs(shots[0] - target) < 1e-9 else None)
+        if bar is not None:
+            bar.update(round(sim.time()) - bar.n)
+        t = sim.time()
+        while shots and shots[0] <= t + 1e-9:
+            cs.snapshot(out / f"snapshot-{shots.pop(0):07.1f}.png", block)
+        if stop_when_done and not cs.pending and not any(
+                isinstance(c, AutomatonController) for c in cs.controllers.values()) \
+                and not getattr(sim, "background_left", lambda: 0)():
+            break
+
+
+def _finish(summary: dict, out: Path, demand: Any, simulator: str, seed: int,
+            duration: float, net: Any, shots: list[float], setup_wall: float,
+            loop_wall: float, sim_time: float, sidecar: Any, probe: Any,
+            interrupted: bool) -> None:
+    """Add the outcomes, figures, timing and scenario to `summary` and write summary.json
+    (`interrupted`: the run was stopped by a signal before its end)."""
+    from courteous.metrics import outcome_to_dict, outcomes_from_courteous_run, summarize
+
     outcomes = outcomes_from_courteous_run(out)
     figures = summarize(outcomes)
     summary["cars_outcome"] = [outcome_to_dict(o) for o in outcomes]
@@ -332,10 +372,11 @@ def run(net: str | Path, demand: Any, duration: float, out_dir: str | Path, *,
     }
     # the snapshots asked for and not taken: the run ended first (every car done)
     summary["snapshots"] = {"not_reached": shots}
+    # stopped by Ctrl-C or SIGTERM: the figures are those of the run so far
+    summary["interrupted"] = interrupted
     summary["scenario"] = {"simulator": simulator, "seed": seed, "duration": duration,
                            "net": str(net), "parkers": len(demand.parkers),
                            "leavers": len(demand.leavers), "occupied": len(demand.occupied)}
     tmp = out / "summary.json.tmp"
     tmp.write_text(json.dumps(summary, indent=2, default=str) + "\n")
     tmp.replace(out / "summary.json")
-    return summary

@@ -59,6 +59,7 @@ from pathlib import Path
 from typing import Any
 
 from courteous.errors import (
+    ConfigError,
     CourteousError,
     SpecError,
     SynthesisError,
@@ -688,6 +689,79 @@ def deploy_block(net_path: str | Path) -> tuple[Any, Any]:
 
     block = read_block(net_path)
     return deploy(block), block
+
+
+#: the modules whose code decides a deployment and its checks (`deployment_checks`' key)
+DEPLOY_MODULES = ("deploy", "prepares", "cells", "tube", "uturn")
+
+
+def deployment_key(policy_set: Any) -> str:
+    """Return the cache key of a deployment's checks: a hash of the net and parking files,
+    the policy set (`policy_set_digest`) and the deployment code (`DEPLOY_MODULES`)."""
+    h = hashlib.sha256()
+    block = getattr(policy_set, "block", None)
+    for path in (getattr(block, "net_path", None), getattr(block, "parking_path", None)):
+        try:
+            h.update(Path(path).read_bytes() if path else b"-")
+        except OSError:
+            h.update(b"?")
+        h.update(b"\0")
+    h.update(policy_set_digest(policy_set).encode())
+    pol = files("courteous.policy")
+    for name in DEPLOY_MODULES:
+        f = pol / f"{name}.py"
+        h.update(name.encode() + b"\0" + (f.read_bytes() if f.is_file() else b"-") + b"\0")
+    return h.hexdigest()[:24]
+
+
+def deployment_checks(policy_set: Any, cache_dir: str | Path | None = None
+                      ) -> list[tuple[str, bool, str]]:
+    """Return (name, passed, detail) of every required check of a deployed policy set
+    (`courteous.policy.prepares.run_checks`: reachability, cycles, collision-free cells).
+
+    The checks take seconds, so their result is kept in `cache_dir` (default ``runs/cache``)
+    as ``deploy-checks-<key>.json`` (`deployment_key`); an entry that cannot be read as such
+    a list is computed again and rewritten."""
+    from courteous.policy import prepares
+
+    cache = Path(cache_dir) if cache_dir is not None else DEFAULT_CACHE
+    path = cache / f"deploy-checks-{deployment_key(policy_set)}.json"
+    try:
+        rows = json.loads(path.read_bytes().decode("utf-8"))
+        if (isinstance(rows, list) and rows and all(
+                isinstance(r, list) and len(r) == 3 and isinstance(r[0], str)
+                and isinstance(r[1], bool) and isinstance(r[2], str) for r in rows)):
+            return [(r[0], r[1], r[2]) for r in rows]
+    except (OSError, UnicodeDecodeError, ValueError):
+        pass
+    out = [(c.name, bool(c.ok), str(c.detail)) for c in prepares.run_checks(policy_set)
+           if c.required]
+    try:
+        import tempfile
+
+        cache.mkdir(parents=True, exist_ok=True)
+        fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=cache)
+        with os.fdopen(fd, "w", encoding="utf-8") as f:
+            json.dump([list(r) for r in out], f)
+        os.replace(tmp, path)
+    except OSError:
+        pass                            # not cached: computed again next time
+    return out
+
+
+def refuse_failed_deployment(policy_set: Any, net_path: str | Path,
+                             cache_dir: str | Path | None = None) -> None:
+    """Raise ConfigError naming the failed required checks of the policies deployed on
+    `net_path` (`deployment_checks`); return when every one passes. A net whose cells touch
+    an obstacle, or whose entries do not reach every space, cannot give the article's
+    guarantees, so it is not run."""
+    failed = [(n, d) for n, ok, d in deployment_checks(policy_set, cache_dir) if not ok]
+    if not failed:
+        return
+    what = "; ".join(f"{n}: {d}" for n, d in failed)
+    raise ConfigError(f"{net_path}: the policies deployed on this net fail {len(failed)} "
+                      f"check{'s' if len(failed) != 1 else ''} ({what}); see python -m "
+                      f"courteous.policy deploy --net {net_path}")
 
 
 def load_controller(spec_path: str | Path, net_path: str | Path,

@@ -19,6 +19,44 @@ class CourteousError(Exception):
     """Base of every error this package raises on purpose."""
 
 
+class Terminated(KeyboardInterrupt):
+    """SIGTERM, raised in the main thread as Ctrl-C's KeyboardInterrupt is (`on_sigterm`), so
+    a run ends the same way: what was done so far written, one line."""
+
+
+def on_sigterm() -> None:
+    """Make SIGTERM raise `Terminated` in the main thread (a no-op elsewhere)."""
+    import signal
+    import threading
+
+    if threading.current_thread() is not threading.main_thread():
+        return
+
+    def handler(signum, frame):
+        raise Terminated()
+
+    signal.signal(signal.SIGTERM, handler)
+
+
+def hold_signals() -> dict:
+    """Ignore SIGINT and SIGTERM (main thread only) and return the handlers to restore with
+    `restore_signals` (while a stopped run's outputs are written)."""
+    import signal
+    import threading
+
+    if threading.current_thread() is not threading.main_thread():
+        return {}
+    return {sig: signal.signal(sig, signal.SIG_IGN) for sig in (signal.SIGINT, signal.SIGTERM)}
+
+
+def restore_signals(old: dict) -> None:
+    """Restore the handlers `hold_signals` returned."""
+    import signal
+
+    for sig, h in old.items():
+        signal.signal(sig, h)
+
+
 class InputFileError(CourteousError, ValueError):
     """A user-supplied file is missing or malformed; the message names file (and line)."""
 

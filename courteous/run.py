@@ -26,6 +26,7 @@ User mistakes (missing or malformed net, bad numbers, no display for --gui) prin
 from __future__ import annotations
 
 import argparse
+import errno
 import json
 import math
 import random
@@ -40,8 +41,10 @@ from courteous.errors import (
     ConfigError,
     CourteousError,
     SimulationError,
+    Terminated,
     comma_items,
     make_output_dir,
+    on_sigterm,
 )
 from courteous.net import write_atomic
 from courteous.resources import block_net
@@ -54,6 +57,9 @@ DEFAULT_DURATION = 600.0  # [s]
 SKELETON_DURATION = 120.0  # [s]
 DEFAULT_CARS = 4
 DEPART_SPACING = 5.0  # [s] between planned departures
+#: errors of a write that a user cannot fix by changing the command (disk full, quota,
+#: read-only file system, file too large, I/O error): one line, exit 1
+WRITE_ERRNOS = frozenset({errno.ENOSPC, errno.EDQUOT, errno.EROFS, errno.EFBIG, errno.EIO})
 
 
 @dataclass(frozen=True)
@@ -333,8 +339,11 @@ def run_scenario(args: argparse.Namespace, block: Block, run_dir: Path) -> list[
 
 def main(argv: list[str] | None = None) -> int:
     """Run the command line; return the exit code (0 ok, 2 user mistake, 1 simulator failure,
-    130 interrupted by Ctrl-C)."""
+    130 / 143 stopped by Ctrl-C / SIGTERM: what was done so far is written, summary.json
+    with ``interrupted: true``; 1 also when the run folder cannot be written, e.g. a full
+    disk, in one line)."""
     run_dir = None
+    on_sigterm()
     try:
         args = parse_args(argv)
         if args.gui and not has_display():
@@ -358,10 +367,16 @@ def main(argv: list[str] | None = None) -> int:
     except CourteousError as exc:
         print(f"{PROG}: {exc}", file=sys.stderr)
         return 2
-    except KeyboardInterrupt:
+    except KeyboardInterrupt as exc:        # Ctrl-C, or SIGTERM (`on_sigterm`)
         where = f": what was done so far is in {run_dir}" if run_dir is not None else ""
-        print(f"{PROG}: interrupted{where}", file=sys.stderr)
-        return 130
+        word = "terminated" if isinstance(exc, Terminated) else "interrupted"
+        print(f"{PROG}: {word}{where}", file=sys.stderr)
+        return 143 if isinstance(exc, Terminated) else 130
+    except OSError as exc:
+        if run_dir is None or exc.errno not in WRITE_ERRNOS:
+            raise
+        print(f"{PROG}: cannot write into {run_dir}: {exc.strerror or exc}", file=sys.stderr)
+        return 1
     print(f"{PROG}: wrote {path} ({summary['arrived']}/{summary['inserted']} cars arrived "
           f"in {summary['sim_time']:g} s simulated, {summary['wall_time']:g} s wall)")
     return 0
