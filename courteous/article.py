@@ -145,7 +145,7 @@ def run(net: str | Path, demand: Any, duration: float, out_dir: str | Path, *,
         cache_dir: str | Path | None = None, progress: bool = False,
         stop_when_done: bool = True, fcd_period: float = FCD_PERIOD,
         sumo_process: bool | None = None, snapshot_end: bool = False, gui: bool = False,
-        gui_delay: float | None = None) -> dict:
+        gui_delay: float | None = None, disturbances: Sequence[Any] = ()) -> dict:
     """Run `demand` on the block of `net` for at most `duration` [s]; return the summary.
 
     simulator: 'sumo' (libsumo, one per process) or 'fake' (pure Python, no SUMO);
@@ -166,7 +166,9 @@ def run(net: str | Path, demand: Any, duration: float, out_dir: str | Path, *,
     needs a display; SUMO in this process): the cars coloured by state, hazard ellipses
     (`courteous.sim.gui.GuiView`), a sumo-gui picture at each snapshot time and at the end
     (taken by one more SUMO step with every car held, after the run's outputs are
-    written); gui_delay: sumo-gui's delay per step [ms] (50: about real time).
+    written); gui_delay: sumo-gui's delay per step [ms] (50: about real time);
+    disturbances: pushes and sensor dropouts (`courteous.disturbances`, seeded by `seed`),
+    counted in the summary's ``disturbances``.
     """
     from courteous.controllers import (
         DEFAULT_CACHE,
@@ -262,6 +264,10 @@ def run(net: str | Path, demand: Any, duration: float, out_dir: str | Path, *,
     demand.to_json(out / "demand.json")
     cs = Cosim(sim, lanes, spaces, RunLog(out), CosimConfig(horizon=duration), light_lanes)
     populate(cs, demand, block, pset, park_aut, leave_auts, infos)
+    if disturbances:
+        from courteous.disturbances import Disturber
+
+        cs.disturber = Disturber(disturbances, seed=seed)
     shots = _snapshot_times(duration, snapshot_every, snapshot_at)
     bar = None
     if progress:
@@ -306,6 +312,8 @@ def run(net: str | Path, demand: Any, duration: float, out_dir: str | Path, *,
                 from courteous.sim.fcd import align_fcd
 
                 align_fcd(out / "fcd.xml", STEP_LENGTH)
+    if cs.disturber is not None:
+        summary["disturbances"] = cs.disturber.summary()
     try:
         _finish(summary, out, demand, simulator, seed, duration, net, shots, setup_wall,
                 time.perf_counter() - loop0, sim_time, sidecar, probe, stopped is not None)

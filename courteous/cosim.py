@@ -88,6 +88,8 @@ class PolicyInfo:
 
 
 _NO_INFO = PolicyInfo()
+#: the hazard of a car whose sensors give no readings (`AutomatonController.blind`)
+DROPOUT = Hazard(True, "dropout")
 
 
 @dataclass
@@ -218,6 +220,18 @@ class AutomatonController:
         self.sense_s = 0.0               # wall time [s] of the last step's sensing
         self._sensed: tuple | None = None    # (time [s], inputs, hazards) last sensed
         self._decided: tuple | None = None   # (pose, inputs) of the last executive step
+        #: the sensors give no readings before this time [s] (a dropout, `blind`)
+        self.blind_until = -math.inf
+        #: recovery (`courteous.recovery`): since when the error flag is up [s], the re-entry
+        #: manoeuvre driven (None: none), when it is given up [s], when to plan again [s],
+        #: the last reason logged for being beyond recovery, whether it drives this step
+        self.lost_since: float | None = None
+        self.dt = 0.05                   # [s] the loop's step (`Cosim` sets it)
+        self._reentry = None
+        self._reentry_end = -math.inf
+        self._plan_at = -math.inf
+        self._beyond: str | None = None
+        self.recovering = False
 
     # -- what others see ---------------------------------------------------------------------
     def _info(self) -> PolicyInfo:
@@ -278,7 +292,8 @@ class AutomatonController:
         x, y, th = self.state.tolist()[:3]
         d = self.decision
         shown = None if d is None else (d.state, d.policy, d.stop, d.signal_l, d.signal_r)
-        key = (x, y, th, self.v, shown, self.since, self.finished, self.vehicle)
+        key = (x, y, th, self.v, shown, self.since, self.finished, self.vehicle,
+               self.recovering)
         cached = self._view
         if cached is not None and cached[0] == key:
             return cached[2]
@@ -286,7 +301,8 @@ class AutomatonController:
         p = self.vehicle
         v = CarView.make(self.car_id, x, y, th, self.v, p.length, p.width, p.rear_overhang,
                          bool(d and d.signal_l), bool(d and d.signal_r),
-                         bool(d is None or d.stop), self.v < -1e-3, self.mode(),
+                         bool(d is None or d.stop) and not self.recovering,
+                         self.v < -1e-3, self.mode(),
                          self.planned_route(), None, inf.space, None, self.since)
         self._view = (key, d, v)
         return v
@@ -299,11 +315,23 @@ class AutomatonController:
         return (d.stop, d.signal_l, d.signal_r, d.policy)
 
     # -- one step ----------------------------------------------------------------------------
+    def blind(self, t: float, duration: float) -> None:
+        """Lose the sensors' readings from time t for `duration` [s] (a dropout)."""
+        self.blind_until = max(self.blind_until, t + duration)
+
     def sense(self, t: float, world: WorldView) -> tuple[dict[str, bool | int], list[Hazard]]:
-        """Return the automaton inputs and the hazards that hold (sensors, this car's view)."""
+        """Return the automaton inputs and the hazards that hold (sensors, this car's view).
+
+        While the readings are missing (`blind`), hazard is true (the safe default: the car
+        stops; hazard cause ``dropout``) and park keeps its last value."""
+        if t < self.blind_until - 1e-9:
+            inputs: dict[str, bool | int] = {self.hazard_input: True, **self.constants}
+            if self._uses_park:
+                inputs[self.park_input] = self.park_value
+            return inputs, [DROPOUT]
         me = self.view(t)
         hs = self.hazard_fn(me, world, self.sensor_params)
-        inputs: dict[str, bool | int] = {self.hazard_input: bool(hs), **self.constants}
+        inputs = {self.hazard_input: bool(hs), **self.constants}
         if self._uses_park:
             inf = self._info()
             if inf.mode == "park":
@@ -349,6 +377,7 @@ class AutomatonController:
             self._decided = (pose, inputs)
         self.decision = d
         self._log_decision(cmd, before, d, hs, inputs)
+        recover = self._recover(t, world, d, hs, cmd)
         mode = self.mode()
         route = self._info().route
         in_jn = bool(route) and route[0] in world.lanes and world.lanes[route[0]].junction
@@ -363,9 +392,69 @@ class AutomatonController:
             elif mode == "leave":
                 cmd.events.append(("leave_start", {"space": inf.space}))
             self._mode_prev = mode
+        if recover is not None:
+            return cmd, recover
         if d.policy is None or d.stop:
             return cmd, None
         return cmd, self.policies[d.policy]
+
+    def _candidates(self, d: Decision) -> list[tuple[str, Policy]]:
+        """Return the policies a lost car may re-enter: the one it was running, then those of
+        the automaton's successors of its state and theirs (two levels), once each."""
+        ex = self.executive
+        names: list[str] = [] if d.policy is None else [d.policy]
+        if ex.state is not None:
+            states = ex.automaton.states
+            level = [ex.state]
+            for _ in range(2):
+                nxt = [j for i in level for j in states[i].successors]
+                names += [ex.policy_of(states[j]) for j in nxt]
+                level = nxt[:64]
+        out = []
+        for n in dict.fromkeys(names):
+            pol = self.policies.get(n) if hasattr(self.policies, "get") else None
+            if pol is not None:
+                out.append((n, pol))
+        return out
+
+    def _recover(self, t: float, world: WorldView, d: Decision, hs: Sequence[Hazard],
+                 cmd: Command) -> Policy | None:
+        """Return the re-entry manoeuvre's cell to drive with this step while the error flag
+        is up (`courteous.recovery`), None when there is none or a hazard halts the car;
+        log ``recovered`` once the executive has found a state again."""
+        from courteous.recovery import RETRY_EVERY, plan_reentry
+
+        self.recovering = False
+        if not d.error:
+            if self.lost_since is not None:
+                cmd.events.append(("recovered", {"after": round(t - self.lost_since, 6)}))
+                self.lost_since, self._reentry, self._beyond = None, None, None
+                self._plan_at = -math.inf
+            return None
+        if self.finished is not None:
+            return None
+        if self.lost_since is None:
+            self.lost_since = t
+        if self._reentry is not None and t > self._reentry_end:
+            self._reentry = None                # driven out, still lost: plan again
+        if self._reentry is None and t >= self._plan_at - 1e-9:
+            others = [(cid, cv.body) for cid, cv in world.cars.items() if cid != self.car_id]
+            r = plan_reentry(self._candidates(d), self.state, others,
+                             self.dt, self.vehicle)
+            if r.ok:
+                self._reentry = r
+                self._reentry_end = t + r.duration + RETRY_EVERY
+                cmd.events.append(("reentry", {"policy": r.policy,
+                                               "duration": round(r.duration, 3)}))
+            else:
+                self._plan_at = t + RETRY_EVERY
+                if r.reason != self._beyond:
+                    cmd.events.append(("beyond_recovery", {"reason": r.reason}))
+                    self._beyond = r.reason
+        if self._reentry is None or hs:
+            return None
+        self.recovering = True
+        return self._reentry.cell
 
     def advance(self, cmd: Command, state: np.ndarray, v: float, omega: float) -> Command:
         """Take the integrated state and input of this step; detect the task's end."""
@@ -534,6 +623,9 @@ class Cosim:
             lid: lid for lid, ln in self.lanes.items() if ln.stop_line is not None}
         self.controllers: dict[str, Controller] = {}
         self.pending: list[_Pending] = []
+        #: pushes and dropouts applied at the start of each step
+        #: (`courteous.disturbances.Disturber`; None: none)
+        self.disturber = None
         self._safety = SafetyMonitor(near=config.near)
         # with SUMO in a child process (`SumoPort.sidecar`), the safety monitor runs there,
         # beside SUMO's step; the events of a step then wait for its verdict (`_held`)
@@ -638,6 +730,8 @@ class Cosim:
                 x, y, th = (float(a) for a in c.state[:3])
                 self.sim.add_car(c.car_id, x, y, th, 0.0)
             self.controllers[c.car_id] = c
+            if isinstance(c, AutomatonController):
+                c.dt = self.sim.dt
             if not isinstance(c, ParkedController):
                 self.stats.setdefault(c.car_id, {"distance": 0.0, "hazard_time": 0.0,
                                                  "stop_time": 0.0, "errors": 0,
@@ -743,6 +837,8 @@ class Cosim:
         t_start = time.perf_counter()
         t = sim.time()
         self._activate(t)
+        if self.disturber is not None:
+            self.disturber.apply(self, t)
         world = self.world = self.world_view(t)
         lay = self._layout
         if lay is None:                     # pragma: no cover - world_view plans

@@ -124,6 +124,11 @@ def parse_args(argv: list[str] | None) -> argparse.Namespace:
                    help="plain SUMO with SUMO-driven cars instead of the scenario")
     p.add_argument("--cars", default=None,
                    help=f"--skeleton: SUMO-driven cars (default {DEFAULT_CARS})")
+    p.add_argument("--disturb", action="append", default=[], metavar="ITEM",
+                   help="a disturbance (repeatable): push:CAR@T:DX,DY,DTHETA (m along and "
+                        "left of its heading, deg), dropout:CAR@T:S (no sensor readings for "
+                        "S s: the car stops), pushes:RATE:SIZE (random pushes, 1/s, m); "
+                        "CAR may be * (every car)")
     p.add_argument("--snapshot-end", action=argparse.BooleanOptionalAction, default=True,
                    help="snapshot-end.png of the run's last step (default: on)")
     p.add_argument("--gui", action="store_true",
@@ -178,6 +183,11 @@ def parse_args(argv: list[str] | None) -> argparse.Namespace:
         if not args.gui:
             raise ConfigError("--gui-delay is sumo-gui's delay: it needs --gui")
         args.gui_delay = _number("--gui-delay", args.gui_delay, float, 0.0, strict=False)
+    if args.disturb and args.skeleton:
+        raise ConfigError("--disturb acts on the scenario's cars: not with --skeleton")
+    from courteous.disturbances import parse_all
+
+    args.disturb = parse_all(args.disturb)
     args.net = Path(args.net) if args.net is not None else block_net()
     args.out = Path(args.out)
     return args
@@ -318,7 +328,7 @@ def run_scenario(args: argparse.Namespace, block: Block, run_dir: Path) -> list[
                         snapshot_at=args.snapshot_at, cache_dir=args.cache_dir,
                         progress=sys.stderr.isatty(), sumo_process=args.sumo_process,
                         snapshot_end=args.snapshot_end, gui=args.gui,
-                        gui_delay=args.gui_delay, **fcd)
+                        gui_delay=args.gui_delay, disturbances=args.disturb, **fcd)
         summaries.append(s)
         missed = s.get("snapshots", {}).get("not_reached", [])
         if missed:

@@ -1,0 +1,87 @@
+"""Disturbed cars: a pushed car finds its way back into a domain and goes on (re-entry
+manoeuvre, `courteous.recovery`); a car without sensor readings stops; pushes beyond recovery
+(the article's catastrophic disturbance) are named and leave the car halted."""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from courteous import article, run
+from courteous.disturbances import Dropout, Push, RandomPushes, parse
+from courteous.errors import ConfigError
+from courteous.runlog import read_events, read_trajectories
+from courteous.scenario import make_demand
+from courteous.sim.net import read_block
+
+REPO = Path(__file__).resolve().parents[1]
+NET = REPO / "sumo_net" / "block.net.xml"
+CACHE = REPO / "runs" / "cache"
+
+
+def _run(tmp_path, disturbances, duration=120.0):
+    """One parker entering at t = 0 (seed 0: entry_NE_N, parks in P_N_in_2 at about 97 s
+    undisturbed), fake simulator; return (summary, events, trajectories of p00)."""
+    demand = make_demand(read_block(NET), n_parkers=1, n_leavers=0, seed=0,
+                         arrival_window=(0.0, 0.0))
+    out = tmp_path / "run"
+    s = article.run(NET, demand, duration, out, simulator="fake", cache_dir=CACHE,
+                    disturbances=disturbances)
+    tr = read_trajectories(out)
+    k = list(tr["car_ids"]).index("p00")
+    mine = tr["car"] == k
+    return s, read_events(out), {c: tr[c][mine] for c in ("t", "x", "y", "v")}
+
+
+def test_a_pushed_car_re_enters_a_domain_and_parks(tmp_path) -> None:
+    # 0.3 m sideways (the cells are about +-0.1-0.2 m wide): outside every domain
+    s, ev, _ = _run(tmp_path, [Push("p00", 10.0, 0.0, 0.3, 0.0)])
+    mine = [e for e in ev if e["car"] == "p00"]
+    kinds = [e["type"] for e in mine]
+    assert "push" in kinds and "error" in kinds      # the executive's error flag went up
+    (rec,) = [e for e in mine if e["type"] == "recovered"]
+    assert 0.0 < rec["after"] <= 5.0
+    assert kinds.index("error") < kinds.index("reentry") < kinds.index("recovered")
+    assert "parked" in kinds
+    assert s["run"]["collisions"] == 0 and s["figures"]["n_parked"] == 1
+    assert s["disturbances"] == {"push": 1, "dropout": 0, "not_applied": 0}
+
+
+def test_a_car_without_sensor_readings_stops_until_they_are_back(tmp_path) -> None:
+    s, ev, tr = _run(tmp_path, [Dropout("p00", 20.0, 10.0)])
+    before = (tr["t"] > 15.0) & (tr["t"] < 20.0)
+    assert np.abs(tr["v"][before]).max() > 1.0               # it was driving
+    blind = (tr["t"] > 20.0 + 0.051) & (tr["t"] <= 30.0)
+    assert np.abs(tr["v"][blind]).max() == 0.0                 # stopped the whole time
+    on = [e for e in ev if e["type"] == "hazard_on" and e["car"] == "p00"]
+    assert any(e["cause"] == "dropout" and e["t"] == 20.0 for e in on)
+    assert [e["duration"] for e in ev if e["type"] == "dropout"] == [10.0]
+    after = tr["t"] > 30.0
+    assert np.abs(tr["v"][after]).max() > 1.0               # and drove on after
+    assert s["run"]["collisions"] == 0 and s["figures"]["n_parked"] == 1
+
+
+def test_a_car_turned_against_its_lane_is_beyond_recovery_and_stays_halted(tmp_path) -> None:
+    s, ev, tr = _run(tmp_path, [Push("p00", 10.0, 0.0, 0.0, math.pi)], duration=30.0)
+    (beyond,) = [e for e in ev if e["type"] == "beyond_recovery"]
+    assert beyond["t"] == 10.0 and "deg off" in beyond["reason"]
+    later = tr["t"] > 10.1
+    assert np.abs(tr["v"][later]).max() == 0.0
+    assert np.ptp(tr["x"][later]) == 0.0 and np.ptp(tr["y"][later]) == 0.0
+    assert not [e for e in ev if e["type"] == "recovered"]
+
+
+def test_disturbance_items_parse_and_mistakes_are_one_line(capsys) -> None:
+    assert parse("push:p00@30:0,0.3,90") == Push("p00", 30.0, 0.0, 0.3, math.pi / 2)
+    assert parse("dropout:*@5:10") == Dropout("*", 5.0, 10.0)
+    assert parse("pushes:0.01:1") == RandomPushes(0.01, 1.0)
+    for bad in ("push:p00@30:0,0.3", "dropout:p00@5:0", "shove:p00@1:1", "push:p00:1,1,1",
+                "pushes:x:1", "dropout:p00@nan:1"):
+        with pytest.raises(ConfigError, match="--disturb"):
+            parse(bad)
+    rc = run.main(["--simulator", "fake", "--disturb", "dropout:p00@5:-1"])
+    err = capsys.readouterr().err.strip().splitlines()
+    assert rc == 2 and len(err) == 1 and "--disturb 'dropout:p00@5:-1'" in err[0]
