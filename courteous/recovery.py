@@ -7,17 +7,20 @@ retries that search every step). The tube cells are narrow (about +-0.1-0.2 m in
 +-0.05-0.1 rad in heading), so after a push of a few decimetres no domain contains the pose,
 and the search alone never succeeds: the car would stand in error for ever.
 
-`plan_reentry` finds a way back. For each candidate policy (the one the car was running and
-those the automaton plans next, nearest first) it takes the cell whose cell function E is
+`plan_reentry` finds a way back. For each candidate policy (the one the car was running,
+then those of the automaton's next states) it takes the cell whose cell function E is
 smallest at the pose, and rolls out the closed loop of that cell's own control law (the
 sliding-surface law of `courteous.policy.tube`, which is defined off the cell as well and
 steers towards the cell's sliding surface) at a capped speed (`RECOVERY_SPEED`), with the
-car's kinematics (`courteous.vehicle.step`), every step of the simulation. The manoeuvre is
-accepted ("verified") when, within `RECOVERY_HORIZON` seconds of simulated time,
+car's kinematics (`courteous.vehicle.step`), every step of the simulation, forwards along
+the cell and, if that fails, backwards (reversing, e.g. when the push left the car past the
+end of its cells). The manoeuvre is accepted ("verified") when, within `RECOVERY_HORIZON`
+seconds of simulated time,
 
-- the pose enters the cell's domain (from there the executive's search finds a state);
-- the path offset |d| never grows by more than `OFFSET_SLACK` over its largest value so far
-  at the start (the car turns back towards its lane, it does not swing out further), and the
+- the pose enters the domain of a cell of a candidate (from there the executive's search
+  finds a state);
+- the path offset |d| never grows by more than `OFFSET_SLACK` over its value at the start
+  (the car turns back towards its lane, it does not swing out further), and the
   heading error stays below 90 degrees;
 - the car's body stays at least `RECOVERY_CLEARANCE` from every other car's body as those
   stand now (cars that move are the hazard sensor's: while the car recovers, a hazard halts
@@ -30,9 +33,10 @@ Beyond recovery (the article's "catastrophic disturbance"; `Reentry.reason` says
 - a pose facing against its lane (heading error >= 90 degrees from every candidate cell);
 - a pose from which no candidate's roll-out reaches its domain within the horizon without
   swinging out (e.g. pushed past the far end of its cell and of every successor's);
-- a pose off the road: re-entry is checked against the cars' bodies, not against curbs or
-  buildings, so a push across the curb is not recovered from (the roll-out would leave the
-  lane further, which the offset rule refuses) only when the offset rule catches it.
+- a push during a manoeuvre whose way back meets a parked car (the spaces are tight).
+
+Not checked: curbs and buildings (the block's geometry is not in the cells). A push across
+the curb is driven back across it, as far as the offset rule allows.
 
 A car beyond recovery stays halted in error (the safe default) and logs why; it tries again
 every `RETRY_EVERY` seconds (a car in its way may have moved on).

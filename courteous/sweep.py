@@ -118,12 +118,18 @@ class RunSpec:
     window: float = 300.0
     net: str = ""
     parking: str = ""
+    #: ``--disturb`` items of `courteous.disturbances` (courteous model only)
+    disturb: tuple[str, ...] = ()
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "disturb", tuple(self.disturb))   # a list from JSON
 
     def key(self) -> str:
         """Return the run key: every setting that changes the run's result."""
         return (f"{self.model}|occ={self.occupancy:g}|seed={self.seed}|parkers={self.parkers}"
                 f"|leavers={self.leavers}|through={self.through}|duration={self.duration:g}"
-                f"|window={self.window:g}")
+                f"|window={self.window:g}"
+                + (f"|disturb={';'.join(self.disturb)}" if self.disturb else ""))
 
     def name(self) -> str:
         """Return a short directory name for the run."""
@@ -156,19 +162,21 @@ def resolve_model(model: str) -> tuple[Callable[..., list[CarOutcome]], bool]:
 
 
 def run_courteous(net: str, parking: str, demand: Any, duration: float,
-                  out_dir: Path) -> list[CarOutcome]:
+                  out_dir: Path, disturb: Sequence[str] = ()) -> list[CarOutcome]:
     """Run the courteous co-simulation on `demand` for `duration` [s] and read its records.
 
     Calls `courteous.article.run` (SUMO simulator, the demand's seed), which writes
     events.jsonl, trajectories.npz and its own summary.json into `out_dir`/cosim. SUMO runs
-    in this process: a sweep already keeps every core busy with one run each.
+    in this process: a sweep already keeps every core busy with one run each. disturb:
+    ``--disturb`` items (`courteous.disturbances`).
     """
     from courteous import article
+    from courteous.disturbances import parse_all
     from courteous.metrics import outcomes_from_courteous_run
 
     run_dir = Path(out_dir) / "cosim"
     article.run(net, demand, duration, run_dir, parking=parking or None, seed=demand.seed,
-                sumo_process=False)
+                sumo_process=False, disturbances=parse_all(disturb))
     return outcomes_from_courteous_run(run_dir)
 
 
@@ -250,8 +258,9 @@ def execute(spec: RunSpec, sweep_dir: str) -> dict[str, Any]:
                                  n_leavers=spec.leavers, seed=spec.seed,
                                  arrival_window=(0.0, spec.window), n_through=spec.through)
             demand.to_json(run_dir / "demand.json")
+            extra = {"disturb": spec.disturb} if spec.disturb else {}
             outcomes = fn(net=spec.net, parking=spec.parking, demand=demand,
-                          duration=spec.duration, out_dir=run_dir)
+                          duration=spec.duration, out_dir=run_dir, **extra)
         else:
             outcomes = fn(spec, run_dir)
         figures = summarize(outcomes)
@@ -921,6 +930,10 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--plot", action="store_true",
                    help="draw the plots and the table into the sweep directory at the end")
     p.add_argument("--no-progress", action="store_true", help="no progress bar")
+    p.add_argument("--disturb", action="append", default=[], metavar="ITEM",
+                   help="a disturbance of every courteous run (repeatable; as python -m "
+                        "courteous.run --disturb: push:CAR@T:DX,DY,DTHETA, dropout:CAR@T:S, "
+                        "pushes:RATE:SIZE)")
     return p
 
 
@@ -967,13 +980,24 @@ def main(argv: list[str] | None = None) -> int:
                       duration=args.duration, window=args.window)
         net = str(Path(args.net).resolve()) if needs_net else ""
         parking = str(Path(args.parking).resolve()) if needs_net and args.parking else ""
+        if args.disturb:
+            from courteous.disturbances import parse_all
+
+            parse_all(args.disturb)                 # a mistake: one line, before any run
+            if set(args.models) != {"courteous"}:
+                raise ConfigError("--disturb acts on the courteous model's cars: use "
+                                  "--models courteous")
+            counts["disturb"] = tuple(args.disturb)
         specs = make_specs(args.models, args.occupancy, seeds, net=net, parking=parking,
                            **counts)
         if needs_net:
             check_block(args.net, args.parking, specs[0])
         settings = {"models": sorted(args.models), "occupancy": sorted(args.occupancy),
-                    "seeds": args.seeds, "seed-base": args.seed_base, **counts,
+                    "seeds": args.seeds, "seed-base": args.seed_base,
+                    **{k: v for k, v in counts.items() if k != "disturb"},
                     "net": net, "parking": parking}
+        if args.disturb:
+            settings["disturb"] = list(args.disturb)
         digest = _digest(repr(sorted(s.key() for s in specs)))[:8]
         out = args.out or str(Path("runs") / f"sweep-{digest}")
         if args.resume and not Path(out).is_dir():     # and do not make it

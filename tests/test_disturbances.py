@@ -85,3 +85,28 @@ def test_disturbance_items_parse_and_mistakes_are_one_line(capsys) -> None:
     rc = run.main(["--simulator", "fake", "--disturb", "dropout:p00@5:-1"])
     err = capsys.readouterr().err.strip().splitlines()
     assert rc == 2 and len(err) == 1 and "--disturb 'dropout:p00@5:-1'" in err[0]
+
+
+def test_a_sweep_passes_its_disturbances_to_every_courteous_run(tmp_path, monkeypatch,
+                                                                capsys) -> None:
+    import json
+    from dataclasses import asdict
+
+    from courteous import sweep
+
+    spec = sweep.RunSpec("courteous", 0.5, 3, disturb=("dropout:*@5:10",))
+    assert spec.key().endswith("|disturb=dropout:*@5:10")
+    assert sweep.RunSpec("courteous", 0.5, 3).key() == spec.key().split("|disturb")[0]
+    assert sweep.RunSpec(**json.loads(json.dumps(asdict(spec)))) == spec   # run-one's way
+    got = []
+    monkeypatch.setattr(article, "run", lambda *a, **kw: got.append(kw["disturbances"]))
+    monkeypatch.setattr("courteous.metrics.outcomes_from_courteous_run", lambda d: [])
+    sweep.run_courteous(str(NET), "", make_demand(read_block(NET), seed=3), 10.0, tmp_path,
+                        disturb=spec.disturb)
+    assert got == [[Dropout("*", 5.0, 10.0)]]
+    for argv, what in ((["--models", "courteous", "--disturb", "push:p00@1:1"], "DX,DY"),
+                       (["--models", "sumo", "--disturb", "dropout:*@5:10"], "--models")):
+        rc = sweep.main([*argv, "--out", str(tmp_path / "s"), "--seeds", "1",
+                         "--occupancy", "0.5"])
+        err = capsys.readouterr().err.strip().splitlines()
+        assert rc == 2 and len(err) == 1 and what in err[0], err
