@@ -195,6 +195,7 @@ class AutomatonController:
         self.car_id = car_id
         self.hazard_fn = hazard_fn
         self.executive = executive
+        executive.in_domain = self._replan_guard(executive.in_domain)
         self.policies = policies
         self.info = dict(info or {})
         self.state = np.array(state, dtype=float).reshape(4)
@@ -315,6 +316,25 @@ class AutomatonController:
         return (d.stop, d.signal_l, d.signal_r, d.policy)
 
     # -- one step ----------------------------------------------------------------------------
+    def _replan_guard(self, in_domain: Callable[[str, tuple], bool]
+                      ) -> Callable[[str, tuple], bool]:
+        """Return `in_domain` for the executive, refusing while its error flag is up (it
+        replans from the pose) every parking or leaving composite but the one of the state
+        it was lost in: a pose pushed next to another space must not start a manoeuvre into
+        it (the park input says nothing of that space)."""
+        ex = self.executive
+
+        def guarded(name: str, pose: tuple) -> bool:
+            if ex.error:
+                inf = self.info.get(name)
+                if inf is not None and inf.mode in ("park", "leave"):
+                    st = ex.state
+                    if st is None or ex.policy_of(ex.automaton.states[st]) != name:
+                        return False
+            return in_domain(name, pose)
+
+        return guarded
+
     def blind(self, t: float, duration: float) -> None:
         """Lose the sensors' readings from time t for `duration` [s] (a dropout)."""
         self.blind_until = max(self.blind_until, t + duration)
@@ -400,7 +420,8 @@ class AutomatonController:
 
     def _candidates(self, d: Decision) -> list[tuple[str, Policy]]:
         """Return the policies a lost car may re-enter: the one it was running, then those of
-        the automaton's successors of its state and theirs (two levels), once each."""
+        the automaton's successors of its state and theirs (two levels), once each, but no
+        parking or leaving composite other than the one it was running."""
         ex = self.executive
         names: list[str] = [] if d.policy is None else [d.policy]
         if ex.state is not None:
@@ -412,6 +433,9 @@ class AutomatonController:
                 level = nxt[:64]
         out = []
         for n in dict.fromkeys(names):
+            inf = self.info.get(n)
+            if inf is not None and inf.mode in ("park", "leave") and n != d.policy:
+                continue                        # not another space's manoeuvre
             pol = self.policies.get(n) if hasattr(self.policies, "get") else None
             if pol is not None:
                 out.append((n, pol))

@@ -110,3 +110,25 @@ def test_a_sweep_passes_its_disturbances_to_every_courteous_run(tmp_path, monkey
                          "--occupancy", "0.5"])
         err = capsys.readouterr().err.strip().splitlines()
         assert rc == 2 and len(err) == 1 and what in err[0], err
+
+
+@pytest.mark.slow
+def test_a_car_pushed_2m_in_its_manoeuvre_goes_back_to_its_own_space(tmp_path) -> None:
+    """Seed 0 of python -m courteous.disturb's push-2m: p03, in its parking manoeuvre into
+    P_S_in_1, is pushed 2 m towards P_S_in_2 (occupied). Replanning from the pose must not
+    start the manoeuvre into P_S_in_2 (the park input says nothing about that space): it
+    re-enters its own and parks there, with no collision."""
+    from courteous.disturb import draw
+
+    demand = make_demand(read_block(NET), n_parkers=4, n_leavers=1, seed=0,
+                         arrival_window=(0.0, 30.0))
+    d = draw("push", 2.0, demand, 0)
+    assert d.car == "p03"
+    out = tmp_path / "run"
+    s = article.run(NET, demand, 100.0, out, simulator="fake", cache_dir=CACHE,
+                    disturbances=[d])
+    ev = read_events(out)
+    assert [e["policy"] for e in ev if e["type"] == "reentry"] == ["park:P_S_in_1"]
+    assert [e["space"] for e in ev if e["type"] == "parked" and e["car"] == "p03"] == [
+        "P_S_in_1"]
+    assert s["run"]["collisions"] == 0
