@@ -19,7 +19,8 @@ uniform in the plane and a heading change uniform in +-5 deg per metre of push
 - ``parked``: parkers parked over parkers, every run of the condition.
 
 Runs go to ``OUT/runs/<condition>-s<seed>/``, one JSON line per run to ``OUT/results.jsonl``
-(a run already recorded there is not run again: the command resumes), the table to stdout
+(a run already recorded there is not run again: the command resumes; the runs go seed by
+seed, every condition of a seed in turn), the table to stdout
 and ``OUT/figures.json``. The fake simulator (pure Python, the default) keeps a run at a few
 seconds of CPU; ``--simulator sumo`` runs SUMO. User mistakes are one line and exit 2.
 """
@@ -295,9 +296,12 @@ def main(argv: Sequence[str] | None = None) -> int:
     base = {"net": str(a.net), "parkers": a.parkers, "leavers": a.leavers, "window": a.window,
             "duration": a.duration, "simulator": a.simulator, "out": str(a.out),
             "cache_dir": str(a.cache_dir) if a.cache_dir else None}
+    # seed by seed, every condition of a seed in turn: stopped early, the rows so far
+    # cover every condition
     jobs = [{**base, "kind": kind, "size": size, "seed": a.seed_base + k}
+            for k in range(a.runs)
             for kind, sizes in (("push", a.pushes), ("dropout", a.dropouts))
-            for size in sizes for k in range(a.runs)
+            for size in sizes
             if (condition_name(kind, size), a.seed_base + k) not in done]
     try:
         with open(results, "a", encoding="utf-8") as f:

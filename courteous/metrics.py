@@ -328,16 +328,18 @@ def body_corners(x: np.ndarray, y: np.ndarray, theta: np.ndarray) -> np.ndarray:
 
 
 def min_clearances(t: np.ndarray, car: np.ndarray, x: np.ndarray, y: np.ndarray,
-                   theta: np.ndarray, n_cars: int, radius: float = 12.0) -> np.ndarray:
+                   theta: np.ndarray, n_cars: int, radius: float = 12.0,
+                   best: np.ndarray | None = None) -> np.ndarray:
     """Return each car's minimum body clearance [m] to any other car at the same time.
 
     Columnar rows (t [s], car index, x, y [m], theta [rad]); pairs farther apart than
     `radius` [m] (rear axles) are skipped. inf for a car that never had a neighbour; 0 where
-    bodies overlap.
+    bodies overlap. best: an array of n_cars minima so far to lower in place (and return).
     """
     import shapely
 
-    best = np.full(n_cars, np.inf)
+    if best is None:
+        best = np.full(n_cars, np.inf)
     if len(t) < 2:
         return best
     # a row "held" keeps its car's pose from the car's row at the previous time: a pair of
@@ -356,19 +358,21 @@ def min_clearances(t: np.ndarray, car: np.ndarray, x: np.ndarray, y: np.ndarray,
     fresh = ~held[order]
     # every pair of rows at the same time: row k with row k + d of the time-sorted rows,
     # for d = 1, 2, ... while some time still has more than d rows
+    # (only the pairs within `radius` kept, offset by offset: memory of the near pairs)
     ii_parts, jj_parts = [], []
+    r2 = radius * radius
     for d in range(1, len(order)):
         same = ts[d:] == ts[:-d]
         if not same.any():
             break
         k = np.flatnonzero(same & (fresh[d:] | fresh[:-d]))
-        ii_parts.append(order[k])
-        jj_parts.append(order[k + d])
+        a, b = order[k], order[k + d]
+        near = (x[a] - x[b]) ** 2 + (y[a] - y[b]) ** 2 < r2
+        ii_parts.append(a[near])
+        jj_parts.append(b[near])
     if not ii_parts:
         return best
     ii, jj = np.concatenate(ii_parts), np.concatenate(jj_parts)
-    near = (x[ii] - x[jj]) ** 2 + (y[ii] - y[jj]) ** 2 < radius * radius
-    ii, jj = ii[near], jj[near]
     if ii.size == 0:
         return best
     used, inv = np.unique(np.concatenate([ii, jj]), return_inverse=True)
@@ -402,6 +406,91 @@ def _driving_stats(t: np.ndarray, v: np.ndarray, x: np.ndarray, y: np.ndarray,
     return distance, n_stops, time_stopped, time_loss
 
 
+class _Driving:
+    """`_driving_stats` of one car over samples given in time order, block by block
+    (`add`), keeping only the last sample and the sums: the same figures as one call on all
+    samples, in memory bounded by the block."""
+
+    __slots__ = ("t0", "t1", "v_max", "last", "prev_stopped", "n", "dist", "n_stops",
+                 "t_stop", "loss")
+
+    def __init__(self, t0: float, t1: float, v_max: float) -> None:
+        self.t0, self.t1, self.v_max = t0, t1, v_max
+        self.last: tuple[float, float, float, float] | None = None
+        self.prev_stopped: bool | None = None
+        self.n = 0
+        self.dist = self.t_stop = self.loss = 0.0
+        self.n_stops = 0
+
+    def add(self, t: np.ndarray, v: np.ndarray, x: np.ndarray, y: np.ndarray) -> None:
+        """Take the car's next samples (t [s] non-decreasing and after those so far)."""
+        if math.isnan(self.t0):
+            return
+        sel = (t >= self.t0) & (t <= self.t1)
+        if not sel.any():
+            return
+        ts, vs, xs, ys = t[sel], np.abs(v[sel]), x[sel], y[sel]
+        self.n += len(ts)
+        if self.last is not None:
+            lt, lv, lx, ly = self.last
+            ts, vs = np.concatenate([[lt], ts]), np.concatenate([[lv], vs])
+            xs, ys = np.concatenate([[lx], xs]), np.concatenate([[ly], ys])
+        self.last = (float(ts[-1]), float(vs[-1]), float(xs[-1]), float(ys[-1]))
+        if len(ts) < 2:
+            return
+        dt = np.diff(ts)
+        self.dist += float(np.hypot(np.diff(xs), np.diff(ys)).sum())
+        stopped = vs[:-1] <= STOP_SPEED
+        self.n_stops += int(np.sum(stopped[1:] & ~stopped[:-1]))
+        if self.prev_stopped is not None and stopped[0] and not self.prev_stopped:
+            self.n_stops += 1
+        self.prev_stopped = bool(stopped[-1])
+        self.t_stop += float(dt[stopped].sum())
+        self.loss += float(np.sum(dt * (1.0 - np.minimum(vs[:-1], self.v_max) / self.v_max)))
+
+    def result(self) -> tuple[float, int, float, float]:
+        """Return (distance [m], stops, time stopped [s], time loss [s])."""
+        if math.isnan(self.t0):
+            return NAN, 0, 0.0, NAN
+        if self.n < 2:
+            return 0.0, 0, 0.0, 0.0
+        return self.dist, self.n_stops, self.t_stop, self.loss
+
+
+def _stream_clearances(blocks, n_cars: int, best: np.ndarray) -> tuple[bool, float]:
+    """Lower `best` (per car) by `min_clearances` over trajectory row blocks in time order,
+    a window of whole times at a time with the rows of the time before it as context (so
+    that a standing car's "held" rows are told apart as in one call over every row);
+    return (the rows were in time order, the last time [s]). Memory: one window."""
+    ctx = None            # rows of the last time measured: (t, car, x, y, theta)
+    pend = None           # rows of the last time seen, perhaps not whole yet
+    last_t = -math.inf
+    for b in blocks:
+        cols = (b["t"], b["car"], b["x"], b["y"], b["theta"])
+        if not len(cols[0]):
+            continue
+        if cols[0][0] < last_t or np.any(np.diff(cols[0]) < 0):
+            return False, last_t
+        last_t = float(cols[0][-1])
+        if pend is not None:
+            cols = tuple(np.concatenate([a, c]) for a, c in zip(pend, cols, strict=True))
+        cut = int(np.searchsorted(cols[0], cols[0][-1], side="left"))
+        pend = tuple(c[cut:] for c in cols)
+        if cut == 0:
+            continue
+        whole = tuple(c[:cut] for c in cols)
+        win = whole if ctx is None else tuple(np.concatenate([a, c])
+                                              for a, c in zip(ctx, whole, strict=True))
+        min_clearances(*win, n_cars, best=best)
+        k = int(np.searchsorted(whole[0], whole[0][-1], side="left"))
+        ctx = tuple(c[k:] for c in whole)
+    if pend is not None and len(pend[0]):
+        win = pend if ctx is None else tuple(np.concatenate([a, c])
+                                             for a, c in zip(ctx, pend, strict=True))
+        min_clearances(*win, n_cars, best=best)
+    return True, last_t
+
+
 def outcomes_from_courteous_run(run_dir: str | Path, v_max: float = 5.0) -> list[CarOutcome]:
     """Return one record per moving car of a courteous co-simulation run directory.
 
@@ -416,17 +505,16 @@ def outcomes_from_courteous_run(run_dir: str | Path, v_max: float = 5.0) -> list
     npz_path = run / "trajectories.npz"
     if not npz_path.is_file():
         raise InputFileError("trajectories file not found", str(npz_path))
-    with np.load(npz_path, allow_pickle=False) as z:
-        tr = {k: z[k] for k in z.files}
     try:
-        car_ids = [str(c) for c in tr["car_ids"]]
-        t, car = tr["t"].astype(float), tr["car"].astype(int)
-        x, y, theta = tr["x"].astype(float), tr["y"].astype(float), tr["theta"].astype(float)
-        v = tr["v"].astype(float)
-    except KeyError as e:
-        raise InputFileError(f"trajectories lack column {e}", str(npz_path)) from None
+        with np.load(npz_path, allow_pickle=False) as z:
+            car_ids = [str(c) for c in z["car_ids"]]
+            missing = [c for c in ("t", "car", "x", "y", "theta", "v") if c not in z.files]
+    except (OSError, ValueError) as e:
+        raise InputFileError(f"not a trajectories file ({e})", str(npz_path)) from None
+    if missing:
+        raise InputFileError(f"trajectories lack column '{missing[0]}'", str(npz_path))
 
-    horizon = float(t.max()) if t.size else NAN
+    horizon = NAN
     summary_path = run / "summary.json"
     if summary_path.is_file():
         s = json.loads(summary_path.read_text())
@@ -448,11 +536,33 @@ def outcomes_from_courteous_run(run_dir: str | Path, v_max: float = 5.0) -> list
             for other in ev.get("cars", []):
                 if str(other) != str(ev.get("car", "")):
                     per_car.setdefault(str(other), [])
-    clear = min_clearances(t, car, x, y, theta, len(car_ids)) if t.size else np.array([])
     index = {c: i for i, c in enumerate(car_ids)}
     # SUMO-driven through cars (SUMO simulator): their trips from SUMO's tripinfo output
     trips = ({a["id"]: a for a in _parse_xml(run / SUMO_TRIPINFO, "tripinfo")}
              if (run / SUMO_TRIPINFO).is_file() else {})
+    cars = _classify(per_car, roles)
+    # one pass over the trajectories, block by block: each car's driving figures on its
+    # interval (t1 = inf for "the horizon" when no summary gives it: every row is before)
+    end = horizon if not math.isnan(horizon) else math.inf
+    driving = {}
+    for cid, (_role, t0, t1) in cars.items():
+        if cid in index:
+            driving[index[cid]] = _Driving(t0, end if math.isnan(t1) else t1, v_max)
+    clear = np.full(len(car_ids), np.inf)
+    ordered, last_t = _stream_pass(run, len(car_ids), driving, clear)
+    if not ordered:                     # rows not in time order: every row at once
+        with np.load(npz_path, allow_pickle=False) as z:
+            t, car = z["t"].astype(float), z["car"].astype(int)
+            x, y, th, v = (z[c].astype(float) for c in ("x", "y", "theta", "v"))
+        clear = (min_clearances(t, car, x, y, th, len(car_ids)) if t.size
+                 else np.full(len(car_ids), np.inf))
+        last_t = float(t.max()) if t.size else -math.inf
+        for i, dr in driving.items():
+            order = np.argsort(t[car == i], kind="stable")
+            dr.__init__(dr.t0, dr.t1, v_max)
+            dr.add(*(a[car == i][order] for a in (t, v, x, y)))
+    if math.isnan(horizon):
+        horizon = last_t if math.isfinite(last_t) else NAN
 
     records: list[CarOutcome] = []
     for cid in sorted(set(per_car) | set(roles)):
@@ -464,16 +574,9 @@ def outcomes_from_courteous_run(run_dir: str | Path, v_max: float = 5.0) -> list
         def first(kind: str, evs: list[dict[str, Any]] = evs) -> dict[str, Any] | None:
             return next((e for e in evs if e["type"] == kind), None)
 
-        role = roles.get(cid)
-        if role is None:
-            if "leave_start" in types:
-                role = "leaver"
-            elif cid.startswith("t") and "manoeuvre_start" not in types:
-                role = "through"
-            elif "enter" in types:
-                role = "parker"
-            else:
-                continue  # a car that never moved (parked throughout)
+        if cid not in cars:
+            continue  # a car that never moved (parked throughout)
+        role = cars[cid][0]
         enter, parked = first("enter"), first("parked")
         leave, exit_ = first("leave_start"), first("exit")
         t_parked = float(parked["t"]) if parked and role == "parker" else NAN
@@ -483,17 +586,9 @@ def outcomes_from_courteous_run(run_dir: str | Path, v_max: float = 5.0) -> list
         t_enter = float(enter["t"]) if enter else NAN
         t_leave = float(leave["t"]) if leave else NAN
         t_exit = float(exit_["t"]) if exit_ else NAN
-        if role == "leaver":
-            t0, t1 = t_leave, (t_exit if not math.isnan(t_exit) else horizon)
-        elif role == "parker":
-            t0, t1 = t_enter, (t_parked if not math.isnan(t_parked) else horizon)
-        else:
-            t0, t1 = t_enter, (t_exit if not math.isnan(t_exit) else horizon)
         i = index.get(cid)
         if i is not None:
-            rows = car == i
-            dist, n_stops, t_stop, loss = _driving_stats(t[rows], v[rows], x[rows], y[rows],
-                                                         t0, t1, v_max)
+            dist, n_stops, t_stop, loss = driving[i].result()
             mc = float(clear[i]) if np.isfinite(clear[i]) else NAN
         else:
             dist, n_stops, t_stop, loss, mc = NAN, 0, 0.0, NAN, NAN
@@ -511,6 +606,77 @@ def outcomes_from_courteous_run(run_dir: str | Path, v_max: float = 5.0) -> list
             target_changes=types.count("replan"), time_loss=loss, min_clearance=mc,
             collisions=float(n_coll), deadlocks=float(types.count("deadlock"))))
     return records
+
+
+def _classify(per_car: dict[str, list[dict[str, Any]]], roles: dict[str, str]
+              ) -> dict[str, tuple[str, float, float]]:
+    """Return car id -> (role, t0, t1) of every car that moved: the interval [s] its
+    driving figures cover (t1 NaN: to the horizon). Roles from the demand, else from the
+    events (module docstring of `outcomes_from_courteous_run`)."""
+    out = {}
+    for cid in sorted(set(per_car) | set(roles)):
+        if not cid:
+            continue
+        evs = per_car.get(cid, [])
+        types = [e["type"] for e in evs]
+
+        def first(kind: str, evs: list[dict[str, Any]] = evs) -> float:
+            e = next((e for e in evs if e["type"] == kind), None)
+            return float(e["t"]) if e is not None else NAN
+
+        role = roles.get(cid)
+        if role is None:
+            if "leave_start" in types:
+                role = "leaver"
+            elif cid.startswith("t") and "manoeuvre_start" not in types:
+                role = "through"
+            elif "enter" in types:
+                role = "parker"
+            else:
+                continue
+        if role == "leaver":
+            out[cid] = (role, first("leave_start"), first("exit"))
+        elif role == "parker":
+            out[cid] = (role, first("enter"), first("parked"))
+        else:
+            out[cid] = (role, first("enter"), first("exit"))
+    return out
+
+
+def _stream_pass(run: Path, n_cars: int, driving: dict[int, _Driving],
+                 clear: np.ndarray, rows: int = 100_000) -> tuple[bool, float]:
+    """Read the run's trajectories once, block by block (`courteous.runlog.
+    iter_trajectory_blocks`): feed each car's rows to its `_Driving` and lower `clear`;
+    return (the rows were in time order, the last time [s]). Out of order, the figures are
+    left to be computed again from every row."""
+    from courteous.runlog import iter_trajectory_blocks
+
+    cols = ("t", "car", "x", "y", "theta", "v")
+    ok = True
+
+    def blocks():
+        nonlocal ok
+        prev = -math.inf
+        for b in iter_trajectory_blocks(run, cols, rows):
+            b = {"t": b["t"].astype(float), "car": b["car"].astype(int),
+                 **{c: b[c].astype(float) for c in ("x", "y", "theta", "v")}}
+            t, car = b["t"], b["car"]
+            if len(t) and (t[0] < prev or np.any(np.diff(t) < 0)):
+                ok = False
+                return
+            prev = float(t[-1]) if len(t) else prev
+            order = np.argsort(car, kind="stable")      # each car's rows, in time order
+            cs = car[order]
+            bounds = np.flatnonzero(np.diff(cs)) + 1
+            for seg in np.split(order, bounds):
+                if len(seg):
+                    dr = driving.get(int(car[seg[0]]))
+                    if dr is not None:
+                        dr.add(t[seg], b["v"][seg], b["x"][seg], b["y"][seg])
+            yield b
+
+    in_order, last_t = _stream_clearances(blocks(), n_cars, clear)
+    return ok and in_order, last_t
 
 
 def _through_from_trip(cid: str, horizon: float, trip: dict[str, str],

@@ -202,8 +202,10 @@ class RunLog:
             return
         self.flush_chunk()
         self._events.close()
-        arrays = read_trajectories(self.dir)
-        _atomic_write_bytes(self.dir / "trajectories.npz", lambda f: np.savez(f, **arrays))
+        chunks = sorted((self.dir / "traj_chunks").glob("chunk_*.npz"))
+        ids = {"car_ids": self.car_ids, "policy_ids": self.policy_ids}
+        _atomic_write_bytes(self.dir / "trajectories.npz",
+                            lambda f: write_merged(f, chunks, ids))
         for p in sorted((self.dir / "traj_chunks").glob("chunk_*.npz")):
             p.unlink()
         (self.dir / "traj_chunks").rmdir()
@@ -218,6 +220,89 @@ class RunLog:
 
     def __exit__(self, *exc) -> None:
         self.close()
+
+
+def _npy_header(dtype: np.dtype, n: int) -> bytes:
+    """Return the .npy header of a 1-D array of n items of `dtype`."""
+    import io
+
+    buf = io.BytesIO()
+    np.lib.format.write_array_header_2_0(
+        buf, {"descr": np.lib.format.dtype_to_descr(np.dtype(dtype)), "fortran_order": False,
+              "shape": (n,)})
+    return buf.getvalue()
+
+
+def write_merged(f, chunks: list[Path], ids: Mapping[str, list[str]]) -> None:
+    """Write the trajectories of `chunks` (in order) and the id lists as one .npz (the
+    layout of ``np.savez``: a zip of one .npy per column) into the binary file f, one
+    column of one chunk in memory at a time (memory bounded by the chunk size, not by the
+    run's length)."""
+    import zipfile
+
+    n = 0
+    for p in chunks:
+        with np.load(p) as z:
+            n += len(z["t"])
+    with zipfile.ZipFile(f, "w", zipfile.ZIP_STORED, allowZip64=True) as zf:
+        for c in COLUMNS:
+            with zf.open(f"{c}.npy", "w", force_zip64=True) as out:
+                out.write(_npy_header(_DTYPES[c], n))
+                for p in chunks:
+                    with np.load(p) as z:
+                        out.write(np.ascontiguousarray(z[c], dtype=_DTYPES[c]).tobytes())
+        for key in ("car_ids", "policy_ids"):
+            arr = np.asarray(list(ids.get(key, [])), dtype=str)
+            with zf.open(f"{key}.npy", "w", force_zip64=True) as out:
+                np.lib.format.write_array(out, arr, allow_pickle=False)
+
+
+def iter_trajectory_blocks(run_dir: str | Path, columns: Iterable[str] = COLUMNS,
+                           rows: int = 100_000):
+    """Yield the trajectory columns of a finished run (``trajectories.npz``) in blocks of at
+    most `rows` rows, in file order: dicts column -> 1-D array, read straight from the
+    file's members, so that memory is bounded by the block, not by the run's length. A
+    compressed or otherwise unusual file is read whole and cut into blocks."""
+    import zipfile
+
+    path = Path(run_dir) / "trajectories.npz"
+    cols = list(columns)
+    with zipfile.ZipFile(path) as zf:
+        infos = {i.filename: i for i in zf.infolist()}
+        if not all(f"{c}.npy" in infos and infos[f"{c}.npy"].compress_type
+                   == zipfile.ZIP_STORED for c in cols):
+            with np.load(path) as z:
+                whole = {c: z[c] for c in cols}
+            n = len(whole[cols[0]]) if cols else 0
+            for k in range(0, n, rows):
+                yield {c: a[k:k + rows] for c, a in whole.items()}
+            return
+        files, dtypes, total = {}, {}, None
+        try:
+            for c in cols:
+                fh = files[c] = zf.open(f"{c}.npy")
+                version = np.lib.format.read_magic(fh)
+                read_header = {(1, 0): np.lib.format.read_array_header_1_0,
+                               (2, 0): np.lib.format.read_array_header_2_0}.get(version)
+                if read_header is None:
+                    raise ValueError(f"{path}: column {c}: .npy format {version}")
+                shape, fortran, dtype = read_header(fh)
+                if len(shape) != 1 or fortran or dtype.hasobject:
+                    raise ValueError(f"{path}: column {c} is not a plain 1-D array")
+                dtypes[c] = dtype
+                if total is None:
+                    total = shape[0]
+                elif shape[0] != total:
+                    raise ValueError(f"{path}: columns of unequal length")
+            done = 0
+            while total is not None and done < total:
+                k = min(rows, total - done)
+                yield {c: np.frombuffer(files[c].read(k * dtypes[c].itemsize), dtype=dtypes[c])
+                       for c in cols}
+                done += k
+        finally:
+            for fh in files.values():
+                fh.close()
 
 
 def read_events(run_dir: str | Path) -> list[dict]:
