@@ -9,12 +9,19 @@ them on to every run):
 - ``dropout:CAR@T:S``: car CAR's sensors give no readings from T [s] for S [s]: its hazard
   input is true meanwhile (the safe default: it stops) and its park input keeps its last
   value (`courteous.cosim.AutomatonController.blind`), logged as hazard cause ``dropout``;
+- ``rogue:CAR@T``: from T [s], SUMO-driven car CAR (a through car, e.g. ``t00``) ignores
+  the other cars: no safe speed behind the car ahead, no right of way at junctions (it
+  keeps to red lights; `courteous.sim.sumo.SumoPort.ignore_ours`; SUMO only). Our cars
+  still sense it and stop for it where their sensors see it coming; a rogue car that drives
+  into one of ours from behind or across a junction is beyond what any car of ours can do
+  (the article's catastrophic disturbance: the collision is the rogue's);
 - ``pushes:RATE:SIZE``: a random push process: every car driven by its automaton is
   pushed at the times of a Poisson process of RATE [1/s] (from when it starts), each push
   SIZE [m] in a uniformly random direction and turned by a heading change uniform in
   +-`HEADING_PER_M` * SIZE (seeded by the run's seed).
 
-CAR may be ``*`` (every car driven by its automaton). A push or dropout applies at the
+CAR may be ``*`` (every car driven by its automaton; for ``rogue``, every SUMO-driven car).
+A push or dropout applies at the
 first step at or after its time at which the car is driven by its automaton (a car that is
 not there yet gets it once it is; one parked or gone by then does not: such items are
 counted in `Disturber.summary` as ``not_applied``). Events logged: ``push`` (dx, dy
@@ -64,7 +71,15 @@ class RandomPushes:
     size: float
 
 
-Disturbance = Push | Dropout | RandomPushes
+@dataclass(frozen=True)
+class Rogue:
+    """SUMO-driven car `car` ignores the other cars from time `t` [s]."""
+
+    car: str
+    t: float
+
+
+Disturbance = Push | Dropout | RandomPushes | Rogue
 
 
 def _num(text: str, what: str, item: str, minimum: float | None = None,
@@ -104,6 +119,11 @@ def parse(item: str) -> Disturbance:
     if kind == "dropout" and sep:
         car, t, tail = _car_at(rest, item)
         return Dropout(car, t, _num(tail, "the duration S [s]", item, 0.0, strict=True))
+    if kind == "rogue" and sep:
+        car, at, t = rest.partition("@")
+        if not at or not car:
+            raise ConfigError(f"--disturb {item!r}: a rogue car is rogue:CAR@T")
+        return Rogue(car, _num(t, "the time T [s]", item, 0.0))
     if kind == "pushes" and sep:
         rate, sep2, size = rest.partition(":")
         if not sep2:
@@ -112,7 +132,7 @@ def parse(item: str) -> Disturbance:
         return RandomPushes(_num(rate, "RATE [1/s]", item, 0.0, strict=True),
                             _num(size, "SIZE [m]", item, 0.0))
     raise ConfigError(f"--disturb {item!r}: expected push:CAR@T:DX,DY,DTHETA, "
-                      "dropout:CAR@T:S or pushes:RATE:SIZE")
+                      "dropout:CAR@T:S, rogue:CAR@T or pushes:RATE:SIZE")
 
 
 def parse_all(items: Sequence[str] | None) -> list[Disturbance]:
@@ -125,12 +145,15 @@ class Disturber:
 
     def __init__(self, items: Sequence[Disturbance], seed: int = 0) -> None:
         self.todo: list[Push | Dropout] = sorted(
-            (d for d in items if not isinstance(d, RandomPushes)), key=lambda d: d.t)
+            (d for d in items if isinstance(d, Push | Dropout)), key=lambda d: d.t)
+        self.rogues: list[Rogue] = [d for d in items if isinstance(d, Rogue)]
+        self._rogue_done: set[tuple[int, str]] = set()     # (item, car) turned rogue
+        self._rogue_over: set[int] = set()                  # named items applied
         self.random = [d for d in items if isinstance(d, RandomPushes)]
         self.rng = random.Random(f"disturb:{seed}")
         self._next: dict[tuple[int, str], float] = {}     # (process, car) -> next push [s]
         self._each: dict[int, set[str]] = {}              # a `*` item -> cars it was given to
-        self.applied = {"push": 0, "dropout": 0}
+        self.applied = {"push": 0, "dropout": 0, "rogue": 0}
 
     def _push(self, cs, c, t: float, dx: float, dy: float, dth: float, frame: str) -> None:
         x, y, th, phi = c.state.tolist()
@@ -168,6 +191,8 @@ class Disturber:
                 continue
             self._one(cs, c, d, t)
         self.todo = keep
+        if self.rogues:
+            self._apply_rogues(cs, t)
         for k, rp in enumerate(self.random):
             for cid, c in live.items():
                 key = (k, cid)
@@ -181,6 +206,24 @@ class Disturber:
                                "world")
                     self._next[key] = t + self.rng.expovariate(rp.rate)
 
+    def _apply_rogues(self, cs, t: float) -> None:
+        """Turn the SUMO-driven cars of due `Rogue` items rogue, each once, when there."""
+        ignore = getattr(cs.sim, "ignore_ours", None)
+        if ignore is None:
+            raise ConfigError("rogue cars are SUMO's own: --disturb rogue needs the SUMO "
+                              "simulator")
+        done = self._rogue_done
+        for k, d in enumerate(self.rogues):
+            if k in self._rogue_over or d.t > t + 1e-9:
+                continue
+            for vid in (list(cs.sim.other_cars()) if d.car == "*" else [d.car]):
+                if (k, vid) not in done and ignore(vid):
+                    done.add((k, vid))
+                    self.applied["rogue"] += 1
+                    cs._event(t, vid, "rogue", ignores="the other cars")
+            if d.car != "*" and (k, d.car) in done:
+                self._rogue_over.add(k)
+
     def _one(self, cs, c, d: Push | Dropout, t: float) -> None:
         if isinstance(d, Push):
             self._push(cs, c, t, d.dx, d.dy, d.dtheta, "car")
@@ -193,4 +236,6 @@ class Disturber:
         """Return how many pushes and dropouts were applied and how many named ones were
         not (their car parked, gone or never there)."""
         return {**self.applied,
-                "not_applied": sum(1 for d in self.todo if d.car != "*")}
+                "not_applied": sum(1 for d in self.todo if d.car != "*")
+                + sum(1 for k, d in enumerate(self.rogues)
+                      if d.car != "*" and k not in self._rogue_over)}

@@ -127,8 +127,8 @@ def parse_args(argv: list[str] | None) -> argparse.Namespace:
     p.add_argument("--disturb", action="append", default=[], metavar="ITEM",
                    help="a disturbance (repeatable): push:CAR@T:DX,DY,DTHETA (m along and "
                         "left of its heading, deg), dropout:CAR@T:S (no sensor readings for "
-                        "S s: the car stops), pushes:RATE:SIZE (random pushes, 1/s, m); "
-                        "CAR may be * (every car)")
+                        "S s: the car stops), rogue:CAR@T (a SUMO car ignores the others), "
+                        "pushes:RATE:SIZE (random pushes, 1/s, m); CAR may be * (every car)")
     p.add_argument("--snapshot-end", action=argparse.BooleanOptionalAction, default=True,
                    help="snapshot-end.png of the run's last step (default: on)")
     p.add_argument("--gui", action="store_true",
@@ -188,6 +188,9 @@ def parse_args(argv: list[str] | None) -> argparse.Namespace:
     from courteous.disturbances import parse_all
 
     args.disturb = parse_all(args.disturb)
+    if args.simulator != "sumo" and any(type(d).__name__ == "Rogue" for d in args.disturb):
+        raise ConfigError("--disturb rogue:CAR@T acts on a SUMO-driven car: it needs "
+                          "--simulator sumo (and --through cars)")
     args.net = Path(args.net) if args.net is not None else block_net()
     args.out = Path(args.out)
     return args

@@ -47,7 +47,7 @@ def test_a_pushed_car_re_enters_a_domain_and_parks(tmp_path) -> None:
     assert kinds.index("error") < kinds.index("reentry") < kinds.index("recovered")
     assert "parked" in kinds
     assert s["run"]["collisions"] == 0 and s["figures"]["n_parked"] == 1
-    assert s["disturbances"] == {"push": 1, "dropout": 0, "not_applied": 0}
+    assert s["disturbances"] == {"push": 1, "dropout": 0, "rogue": 0, "not_applied": 0}
 
 
 def test_a_car_without_sensor_readings_stops_until_they_are_back(tmp_path) -> None:
@@ -132,3 +132,65 @@ def test_a_car_pushed_2m_in_its_manoeuvre_goes_back_to_its_own_space(tmp_path) -
     assert [e["space"] for e in ev if e["type"] == "parked" and e["car"] == "p03"] == [
         "P_S_in_1"]
     assert s["run"]["collisions"] == 0
+
+
+def test_a_rogue_item_turns_its_sumo_car_once_it_is_there_and_needs_sumo() -> None:
+    from types import SimpleNamespace
+
+    from courteous.disturbances import Disturber, Rogue
+
+    events, turned = [], []
+
+    class Sim:
+        others = {"t00": None}
+
+        def other_cars(self):
+            return dict(self.others)
+
+        def ignore_ours(self, vid):
+            if vid not in self.others:
+                return False
+            turned.append(vid)
+            return True
+
+    cs = SimpleNamespace(controllers={}, sim=Sim(),
+                         _event=lambda t, car, typ, **f: events.append((t, car, typ)))
+    dist = Disturber([parse("rogue:t01@5"), parse("rogue:*@1")])
+    assert dist.rogues == [Rogue("t01", 5.0), Rogue("*", 1.0)]
+    for t in (0.0, 1.0, 2.0, 5.0):
+        dist.apply(cs, t)
+    assert turned == ["t00"] and dist.summary()["not_applied"] == 1     # t01 not there
+    Sim.others = {"t00": None, "t01": None}
+    dist.apply(cs, 6.0)
+    assert turned == ["t00", "t01", "t01"]          # by its own item and by "*", once each
+    assert dist.summary() == {"push": 0, "dropout": 0, "rogue": 3, "not_applied": 0}
+    assert events[0] == (1.0, "t00", "rogue")
+    cs.sim = SimpleNamespace(other_cars=dict)
+    with pytest.raises(ConfigError, match="SUMO"):
+        Disturber([Rogue("t00", 0.0)]).apply(cs, 0.0)
+    rc = run.main(["--simulator", "fake", "--disturb", "rogue:t00@0"])
+    assert rc == 2
+
+
+@pytest.mark.slow
+def test_a_rogue_sumo_car_drops_safe_speed_and_right_of_way(tmp_path, monkeypatch) -> None:
+    from courteous.sim import sumo
+
+    modes = {}
+    real = sumo.SumoPort.ignore_ours
+
+    def watched(self, vid):
+        ok = real(self, vid)
+        if ok:
+            modes[vid] = (self._api.vehicle.getSpeedMode(vid),
+                          self._api.vehicle.getLaneChangeMode(vid))
+        return ok
+
+    monkeypatch.setattr(sumo.SumoPort, "ignore_ours", watched)
+    demand = make_demand(read_block(NET), n_parkers=1, n_leavers=0, seed=0,
+                         arrival_window=(0.0, 5.0), n_through=2)
+    s = article.run(NET, demand, 20.0, tmp_path / "run", cache_dir=CACHE,
+                    sumo_process=False, disturbances=[parse("rogue:t00@0")])
+    assert modes == {"t00": (sumo.ROGUE_SPEED_MODE, 0)} and sumo.ROGUE_SPEED_MODE == 22
+    assert s["disturbances"]["rogue"] == 1
+    assert [e["car"] for e in read_events(tmp_path / "run") if e["type"] == "rogue"] == ["t00"]

@@ -363,6 +363,11 @@ CONTROLLED_TYPE = "courteous_minivan"
 
 #: how near [m] a lot must be to a car that has parked for SUMO to keep it parked there
 SETTLE_NEAR = 1.0
+#: SUMO speed mode of a rogue driver (`SumoPort.ignore_ours`): of SUMO's bits (1 safe speed,
+#: 2 maximum acceleration, 4 maximum deceleration, 8 right of way at junctions, 16 brake
+#: hard for a red light) only 2, 4 and 16: it drives into the car ahead and through
+#: junctions regardless of the others
+ROGUE_SPEED_MODE = 2 | 4 | 16
 
 
 def to_sumo_pose(x: float, y: float, theta: float, front: float) -> tuple[float, float, float]:
@@ -851,6 +856,19 @@ class SumoPort:
         except Exception as exc:
             raise SimulationError(f"cannot add SUMO car {vehicle_id}: {exc}") from exc
         self._background.add(vehicle_id)
+
+    def ignore_ours(self, vehicle_id: str) -> bool:
+        """Make SUMO-driven car `vehicle_id` ignore the other cars from now on (a rogue
+        driver, `courteous.disturbances.Rogue`): SUMO's speed mode `ROGUE_SPEED_MODE` (no
+        safe speed behind a car ahead, no right of way at junctions; red lights and its
+        acceleration limits still kept) and no lane changes. Return whether the car is in
+        SUMO now (False: not yet, or gone)."""
+        api = self._api
+        if vehicle_id in self._cars or vehicle_id not in api.vehicle.getIDList():
+            return False
+        api.vehicle.setSpeedMode(vehicle_id, ROGUE_SPEED_MODE)
+        api.vehicle.setLaneChangeMode(vehicle_id, 0)
+        return True
 
     def define_type(self, type_id: str, attrs: Mapping[str, str]) -> None:
         """Define a vType for SUMO-driven cars from SUMO vType attributes (id, length, width,
