@@ -15,7 +15,9 @@ uniform in the plane and a heading change uniform in +-5 deg per metre of push
 - dropouts: ``stopped`` (the car stood still from the step after the dropout to its end),
   ``recovered`` (it drove on, or had parked, within the horizon after the readings came
   back), time to recover [s] (from the readings' return to moving again);
-- ``collisions``: runs with any collision, and those involving the disturbed car;
+- ``collisions``: runs with any collision, those involving the disturbed car after its
+  disturbance, and of those the ones of the push itself (the body pushed into another car's
+  at the push: catastrophic, no car can avoid it);
 - ``parked``: parkers parked over parkers, every run of the condition.
 
 Runs go to ``OUT/runs/<condition>-s<seed>/``, one JSON line per run to ``OUT/results.jsonl``
@@ -178,6 +180,9 @@ def analyse(run_dir: Path, summary: dict, d: Any, duration: float) -> dict:
         "applied": applied,
         "collisions": len(cols),
         "collisions_car": sum(d.car in e["cars"] for e in cols if e["t"] >= d.t - 1e-9),
+        # the push itself put the car's body into another's (its first step)
+        "collisions_at_push": sum(d.car in e["cars"] for e in cols
+                                  if d.t - 1e-9 <= e["t"] <= d.t + 0.05 + 1e-9),
         "parked": int(f["n_parked"]), "parkers": int(f["n_parkers"]),
         "end": float(summary["horizon"]),
     }
@@ -236,6 +241,7 @@ def figures(rows: Sequence[dict]) -> dict[str, dict]:
             "recover_s_max": round(max(rec_t), 2) if rec_t else None,
             "runs_with_collisions": sum(r["collisions"] > 0 for r in ok),
             "collisions_of_the_car": sum(r["collisions_car"] for r in ok),
+            "collisions_at_push": sum(r.get("collisions_at_push", 0) for r in ok),
             "parked": f"{sum(r['parked'] for r in ok)}/{sum(r['parkers'] for r in ok)}",
         }
         if ap and ap[0]["kind"] == "push":
@@ -249,19 +255,24 @@ def figures(rows: Sequence[dict]) -> dict[str, dict]:
 
 
 def format_table(figs: dict[str, dict]) -> str:
-    """Return the figures as a console table."""
+    """Return the figures as a console table: runs, applied, left the domain, stopped,
+    recovered (fraction), time to recover (median, max) [s], runs with collisions,
+    collisions of the disturbed car (all, of the push itself), parked, beyond recovery."""
     head = (f"{'condition':<12} {'runs':>4} {'appl':>4} {'left':>4} {'stop':>4} "
-            f"{'recov':>6} {'t_med':>6} {'t_max':>6} {'coll':>4} {'car':>4} {'parked':>7}"
-            "  beyond recovery")
+            f"{'recov':>6} {'t_med':>6} {'t_max':>6} {'coll':>4} {'car':>4} {'push':>4} "
+            f"{'parked':>7}  beyond recovery")
     lines = [head]
+
+    def n(v):
+        return "-" if v is None else f"{v:g}"
+
     for c, f in figs.items():
-        def n(v):
-            return "-" if v is None else f"{v:g}"
         lines.append(f"{c:<12} {f['runs']:>4} {f['applied']:>4} "
                      f"{n(f.get('left_domain')):>4} {n(f.get('stopped')):>4} "
                      f"{n(f['recovered']):>6} {n(f['recover_s_median']):>6} "
                      f"{n(f['recover_s_max']):>6} {f['runs_with_collisions']:>4} "
-                     f"{f['collisions_of_the_car']:>4} {f['parked']:>7}  "
+                     f"{f['collisions_of_the_car']:>4} {f['collisions_at_push']:>4} "
+                     f"{f['parked']:>7}  "
                      + ", ".join(f"{k} x{v}" for k, v in f.get("beyond", {}).items()))
     return "\n".join(lines)
 

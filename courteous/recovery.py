@@ -23,13 +23,14 @@ seconds of simulated time,
   (the car turns back towards its lane, it does not swing out further), and the
   heading error stays below 90 degrees;
 - the car's body stays at least `RECOVERY_CLEARANCE` from every other car's body as those
-  stand now (cars that move are the hazard sensor's: while the car recovers, a hazard halts
-  it as it does in a policy).
+  stand now, or 90 % of its clearance after the push when that is less (it does not come
+  nearer to a car it was pushed next to); cars that move are the hazard sensor's: while the
+  car recovers, a hazard halts it as it does in a policy.
 
 Beyond recovery (the article's "catastrophic disturbance"; `Reentry.reason` says which):
 
 - a push that puts the body into contact with another car (a collision: the safety monitor
-  reports it) or within `RECOVERY_CLEARANCE` of one with no manoeuvre that leaves it;
+  reports it);
 - a pose facing against its lane (heading error >= 90 degrees from every candidate cell);
 - a pose from which no candidate's roll-out reaches its domain within the horizon without
   swinging out (e.g. pushed past the far end of its cell and of every successor's);
@@ -138,8 +139,8 @@ def _rollout(guide: TubePolicy, rec: TubePolicy, targets: Sequence[tuple[str, Tu
             return math.inf, "", f"the way back along {what} turns away"
         if obstacles and k % 2 == 0:
             body = body_polygon(x, y, th, vehicle)
-            for oid, ob in obstacles:
-                if body.distance(ob) < RECOVERY_CLEARANCE:
+            for oid, ob, gap in obstacles:
+                if body.distance(ob) < gap:
                     return math.inf, "", f"the way back along {what} meets car {oid}"
         v, w = rec.control(st[None, :])
         st = np.asarray(vehicle_step(st, np.array([float(v[0]), float(w[0])]), dt, vehicle),
@@ -161,10 +162,13 @@ def plan_reentry(candidates: Sequence[tuple[str, TubePolicy | CompositePolicy]],
     st = np.asarray(state, dtype=float).reshape(4)
     x, y, th = st[:3].tolist()
     body = body_polygon(x, y, th, vehicle)
-    near = [(oid, ob) for oid, ob in obstacles if ob.distance(body) < NEAR]
-    for oid, ob in near:
-        if body.distance(ob) <= 0.0:
+    near = []
+    for oid, ob in obstacles:
+        gap = ob.distance(body)
+        if gap <= 0.0:
             return Reentry(None, None, math.inf, f"pushed into contact with car {oid}")
+        if gap < NEAR:   # the way back keeps RECOVERY_CLEARANCE, or what the push left
+            near.append((oid, ob, min(RECOVERY_CLEARANCE, 0.9 * gap)))
     targets = [(name, c) for name, pol in candidates
                for c in (pol.cells if isinstance(pol, CompositePolicy) else (pol,))]
     reasons = []

@@ -194,3 +194,26 @@ def test_a_rogue_sumo_car_drops_safe_speed_and_right_of_way(tmp_path, monkeypatc
     assert modes == {"t00": (sumo.ROGUE_SPEED_MODE, 0)} and sumo.ROGUE_SPEED_MODE == 22
     assert s["disturbances"]["rogue"] == 1
     assert [e["car"] for e in read_events(tmp_path / "run") if e["type"] == "rogue"] == ["t00"]
+
+
+def test_the_disturb_command_counts_recoveries_and_refuses_mistakes_in_one_line(
+        capsys, tmp_path) -> None:
+    from courteous import disturb
+
+    rows = [
+        {"condition": "push-1m", "kind": "push", "size": 1.0, "seed": s, "status": "ok",
+         "applied": True, "left_domain": s != 2, "recovered": s != 1,
+         "recover_s": {0: 4.0, 1: None, 2: 0.0, 3: 10.0}[s], "collisions": int(s == 3),
+         "collisions_car": int(s == 3), "collisions_at_push": 0, "parked": 1, "parkers": 2,
+         "beyond": "heading 170 deg off flow:N_in:3" if s == 1 else None}
+        for s in range(4)]
+    f = disturb.figures(rows)["push-1m"]
+    assert f["recovered"] == 0.75 and f["left_domain"] == 3
+    assert f["recover_s_median"] == 7.0 and f["recover_s_max"] == 10.0   # of those that left
+    assert f["beyond"] == {"turned against its lane": 1}
+    assert f["runs_with_collisions"] == 1 and f["parked"] == "4/8"
+    for argv in (["--runs", "0"], ["--pushes", "1,x"], ["--duration", "1,2"],
+                 ["--pushes", "", "--dropouts", ""]):
+        assert disturb.main([*argv, "--out", str(tmp_path)]) == 2
+        err = capsys.readouterr().err.strip().splitlines()
+        assert len(err) == 1 and err[0].startswith("python -m courteous.disturb: "), err
