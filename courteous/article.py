@@ -27,7 +27,7 @@ from collections.abc import Iterable, Sequence
 from pathlib import Path
 from typing import Any
 
-from courteous.errors import ConfigError, hold_signals, restore_signals
+from courteous.errors import ConfigError, DeferredStop, hold_signals, restore_signals
 from courteous.resources import spec
 
 STEP_LENGTH = 0.05  # [s]
@@ -128,14 +128,15 @@ def gui_cars(cs: Any) -> dict[str, tuple[str, float, float, float]]:
     return out
 
 
-def _run_shown(cs: Any, view: Any, until: float, picture: Path | None) -> None:
+def _run_shown(cs: Any, view: Any, until: float, picture: Path | None,
+               stop: Any = None) -> None:
     """Step `cs` one step at a time to `until` [s], showing the cars in sumo-gui after each
     step; `picture`: sumo-gui's view saved at the end of the last step."""
     sim = cs.sim
     while sim.time() < until - 1e-9:
         if picture is not None and sim.time() + sim.dt >= until - 1e-9:
             view.screenshot(picture)
-        cs.run(until=sim.time() + sim.dt, summary=False)
+        cs.run(until=sim.time() + sim.dt, summary=False, stop=stop)
         view.paint(gui_cars(cs))
 
 
@@ -285,7 +286,10 @@ def run(net: str | Path, demand: Any, duration: float, out_dir: str | Path, *,
     held: dict = {}
     try:
         try:
-            _loop(cs, sim, view, duration, shots, out, block, bar, stop_when_done)
+            with DeferredStop() as deferred:    # a signal ends the run between two steps
+                _loop(cs, sim, view, duration, shots, out, block, bar, stop_when_done,
+                      deferred.check)
+                deferred.check()                # one that came during the last snapshot
         except KeyboardInterrupt as exc:
             stopped = exc
             held = hold_signals()           # the outputs of what was done, written whole
@@ -325,9 +329,10 @@ def run(net: str | Path, demand: Any, duration: float, out_dir: str | Path, *,
 
 
 def _loop(cs: Any, sim: Any, view: Any, duration: float, shots: list[float], out: Path,
-          block: Any, bar: Any, stop_when_done: bool) -> None:
+          block: Any, bar: Any, stop_when_done: bool, stop: Any = None) -> None:
     """Step the scenario to `duration` [s], taking the snapshots of `shots` (popped as
-    taken), until every car is done when `stop_when_done`."""
+    taken), until every car is done when `stop_when_done`; stop: called after each step
+    (`courteous.cosim.Cosim.run`)."""
     from courteous.cosim import AutomatonController
 
     t = sim.time()
@@ -336,10 +341,10 @@ def _loop(cs: Any, sim: Any, view: Any, duration: float, shots: list[float], out
         if shots and shots[0] <= target + 1e-9:
             target = shots[0]
         if view is None:
-            cs.run(until=target, summary=False)
+            cs.run(until=target, summary=False, stop=stop)
         else:
             _run_shown(cs, view, target, out / f"sumo-gui-{target:07.1f}.png"
-                       if shots and abs(shots[0] - target) < 1e-9 else None)
+                       if shots and abs(shots[0] - target) < 1e-9 else None, stop)
         if bar is not None:
             bar.update(round(sim.time()) - bar.n)
         t = sim.time()

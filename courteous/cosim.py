@@ -1078,15 +1078,21 @@ class Cosim:
         ph["control"] += time.perf_counter() - t1
         return cmds
 
-    def run(self, until: float | None = None, summary: bool = True) -> dict | None:
+    def run(self, until: float | None = None, summary: bool = True,
+            stop: Callable[[], None] | None = None) -> dict | None:
         """Step until time `until` (default: the horizon) [s]; return the summary (None
-        unless `summary`)."""
+        unless `summary`). stop: called after every step (it may raise to end the run
+        there, between two steps: e.g. a signal that arrived during the step)."""
         end = self.config.horizon if until is None else until
         wall0 = time.perf_counter()
         n = int(round((end - self.sim.time()) / self.sim.dt))
-        for _ in range(max(0, n)):
-            self.step()
-        self.wall += time.perf_counter() - wall0
+        try:
+            for _ in range(max(0, n)):
+                self.step()
+                if stop is not None:
+                    stop()
+        finally:
+            self.wall += time.perf_counter() - wall0
         return self.summary() if summary else None
 
     def summary(self) -> dict:

@@ -38,6 +38,47 @@ def on_sigterm() -> None:
     signal.signal(signal.SIGTERM, handler)
 
 
+class DeferredStop:
+    """SIGINT / SIGTERM taken at a safe point: while `active` (a context, main thread
+    only), the first signal is only noted and `check` raises it (KeyboardInterrupt, or
+    `Terminated`) where the caller calls it, e.g. between two steps of a run whose state
+    spans processes (SUMO's child must not be left halfway through a call); a second
+    signal raises at once."""
+
+    def __init__(self) -> None:
+        self.pending: int | None = None
+        self._old: dict = {}
+
+    def _raise(self, signum: int):
+        import signal
+
+        raise Terminated() if signum == signal.SIGTERM else KeyboardInterrupt()
+
+    def __enter__(self) -> DeferredStop:
+        import signal
+        import threading
+
+        if threading.current_thread() is threading.main_thread():
+            def handler(signum, frame):
+                if self.pending is not None:
+                    self._raise(signum)
+                self.pending = signum
+
+            self._old = {sig: signal.signal(sig, handler)
+                         for sig in (signal.SIGINT, signal.SIGTERM)}
+        return self
+
+    def __exit__(self, *exc) -> None:
+        restore_signals(self._old)
+        self._old = {}
+
+    def check(self) -> None:
+        """Raise the signal noted, if any."""
+        if self.pending is not None:
+            signum, self.pending = self.pending, None
+            self._raise(signum)
+
+
 def hold_signals() -> dict:
     """Ignore SIGINT and SIGTERM (main thread only) and return the handlers to restore with
     `restore_signals` (while a stopped run's outputs are written)."""

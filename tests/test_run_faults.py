@@ -23,12 +23,16 @@ NET = REPO / "sumo_net" / "block.net.xml"
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("sig, code, word", [(signal.SIGINT, 130, "interrupted"),
-                                             (signal.SIGTERM, 143, "terminated")])
+@pytest.mark.parametrize("sig, code, word, sim", [
+    (signal.SIGINT, 130, "interrupted", ["--simulator", "fake"]),
+    (signal.SIGTERM, 143, "terminated", ["--simulator", "fake"]),
+    # SUMO in a child process: the signal waits for the end of the step (the child's
+    # answers must not be cut off halfway), the child ends with the run
+    (signal.SIGTERM, 143, "terminated", ["--simulator", "sumo", "--sumo-process"])])
 def test_a_signal_ends_a_run_in_one_line_with_its_summary_and_trajectories(
-        tmp_path, sig, code, word) -> None:
+        tmp_path, sig, code, word, sim) -> None:
     proc = subprocess.Popen(
-        [sys.executable, "-m", "courteous.run", "--net", str(NET), "--simulator", "fake",
+        [sys.executable, "-m", "courteous.run", "--net", str(NET), *sim,
          "--duration", "600", "--out", str(tmp_path)], cwd=REPO, start_new_session=True,
         stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
     deadline = time.monotonic() + 180
@@ -55,6 +59,20 @@ def test_a_signal_ends_a_run_in_one_line_with_its_summary_and_trajectories(
         assert t.size and abs(float(t.max()) - summary["horizon"]) <= 0.05 + 1e-9
     assert not (run_dir / "traj_chunks").exists()
     assert summary["figures"]["n_parkers"] == 8
+    assert not [p for p in _children_of(proc.pid)], "a process of the run outlived it"
+
+
+def _children_of(pid: int) -> list[int]:
+    """Return the pids of the processes still in the process group `pid` leads."""
+    out = []
+    for d in Path("/proc").iterdir():
+        if d.name.isdigit():
+            try:
+                if os.getpgid(int(d.name)) == pid:
+                    out.append(int(d.name))
+            except OSError:
+                continue
+    return out
 
 
 def test_a_full_disk_is_one_line(tmp_path, capsys, monkeypatch) -> None:

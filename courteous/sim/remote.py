@@ -621,7 +621,10 @@ if __name__ == "__main__":  # pragma: no cover - the child process
 
     from courteous.sim import remote as _this  # the module's own objects, not __main__'s
 
-    # Ctrl-C goes to the whole process group: the parent handles it and closes the child
+    # Ctrl-C (and a SIGTERM sent to the process group) goes to the whole group: the parent
+    # handles it, writes what was done (which needs this process) and closes the child,
+    # which ends when its pipe does
     signal.signal(signal.SIGINT, signal.SIG_IGN)
+    signal.signal(signal.SIGTERM, signal.SIG_IGN)
 
     _this._serve(_this._Channel(int(sys.argv[1]), int(sys.argv[2]), SPIN_S))
