@@ -8,14 +8,14 @@ retries that search every step). The tube cells are narrow (about +-0.1-0.2 m in
 and the search alone never succeeds: the car would stand in error for ever.
 
 `plan_reentry` finds a way back. For each candidate policy (the one the car was running,
-then those of the automaton's next states) it takes the cell whose cell function E is
-smallest at the pose, and rolls out the closed loop of that cell's own control law (the
-sliding-surface law of `courteous.policy.tube`, which is defined off the cell as well and
-steers towards the cell's sliding surface) at a capped speed (`RECOVERY_SPEED`), with the
-car's kinematics (`courteous.vehicle.step`), every step of the simulation, forwards along
-the cell and, if that fails, backwards (reversing, e.g. when the push left the car past the
-end of its cells). The manoeuvre is accepted ("verified") when, within `RECOVERY_HORIZON`
-seconds of simulated time,
+then those of the automaton's next states) it takes the cell nearest to the pose (of a
+parking or leaving composite, the `GUIDES` nearest in turn), and rolls out the closed loop
+of that cell's own control law (the sliding-surface law of `courteous.policy.tube`, which
+is defined off the cell as well and steers towards the cell's sliding surface) at a capped
+speed (`RECOVERY_SPEED`), with the car's kinematics (`courteous.vehicle.step`), every step
+of the simulation, forwards along the cell and, if that fails, backwards (reversing, e.g.
+when the push left the car past the end of its cells). The manoeuvre is accepted
+("verified") when, within `RECOVERY_HORIZON` seconds of simulated time,
 
 - the pose enters the domain of a cell of a candidate (from there the executive's search
   finds a state);
@@ -61,6 +61,7 @@ RECOVERY_CLEARANCE = 0.1  # [m] body clearance to every other car along the mano
 OFFSET_SLACK = 0.3  # [m] growth of the path offset allowed over its value at the start
 RETRY_EVERY = 2.0  # [s] between re-entry plans of a car still lost
 NEAR = 12.0  # [m] other cars farther than this from the car are not checked
+GUIDES = 3  # cells of a composite policy (nearest first) a way back may follow
 
 
 @dataclass(frozen=True)
@@ -80,22 +81,28 @@ class Reentry:
         return self.cell is not None
 
 
-def nearest_cell(pol: TubePolicy | CompositePolicy, pose: Sequence[float]) -> TubePolicy:
-    """Return the cell of `pol` (itself for a tube) whose cell function E is smallest at
-    `pose` (x [m], y [m], theta [rad]), counting only cells whose arc length range holds the
-    pose's projection when any does."""
+def nearest_cells(pol: TubePolicy | CompositePolicy, pose: Sequence[float],
+                  n: int = GUIDES) -> list[TubePolicy]:
+    """Return the (at most n) cells of `pol` (itself for a tube) nearest to `pose` (x [m],
+    y [m], theta [rad]): those whose arc length range holds the pose's projection first,
+    then by their cell function E at the pose."""
     cells = pol.cells if isinstance(pol, CompositePolicy) else (pol,)
     if len(cells) == 1:
-        return cells[0]
+        return [cells[0]]
     x, y, th = (float(v) for v in pose[:3])
-    best, key = cells[0], (True, math.inf)
-    for c in cells:
+    keyed = []
+    for k, c in enumerate(cells):
         s, d, e = c.segment.local_coordinates_1(x, y, th)
         outside = not 0.0 <= s <= c.segment.length
         val = c._E_1(d, e, min(max(s, 0.0), c.segment.length), c.params.D, c.params.Theta)
-        if (outside, val) < key:
-            best, key = c, (outside, val)
-    return best
+        keyed.append((outside, val, k, c))
+    keyed.sort(key=lambda r: r[:3])
+    return [r[3] for r in keyed[:n]]
+
+
+def nearest_cell(pol: TubePolicy | CompositePolicy, pose: Sequence[float]) -> TubePolicy:
+    """Return the cell of `pol` nearest to `pose` (`nearest_cells`)."""
+    return nearest_cells(pol, pose, 1)[0]
 
 
 def recovery_cell(cell: TubePolicy, speed: float = RECOVERY_SPEED,
@@ -173,8 +180,8 @@ def plan_reentry(candidates: Sequence[tuple[str, TubePolicy | CompositePolicy]],
                for c in (pol.cells if isinstance(pol, CompositePolicy) else (pol,))]
     reasons = []
     for _name, pol in candidates:
-        cell = nearest_cell(pol, st)
-        for dirn in (cell.direction, -cell.direction):
+        for cell, dirn in [(c, dn) for c in nearest_cells(pol, st)
+                           for dn in (c.direction, -c.direction)]:
             speed = RECOVERY_SPEED if dirn > 0 else min(RECOVERY_SPEED, vehicle.v_reverse_max)
             rec = recovery_cell(cell, speed, dirn)
             dur, entered, why = _rollout(cell, rec, targets, st, dt, horizon, near, vehicle)
