@@ -7,6 +7,7 @@ import math
 import tracemalloc
 
 import numpy as np
+import pytest
 
 from courteous import metrics
 from courteous.runlog import COLUMNS, RunLog, iter_trajectory_blocks, read_trajectories
@@ -45,6 +46,7 @@ def _write_run(run_dir) -> None:
     assert peak < 20e6, f"merging the chunks took {peak / 1e6:.1f} MB"
 
 
+@pytest.mark.slow
 def test_outcomes_of_a_long_run_are_the_whole_rows_figures_in_bounded_memory(tmp_path):
     run = tmp_path / "run"
     _write_run(run)
