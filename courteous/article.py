@@ -27,7 +27,7 @@ from collections.abc import Iterable, Sequence
 from pathlib import Path
 from typing import Any
 
-from courteous.errors import ConfigError
+from courteous.errors import ConfigError, DeferredStop, hold_signals, restore_signals
 from courteous.resources import spec
 
 STEP_LENGTH = 0.05  # [s]
@@ -128,14 +128,15 @@ def gui_cars(cs: Any) -> dict[str, tuple[str, float, float, float]]:
     return out
 
 
-def _run_shown(cs: Any, view: Any, until: float, picture: Path | None) -> None:
+def _run_shown(cs: Any, view: Any, until: float, picture: Path | None,
+               stop: Any = None) -> None:
     """Step `cs` one step at a time to `until` [s], showing the cars in sumo-gui after each
     step; `picture`: sumo-gui's view saved at the end of the last step."""
     sim = cs.sim
     while sim.time() < until - 1e-9:
         if picture is not None and sim.time() + sim.dt >= until - 1e-9:
             view.screenshot(picture)
-        cs.run(until=sim.time() + sim.dt, summary=False)
+        cs.run(until=sim.time() + sim.dt, summary=False, stop=stop)
         view.paint(gui_cars(cs))
 
 
@@ -145,7 +146,7 @@ def run(net: str | Path, demand: Any, duration: float, out_dir: str | Path, *,
         cache_dir: str | Path | None = None, progress: bool = False,
         stop_when_done: bool = True, fcd_period: float = FCD_PERIOD,
         sumo_process: bool | None = None, snapshot_end: bool = False, gui: bool = False,
-        gui_delay: float | None = None) -> dict:
+        gui_delay: float | None = None, disturbances: Sequence[Any] = ()) -> dict:
     """Run `demand` on the block of `net` for at most `duration` [s]; return the summary.
 
     simulator: 'sumo' (libsumo, one per process) or 'fake' (pure Python, no SUMO);
@@ -166,18 +167,23 @@ def run(net: str | Path, demand: Any, duration: float, out_dir: str | Path, *,
     needs a display; SUMO in this process): the cars coloured by state, hazard ellipses
     (`courteous.sim.gui.GuiView`), a sumo-gui picture at each snapshot time and at the end
     (taken by one more SUMO step with every car held, after the run's outputs are
-    written); gui_delay: sumo-gui's delay per step [ms] (50: about real time).
+    written); gui_delay: sumo-gui's delay per step [ms] (50: about real time);
+    disturbances: pushes and sensor dropouts (`courteous.disturbances`, seeded by `seed`),
+    counted in the summary's ``disturbances``.
     """
-    from courteous.controllers import DEFAULT_CACHE, load_controller
+    from courteous.controllers import (
+        DEFAULT_CACHE,
+        deploy_block,
+        load_controller,
+        refuse_failed_deployment,
+    )
     from courteous.cosim import (
-        AutomatonController,
         Cosim,
         CosimConfig,
         policy_views,
         populate,
         views_from_block,
     )
-    from courteous.metrics import outcome_to_dict, outcomes_from_courteous_run, summarize
     from courteous.runlog import RunLog
 
     if simulator not in ("sumo", "fake"):
@@ -198,7 +204,10 @@ def run(net: str | Path, demand: Any, duration: float, out_dir: str | Path, *,
 
         probe = CpuProbe().start()          # the other processes' load over the set-up
     cache = Path(cache_dir) if cache_dir is not None else DEFAULT_CACHE
-    park_aut, pset = load_controller(spec("parking.spec"), net, cache_dir=cache)
+    pset, _ = deploy_block(net)
+    refuse_failed_deployment(pset, net, cache)   # before any synthesis
+    park_aut, pset = load_controller(spec("parking.spec"), net, cache_dir=cache,
+                                     policy_set=pset)
     block = pset.block
     if parking is not None and Path(parking).resolve() != Path(block.parking_path).resolve():
         from courteous.sim.net import read_block
@@ -256,6 +265,10 @@ def run(net: str | Path, demand: Any, duration: float, out_dir: str | Path, *,
     demand.to_json(out / "demand.json")
     cs = Cosim(sim, lanes, spaces, RunLog(out), CosimConfig(horizon=duration), light_lanes)
     populate(cs, demand, block, pset, park_aut, leave_auts, infos)
+    if disturbances:
+        from courteous.disturbances import Disturber
+
+        cs.disturber = Disturber(disturbances, seed=seed)
     shots = _snapshot_times(duration, snapshot_every, snapshot_at)
     bar = None
     if progress:
@@ -269,31 +282,22 @@ def run(net: str | Path, demand: Any, duration: float, out_dir: str | Path, *,
     if freeze:
         gc.freeze()
     loop0 = time.perf_counter()
+    stopped: KeyboardInterrupt | None = None     # Ctrl-C, or SIGTERM (`errors.Terminated`)
+    held: dict = {}
     try:
-        t = sim.time()
-        while t < duration - 1e-9:
-            target = min(duration, t + CHECK_EVERY)
-            if shots and shots[0] <= target + 1e-9:
-                target = shots[0]
-            if view is None:
-                cs.run(until=target, summary=False)
-            else:
-                _run_shown(cs, view, target, out / f"sumo-gui-{target:07.1f}.png"
-                           if shots and abs(shots[0] - target) < 1e-9 else None)
-            if bar is not None:
-                bar.update(round(sim.time()) - bar.n)
-            t = sim.time()
-            while shots and shots[0] <= t + 1e-9:
-                cs.snapshot(out / f"snapshot-{shots.pop(0):07.1f}.png", block)
-            if stop_when_done and not cs.pending and not any(
-                    isinstance(c, AutomatonController) for c in cs.controllers.values()) \
-                    and not getattr(sim, "background_left", lambda: 0)():
-                break
-        if snapshot_end:
+        try:
+            with DeferredStop() as deferred:    # a signal ends the run between two steps
+                _loop(cs, sim, view, duration, shots, out, block, bar, stop_when_done,
+                      deferred.check)
+                deferred.check()                # one that came during the last snapshot
+        except KeyboardInterrupt as exc:
+            stopped = exc
+            held = hold_signals()           # the outputs of what was done, written whole
+        if snapshot_end and stopped is None:
             cs.snapshot(out / "snapshot-end.png", block)
         summary = cs.close()
         sim_time = float(sim.time())
-        if view is not None:                # one more step, every car held, for the picture
+        if view is not None and stopped is None:   # one more step, every car held
             view.screenshot(out / "sumo-gui-end.png")
             sim.hold(tuple(cs.controllers))
             sim.step()
@@ -302,15 +306,64 @@ def run(net: str | Path, demand: Any, duration: float, out_dir: str | Path, *,
             gc.unfreeze()
         if bar is not None:
             bar.close()
-        cs.release_events()                 # an error: what is known, before SUMO goes
-        closer = getattr(sim, "close", None)
-        if closer is not None:
-            closer()
-        if simulator == "sumo":             # SUMO's file, closed: on the trajectories' times
-            from courteous.sim.fcd import align_fcd
+        try:
+            cs.release_events()             # an error: what is known, before SUMO goes
+        finally:
+            closer = getattr(sim, "close", None)
+            if closer is not None:
+                closer()
+            if simulator == "sumo":         # SUMO's file, closed: on the trajectories' times
+                from courteous.sim.fcd import align_fcd
 
-            align_fcd(out / "fcd.xml", STEP_LENGTH)
-    loop_wall = time.perf_counter() - loop0
+                align_fcd(out / "fcd.xml", STEP_LENGTH)
+    if cs.disturber is not None:
+        summary["disturbances"] = cs.disturber.summary()
+    try:
+        _finish(summary, out, demand, simulator, seed, duration, net, shots, setup_wall,
+                time.perf_counter() - loop0, sim_time, sidecar, probe, stopped is not None)
+    finally:
+        restore_signals(held)
+    if stopped is not None:
+        raise stopped
+    return summary
+
+
+def _loop(cs: Any, sim: Any, view: Any, duration: float, shots: list[float], out: Path,
+          block: Any, bar: Any, stop_when_done: bool, stop: Any = None) -> None:
+    """Step the scenario to `duration` [s], taking the snapshots of `shots` (popped as
+    taken), until every car is done when `stop_when_done`; stop: called after each step
+    (`courteous.cosim.Cosim.run`)."""
+    from courteous.cosim import AutomatonController
+
+    t = sim.time()
+    while t < duration - 1e-9:
+        target = min(duration, t + CHECK_EVERY)
+        if shots and shots[0] <= target + 1e-9:
+            target = shots[0]
+        if view is None:
+            cs.run(until=target, summary=False, stop=stop)
+        else:
+            _run_shown(cs, view, target, out / f"sumo-gui-{target:07.1f}.png"
+                       if shots and abs(shots[0] - target) < 1e-9 else None, stop)
+        if bar is not None:
+            bar.update(round(sim.time()) - bar.n)
+        t = sim.time()
+        while shots and shots[0] <= t + 1e-9:
+            cs.snapshot(out / f"snapshot-{shots.pop(0):07.1f}.png", block)
+        if stop_when_done and not cs.pending and not any(
+                isinstance(c, AutomatonController) for c in cs.controllers.values()) \
+                and not getattr(sim, "background_left", lambda: 0)():
+            break
+
+
+def _finish(summary: dict, out: Path, demand: Any, simulator: str, seed: int,
+            duration: float, net: Any, shots: list[float], setup_wall: float,
+            loop_wall: float, sim_time: float, sidecar: Any, probe: Any,
+            interrupted: bool) -> None:
+    """Add the outcomes, figures, timing and scenario to `summary` and write summary.json
+    (`interrupted`: the run was stopped by a signal before its end)."""
+    from courteous.metrics import outcome_to_dict, outcomes_from_courteous_run, summarize
+
     outcomes = outcomes_from_courteous_run(out)
     figures = summarize(outcomes)
     summary["cars_outcome"] = [outcome_to_dict(o) for o in outcomes]
@@ -334,10 +387,11 @@ def run(net: str | Path, demand: Any, duration: float, out_dir: str | Path, *,
     }
     # the snapshots asked for and not taken: the run ended first (every car done)
     summary["snapshots"] = {"not_reached": shots}
+    # stopped by Ctrl-C or SIGTERM: the figures are those of the run so far
+    summary["interrupted"] = interrupted
     summary["scenario"] = {"simulator": simulator, "seed": seed, "duration": duration,
                            "net": str(net), "parkers": len(demand.parkers),
                            "leavers": len(demand.leavers), "occupied": len(demand.occupied)}
     tmp = out / "summary.json.tmp"
     tmp.write_text(json.dumps(summary, indent=2, default=str) + "\n")
     tmp.replace(out / "summary.json")
-    return summary

@@ -26,6 +26,7 @@ User mistakes (missing or malformed net, bad numbers, no display for --gui) prin
 from __future__ import annotations
 
 import argparse
+import errno
 import json
 import math
 import random
@@ -40,8 +41,10 @@ from courteous.errors import (
     ConfigError,
     CourteousError,
     SimulationError,
+    Terminated,
     comma_items,
     make_output_dir,
+    on_sigterm,
 )
 from courteous.net import write_atomic
 from courteous.resources import block_net, find
@@ -55,6 +58,9 @@ DEFAULT_DURATION = 600.0  # [s]
 SKELETON_DURATION = 120.0  # [s]
 DEFAULT_CARS = 4
 DEPART_SPACING = 5.0  # [s] between planned departures
+#: errors of a write that a user cannot fix by changing the command (disk full, quota,
+#: read-only file system, file too large, I/O error): one line, exit 1
+WRITE_ERRNOS = frozenset({errno.ENOSPC, errno.EDQUOT, errno.EROFS, errno.EFBIG, errno.EIO})
 
 
 @dataclass(frozen=True)
@@ -119,6 +125,11 @@ def parse_args(argv: list[str] | None) -> argparse.Namespace:
                    help="plain SUMO with SUMO-driven cars instead of the scenario")
     p.add_argument("--cars", default=None,
                    help=f"--skeleton: SUMO-driven cars (default {DEFAULT_CARS})")
+    p.add_argument("--disturb", action="append", default=[], metavar="ITEM",
+                   help="a disturbance (repeatable): push:CAR@T:DX,DY,DTHETA (m along and "
+                        "left of its heading, deg), dropout:CAR@T:S (no sensor readings for "
+                        "S s: the car stops), rogue:CAR@T (a SUMO car ignores the others), "
+                        "pushes:RATE:SIZE (random pushes, 1/s, m); CAR may be * (every car)")
     p.add_argument("--snapshot-end", action=argparse.BooleanOptionalAction, default=True,
                    help="snapshot-end.png of the run's last step (default: on)")
     p.add_argument("--gui", action="store_true",
@@ -173,6 +184,14 @@ def parse_args(argv: list[str] | None) -> argparse.Namespace:
         if not args.gui:
             raise ConfigError("--gui-delay is sumo-gui's delay: it needs --gui")
         args.gui_delay = _number("--gui-delay", args.gui_delay, float, 0.0, strict=False)
+    if args.disturb and args.skeleton:
+        raise ConfigError("--disturb acts on the scenario's cars: not with --skeleton")
+    from courteous.disturbances import parse_all
+
+    args.disturb = parse_all(args.disturb)
+    if args.simulator != "sumo" and any(type(d).__name__ == "Rogue" for d in args.disturb):
+        raise ConfigError("--disturb rogue:CAR@T acts on a SUMO-driven car: it needs "
+                          "--simulator sumo (and --through cars)")
     args.net = find(args.net) if args.net is not None else block_net()
     args.out = Path(args.out)
     return args
@@ -314,7 +333,7 @@ def run_scenario(args: argparse.Namespace, block: Block, run_dir: Path) -> list[
                         snapshot_at=args.snapshot_at, cache_dir=args.cache_dir,
                         progress=sys.stderr.isatty(), sumo_process=args.sumo_process,
                         snapshot_end=args.snapshot_end, gui=args.gui,
-                        gui_delay=args.gui_delay, **fcd)
+                        gui_delay=args.gui_delay, disturbances=args.disturb, **fcd)
         summaries.append(s)
         missed = s.get("snapshots", {}).get("not_reached", [])
         if missed:
@@ -359,8 +378,11 @@ def unsafe_line(events: list[dict], most: int = 3) -> str:
 
 def main(argv: list[str] | None = None) -> int:
     """Run the command line; return the exit code (0 ok, 2 user mistake, 1 simulator failure
-    or a run with a collision or a deadlock, 130 interrupted by Ctrl-C)."""
+    or a run with a collision or a deadlock, 130 / 143 stopped by Ctrl-C / SIGTERM: what was
+    done so far is written, summary.json with ``interrupted: true``; 1 also when the run
+    folder cannot be written, e.g. a full disk, in one line)."""
     run_dir = None
+    on_sigterm()
     try:
         args = parse_args(argv)
         if args.gui and not has_display():
@@ -386,10 +408,16 @@ def main(argv: list[str] | None = None) -> int:
     except CourteousError as exc:
         print(f"{PROG}: {exc}", file=sys.stderr)
         return 2
-    except KeyboardInterrupt:
+    except KeyboardInterrupt as exc:        # Ctrl-C, or SIGTERM (`on_sigterm`)
         where = f": what was done so far is in {run_dir}" if run_dir is not None else ""
-        print(f"{PROG}: interrupted{where}", file=sys.stderr)
-        return 130
+        word = "terminated" if isinstance(exc, Terminated) else "interrupted"
+        print(f"{PROG}: {word}{where}", file=sys.stderr)
+        return 143 if isinstance(exc, Terminated) else 130
+    except OSError as exc:
+        if run_dir is None or exc.errno not in WRITE_ERRNOS:
+            raise
+        print(f"{PROG}: cannot write into {run_dir}: {exc.strerror or exc}", file=sys.stderr)
+        return 1
     print(f"{PROG}: wrote {path} ({summary['arrived']}/{summary['inserted']} cars arrived "
           f"in {summary['sim_time']:g} s simulated, {summary['wall_time']:g} s wall)")
     return 0
