@@ -320,7 +320,8 @@ def run(net: str | Path, demand: Any, duration: float, out_dir: str | Path, *,
         summary["disturbances"] = cs.disturber.summary()
     try:
         _finish(summary, out, demand, simulator, seed, duration, net, shots, setup_wall,
-                time.perf_counter() - loop0, sim_time, sidecar, probe, stopped is not None)
+                time.perf_counter() - loop0, sim_time, sidecar, probe, stopped is not None,
+                gui)
     finally:
         restore_signals(held)
     if stopped is not None:
@@ -359,9 +360,10 @@ def _loop(cs: Any, sim: Any, view: Any, duration: float, shots: list[float], out
 def _finish(summary: dict, out: Path, demand: Any, simulator: str, seed: int,
             duration: float, net: Any, shots: list[float], setup_wall: float,
             loop_wall: float, sim_time: float, sidecar: Any, probe: Any,
-            interrupted: bool) -> None:
+            interrupted: bool, gui: bool) -> None:
     """Add the outcomes, figures, timing and scenario to `summary` and write summary.json
-    (`interrupted`: the run was stopped by a signal before its end)."""
+    (`interrupted`: the run was stopped by a signal before its end; `gui`: SUMO ran as
+    sumo-gui)."""
     from courteous.metrics import outcome_to_dict, outcomes_from_courteous_run, summarize
 
     outcomes = outcomes_from_courteous_run(out)
