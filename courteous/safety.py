@@ -30,6 +30,8 @@ import networkx as nx
 import numpy as np
 import shapely
 
+from courteous.loop.cells import CellList, rows_of
+
 
 class Body(Protocol):
     """Anything with a rear-axle pose and a body box (e.g. `courteous.sim.port.CarState`)."""
@@ -156,7 +158,7 @@ _VECTOR_PAIRS = 24
 
 #: up to this many moved cars in a check, their candidate pairs come from a grid of body
 #: centres kept over checks (plain floats: a few moved cars among many standing ones, the
-#: article's scenario); above, from one numpy distance matrix
+#: article's scenario); above, from one compiled cell list of the check's body centres
 _GRID_CARS = 16
 
 
@@ -250,7 +252,7 @@ class SafetyMonitor:
                 lo, hi = self._grid_pairs(ids, rows, ci.tolist(), changed.tolist())
             elif len(ci):
                 self._gsize = 0.0           # the grid is not kept on this path
-                lo, hi = self._matrix_pairs(arr, changed, ci)
+                lo, hi = self._cell_pairs(arr, changed, ci)
             else:
                 lo = hi = []
             if len(lo) > _VECTOR_PAIRS:
@@ -282,19 +284,22 @@ class SafetyMonitor:
             self._pos_ids, self._pos = ids, {cid: k for k, cid in enumerate(ids)}
         return self._pos
 
-    def _matrix_pairs(self, arr: np.ndarray, changed: np.ndarray, ci: np.ndarray
+    def _cell_pairs(self, arr: np.ndarray, changed: np.ndarray, ci: np.ndarray
                       ) -> tuple[np.ndarray, np.ndarray]:
         """Return the candidate pairs (lo, hi), sorted, of the moved cars ci (rows of arr):
-        body centres within `near` plus both bodies' circumradii, from one numpy distance
-        matrix of the moved cars against all."""
+        body centres within `near` plus both bodies' circumradii (+ 1e-9 m), the test kept
+        in numpy's arithmetic on the candidates of one cell list of the body centres
+        (`courteous.loop.cells`: the pairs a dense moved-by-all distance matrix gives)."""
         x, y, th, length, width, ro = arr.T
         off = length / 2 - ro
         cx, cy = x + np.cos(th) * off, y + np.sin(th) * off
         rad = np.hypot(length / 2, width / 2)
-        d = np.hypot(cx[ci, None] - cx[None, :], cy[ci, None] - cy[None, :])
-        cand = d <= self.near + rad[ci, None] + rad[None, :] + 1e-9
-        ii, jj = np.nonzero(cand)
-        ii = ci[ii]
+        grid = CellList(cx, cy, rad, self.near + 2 * float(rad.max()))
+        offs, jj = grid.candidates(cx[ci], cy[ci], self.near + rad[ci] + 1e-9)
+        ii = ci[rows_of(offs)]
+        d = np.hypot(cx[ii] - cx[jj], cy[ii] - cy[jj])
+        cand = d <= self.near + rad[ii] + rad[jj] + 1e-9
+        ii, jj = ii[cand], jj[cand]
         # each pair once: a changed-unchanged pair appears once, a changed-changed pair twice
         keep = (ii != jj) & (~changed[jj] | (ii < jj))
         ii, jj = ii[keep], jj[keep]
@@ -305,7 +310,7 @@ class SafetyMonitor:
     def _grid_pairs(self, ids: tuple[str, ...], rows: list[list[float]], ci: list[int],
                     changed: list[bool]) -> tuple[list[int], list[int]]:
         """Return the candidate pairs (lo, hi), sorted, of the moved cars ci: the pairs of
-        `_matrix_pairs`' circle test (centres within `near` + both radii), and maybe a few more
+        `_cell_pairs`' circle test (centres within `near` + both radii), and maybe a few more
         (a tolerance of 1e-6 m against its rounding), which lie farther than `near` apart
         and so record nothing; without the pairs whose centres lie farther apart than both
         cars' closest approach so far (when positive) + both radii, which record nothing

@@ -3,8 +3,9 @@ and each car's sensing context (its route window and its neighbours projected on
 
 Everything here is memoised in the step's `WorldView.cache` (and, for what does not change
 while cars stand, on the lanes' and paths' own memos), so that the conditions of all cars
-in one step share one table, one visibility matrix and one projection of the moving cars
-per path.
+in one step share one table, one cell list of every car (`courteous.loop.cells`), one
+query of it for what every moving car sees, and one projection of the moving cars per
+path.
 """
 
 from __future__ import annotations
@@ -14,6 +15,7 @@ from collections.abc import Iterable, Sequence
 
 import numpy as np
 
+from courteous.loop.cells import CellList, regroup, rows_of
 from courteous.sense.world import (
     DEFAULT_PARAMS,
     CarView,
@@ -149,9 +151,41 @@ def _cars_table_standing(world: WorldView) -> tuple[list[str], np.ndarray, np.nd
     return arr
 
 
+def _cells(world: WorldView) -> CellList:
+    """Return this step's cell list of every car: rear axles, each with its length as
+    radius (the margin of the visibility test), memoised in the world."""
+    hit = world.cache.get("_cells")
+    if hit is None:
+        xy = _cars_table(world)[1]
+        hit = world.cache["_cells"] = CellList(xy[:, 0], xy[:, 1], xy[:, 2], _CELL)
+    return hit
+
+
+#: the side of the sensors' grid cells [m]: the default sensing range
+_CELL = DEFAULT_PARAMS.range
+
+
+def _visible_all(world: WorldView, reach: float) -> tuple[np.ndarray, np.ndarray]:
+    """Return (offsets, rows): for mover m (in id order), rows[offsets[m]:offsets[m + 1]]
+    are the table rows, ascending, of the cars other than it whose rear axle lies within
+    `reach` [m] plus their length of its own, ``hypot(dx, dy) <= reach + length``: the
+    candidates of the step's cell list (`_cells`), kept by that test in numpy's arithmetic
+    (the set a dense mover-by-car matrix gives)."""
+    xy = _cars_table(world)[1]
+    mv = world.cache["_mv"][0]
+    off, j = _cells(world).candidates(xy[mv, 0], xy[mv, 1], reach, skip=mv)
+    by = rows_of(off)
+    q = mv[by]
+    keep = np.hypot(xy[q, 0] - xy[j, 0], xy[q, 1] - xy[j, 1]) <= reach + xy[j, 2]
+    if keep.all():
+        return off, j
+    return regroup(by, keep, len(mv)), j[keep]
+
+
 def _visible_idx(me: CarView, world: WorldView, params: SensorParams) -> np.ndarray:
     """Return the table rows of the cars within `range` (+ their length) of me, not me;
-    for the cars of this step, from one mover-by-car matrix per step and range."""
+    for the moving cars of this step, from one query of the step's cell list per range
+    (`_visible_all`)."""
     ids, xy, rows, movers = _cars_table(world)
     if not ids:
         return np.zeros(0, dtype=int)
@@ -160,17 +194,13 @@ def _visible_idx(me: CarView, world: WorldView, params: SensorParams) -> np.ndar
         key = ("_vis", params.range)
         got = world.cache.get(key)
         if got is None:
-            mv, order = world.cache["_mv"]
-            d = np.hypot(xy[mv, 0:1] - xy[:, 0], xy[mv, 1:2] - xy[:, 1])
-            mat = d <= params.range + xy[:, 2]
-            mat[order, mv] = False
-            got = world.cache[key] = (mat, {})
-        mat, per = got
+            got = world.cache[key] = (_visible_all(world, params.range), {})
+        (off, found), per = got
         hit = per.get(k)
         if hit is None:
             r = rows[k]
             if r >= 0:
-                hit = per[k] = mat[r].nonzero()[0]
+                hit = per[k] = found[off[r]:off[r + 1]]
         if hit is not None:
             return hit
     near = np.hypot(xy[:, 0] - me.x, xy[:, 1] - me.y) <= params.range + xy[:, 2]
