@@ -158,8 +158,14 @@ _VECTOR_PAIRS = 24
 
 #: up to this many moved cars in a check, their candidate pairs come from a grid of body
 #: centres kept over checks (plain floats: a few moved cars among many standing ones, the
-#: article's scenario); above, from one compiled cell list of the check's body centres
+#: article's scenario); above, from `SafetyMonitor._cell_pairs`
 _GRID_CARS = 16
+
+#: up to this many (moved car, car) pairs, `SafetyMonitor._cell_pairs` tests them in one
+#: dense numpy matrix; above, on the candidates of a compiled cell list (the same pairs;
+#: the matrix is the faster below about 100 cars, the cell list 2x at 200, 15x at 1,000
+#: on the worlds of `python -m courteous.bench cosim`)
+_DENSE_PAIRS = 10_000
 
 
 @dataclass
@@ -287,19 +293,25 @@ class SafetyMonitor:
     def _cell_pairs(self, arr: np.ndarray, changed: np.ndarray, ci: np.ndarray
                       ) -> tuple[np.ndarray, np.ndarray]:
         """Return the candidate pairs (lo, hi), sorted, of the moved cars ci (rows of arr):
-        body centres within `near` plus both bodies' circumradii (+ 1e-9 m), the test kept
-        in numpy's arithmetic on the candidates of one cell list of the body centres
-        (`courteous.loop.cells`: the pairs a dense moved-by-all distance matrix gives)."""
+        body centres within `near` plus both bodies' circumradii (+ 1e-9 m), in numpy's
+        arithmetic: one dense moved-by-all distance matrix for few cars, else the same test
+        on the candidates of one cell list of the body centres (`courteous.loop.cells`),
+        the same pairs."""
         x, y, th, length, width, ro = arr.T
         off = length / 2 - ro
         cx, cy = x + np.cos(th) * off, y + np.sin(th) * off
         rad = np.hypot(length / 2, width / 2)
-        grid = CellList(cx, cy, rad, self.near + 2 * float(rad.max()))
-        offs, jj = grid.candidates(cx[ci], cy[ci], self.near + rad[ci] + 1e-9)
-        ii = ci[rows_of(offs)]
-        d = np.hypot(cx[ii] - cx[jj], cy[ii] - cy[jj])
-        cand = d <= self.near + rad[ii] + rad[jj] + 1e-9
-        ii, jj = ii[cand], jj[cand]
+        if len(ci) * len(arr) <= _DENSE_PAIRS:
+            d = np.hypot(cx[ci, None] - cx[None, :], cy[ci, None] - cy[None, :])
+            ii, jj = np.nonzero(d <= self.near + rad[ci, None] + rad[None, :] + 1e-9)
+            ii = ci[ii]
+        else:
+            grid = CellList(cx, cy, rad, self.near + 2 * float(rad.max()))
+            offs, jj = grid.candidates(cx[ci], cy[ci], self.near + rad[ci] + 1e-9)
+            ii = ci[rows_of(offs)]
+            d = np.hypot(cx[ii] - cx[jj], cy[ii] - cy[jj])
+            cand = d <= self.near + rad[ii] + rad[jj] + 1e-9
+            ii, jj = ii[cand], jj[cand]
         # each pair once: a changed-unchanged pair appears once, a changed-changed pair twice
         keep = (ii != jj) & (~changed[jj] | (ii < jj))
         ii, jj = ii[keep], jj[keep]

@@ -11,9 +11,10 @@ import math
 import numpy as np
 import pytest
 
+from courteous import safety
 from courteous.loop.cells import SLACK, CellList
 from courteous.safety import SafetyMonitor
-from courteous.sense import CarView, WorldView
+from courteous.sense import CarView, WorldView, index
 from courteous.sense.index import _cars_table, _visible_all, visible
 
 SIZES = (10, 57, 200, 1000)
@@ -76,10 +77,12 @@ def test_kernel_candidates_hold_every_exact_pair(n: int, kind: str) -> None:
         np.fill_diagonal(exact, False)
         np.fill_diagonal(loose, False)
         assert off[0] == 0 and off[-1] == len(idx)
+        eoff, eidx = grid.candidates(x, y, qr, skip, exact=True)
         for q in range(n):
             got = idx[off[q]:off[q + 1]]
             assert np.all(np.diff(got) > 0)             # ascending, no repeats
             assert set(exact[q].nonzero()[0]) <= set(got.tolist()) <= set(loose[q].nonzero()[0])
+            np.testing.assert_array_equal(eidx[eoff[q]:eoff[q + 1]], exact[q].nonzero()[0])
 
 
 def _dense_visible(world: WorldView, reach: float) -> list[np.ndarray]:
@@ -92,9 +95,18 @@ def _dense_visible(world: WorldView, reach: float) -> list[np.ndarray]:
     return [row.nonzero()[0] for row in mat]
 
 
+@pytest.fixture(params=["cells", "auto"])
+def dense_below(request, monkeypatch) -> None:
+    """Run a test with the cell list for every size ("cells"), and with the sizes' own
+    choice between it and the dense matrix ("auto")."""
+    if request.param == "cells":
+        monkeypatch.setattr(index, "_DENSE_PAIRS", 0)
+        monkeypatch.setattr(safety, "_DENSE_PAIRS", 0)
+
+
 @pytest.mark.parametrize("kind", KINDS)
 @pytest.mark.parametrize("n", SIZES)
-def test_visibility_equals_the_dense_matrix(n: int, kind: str) -> None:
+def test_visibility_equals_the_dense_matrix(n: int, kind: str, dense_below: None) -> None:
     world = _world(np.vstack([_bodies(n, kind, seed=3 * n), _edge(30.0 + 5.1)]), seed=n)
     for reach in (30.0, 8.0):
         off, rows = _visible_all(world, reach)
@@ -132,7 +144,7 @@ def _dense_pairs(near: float, arr: np.ndarray, changed: np.ndarray, ci: np.ndarr
 
 @pytest.mark.parametrize("kind", KINDS)
 @pytest.mark.parametrize("n", SIZES)
-def test_safety_pairs_equal_the_dense_matrix(n: int, kind: str) -> None:
+def test_safety_pairs_equal_the_dense_matrix(n: int, kind: str, dense_below: None) -> None:
     rad = math.hypot(5.1 / 2, 2.0 / 2)
     arr = np.vstack([_bodies(n, kind, seed=5 * n), _edge(6.0 + 2 * rad + 1e-9)])
     rng = np.random.default_rng(n)

@@ -6,9 +6,10 @@ cells of side about `cell` [m] over their bounding box (one counting sort, O(N))
 disc of radius r[j] comes within qr of it: hypot(qx - x[j], qy - y[j]) <= qr + r[j]. The
 test is made on squared distances with a margin of `SLACK` [m], so the answer is a
 superset of the exact one (never a point missing; now and then one within SLACK beyond):
-each caller keeps its own exact test, in its own arithmetic, on the candidate pairs, and so
-gets exactly the set its dense N x N test would give, at a cost that grows with N times the
-number of neighbours instead of N squared.
+a caller keeps its own exact test, in its own arithmetic, on the candidate pairs, or asks
+for the test as written (``exact=True``: the same differences, libm's hypot, which numpy's
+hypot is, and sum as numpy's), and so gets exactly the set its dense N x N test would give,
+at a cost that grows with N times the number of neighbours instead of N squared.
 
 One cell list is built per step by the sensors (rear axles, the cars' lengths: the cars
 each car sees) and per check by the safety monitor (body centres, circumradii: the pairs
@@ -85,9 +86,10 @@ def _span(p: float, reach: float, o: float, h: float, n: int) -> tuple[int, int]
 
 
 @numba.njit(cache=True)
-def _query(x, y, r, rmax, x0, y0, h, nx, ny, start, order, qx, qy, qr, skip, slack):
+def _query(x, y, r, rmax, x0, y0, h, nx, ny, start, order, qx, qy, qr, skip, slack, exact):
     """Return (offsets, idx): for query q, idx[offsets[q]:offsets[q + 1]] are the points
-    j != skip[q], ascending, with (qx - x[j])**2 + (qy - y[j])**2 <= (qr + r[j] + slack)**2."""
+    j != skip[q], ascending, with (qx - x[j])**2 + (qy - y[j])**2 <= (qr + r[j] + slack)**2
+    and, if `exact`, hypot(qx - x[j], qy - y[j]) <= qr + r[j] (libm's hypot, as numpy's)."""
     nq = qx.shape[0]
     cap = max(64, 8 * nq)
     out = np.empty(cap, np.int64)
@@ -109,7 +111,8 @@ def _query(x, y, r, rmax, x0, y0, h, nx, ny, start, order, qx, qy, qr, skip, sla
                     dx = px - x[j]
                     dy = py - y[j]
                     lim = rq + r[j] + slack
-                    if lim >= 0.0 and dx * dx + dy * dy <= lim * lim:
+                    if lim >= 0.0 and dx * dx + dy * dy <= lim * lim and (
+                            not exact or math.hypot(dx, dy) <= rq + r[j]):
                         if m == cap:
                             cap *= 2
                             grown = np.empty(cap, np.int64)
@@ -146,11 +149,13 @@ class CellList:
         return len(self.x)
 
     def candidates(self, qx: np.ndarray, qy: np.ndarray, qr: np.ndarray | float,
-                   skip: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray]:
+                   skip: np.ndarray | None = None, exact: bool = False
+                   ) -> tuple[np.ndarray, np.ndarray]:
         """Return (offsets, idx) (int64): for query q, ``idx[offsets[q]:offsets[q + 1]]``
         are the points j, ascending, other than skip[q] (a point index, or -1), with
-        hypot(qx[q] - x[j], qy[q] - y[j]) <= qr[q] + r[j] [m], and maybe a few within
-        `SLACK` beyond (see the module docstring)."""
+        ``hypot(qx[q] - x[j], qy[q] - y[j]) <= qr[q] + r[j]`` [m], and maybe a few within
+        `SLACK` beyond (see the module docstring); `exact`: none beyond (the test as
+        written, in numpy's arithmetic: the difference, libm's hypot, the sum)."""
         qx = np.ascontiguousarray(qx, dtype=np.float64)
         qy = np.ascontiguousarray(qy, dtype=np.float64)
         qr = np.ascontiguousarray(np.broadcast_to(qr, qx.shape), dtype=np.float64)
@@ -161,17 +166,10 @@ class CellList:
         if not len(self.x):
             return np.zeros(len(qx) + 1, dtype=np.int64), np.zeros(0, dtype=np.int64)
         return _query(self.x, self.y, self.r, self.rmax, self.x0, self.y0, self.h, self.nx,
-                      self.ny, self.start, self.order, qx, qy, qr, skip, SLACK)
+                      self.ny, self.start, self.order, qx, qy, qr, skip, SLACK, exact)
 
 
 def rows_of(offsets: np.ndarray) -> np.ndarray:
     """Return, for each entry of a (offsets, idx) answer, the query it belongs to."""
     return np.repeat(np.arange(len(offsets) - 1), np.diff(offsets))
 
-
-def regroup(rows: np.ndarray, keep: np.ndarray, n_queries: int) -> np.ndarray:
-    """Return the offsets of the entries kept (`keep`, a mask over the entries whose
-    queries are `rows`, grouped by query) of n_queries queries."""
-    off = np.zeros(n_queries + 1, dtype=np.int64)
-    np.cumsum(np.bincount(rows[keep], minlength=n_queries), out=off[1:])
-    return off

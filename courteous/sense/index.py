@@ -15,7 +15,7 @@ from collections.abc import Iterable, Sequence
 
 import numpy as np
 
-from courteous.loop.cells import CellList, regroup, rows_of
+from courteous.loop.cells import CellList
 from courteous.sense.world import (
     DEFAULT_PARAMS,
     CarView,
@@ -165,21 +165,30 @@ def _cells(world: WorldView) -> CellList:
 _CELL = DEFAULT_PARAMS.range
 
 
+#: up to this many (moving car, car) pairs in a step, `_visible_all` tests them all in one
+#: dense numpy matrix; above, it queries the step's cell list (the same sets; the matrix is
+#: the faster below about 200 moving cars at the benchmark's density, the cell list the
+#: faster above: `python -m courteous.bench cosim`'s worlds, 0.7x at 200 cars, 3x at 1,000)
+_DENSE_PAIRS = 40_000
+
+
 def _visible_all(world: WorldView, reach: float) -> tuple[np.ndarray, np.ndarray]:
     """Return (offsets, rows): for mover m (in id order), rows[offsets[m]:offsets[m + 1]]
     are the table rows, ascending, of the cars other than it whose rear axle lies within
-    `reach` [m] plus their length of its own, ``hypot(dx, dy) <= reach + length``: the
-    candidates of the step's cell list (`_cells`), kept by that test in numpy's arithmetic
-    (the set a dense mover-by-car matrix gives)."""
+    `reach` [m] plus their length of its own, ``hypot(dx, dy) <= reach + length``: the set a
+    dense mover-by-car matrix in numpy gives (that matrix for few cars, else one exact
+    query of the step's cell list, `_cells`)."""
     xy = _cars_table(world)[1]
-    mv = world.cache["_mv"][0]
-    off, j = _cells(world).candidates(xy[mv, 0], xy[mv, 1], reach, skip=mv)
-    by = rows_of(off)
-    q = mv[by]
-    keep = np.hypot(xy[q, 0] - xy[j, 0], xy[q, 1] - xy[j, 1]) <= reach + xy[j, 2]
-    if keep.all():
-        return off, j
-    return regroup(by, keep, len(mv)), j[keep]
+    mv, order = world.cache["_mv"]
+    if len(mv) * len(xy) > _DENSE_PAIRS:
+        return _cells(world).candidates(xy[mv, 0], xy[mv, 1], reach, skip=mv, exact=True)
+    d = np.hypot(xy[mv, 0:1] - xy[:, 0], xy[mv, 1:2] - xy[:, 1])
+    mat = d <= reach + xy[:, 2]
+    mat[order, mv] = False
+    ii, jj = mat.nonzero()
+    off = np.zeros(len(mv) + 1, dtype=np.int64)
+    np.cumsum(np.bincount(ii, minlength=len(mv)), out=off[1:])
+    return off, jj
 
 
 def _visible_idx(me: CarView, world: WorldView, params: SensorParams) -> np.ndarray:
