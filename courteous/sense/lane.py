@@ -8,7 +8,8 @@ import math
 
 import numpy as np
 
-from courteous.sense.index import _Ctx, _ctx, _nonzero
+from courteous.loop.ahead import clear_ahead
+from courteous.sense.index import _cars_table, _Ctx, _ctx, _nonzero, _visible_all
 from courteous.sense.order import _in_next_stretch, _keeps_corridor, priority
 from courteous.sense.world import (
     DEFAULT_PARAMS,
@@ -59,6 +60,58 @@ def _band_circle(ctx: _Ctx, reach: float) -> tuple[float, float, float]:
     return mx, my, 0.5 * (b - a) + ctx.corridor_half + 1e-6
 
 
+#: `ahead` asks the step's compiled pre-filter first (`courteous.loop.ahead`): False runs the
+#: per-car code for every car (the same answers, slower)
+PREFILTER = True
+
+
+def _sure_clear(me: CarView, world: WorldView, params: SensorParams) -> bool:
+    """Return whether the step's pre-filter (`clear_ahead`, run once per step and params for
+    every moving car) is sure that `ahead` finds nothing for me."""
+    key = ("_ahead_clear", id(params))
+    got = world.cache.get(key)
+    if got is None or got[0] is not params:
+        got = world.cache[key] = (params, _clear_all(world, params))
+    hit = got[1].get(me.id)
+    return hit is not None and hit[0] is me and hit[1]
+
+
+def _clear_all(world: WorldView, params: SensorParams) -> dict[str, tuple[CarView, bool]]:
+    """Return mover id -> (its view, whether `ahead` is sure to find nothing for it), from
+    one run of the compiled pre-filter over every moving car of the step."""
+    ids, xy, _rows, movers = _cars_table(world)
+    if not movers:
+        return {}
+    vkey = ("_vis", params.range)
+    if vkey not in world.cache:
+        world.cache[vkey] = (_visible_all(world, params.range), {})
+    voff, vis = world.cache[vkey][0]
+    paths: list = []
+    where: dict[int, int] = {}
+    n = len(movers)
+    path = np.full(n, -1, dtype=np.int64)
+    a0, keep, reach, half = np.zeros(n), np.zeros(n), np.zeros(n), np.zeros(n)
+    for m, c in enumerate(movers):
+        ctx = _ctx(c, world, params)
+        if ctx.path is None or not _keeps_corridor(ctx):
+            continue
+        p = where.get(id(ctx.path))
+        if p is None:
+            p = where[id(ctx.path)] = len(paths)
+            paths.append(ctx.path)
+        extra = params.release if c.stop else 0.0
+        path[m] = p
+        a0[m], keep[m], half[m] = ctx.s_front, params.safe_gap + extra, ctx.corridor_half
+        reach[m] = min(ctx.path.length - 1e-6, ctx.s_front + params.cross_range + extra)
+    cars = world.cars
+    table = np.column_stack([xy, np.array([(cars[i].theta, cars[i].width,
+                                            cars[i].rear_overhang) for i in ids],
+                                          dtype=float).reshape(len(ids), 3)])
+    ok = clear_ahead(paths, path, a0, keep, reach, half, voff, vis, table, params.predict,
+                     params.aligned).tolist()
+    return {c.id: (c, o) for c, o in zip(movers, ok, strict=True)}
+
+
 def ahead(me: CarView, world: WorldView, params: SensorParams = DEFAULT_PARAMS) -> Hazard:
     """Return a hazard for a car ahead in my forward corridor.
 
@@ -72,6 +125,8 @@ def ahead(me: CarView, world: WorldView, params: SensorParams = DEFAULT_PARAMS) 
     """
     ctx = _ctx(me, world, params)
     if not len(ctx.vis_idx) or not _keeps_corridor(ctx):
+        return NO_HAZARD
+    if PREFILTER and _sure_clear(me, world, params):
         return NO_HAZARD
     extra = params.release if me.stop else 0.0
     keep = params.safe_gap + extra
