@@ -1,5 +1,7 @@
-"""The loop's array side: the per-step spatial index of every car (`cells`) and, next,
-every car's state in arrays (the fleet) and the kernels that step them.
+"""The loop's array side, compiled with numba: the per-step spatial index of every car
+(`cells`, shared by the sensors' visibility and the safety monitor's broad phase) and the
+pre-filter that runs the safe-distance part of `ahead` for every moving car at once
+(`ahead`).
 
 Nothing here imports the sensors, the simulators or the loop object (`courteous.cosim`):
 the sensors and the safety monitor import from here.

@@ -11,9 +11,13 @@ for the test as written (``exact=True``: the same differences, libm's hypot, whi
 hypot is, and sum as numpy's), and so gets exactly the set its dense N x N test would give,
 at a cost that grows with N times the number of neighbours instead of N squared.
 
-One cell list is built per step by the sensors (rear axles, the cars' lengths: the cars
-each car sees) and per check by the safety monitor (body centres, circumradii: the pairs
-whose bodies may be within `near`); both share this kernel.
+The sensors build one per step (rear axles, the cars' lengths as radii: the cars each
+car sees) and the safety monitor one per check (body centres, circumradii: the pairs whose
+bodies may be within `near`), each above a size where one dense numpy matrix of all pairs
+is the faster (`courteous.sense.index._DENSE_PAIRS`, `courteous.safety._DENSE_PAIRS`). They
+are two builds, not one: the monitor checks the poses just written, and the sensors of the
+next step see SUMO's own cars after SUMO's step; the monitor may also run in SUMO's child
+process. A build is O(N), a few microseconds per 100 cars.
 
 numba compiles the loops over the arrays to machine code without a C build step (a wheel
 from PyPI); the compiled kernels are cached on disk beside this module (``cache=True``),
