@@ -39,6 +39,7 @@ import numpy as np
 
 from courteous.errors import CourteousError
 from courteous.executive import Decision, Executive
+from courteous.loop import warm as warm_kernels
 from courteous.policy.tube import CompositePolicy
 from courteous.runlog import RunLog, format_summary
 from courteous.safety import DeadlockWatchdog, SafetyMonitor
@@ -525,6 +526,7 @@ class Cosim:
                  spaces: Mapping[str, SpaceView] | None = None, log: RunLog | None = None,
                  config: CosimConfig = CosimConfig(),
                  light_lanes: Mapping[str, str] | None = None) -> None:
+        warm_kernels()                  # the compiled kernels loaded now, not in a step
         self.sim = sim
         self.lanes = dict(lanes)
         self.spaces = dict(spaces or {})

@@ -173,3 +173,17 @@ def clear_ahead(paths, path: np.ndarray, a0: np.ndarray, keep: np.ndarray,
            t[0], t[1], t[5], t[2], t[6], t[7], t[3], t[4], float(predict), float(aligned),
            out)
     return out
+
+
+def warm() -> None:
+    """Load (or, the first time on a machine, compile) the kernel now, on one car behind
+    another on a straight path."""
+    from types import SimpleNamespace
+
+    one = np.ones(1)
+    path = SimpleNamespace(_px=np.zeros(1), _py=np.zeros(1), _ux=one, _uy=np.zeros(1),
+                           seg_len=10 * one, headings=np.zeros(1), cum=np.array([0.0, 10.0]),
+                           length=10.0)
+    clear_ahead([path], np.zeros(1, dtype=np.int64), one, 3 * one, 9 * one, one,
+                np.array([0, 1]), np.zeros(1, dtype=np.int64),
+                np.array([[8.0, 0.0, 5.1, 4.1, 1.0, 0.0, 2.0, 1.1]]), 1.5, 0.78)

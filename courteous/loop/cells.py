@@ -177,3 +177,10 @@ def rows_of(offsets: np.ndarray) -> np.ndarray:
     """Return, for each entry of a (offsets, idx) answer, the query it belongs to."""
     return np.repeat(np.arange(len(offsets) - 1), np.diff(offsets))
 
+
+
+def warm() -> None:
+    """Load (or, the first time on a machine, compile) the kernels now, on two points."""
+    x = np.array([0.0, 1.0])
+    grid = CellList(x, x, x, 1.0)
+    grid.candidates(x, x, 1.0, exact=True)
