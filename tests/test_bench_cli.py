@@ -86,6 +86,9 @@ def test_cosim_bench_prints_its_json_and_where_a_step_goes(tmp_path):
     assert float(vals[7]) == pytest.approx(per_step / 3, rel=1e-3, abs=0.06)
     assert float(vals[8]) == pytest.approx(1e6 / r["sumo"]["steps_per_s"] / 3, rel=1e-3,
                                            abs=0.06)
+    # the cars each moving car sees: 3 cars 12 m apart on one lane, all within 30 m + a
+    # length of one another
+    assert float(vals[9]) == pytest.approx(2.0) == r["cosim"]["visible"]
 
 
 @pytest.mark.parametrize(("args", "says"), [

@@ -30,7 +30,8 @@ Prints steps/s of each and the ratios cosim / sumo and cosim-process / sumo, by 
 and by CPU time (steadier on a shared machine), the overhead (plain SUMO's steps/s over
 courteous's, in and beside SUMO, against the target of at most 3x), then where a
 courteous step goes: its wall time per phase of the loop (sensing, decisions, control,
-writing, SUMO's step, the rest), per car and step against plain SUMO's, and writes
+writing, SUMO's step, the rest), per car and step against plain SUMO's, with the number
+of cars each moving car sees (at the end of the run), and writes
 ``cosim_bench.json`` (every run, with its round) and ``cosim_bench.png`` (steps/s against
 cars per mode, with the band the 3x target allows) in --out. Figures are for whatever
 machine runs it: compare within one run only.
@@ -157,6 +158,18 @@ def _child_cpu(port) -> float:
     return (int(fields[11]) + int(fields[12])) / os.sysconf("SC_CLK_TCK")
 
 
+def _visible_per_car(cs) -> float:
+    """Return the mean number of cars each moving car sees (within the sensing range plus
+    the other car's length) in the loop's world now."""
+    from courteous.sense.index import _cars_table, _visible_all
+    from courteous.sense.world import DEFAULT_PARAMS
+
+    world = cs.world_view(cs.sim.time())
+    _cars_table(world)
+    off, _ = _visible_all(world, DEFAULT_PARAMS.range)
+    return float(off[-1]) / max(1, len(off) - 1)
+
+
 def run_one(mode: str, n_cars: int, steps: int, n_parked: int = 0) -> dict:
     """Run one measurement in this process; return its figures."""
     if mode == "fake":
@@ -172,7 +185,7 @@ def run_one(mode: str, n_cars: int, steps: int, n_parked: int = 0) -> dict:
         return {"mode": mode, "cars": n_cars, "parked": n_parked, "steps": steps,
                 "wall": wall, "steps_per_s": steps / wall, "cpu": cpu,
                 "cpu_steps_per_s": steps / cpu, "collisions": len(cs.safety.collisions),
-                "phase_us": _phase_us(cs, ph0, steps)}
+                "phase_us": _phase_us(cs, ph0, steps), "visible": _visible_per_car(cs)}
     from courteous.sim.sumo import SumoPort, SumoSimulation
 
     port = SumoPort(SumoSimulation(_net(), step_length=0.05,
@@ -189,7 +202,7 @@ def run_one(mode: str, n_cars: int, steps: int, n_parked: int = 0) -> dict:
             wall = time.perf_counter() - t0
             cpu = time.process_time() + _child_cpu(port) - c0
             extra = {"collisions": len(cs.safety.collisions),
-                     "phase_us": _phase_us(cs, ph0, steps)}
+                     "phase_us": _phase_us(cs, ph0, steps), "visible": _visible_per_car(cs)}
         elif mode == "sumo":
             poses = []
             for i in range(n_cars):
@@ -390,16 +403,17 @@ def main(argv: list[str] | None = None) -> int:
                 f"{by[k, 'cosim-process']['steps_per_s'] / by[k, 'sumo']['steps_per_s']:.3f}"
                 for k in range(args.repeat)))
     print("-- where a step goes (wall clock, courteous over SUMO, its middle run) [µs per "
-          "step]; the same per car and step, and plain SUMO's")
+          "step]; the same per car and step, and plain SUMO's; the cars each moving car "
+          "sees")
     phases = tuple(next(r for r in rows if r["mode"] == "cosim")["phase_us"])
     print(f"{'cars':>5} " + " ".join(f"{k:>9}" for k in phases)
-          + f" {'per car':>9} {'SUMO/car':>9}")
+          + f" {'per car':>9} {'SUMO/car':>9} {'visible':>8}")
     for n in counts:
         r = {m: middle_run(rows, n, m, "steps_per_s") for m in MODES}
         ph = r["cosim"]["phase_us"]
         print(f"{n:>5} " + " ".join(f"{ph[k]:>9.1f}" for k in phases)
               + f" {1e6 / r['cosim']['steps_per_s'] / n:>9.1f}"
-              f" {1e6 / r['sumo']['steps_per_s'] / n:>9.1f}")
+              f" {1e6 / r['sumo']['steps_per_s'] / n:>9.1f} {r['cosim']['visible']:>8.1f}")
     (out / "cosim_bench.json").write_text(json.dumps(rows, indent=1))
     print(f"wrote {out / 'cosim_bench.json'} and {plot_bench(rows, out / 'cosim_bench.png')}")
     return 0
