@@ -39,7 +39,6 @@ import numpy as np
 
 from courteous.errors import CourteousError
 from courteous.executive import Decision, Executive
-from courteous.loop import warm as warm_kernels
 from courteous.policy.tube import CompositePolicy
 from courteous.runlog import RunLog, format_summary
 from courteous.safety import DeadlockWatchdog, SafetyMonitor
@@ -639,7 +638,7 @@ class Cosim:
                  spaces: Mapping[str, SpaceView] | None = None, log: RunLog | None = None,
                  config: CosimConfig = CosimConfig(),
                  light_lanes: Mapping[str, str] | None = None) -> None:
-        warm_kernels()                  # the compiled kernels loaded now, not in a step
+        _warm_kernels()                 # the compiled kernels loaded now, not in a step
         self.sim = sim
         self.lanes = dict(lanes)
         self.spaces = dict(spaces or {})
@@ -1366,3 +1365,14 @@ def populate(cs: Cosim, demand, block: Block, pset, park_automaton, leave_automa
 def print_summary(summary: Mapping) -> None:
     """Print a summary as a console table."""
     print(format_summary(summary))
+
+
+def _warm_kernels() -> None:
+    """Load every compiled kernel now (from numba's cache on disk; the first time on a
+    machine, compile it), so that no step of a run pays it: the cell list
+    (`courteous.core.cells`) and the sensors' pre-filter (`courteous.sense.prefilter`)."""
+    from courteous.core import cells
+    from courteous.sense import prefilter
+
+    cells.warm()
+    prefilter.warm()

@@ -30,7 +30,7 @@ import networkx as nx
 import numpy as np
 import shapely
 
-from courteous.loop.cells import CellList, rows_of
+from courteous.core.cells import CellList, rows_of
 
 
 class Body(Protocol):
@@ -295,7 +295,7 @@ class SafetyMonitor:
         """Return the candidate pairs (lo, hi), sorted, of the moved cars ci (rows of arr):
         body centres within `near` plus both bodies' circumradii (+ 1e-9 m), in numpy's
         arithmetic: one dense moved-by-all distance matrix for few cars, else the same test
-        on the candidates of one cell list of the body centres (`courteous.loop.cells`),
+        on the candidates of one cell list of the body centres (`courteous.core.cells`),
         the same pairs."""
         x, y, th, length, width, ro = arr.T
         off = length / 2 - ro

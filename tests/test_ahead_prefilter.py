@@ -1,4 +1,4 @@
-"""The compiled pre-filter of `ahead` (`courteous.loop.ahead`): on random worlds of 10 to
+"""The compiled pre-filter of `ahead` (`courteous.sense.prefilter`): on random worlds of 10 to
 400 cars on straight, bent and curved lanes (leaders close and far, oncoming and crossing
 cars, stopped cars, parked cars beside the lanes), `ahead` gives every moving car the same
 hazard (value, cause, car) with the pre-filter as the per-car code alone, and the

@@ -1,4 +1,4 @@
-"""The compiled cell list (`courteous.loop.cells`) against brute force: the kernel's
+"""The compiled cell list (`courteous.core.cells`) against brute force: the kernel's
 candidates hold every pair of the exact test, and the sensors' visibility and the safety
 monitor's candidate pairs built on it equal exactly those of a dense N x N distance matrix,
 on random worlds of 10 to 1,000 cars, spread out or clustered (with cars on one spot and on
@@ -12,7 +12,7 @@ import numpy as np
 import pytest
 
 from courteous import safety
-from courteous.loop.cells import SLACK, CellList
+from courteous.core.cells import SLACK, CellList
 from courteous.safety import SafetyMonitor
 from courteous.sense import CarView, WorldView, index
 from courteous.sense.index import _cars_table, _visible_all, visible

@@ -3,7 +3,7 @@ and each car's sensing context (its route window and its neighbours projected on
 
 Everything here is memoised in the step's `WorldView.cache` (and, for what does not change
 while cars stand, on the lanes' and paths' own memos), so that the conditions of all cars
-in one step share one table, one cell list of every car (`courteous.loop.cells`), one
+in one step share one table, one cell list of every car (`courteous.core.cells`), one
 query of it for what every moving car sees, and one projection of the moving cars per
 path.
 """
@@ -15,7 +15,7 @@ from collections.abc import Iterable, Sequence
 
 import numpy as np
 
-from courteous.loop.cells import CellList
+from courteous.core.cells import CellList
 from courteous.sense.world import (
     DEFAULT_PARAMS,
     CarView,

@@ -8,9 +8,9 @@ import math
 
 import numpy as np
 
-from courteous.loop.ahead import clear_ahead
 from courteous.sense.index import _cars_table, _Ctx, _ctx, _nonzero, _visible_all
 from courteous.sense.order import _in_next_stretch, _keeps_corridor, priority
+from courteous.sense.prefilter import clear_ahead
 from courteous.sense.world import (
     DEFAULT_PARAMS,
     NO_HAZARD,
@@ -60,7 +60,7 @@ def _band_circle(ctx: _Ctx, reach: float) -> tuple[float, float, float]:
     return mx, my, 0.5 * (b - a) + ctx.corridor_half + 1e-6
 
 
-#: `ahead` asks the step's compiled pre-filter first (`courteous.loop.ahead`): False runs the
+#: `ahead` asks the step's compiled pre-filter first (`courteous.sense.prefilter`): False runs the
 #: per-car code for every car (the same answers, slower)
 PREFILTER = True
 
