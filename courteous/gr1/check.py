@@ -358,8 +358,20 @@ def strongly_connected(n: int, edges: Iterable[tuple[int, int]]) -> list[int]:
     return comp
 
 
-def check_automaton(spec: Spec, aut: Automaton, max_violations: int = 50) -> CheckReport:
-    """Return the report of checking `aut` against `spec` (see module docstring)."""
+LARGE_TRANSITIONS = 2_000   # from this many transitions on, the bulk check (numpy)
+
+
+def check_automaton(spec: Spec, aut: Automaton, max_violations: int = 50,
+                    large: bool | None = None) -> CheckReport:
+    """Return the report of checking `aut` against `spec` (see module docstring).
+
+    `large` (default: at least `LARGE_TRANSITIONS` transitions) checks the same conditions
+    in bulk (`_check_large`): each clause group evaluated once per distinct valuation of
+    its support over all transitions, the admissible inputs counted on BDDs."""
+    if large is None:
+        large = sum(len(s.successors) for s in aut.states) >= LARGE_TRANSITIONS
+    if large:
+        return _check_large(spec, aut, max_violations)
     rep = CheckReport(states=len(aut.states))
 
     def bad(msg: str) -> bool:
@@ -446,4 +458,174 @@ def check_automaton(spec: Spec, aut: Automaton, max_violations: int = 50) -> Che
                        f"on a fair cycle through states {members[:10]}"):
                     return rep
                 break
+    return rep
+
+
+def _group_values(fs: list, cv: tuple, nv: tuple, vals: list[dict], src: object,
+                  dst: object) -> object:
+    """Return, per transition (`src`, `dst`: numpy arrays of state ids), whether every
+    formula in `fs` holds; each distinct valuation of the support (current names `cv`,
+    next names `nv`) is evaluated once."""
+    import numpy as np
+
+    def ids(names: tuple) -> tuple[object, list[tuple]]:
+        table: dict[tuple, int] = {}
+        col = [table.setdefault(tuple(v[n] for n in names), len(table)) for v in vals]
+        return np.asarray(col, dtype=np.int64), list(table)
+
+    kc, tc = ids(cv)
+    kn, tn = ids(nv)
+    code = kc[src] * len(tn) + kn[dst]
+    uniq, inv = np.unique(code, return_inverse=True)
+    ok = np.empty(len(uniq), dtype=bool)
+    for k, u in enumerate(uniq.tolist()):
+        cur = dict(zip(cv, tc[u // len(tn)], strict=True))
+        nxt = dict(zip(nv, tn[u % len(tn)], strict=True))
+        ok[k] = all(bool(f(cur, nxt)) for f in fs)
+    return ok[inv]
+
+
+def _admissible_counts(spec: Spec, section: str, keys: list[dict]) -> list[int] | None:
+    """Return, for each assignment of current values in `keys`, the number of input
+    valuations (next ones for env_trans, current ones for env_init) that the section
+    allows, counted on a BDD of the section alone in a manager of its own; None when the
+    section reads next outputs (then the counts would not be over inputs only)."""
+    from courteous.gr1.encode import encode, let
+
+    sub = Spec(inputs=spec.inputs, outputs=spec.outputs,
+               **{section: getattr(spec, section)})
+    enc = encode(sub, reordering=True)
+    u = enc.env_trans if section == "env_trans" else enc.env_init
+    primed = section == "env_trans"
+    over = set(enc.xp if primed else enc.x)
+    out = []
+    for values in keys:
+        a = enc.assignment(values)
+        r = let(enc.bdd, {b: v for b, v in a.items() if b not in over}, u)
+        if not enc.bdd.support(r) <= over:
+            return None
+        out.append(int(round(enc.bdd.count(r, nvars=len(over)))) if r != enc.bdd.false
+                   else 0)
+    return out
+
+
+def _check_large(spec: Spec, aut: Automaton, max_violations: int) -> CheckReport:
+    """`check_automaton` for large automata: the same four conditions, in bulk (numpy).
+
+    Transitions: every clause group of env_trans and sys_trans (and every liveness formula)
+    is evaluated by this module's evaluator once per distinct valuation of its support over
+    all transitions. Completeness: a state's successors carry every admissible next input
+    iff their distinct admissible inputs are as many as env_trans allows from it, counted
+    on a BDD of env_trans alone (likewise the initial inputs, env_init); a state that falls
+    short is named with a missing input found explicitly."""
+    import numpy as np
+
+    rep = CheckReport(states=len(aut.states))
+
+    def bad(msg: str) -> bool:
+        rep.violations.append(msg)
+        return len(rep.violations) >= max_violations
+
+    names_in = [v.name for v in aut.inputs]
+    names_out = [v.name for v in aut.outputs]
+    if names_in != [v.name for v in spec.inputs] or names_out != [v.name for v in spec.outputs]:
+        bad("automaton variables differ from the spec's")
+        return rep
+    vals = []
+    for s in aut.states:
+        val = {**s.inputs, **s.outputs}
+        for v in spec.variables:
+            if v.name not in val or not _in_domain(v, val[v.name]):
+                if bad(f"state {s.id}: {v.name}={val.get(v.name)!r} outside its domain"):
+                    return rep
+        vals.append(val)
+    if rep.violations:
+        return rep
+    env_init, sys_init = _Section(spec.env_init), _Section(spec.sys_init)
+    env_trans, sys_trans = _Section(spec.env_trans), _Section(spec.sys_trans)
+    n = len(aut.states)
+    in_id: dict[tuple, int] = {}
+    inputs_of = np.asarray([in_id.setdefault(tuple(v[k] for k in names_in), len(in_id))
+                            for v in vals], dtype=np.int64)
+    # 2. initial condition
+    init_ok: set[int] = set()
+    for i in aut.initial:
+        if not env_init.holds(vals[i]) or not sys_init.holds(vals[i]):
+            if bad(f"initial state {i} violates env_init or sys_init"):
+                return rep
+        else:
+            init_ok.add(int(inputs_of[i]))
+    want = _admissible_counts(spec, "env_init", [{}])
+    if want is None or want[0] != len(init_ok):
+        init_adm = env_init.solutions(list(spec.inputs), {}, False, MAX_INPUT_VALUATIONS)
+        have_init = {tuple(aut.states[i].inputs[k] for k in names_in) for i in aut.initial}
+        for key in init_adm:
+            if key not in have_init:
+                x = dict(zip(names_in, key, strict=True))
+                if bad(f"no initial state for admissible initial input {x}"):
+                    return rep
+    rep.input_valuations = len(init_ok)
+    # 3. transitions
+    src = np.asarray([s.id for s in aut.states for _ in s.successors], dtype=np.int64)
+    dst = np.asarray([t for s in aut.states for t in s.successors], dtype=np.int64)
+    rep.transitions = len(src)
+    env_ok = np.ones(len(src), dtype=bool)
+    for fs, cv, nv, _ in env_trans.parts:
+        env_ok &= _group_values(fs, cv, nv, vals, src, dst)
+    sys_ok = np.ones(len(src), dtype=bool)
+    for fs, cv, nv, _ in sys_trans.parts:
+        sys_ok &= _group_values(fs, cv, nv, vals, src, dst)
+    for e in np.flatnonzero(~env_ok | ~sys_ok).tolist():
+        what = ("answers an input env_trans forbids" if not env_ok[e]
+                else "violates sys_trans")
+        if bad(f"transition {int(src[e])}->{int(dst[e])} {what}"):
+            return rep
+    env_cur = sorted(nm for nm, p in support(c.formula for c in spec.env_trans) if not p)
+    key_id: dict[tuple, int] = {}
+    key_of = [key_id.setdefault(tuple(v[k] for k in env_cur), len(key_id)) for v in vals]
+    counts = _admissible_counts(spec, "env_trans",
+                                [dict(zip(env_cur, k, strict=True)) for k in key_id])
+    adm = src[env_ok] * len(in_id) + inputs_of[dst[env_ok]]
+    distinct = np.bincount(np.unique(adm) // len(in_id), minlength=n)
+    short = (range(n) if counts is None else
+             [s for s in range(n) if distinct[s] != counts[key_of[s]]])
+    rep.input_valuations += int(distinct.sum())
+    for s in short:
+        cur = vals[s]
+        have = {tuple(vals[t][k] for k in names_in) for t in aut.states[s].successors}
+        for key in env_trans.solutions(list(spec.inputs), cur, True, MAX_INPUT_VALUATIONS):
+            if key not in have:
+                x = dict(zip(names_in, key, strict=True))
+                if bad(f"state {s}: no successor for admissible next input {x}"):
+                    return rep
+    if rep.violations:
+        return rep
+    # 4. liveness, per goal: an SCC of the graph minus goal-j edges holding every assumption
+    def labels(clauses: tuple) -> list[object]:
+        out = []
+        for c in clauses:
+            sup = support([c.formula])
+            cv = tuple(sorted(nm for nm, p in sup if not p))
+            nv = tuple(sorted(nm for nm, p in sup if p))
+            out.append(_group_values([compile_formula(c.formula)], cv, nv, vals, src, dst))
+        return out
+
+    lab_a = labels(spec.env_liveness)
+    lab_g = labels(spec.sys_liveness)
+    src_l, dst_l = src.tolist(), dst.tolist()
+    for j, g in enumerate(lab_g):
+        kept = np.flatnonzero(~g)
+        keep = kept.tolist()
+        comp = np.asarray(strongly_connected(n, ((src_l[e], dst_l[e]) for e in keep)),
+                          dtype=np.int64)
+        inner = kept[comp[src[kept]] == comp[dst[kept]]]
+        fair = set(np.unique(comp[src[inner]]).tolist())
+        for a in lab_a:
+            fair &= set(np.unique(comp[src[inner[a[inner]]]]).tolist())
+        if fair:
+            c = min(fair)
+            members = np.flatnonzero(comp == c).tolist()
+            if bad(f"goal {j} ({spec.sys_liveness[j].text or j}) can be avoided forever "
+                   f"on a fair cycle through states {members[:10]}"):
+                return rep
     return rep

@@ -1,23 +1,35 @@
 """Extract an explicit Mealy strategy from a solved GR(1) game.
 
-The strategy keeps a goal counter j. In state s (inputs and outputs at one step) with counter
-j, let m be the Y-rank of s for goal j (the first layer Y_{j,m} holding s) and i the first
-assumption with s in X_{j,m,i}. For every admissible next input x' (env_trans holds) the
-system replies, in order of preference:
+The strategy keeps a goal counter j and is positional for each j: a relation
+``strat_j(x, y, x', y')`` built once, symbolically, from the solve's layers. In state s
+(inputs and outputs at one step) with counter j, let m be the Y-rank of s for goal j (the
+first layer Y_{j,m} holding s) and i the first assumption with s in X_{j,m,i}. For every
+admissible next input x' (env_trans holds) the system replies, in order of preference:
 
-1. with a transition that satisfies goal j and stays in Z (the counter moves to j+1);
+1. with a transition that satisfies goal j and stays in Z;
 2. else (m > 0) with one that descends to Y_{j,m-1};
 3. else with one that violates assumption i and stays in X_{j,m,i}.
 
+Among the replies so allowed, the relation is made a function of (x, y, x') bit by bit, in
+the encoding's order of the output bits, each 0 whenever the allowed replies permit it (as
+slugs' determinisation does), so a state's reply does not depend on the BDD variable order.
+Replies that keep the current outputs instead multiply the states (measured: 4584 against
+33 on amba_ahb_realizable_1, whose slugs strategy has 33 nodes). The counter then moves past
+every goal the chosen transition satisfies, starting at j (slugs' stuttering avoidance): it
+stays j if goal j does not hold, else goes to the first k after j whose goal does not
+hold (j again when all do).
+
 The rank never rises and, at equal rank, i never rises, so a play that stops making progress
 forever violates an environment liveness. Only states reachable from the initial ones are
-built; ids are 0..n-1 in breadth-first order, inputs enumerated in increasing value order.
+built, each state's successors enumerated at once from the cofactor of strat_j (no BDD
+operation per input); ids are 0..n-1 in breadth-first order, successors in increasing order
+of their input valuation.
 """
 
 from __future__ import annotations
 
+import itertools
 import time
-from collections import deque
 from typing import Any
 
 from courteous.errors import SynthesisError
@@ -51,6 +63,51 @@ def _sorted_minterms(bdd: Any, u: Any, care: set[str], order: list[str],
     return ms
 
 
+class _Codes:
+    """Minterms of BDDs over the next bits as integers: bit k of a code is the k-th bit of
+    ``x + y`` (the current order of the encoding), so a next-state code is a state code."""
+
+    def __init__(self, bdd: Any, xp: list[str], yp: list[str]) -> None:
+        self.bdd = bdd
+        self.pos = {b: k for k, b in enumerate(xp + yp)}
+        self.care = (1 << (len(xp) + len(yp))) - 1
+        self.n_x = len(xp)
+
+    def minterms(self, u: Any) -> list[int]:
+        """Return the codes of the minterms of `u` (support within the next bits)."""
+        bdd, pos = self.bdd, self.pos
+        false = bdd.false
+        memo: dict[tuple[int, bool], list[tuple[int, int]]] = {}
+
+        def cubes(v: Any, neg: bool) -> list[tuple[int, int]]:
+            # (mask, value) pairs of the paths of v (complemented if neg) to TRUE
+            if v.var is None:              # a constant: CUDD's single terminal is TRUE
+                return [] if (v.negated != neg) else [(0, 0)]
+            key = (int(v), neg)
+            got = memo.get(key)
+            if got is not None:
+                return got
+            n = neg != v.negated
+            bit = 1 << pos[v.var]
+            out = [(m | bit, val) for m, val in cubes(v.low, n)]
+            out += [(m | bit, val | bit) for m, val in cubes(v.high, n)]
+            memo[key] = out
+            return out
+
+        if u == false:
+            return []
+        codes: list[int] = []
+        for mask, val in cubes(u, False):
+            free = self.care & ~mask
+            if not free:
+                codes.append(val)
+                continue
+            bits = [1 << k for k in range(free.bit_length()) if free >> k & 1]
+            for combo in itertools.product((0, 1), repeat=len(bits)):
+                codes.append(val | sum(b for b, c in zip(bits, combo, strict=True) if c))
+        return codes
+
+
 def extract_strategy(result: SolveResult, max_states: int = DEFAULT_MAX_STATES,
                      max_transitions: int | None = None) -> Automaton:
     """Return the explicit Mealy automaton of a realizable, completely solved `result`.
@@ -59,18 +116,49 @@ def extract_strategy(result: SolveResult, max_states: int = DEFAULT_MAX_STATES,
     (default ``TRANSITIONS_PER_STATE * max_states``), and no set of inputs larger than the
     transition bound is enumerated; past a bound, SynthesisError (nothing large is built).
 
-    The reply chosen in a state depends only on the state (inputs, outputs, goal counter):
-    dynamic reordering is suspended during extraction, so repeated extractions from one
-    result agree. SynthesisError if the spec is unrealizable, the solve stopped early, or
-    the strategy would exceed `max_states` states.
+    The reply chosen in a state depends only on the state (inputs, outputs, goal counter)
+    and not on the BDD variable order, so repeated extractions from one result agree.
+    SynthesisError if the spec is unrealizable, the solve stopped early, or the strategy
+    would exceed `max_states` states.
     """
     bdd = result.encoding.bdd
-    was = bdd.configure(reordering=False)["reordering"]
+    was = bdd.configure()["reordering"]
     try:
         return _extract(result, max_states, max_transitions if max_transitions is not None
                         else TRANSITIONS_PER_STATE * max_states)
     finally:
         bdd.configure(reordering=was)
+
+
+def _relations(result: SolveResult) -> list[Any]:
+    """Return the deterministic positional strategy strat_j of each goal j over
+    (x, y, x', y'), restricted to admissible inputs (see module docstring)."""
+    enc = result.encoding
+    bdd = enc.bdd
+    yp = set(enc.yp)
+    zp = enc.prime(result.winning)
+    tr = enc.sys_trans
+    out = []
+    for j, layers in enumerate(result.layers):
+        goal = tr & enc.sys_live[j] & zp
+        rest = bdd.false
+        covered = bdd.false
+        for m, layer in enumerate(layers):
+            down = tr & enc.prime(layers[m - 1].y) if m > 0 else bdd.false
+            can_down = bdd.exist(yp, down)
+            for i, x in enumerate(layer.xs):
+                region = x & ~covered
+                if region == bdd.false:
+                    continue
+                covered |= x
+                stay = tr & ~enc.env_live[i] & enc.prime(x)
+                rest |= region & (down | (~can_down & stay))
+        rel = (goal | (rest & ~bdd.exist(yp, goal))) & enc.env_trans & result.winning
+        for b in enc.yp:            # one reply per (x, y, x'): b' = 0 whenever possible
+            low = ~bdd.var(b)
+            rel &= ~bdd.exist(yp, rel & low) | low
+        out.append(rel)
+    return out
 
 
 def _extract(result: SolveResult, max_states: int, max_transitions: int) -> Automaton:
@@ -84,106 +172,80 @@ def _extract(result: SolveResult, max_states: int, max_transitions: int) -> Auto
     spec = enc.spec
     z = result.winning
     n_goals = len(result.layers)
-    xs_order = enc.x
-    xp_order = enc.xp
-    care_x, care_xp, care_yp = set(enc.x), set(enc.xp), set(enc.yp)
-    cache: dict[tuple, Any] = {}
+    xy = enc.x + enc.y
+    codes = _Codes(bdd, enc.xp, enc.yp)
+    x_mask = (1 << len(enc.x)) - 1
+    care_x = set(enc.x)
 
-    # target sets over (current, next) without sys_trans: conjoined per transition with the
-    # cofactor of sys_trans, which is far cheaper than conjoining sys_trans with every layer
-    def goal_tr(j: int) -> Any:
-        key = ("g", j)
-        if key not in cache:
-            cache[key] = enc.sys_live[j] & enc.prime(z)
-        return cache[key]
+    def assign(code: int) -> dict[str, bool]:
+        return {b: bool(code >> k & 1) for k, b in enumerate(xy)}
 
-    def down_tr(j: int, m: int) -> Any:
-        key = ("d", j, m)
-        if key not in cache:
-            cache[key] = enc.prime(result.layers[j][m - 1].y)
-        return cache[key]
+    def code_of(a: dict[str, bool]) -> int:
+        return sum(1 << k for k, b in enumerate(xy) if a.get(b, False))
 
-    def stay_tr(j: int, m: int, i: int) -> Any:
-        key = ("s", j, m, i)
-        if key not in cache:
-            cache[key] = ~enc.env_live[i] & enc.prime(result.layers[j][m].xs[i])
-        return cache[key]
+    index: dict[tuple[int, int], int] = {}
+    order: list[tuple[int, int]] = []
 
-    def rank(s: dict, j: int) -> tuple[int, int]:
-        for m, layer in enumerate(result.layers[j]):
-            if let(bdd, s, layer.y) == bdd.true:
-                for i, x in enumerate(layer.xs):
-                    if let(bdd, s, x) == bdd.true:
-                        return m, i
-        raise SynthesisError("internal: a strategy state lies outside the winning region")
-
-    states: list[State] = []
-    index: dict[tuple, int] = {}
-    queue: deque[tuple[dict, int]] = deque()
-
-    def key_of(s: dict, j: int) -> tuple:
-        return (tuple(s[b] for b in enc.x), tuple(s[b] for b in enc.y), j)
-
-    def add(s: dict, j: int) -> int:
-        k = key_of(s, j)
+    def add(code: int, j: int) -> int:
+        k = (code, j)
         sid = index.get(k)
         if sid is None:
-            sid = len(index)
+            sid = len(order)
             if sid >= max_states:
                 raise SynthesisError(f"strategy exceeds {max_states} states; "
                                      "explicit extraction stopped")
             index[k] = sid
-            queue.append((s, j))
+            order.append(k)
         return sid
 
     # initial states: one per admissible initial input, with a winning initial output
     initial: list[int] = []
     sys_ok = enc.sys_init & z
-    for xa in _sorted_minterms(bdd, enc.env_init, care_x, xs_order, max_states,
+    for xa in _sorted_minterms(bdd, enc.env_init, care_x, enc.x, max_states,
                                f"strategy exceeds {max_states} states "
                                "({n:.3g} initial inputs); explicit extraction stopped"):
         cand = let(bdd, xa, sys_ok)
         ya = bdd.pick(cand, care_vars=set(enc.y))
         if ya is None:
             raise SynthesisError("internal: an admissible initial input has no winning output")
-        initial.append(add({**xa, **ya}, 0))
-    # breadth-first construction; states are appended in id order
-    succs: dict[int, list[int]] = {}
-    order: list[tuple[dict, int]] = []
+        initial.append(add(code_of({**xa, **ya}), 0))
+    if not order:
+        strat: list[Any] = []
+    else:
+        strat = _relations(result)
+    bdd.configure(reordering=False)
+    succs: list[list[int]] = []
     n_trans = 0
-    while queue:
-        s, j = queue.popleft()
-        sid = len(order)
-        order.append((s, j))
-        m, i = rank(s, j)
-        env_s = let(bdd, s, enc.env_trans)
-        tr_s = let(bdd, s, enc.sys_trans)
-        g = let(bdd, s, goal_tr(j))
-        d = down_tr(j, m) if m > 0 else None
-        st = let(bdd, s, stay_tr(j, m, i))
-        out: list[int] = []
-        moves = _sorted_minterms(bdd, env_s, care_xp, xp_order, max_transitions - n_trans,
-                                 "strategy extraction would enumerate {n:.3g} input "
-                                 f"valuations, beyond its bound of {max_transitions} "
+    n_care = len(enc.xp) + len(enc.yp)
+    done = 0
+    while done < len(order):
+        code, j = order[done]
+        done += 1
+        s = assign(code)
+        r = let(bdd, s, strat[j])
+        n = bdd.count(r, nvars=n_care) if r != bdd.false else 0
+        if n_trans + n > max_transitions:
+            raise SynthesisError(f"strategy extraction would enumerate {n_trans + n:.3g} "
+                                 f"input valuations, beyond its bound of {max_transitions} "
                                  "transitions; explicit extraction stopped")
-        n_trans += len(moves)
-        for xa in moves:
-            nj = j
-            tr = let(bdd, xa, tr_s)
-            cand = tr & let(bdd, xa, g)
-            if cand != bdd.false:
-                nj = (j + 1) % n_goals
-            else:
-                cand = tr & let(bdd, xa, d) if d is not None else bdd.false
-                if cand == bdd.false:
-                    cand = tr & let(bdd, xa, st)
-            ya = bdd.pick(cand, care_vars=care_yp)
-            if ya is None:
-                raise SynthesisError("internal: no winning reply to an admissible input")
-            nxt = {enc.unprime_map[b]: v for b, v in {**xa, **ya}.items()}
-            out.append(add(nxt, nj))
-        succs[sid] = out
-    for sid, (s, j) in enumerate(order):
+        n_trans += int(n)
+        out: list[tuple[int, int]] = []
+        k = j
+        rem = r
+        for _ in range(n_goals):
+            if rem == bdd.false:
+                break
+            g = let(bdd, s, enc.sys_live[k])
+            out += [(c, k) for c in codes.minterms(rem & ~g)]
+            rem = rem & g
+            k = (k + 1) % n_goals
+        if rem != bdd.false:           # every goal holds: the counter comes back to j
+            out += [(c, j) for c in codes.minterms(rem)]
+        out.sort(key=lambda t: t[0] & x_mask)
+        succs.append([add(c, nj) for c, nj in out])
+    states: list[State] = []
+    for sid, (code, j) in enumerate(order):
+        s = assign(code)
         states.append(State(
             id=sid,
             inputs=enc.decode(s, spec.inputs),
