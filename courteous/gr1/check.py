@@ -17,6 +17,7 @@ evaluator) and the `Automaton`. The automaton is correct when:
 
 from __future__ import annotations
 
+import math
 from collections.abc import Iterable
 from dataclasses import dataclass, field
 
@@ -461,28 +462,125 @@ def check_automaton(spec: Spec, aut: Automaton, max_violations: int = 50,
     return rep
 
 
-def _group_values(fs: list, cv: tuple, nv: tuple, vals: list[dict], src: object,
+def _scc_csr(n: int, indptr: list[int], indices: list[int]) -> list[int]:
+    """Return the strongly connected component id of each node of the graph whose
+    successors of node v are ``indices[indptr[v]:indptr[v + 1]]`` (iterative Tarjan, as
+    `strongly_connected`, over flat lists: no per-edge tuple)."""
+    index = [-1] * n
+    low = [0] * n
+    comp = [-1] * n
+    nxt = indptr[:-1]              # per node: position of the next successor to visit
+    on_stack = [False] * n
+    stack: list[int] = []
+    counter = 0
+    n_comp = 0
+    for root in range(n):
+        if index[root] >= 0:
+            continue
+        index[root] = low[root] = counter
+        counter += 1
+        stack.append(root)
+        on_stack[root] = True
+        work = [root]
+        while work:
+            v = work[-1]
+            k = nxt[v]
+            end = indptr[v + 1]
+            descended = False
+            while k < end:
+                w = indices[k]
+                k += 1
+                if index[w] < 0:
+                    nxt[v] = k
+                    index[w] = low[w] = counter
+                    counter += 1
+                    stack.append(w)
+                    on_stack[w] = True
+                    work.append(w)
+                    descended = True
+                    break
+                if on_stack[w] and index[w] < low[v]:
+                    low[v] = index[w]
+            if descended:
+                continue
+            nxt[v] = k
+            work.pop()
+            if work:
+                u = work[-1]
+                if low[v] < low[u]:
+                    low[u] = low[v]
+            if low[v] == index[v]:
+                while True:
+                    w = stack.pop()
+                    on_stack[w] = False
+                    comp[w] = n_comp
+                    if w == v:
+                        break
+                n_comp += 1
+    return comp
+
+
+class _Columns:
+    """The states' values as integer columns (numpy), for keys over a few variables."""
+
+    def __init__(self, spec: Spec, vals: list[dict]) -> None:
+        import numpy as np
+
+        self.n = len(vals)
+        self.vals = vals
+        self.col = {}
+        self.size = {}
+        for v in spec.variables:
+            lo = 0 if v.is_bool else v.lo
+            self.col[v.name] = np.fromiter((int(x[v.name]) - lo for x in vals),
+                                           dtype=np.int64, count=len(vals))
+            self.size[v.name] = 2 if v.is_bool else v.hi - v.lo + 1
+
+    def ids(self, names: tuple) -> tuple[object, object]:
+        """Return (dense id of each state's values of `names`, a state holding each id)."""
+        import numpy as np
+
+        if not names:
+            return np.zeros(self.n, dtype=np.int64), np.zeros(1, dtype=np.int64)
+        if math.prod(self.size[n] for n in names) < 1 << 62:
+            key = np.zeros(self.n, dtype=np.int64)
+            for n in names:
+                key = key * self.size[n] + self.col[n]
+        else:                       # too wide for one integer: tuples
+            table: dict[tuple, int] = {}
+            key = np.asarray([table.setdefault(tuple(v[n] for n in names), len(table))
+                              for v in self.vals], dtype=np.int64)
+        _, first, inv = np.unique(key, return_index=True, return_inverse=True)
+        return inv.reshape(-1), first
+
+
+def _group_values(fs: list, cv: tuple, nv: tuple, cols: _Columns, src: object,
                   dst: object) -> object:
     """Return, per transition (`src`, `dst`: numpy arrays of state ids), whether every
     formula in `fs` holds; each distinct valuation of the support (current names `cv`,
     next names `nv`) is evaluated once."""
     import numpy as np
 
-    def ids(names: tuple) -> tuple[object, list[tuple]]:
-        table: dict[tuple, int] = {}
-        col = [table.setdefault(tuple(v[n] for n in names), len(table)) for v in vals]
-        return np.asarray(col, dtype=np.int64), list(table)
+    kc, fc = cols.ids(cv)
+    kn, fn = cols.ids(nv)
+    width = len(fn)
+    code = kc[src] * width + kn[dst]
+    vals = cols.vals
 
-    kc, tc = ids(cv)
-    kn, tn = ids(nv)
-    code = kc[src] * len(tn) + kn[dst]
+    def ok(u: int) -> bool:
+        c, m = divmod(u, width)
+        cur, nxt = vals[int(fc[c])], vals[int(fn[m])]
+        return all(bool(f(cur, nxt)) for f in fs)
+
+    if len(fc) * width <= 1 << 22:          # a lookup table over every key pair
+        present = np.flatnonzero(np.bincount(code, minlength=len(fc) * width))
+        lut = np.zeros(len(fc) * width, dtype=bool)
+        for u in present.tolist():
+            lut[u] = ok(u)
+        return lut[code]
     uniq, inv = np.unique(code, return_inverse=True)
-    ok = np.empty(len(uniq), dtype=bool)
-    for k, u in enumerate(uniq.tolist()):
-        cur = dict(zip(cv, tc[u // len(tn)], strict=True))
-        nxt = dict(zip(nv, tn[u % len(tn)], strict=True))
-        ok[k] = all(bool(f(cur, nxt)) for f in fs)
-    return ok[inv]
+    res = np.fromiter((ok(u) for u in uniq.tolist()), dtype=bool, count=len(uniq))
+    return res[inv.reshape(-1)]
 
 
 def _admissible_counts(spec: Spec, section: str, keys: list[dict]) -> list[int] | None:
@@ -570,11 +668,12 @@ def _check_large(spec: Spec, aut: Automaton, max_violations: int) -> CheckReport
     dst = np.asarray([t for s in aut.states for t in s.successors], dtype=np.int64)
     rep.transitions = len(src)
     env_ok = np.ones(len(src), dtype=bool)
+    cols = _Columns(spec, vals)
     for fs, cv, nv, _ in env_trans.parts:
-        env_ok &= _group_values(fs, cv, nv, vals, src, dst)
+        env_ok &= _group_values(fs, cv, nv, cols, src, dst)
     sys_ok = np.ones(len(src), dtype=bool)
     for fs, cv, nv, _ in sys_trans.parts:
-        sys_ok &= _group_values(fs, cv, nv, vals, src, dst)
+        sys_ok &= _group_values(fs, cv, nv, cols, src, dst)
     for e in np.flatnonzero(~env_ok | ~sys_ok).tolist():
         what = ("answers an input env_trans forbids" if not env_ok[e]
                 else "violates sys_trans")
@@ -607,16 +706,16 @@ def _check_large(spec: Spec, aut: Automaton, max_violations: int) -> CheckReport
             sup = support([c.formula])
             cv = tuple(sorted(nm for nm, p in sup if not p))
             nv = tuple(sorted(nm for nm, p in sup if p))
-            out.append(_group_values([compile_formula(c.formula)], cv, nv, vals, src, dst))
+            out.append(_group_values([compile_formula(c.formula)], cv, nv, cols, src, dst))
         return out
 
     lab_a = labels(spec.env_liveness)
     lab_g = labels(spec.sys_liveness)
-    src_l, dst_l = src.tolist(), dst.tolist()
     for j, g in enumerate(lab_g):
         kept = np.flatnonzero(~g)
-        keep = kept.tolist()
-        comp = np.asarray(strongly_connected(n, ((src_l[e], dst_l[e]) for e in keep)),
+        by_src = kept[np.argsort(src[kept], kind="stable")]
+        indptr = np.concatenate(([0], np.cumsum(np.bincount(src[kept], minlength=n))))
+        comp = np.asarray(_scc_csr(n, indptr.tolist(), dst[by_src].tolist()),
                           dtype=np.int64)
         inner = kept[comp[src[kept]] == comp[dst[kept]]]
         fair = set(np.unique(comp[src[inner]]).tolist())

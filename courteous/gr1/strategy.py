@@ -28,7 +28,6 @@ of their input valuation.
 
 from __future__ import annotations
 
-import itertools
 import time
 from typing import Any
 
@@ -71,7 +70,7 @@ class _Codes:
         self.bdd = bdd
         self.pos = {b: k for k, b in enumerate(xp + yp)}
         self.care = (1 << (len(xp) + len(yp))) - 1
-        self.n_x = len(xp)
+        self.spread: dict[int, list[int]] = {}
 
     def minterms(self, u: Any) -> list[int]:
         """Return the codes of the minterms of `u` (support within the next bits)."""
@@ -97,14 +96,17 @@ class _Codes:
         if u == false:
             return []
         codes: list[int] = []
+        spread = self.spread
         for mask, val in cubes(u, False):
             free = self.care & ~mask
-            if not free:
-                codes.append(val)
-                continue
-            bits = [1 << k for k in range(free.bit_length()) if free >> k & 1]
-            for combo in itertools.product((0, 1), repeat=len(bits)):
-                codes.append(val | sum(b for b, c in zip(bits, combo, strict=True) if c))
+            offs = spread.get(free)
+            if offs is None:          # every value of the free bits, as offsets
+                offs = [0]
+                for k in range(free.bit_length()):
+                    if free >> k & 1:
+                        offs += [o | 1 << k for o in offs]
+                spread[free] = offs
+            codes += [val | o for o in offs]
         return codes
 
 
@@ -214,6 +216,13 @@ def _extract(result: SolveResult, max_states: int, max_transitions: int) -> Auto
     else:
         strat = _relations(result)
     bdd.configure(reordering=False)
+    bit_pos = {b: k for k, b in enumerate(xy)}
+
+    def mask_of(u: Any) -> int:
+        return sum(1 << bit_pos[b] for b in bdd.support(u) if b in bit_pos)
+
+    goal_mask = [mask_of(g) for g in enc.sys_live]
+    goal_at: dict[tuple[int, int], Any] = {}     # cofactors of the goals, by their support
     succs: list[list[int]] = []
     n_trans = 0
     n_care = len(enc.xp) + len(enc.yp)
@@ -235,21 +244,42 @@ def _extract(result: SolveResult, max_states: int, max_transitions: int) -> Auto
         for _ in range(n_goals):
             if rem == bdd.false:
                 break
-            g = let(bdd, s, enc.sys_live[k])
+            gkey = (k, code & goal_mask[k])
+            g = goal_at.get(gkey)
+            if g is None:
+                g = goal_at[gkey] = let(bdd, s, enc.sys_live[k])
             out += [(c, k) for c in codes.minterms(rem & ~g)]
             rem = rem & g
             k = (k + 1) % n_goals
         if rem != bdd.false:           # every goal holds: the counter comes back to j
             out += [(c, j) for c in codes.minterms(rem)]
         out.sort(key=lambda t: t[0] & x_mask)
-        succs.append([add(c, nj) for c, nj in out])
+        ids = []
+        for t in out:
+            sid = index.get(t)
+            ids.append(sid if sid is not None else add(*t))
+        succs.append(ids)
+    fields = []                      # (name, is_bool, lo, bit positions) per variable
+    for v in spec.variables:
+        fields.append((v.name, v.is_bool, 0 if v.is_bool else v.lo,
+                       [bit_pos[b] for b in enc.bits[v.name]]))
+    n_in = len(spec.inputs)
+
+    def values(code: int, part: list) -> dict[str, bool | int]:
+        out: dict[str, bool | int] = {}
+        for name, is_bool, lo, ps in part:
+            c = 0
+            for k, p in enumerate(ps):
+                c |= (code >> p & 1) << k
+            out[name] = bool(c) if is_bool else lo + c
+        return out
+
     states: list[State] = []
     for sid, (code, j) in enumerate(order):
-        s = assign(code)
         states.append(State(
             id=sid,
-            inputs=enc.decode(s, spec.inputs),
-            outputs=enc.decode(s, spec.outputs),
+            inputs=values(code, fields[:n_in]),
+            outputs=values(code, fields[n_in:]),
             goal=j,
             successors=tuple(succs[sid]),
         ))

@@ -57,10 +57,14 @@ def _copy_spec():
     return _spec(sys_trans=[Iff(YP, XP)], sys_liveness=[Y, Not(Y)], env_liveness=[X, Not(X)])
 
 
-def test_extracted_strategy_passes():
+BOTH = pytest.mark.parametrize("large", [False, True], ids=["explicit", "bulk"])
+
+
+@BOTH
+def test_extracted_strategy_passes(large):
     spec = _copy_spec()
     aut = extract_strategy(solve(spec))
-    rep = check_automaton(spec, aut)
+    rep = check_automaton(spec, aut, large=large)
     assert rep.ok, rep.violations
     assert rep.transitions == sum(len(s.successors) for s in aut.states) > 0
 
@@ -72,45 +76,53 @@ def _hand(states, initial=(0,)):
                      initial=initial)
 
 
-def test_missing_initial_and_missing_successor_are_found():
+@BOTH
+def test_missing_initial_and_missing_successor_are_found(large):
     spec = _spec(sys_trans=[Iff(YP, XP)])
     good = _hand([(False, False, (0, 1)), (True, True, (0, 1))], initial=(0, 1))
-    assert check_automaton(spec, good).ok
-    rep = check_automaton(spec, _hand([(False, False, (0, 1)), (True, True, (0, 1))]))
+    assert check_automaton(spec, good, large=large).ok
+    rep = check_automaton(spec, _hand([(False, False, (0, 1)), (True, True, (0, 1))]),
+                          large=large)
     assert any("no initial state" in v for v in rep.violations)
-    rep = check_automaton(spec, _hand([(False, False, (0,)), (True, True, (0, 1))], (0, 1)))
+    rep = check_automaton(spec, _hand([(False, False, (0,)), (True, True, (0, 1))], (0, 1)),
+                          large=large)
     assert any("no successor" in v for v in rep.violations)
-    rep = check_automaton(spec, _hand([(False, False, (0, 1)), (True, False, (0, 1))], (0, 1)))
+    rep = check_automaton(spec, _hand([(False, False, (0, 1)), (True, False, (0, 1))],
+                                      (0, 1)), large=large)
     assert any("violates sys_trans" in v for v in rep.violations)
 
 
-def test_unfair_goal_avoiding_cycle_is_found():
+@BOTH
+def test_unfair_goal_avoiding_cycle_is_found(large):
     spec = _spec(sys_liveness=[Y], env_liveness=[X])
     # y stays false forever on a cycle through x and !x: violates GF y under GF x
     aut = _hand([(False, False, (0, 1)), (True, False, (0, 1))], initial=(0, 1))
-    rep = check_automaton(spec, aut)
+    rep = check_automaton(spec, aut, large=large)
     assert any("goal 0" in v for v in rep.violations)
     # if the environment never gives x on the cycle, the assumption excuses it
     spec2 = _spec(env_init=[Not(X)], env_trans=[Not(XP)], sys_liveness=[Y], env_liveness=[X])
     aut2 = _hand([(False, False, (0,))])
-    assert check_automaton(spec2, aut2).ok
+    assert check_automaton(spec2, aut2, large=large).ok
 
 
-def test_domain_violation_is_found():
+@BOTH
+def test_domain_violation_is_found(large):
     spec = _spec(outputs=(Variable("c", "sys", False, 0, 2),))
     aut = Automaton(inputs=(VarInfo("x"),), outputs=(VarInfo("c", False, 0, 2),),
                     states=[State(0, {"x": False}, {"c": 3}, 0, (0,))], initial=(0,))
-    assert any("outside its domain" in v for v in check_automaton(spec, aut).violations)
+    rep = check_automaton(spec, aut, large=large)
+    assert any("outside its domain" in v for v in rep.violations)
 
 
+@BOTH
 @pytest.mark.parametrize("drop", [0, 1])
-def test_checker_rejects_strategy_with_a_dropped_edge(drop):
+def test_checker_rejects_strategy_with_a_dropped_edge(drop, large):
     spec = _copy_spec()
     aut = extract_strategy(solve(spec))
     s = aut.states[0]
     broken = dataclasses.replace(s, successors=s.successors[:drop] + s.successors[drop + 1:])
     aut.states[0] = broken
-    assert not check_automaton(spec, aut).ok
+    assert not check_automaton(spec, aut, large=large).ok
 
 
 def test_strongly_connected_matches_networkx():
@@ -134,3 +146,61 @@ def test_strongly_connected_matches_networkx():
     n = 50_000
     comp = strongly_connected(n, [(k, k + 1) for k in range(n - 1)] + [(n - 1, 0)])
     assert set(comp) == {comp[0]}
+
+
+def test_scc_over_flat_lists_matches_networkx():
+    """The bulk checker's Tarjan over CSR lists gives networkx's partition."""
+    import random
+
+    import networkx as nx
+
+    from courteous.gr1.check import _scc_csr
+
+    rng = random.Random(11)
+    for n in (1, 5, 30, 200):
+        edges = sorted((rng.randrange(n), rng.randrange(n)) for _ in range(3 * n))
+        indptr = [0] * (n + 1)
+        for a, _ in edges:
+            indptr[a + 1] += 1
+        for k in range(n):
+            indptr[k + 1] += indptr[k]
+        comp = _scc_csr(n, indptr, [b for _, b in edges])
+        g = nx.DiGraph()
+        g.add_nodes_from(range(n))
+        g.add_edges_from(edges)
+        ours = {frozenset(k for k in range(n) if comp[k] == c) for c in set(comp)}
+        assert ours == {frozenset(c) for c in nx.strongly_connected_components(g)}
+
+
+def test_bulk_check_on_a_large_extracted_strategy():
+    """A public spec whose strategy has thousands of transitions: the bulk check passes it,
+    and names a planted sys_trans violation and a dropped successor."""
+    from pathlib import Path
+
+    from courteous.gr1.check import LARGE_TRANSITIONS, _Section
+    from courteous.gr1.slugsin import read_slugsin
+
+    path = Path("tests/data/gr1/slugs_fastslow_ICRA.slugsin")
+    if not path.exists():
+        pytest.skip("vendored specs not present")
+    spec = read_slugsin(path)
+    aut = extract_strategy(solve(spec))
+    rep = check_automaton(spec, aut)
+    assert rep.ok and rep.transitions >= LARGE_TRANSITIONS, rep.violations
+    sys_trans = _Section(spec.sys_trans)
+
+    def val(u: State) -> dict:
+        return {**u.inputs, **u.outputs}
+
+    s, bad = next((s, u) for s in aut.states for u in aut.states
+                  if u.inputs == aut.states[s.successors[0]].inputs
+                  and not sys_trans.holds(val(s), val(u)))
+    planted = dataclasses.replace(aut, states=list(aut.states))
+    planted.states[s.id] = dataclasses.replace(s, successors=(bad.id, *s.successors[1:]))
+    rep = check_automaton(spec, planted)
+    assert f"transition {s.id}->{bad.id} violates sys_trans" in rep.violations
+    dropped = dataclasses.replace(aut, states=list(aut.states))
+    dropped.states[s.id] = dataclasses.replace(s, successors=s.successors[1:])
+    rep = check_automaton(spec, dropped)
+    assert any(v.startswith(f"state {s.id}: no successor for admissible next input")
+               for v in rep.violations)
