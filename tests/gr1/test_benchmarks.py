@@ -34,9 +34,7 @@ REFERENCE_CHECKED = {
     "genbuf_w_guar_fairness_40", "genbuf_w_guar_trans_30", "genbuf_w_guar_trans_40",
 }
 #: realizable specs whose explicit strategy is too large to extract and check in CI
-NO_EXTRACTION = {
-    "amba_ahb_realizable_2": "22,506-state strategy (slugs): extraction + check too slow for CI",
-}
+NO_EXTRACTION: dict[str, str] = {}   # amba_ahb_realizable_2 (22,506 slugs nodes): ~25 s CPU
 
 
 def _rows() -> list[dict]:
@@ -119,9 +117,29 @@ def test_strategy_passes_the_checker(row, verdict):
     aut = extract_strategy(solve(spec))
     rep = check_automaton(spec, aut)
     assert rep.ok, rep.violations[:5]
-    # within a factor of the size of slugs' explicit strategy (different choices, same order)
+    # at most twice the nodes of slugs' explicit strategy (slugs keeps every winning initial
+    # output, we one per initial input, so ours may be smaller)
     n = int(row["slugs_strategy_nodes"])
-    assert n / 10 <= len(aut) <= 10 * n + 10
+    assert n / 10 <= len(aut) <= 2 * n
+
+
+@needs_bench
+@pytest.mark.slow
+def test_strategy_states_geomean_at_most_slugs():
+    """Over the public realizable specs with a slugs strategy size (all but the 22,506-node
+    amba_ahb_realizable_2, for time), the geometric mean of our states / slugs' nodes is at
+    most 1."""
+    import math
+
+    logs = []
+    for r in ROWS:
+        nodes = r["slugs_strategy_nodes"]
+        if r["verdict"] != "realizable" or nodes in ("-", "") or int(nodes) > 10_000:
+            continue
+        aut = extract_strategy(solve(read_slugsin(BENCH / r["slugsin_file"])))
+        logs.append(math.log(len(aut) / int(nodes)))
+    assert len(logs) >= 15
+    assert math.exp(sum(logs) / len(logs)) <= 1.0
 
 
 @needs_bench
