@@ -79,6 +79,8 @@ class SolveResult:
     times: dict[str, float] = field(default_factory=dict)
     lost_at: tuple[int, int] | None = None
     lost_region: Any = None
+    #: strategy extraction's symbolic relations, shared by copies (dataclasses.replace)
+    strategy_cache: dict = field(default_factory=dict, repr=False, compare=False)
 
     @property
     def bdd_nodes(self) -> int:

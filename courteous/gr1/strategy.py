@@ -213,8 +213,11 @@ def _extract(result: SolveResult, max_states: int, max_transitions: int) -> Auto
         initial.append(add(code_of({**xa, **ya}), 0))
     if not order:
         strat: list[Any] = []
-    else:
-        strat = _relations(result)
+    else:                  # they do not depend on sys_init: one build for every copy
+        key = (enc.sys_trans, enc.env_trans, z, tuple(enc.sys_live), tuple(enc.env_live))
+        strat = result.strategy_cache.get(key)
+        if strat is None:
+            strat = result.strategy_cache[key] = _relations(result)
     bdd.configure(reordering=False)
     bit_pos = {b: k for k, b in enumerate(xy)}
 
