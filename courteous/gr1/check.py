@@ -1,7 +1,9 @@
 """Check an explicit automaton against a GR(1) spec, independently of the BDD solver.
 
 Reads only the Spec's formulas (evaluated here, on explicit assignments, by this module's own
-evaluator) and the `Automaton`. The automaton is correct when:
+evaluator) and the `Automaton`; for automata of `LARGE_TRANSITIONS` transitions or more, the
+number of admissible inputs is counted on a BDD of env_trans (or env_init) alone, built in a
+manager of its own (no fixpoint, nothing of the solve). The automaton is correct when:
 
 1. every state's values lie in the declared domains;
 2. every initial input allowed by env_init has an initial state, and every initial state
