@@ -11,7 +11,6 @@ from __future__ import annotations
 import argparse
 import errno
 import os
-import tempfile
 from pathlib import Path
 
 
@@ -115,6 +114,8 @@ def make_output_dir(arg: str, path: str | Path) -> Path:
     missing and return it; ConfigError naming `arg` when that fails (a file in its place, a
     path that cannot be made) or when no file can be made in it (probed with a temporary
     file, removed at once), so that a bad path fails before the work, in one line."""
+    import tempfile  # here: 17 ms of import that every command would pay at start-up
+
     p = _make_dir(arg, path)
     try:
         with tempfile.TemporaryFile(dir=p):
