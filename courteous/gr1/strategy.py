@@ -13,7 +13,8 @@ admissible next input x' (env_trans holds) the system replies, in order of prefe
 Among the replies so allowed, the relation is made a function of (x, y, x') bit by bit, in
 the encoding's order of the output bits, each 0 whenever the allowed replies permit it (as
 slugs' determinisation does), so a state's reply does not depend on the BDD variable order.
-Replies that keep the current outputs instead multiply the states (measured: 4584 against
+One initial state is kept per admissible initial input, its outputs chosen the same way
+among the winning ones. Replies that keep the current outputs instead multiply the states (measured: 4584 against
 33 on amba_ahb_realizable_1, whose slugs strategy has 33 nodes). The counter then moves past
 every goal the chosen transition satisfies, starting at j (slugs' stuttering avoidance): it
 stays j if goal j does not hold, else goes to the first k after j whose goal does not
@@ -203,11 +204,15 @@ def _extract(result: SolveResult, max_states: int, max_transitions: int) -> Auto
     # initial states: one per admissible initial input, with a winning initial output
     initial: list[int] = []
     sys_ok = enc.sys_init & z
+    ys = set(enc.y)
+    for b in enc.y:                 # one initial output per input: each bit 0 when it may
+        low = ~bdd.var(b)
+        sys_ok &= ~bdd.exist(ys, sys_ok & low) | low
     for xa in _sorted_minterms(bdd, enc.env_init, care_x, enc.x, max_states,
                                f"strategy exceeds {max_states} states "
                                "({n:.3g} initial inputs); explicit extraction stopped"):
         cand = let(bdd, xa, sys_ok)
-        ya = bdd.pick(cand, care_vars=set(enc.y))
+        ya = bdd.pick(cand, care_vars=ys)
         if ya is None:
             raise SynthesisError("internal: an admissible initial input has no winning output")
         initial.append(add(code_of({**xa, **ya}), 0))
