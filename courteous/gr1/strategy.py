@@ -14,11 +14,12 @@ Among the replies so allowed, the relation is made a function of (x, y, x') bit 
 the encoding's order of the output bits, each 0 whenever the allowed replies permit it (as
 slugs' determinisation does), so a state's reply does not depend on the BDD variable order.
 One initial state is kept per admissible initial input, its outputs chosen the same way
-among the winning ones. Replies that keep the current outputs instead multiply the states (measured: 4584 against
-33 on amba_ahb_realizable_1, whose slugs strategy has 33 nodes). The counter then moves past
-every goal the chosen transition satisfies, starting at j (slugs' stuttering avoidance): it
-stays j if goal j does not hold, else goes to the first k after j whose goal does not
-hold (j again when all do).
+among the winning ones. Replies that keep the current outputs instead multiply the states
+(measured: 4584 against 33 on amba_ahb_realizable_1, whose slugs strategy has 33 nodes).
+
+The counter then moves past every goal the chosen transition satisfies, starting at j
+(slugs' stuttering avoidance): it stays j if goal j does not hold, else goes to the first k
+after j whose goal does not hold (j again when all do).
 
 The rank never rises and, at equal rank, i never rises, so a play that stops making progress
 forever violates an environment liveness. Only states reachable from the initial ones are
@@ -216,6 +217,16 @@ def _extract(result: SolveResult, max_states: int, max_transitions: int) -> Auto
         if ya is None:
             raise SynthesisError("internal: an admissible initial input has no winning output")
         initial.append(add(code_of({**xa, **ya}), 0))
+    # the initial states' own transitions (one per admissible next input) bound the whole:
+    # past the bound, stop before building anything large
+    first = 0
+    for code, _ in order:
+        u = let(bdd, assign(code), enc.env_trans)
+        first += bdd.count(u, nvars=len(enc.xp)) if u != bdd.false else 0
+        if first > max_transitions:
+            raise SynthesisError(f"strategy extraction would enumerate {first:.3g} input "
+                                 f"valuations, beyond its bound of {max_transitions} "
+                                 "transitions; explicit extraction stopped")
     if not order:
         strat: list[Any] = []
     else:                  # they do not depend on sys_init: one build for every copy

@@ -95,3 +95,17 @@ def test_no_admissible_initial_input_gives_empty_automaton():
                 env_init=(Clause(X), Clause(Not(X))))
     aut = extract_strategy(solve(spec))
     assert len(aut) == 0 and aut.initial == ()
+
+
+def test_transition_bound_stops_before_the_symbolic_strategy_is_built(monkeypatch):
+    """The initial states' admissible inputs alone pass the transition bound: SynthesisError
+    before the relations are built (genbuf_realizable_40: 1.1e12 inputs from its first
+    state, a minute of relation building saved)."""
+    import courteous.gr1.strategy as strategy
+
+    def never(*a: object) -> None:
+        raise AssertionError("relations built")
+
+    monkeypatch.setattr(strategy, "_relations", never)
+    with pytest.raises(SynthesisError, match="beyond its bound of 1 transitions"):
+        extract_strategy(solve(_counter_spec()), max_transitions=1)
