@@ -180,7 +180,7 @@ def test_bulk_check_on_a_large_extracted_strategy():
     from courteous.gr1.check import LARGE_TRANSITIONS, _Section
     from courteous.gr1.slugsin import read_slugsin
 
-    path = Path("tests/data/gr1/slugs_fastslow_ICRA.slugsin")
+    path = Path(__file__).resolve().parents[1] / "data" / "gr1" / "slugs_fastslow_ICRA.slugsin"
     if not path.exists():
         pytest.skip("vendored specs not present")
     spec = read_slugsin(path)
