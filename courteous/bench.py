@@ -23,7 +23,7 @@ def main(argv: list[str] | None = None) -> int:
     """Dispatch to the named benchmark; return its exit code (2 for a bad name)."""
     argv = list(sys.argv[1:] if argv is None else argv)
     if not argv:                                  # a usage error: one line on stderr, exit 2
-        print(f"courteous.bench: no benchmark given; choose one of: {', '.join(BENCHES)} "
+        print(f"python -m courteous.bench: no benchmark given; choose one of: {', '.join(BENCHES)} "
               f"(--help: what they measure)", file=sys.stderr)
         return 2
     if argv[0] in ("-h", "--help"):
@@ -33,13 +33,14 @@ def main(argv: list[str] | None = None) -> int:
         return 0
     name, rest = argv[0], argv[1:]
     if name not in BENCHES:
-        print(f"courteous.bench: unknown benchmark {name!r}; choose one of: "
+        print(f"python -m courteous.bench: unknown benchmark {name!r}; choose one of: "
               f"{', '.join(BENCHES)}", file=sys.stderr)
         return 2
     try:
         mod = importlib.import_module(f"courteous.benches.{name}")
     except ModuleNotFoundError as e:
-        print(f"courteous.bench: benchmark {name!r} is not available ({e})", file=sys.stderr)
+        print("python -m "
+              f"courteous.bench: benchmark {name!r} is not available ({e})", file=sys.stderr)
         return 2
     return int(mod.main(rest))
 

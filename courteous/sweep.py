@@ -70,7 +70,7 @@ from courteous.errors import ConfigError, CourteousError, SimulationError, make_
 from courteous.metrics import FIGURES, CarOutcome, outcome_to_dict, summarize
 from courteous.resources import block_net, find
 
-PROG = "courteous.sweep"
+PROG = "python -m courteous.sweep"
 RESULTS = "results.csv"
 SETTINGS = "settings.json"
 #: the most runs one sweep may hold (a guard against a mistyped --seeds)

@@ -45,7 +45,7 @@ from courteous.errors import (
 )
 from courteous.gr1.formula import Spec
 
-PROG = "courteous.synth"
+PROG = "python -m courteous.synth"
 
 
 class OutOfTime(SynthesisError):

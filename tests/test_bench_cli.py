@@ -160,7 +160,8 @@ def test_bench_without_a_name_is_a_usage_error_on_stderr(capsys):
 
     assert main([]) == 2
     cap = capsys.readouterr()
-    assert cap.out == "" and cap.err == ("courteous.bench: no benchmark given; choose one of: "
+    assert cap.out == "" and cap.err == ("python -m "
+                                         "courteous.bench: no benchmark given; choose one of: "
                                          "policy, synth, gr1, cosim, sweep (--help: what they "
                                          "measure)\n")
     assert main(["--help"]) == 0
@@ -230,5 +231,6 @@ def test_gr1_bench_without_the_default_folder_is_one_line(tmp_path):
     p = subprocess.run([sys.executable, "-m", "courteous.bench", "gr1"], cwd=tmp_path,
                        capture_output=True, text=True, timeout=60, env=env)
     assert p.returncode == 2
-    assert p.stderr == ("courteous.bench gr1: no spec folder tests/data/gr1 (run from the "
+    assert p.stderr == ("python -m "
+                        "courteous.bench gr1: no spec folder tests/data/gr1 (run from the "
                         "repository root, or name a folder)\n")

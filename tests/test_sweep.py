@@ -122,7 +122,7 @@ def test_bad_cli_arguments_exit_2_with_one_line(argv, word, capsys) -> None:
     assert e.value.code == 2
     err = capsys.readouterr().err
     assert len(err.strip().splitlines()) == 1 and word in err
-    assert err.startswith("courteous.sweep")
+    assert err.startswith("python -m courteous.sweep")
 
 
 def test_cli_sweep_then_plot(tmp_path, capsys) -> None:
@@ -169,6 +169,7 @@ def test_a_file_that_is_not_a_results_file_is_one_line_naming_it(tmp_path, capsy
     notes.write_text("# a title\nsome text\n")
     assert main(["plot", str(notes), "--out", str(tmp_path / "p")]) == 2
     assert capsys.readouterr().err.strip() == (
+        "python -m "
         f"courteous.sweep: {notes}:1: not a sweep results file (its header lacks key, model, "
         "occupancy, seed, status)")
     bad = tmp_path / "bad.csv"
@@ -176,7 +177,8 @@ def test_a_file_that_is_not_a_results_file_is_one_line_naming_it(tmp_path, capsy
                    "k,dummy,0.5,abc,ok,1,1,0\n")
     assert main(["plot", str(bad), "--out", str(tmp_path / "p")]) == 2
     err = capsys.readouterr().err.strip()
-    assert err.startswith(f"courteous.sweep: {bad}:2: malformed results row: ") and "'abc'" in err
+    assert err.startswith("python -m "
+                          f"courteous.sweep: {bad}:2: malformed results row: ") and "'abc'" in err
     assert not (tmp_path / "p" / "table.md").exists()
     (tmp_path / "empty.csv").write_text("")
     assert read_results(tmp_path / "empty.csv") == []
@@ -246,7 +248,7 @@ def test_a_net_or_parking_that_is_not_the_block_is_one_line_before_any_run(
             "--out", str(tmp_path / "sw"), arg, str(make(tmp_path))]
     assert main(argv) == 2
     err = one_error_line(capsys)
-    assert err.startswith(f"courteous.sweep: argument {arg}: ")
+    assert err.startswith(f"python -m courteous.sweep: argument {arg}: ")
     assert all(w in err for w in words) and "Error:" not in err, err
     assert not (tmp_path / "sw").exists()
 
@@ -257,13 +259,14 @@ def test_a_sweep_where_every_run_failed_exits_1_naming_the_results(
     argv = ["--models", "dummy-fail", "--occupancy", "0,0.5", "--parkers", "2", "--no-progress"]
     assert main(argv + ["--seeds", "1", "--seed-base", "1", "--out", str(out)]) == 1
     err = capsys.readouterr().err.strip().splitlines()
-    assert err[-1] == (f"courteous.sweep: all 2 runs failed; the error of each is in the error "
+    assert err[-1] == ("python -m "
+                       f"courteous.sweep: all 2 runs failed; the error of each is in the error "
                        f"column of {out / RESULTS}")
     assert [r["status"] for r in read_results(out / RESULTS)] == ["failed", "failed"]
     # one failure among good runs fails the sweep too, naming how many
     assert main(argv + ["--seeds", "2", "--out", str(tmp_path / "b")]) == 1
     assert capsys.readouterr().err.strip().splitlines()[-1].startswith(
-        "courteous.sweep: 2 of 4 runs failed; the error of each is in the error column")
+        "python -m courteous.sweep: 2 of 4 runs failed; the error of each is in the error column")
 
 
 def test_resume_with_other_settings_is_refused_naming_them(tmp_path, capsys, inline) -> None:
@@ -276,9 +279,10 @@ def test_resume_with_other_settings_is_refused_naming_them(tmp_path, capsys, inl
     rows = (out / RESULTS).read_text()
     assert main(base + ["--duration", "10", "--resume"]) == 2
     assert one_error_line(capsys) == (
-        f"courteous.sweep: --resume: {out} was made with duration=5, not 10")
+        f"python -m courteous.sweep: --resume: {out} was made with duration=5, not 10")
     assert main(base + ["--duration", "10", "--seeds", "3"]) == 2
     assert one_error_line(capsys) == (
+        "python -m "
         f"courteous.sweep: --out: {out} was made with seeds=2, not 3; duration=5, not 10; "
         f"choose another --out or delete {out}")
     assert (out / RESULTS).read_text() == rows
@@ -288,12 +292,14 @@ def test_resume_with_other_settings_is_refused_naming_them(tmp_path, capsys, inl
     # nothing to resume in a new directory (and it is not made)
     new = tmp_path / "new"
     assert main(base[:-1] + [str(new), "--duration", "5", "--resume"]) == 2
-    assert one_error_line(capsys) == f"courteous.sweep: --resume: {new} holds no sweep to resume"
+    assert one_error_line(capsys) == (
+        f"python -m courteous.sweep: --resume: {new} holds no sweep to resume")
     assert not new.exists()
     # a sweep directory without a settings file: its rows' run keys must be this sweep's
     (out / sweep.SETTINGS).unlink()
     assert main(base + ["--duration", "10", "--resume"]) == 2
     assert one_error_line(capsys).startswith(
+        "python -m "
         f"courteous.sweep: --resume: {out} holds runs of other settings (e.g. dummy|occ=0.5|")
     assert not (out / sweep.SETTINGS).exists()
     assert main(base + ["--duration", "5", "--resume"]) == 0
@@ -317,7 +323,7 @@ def test_duplicate_or_empty_list_items_and_too_many_runs_are_one_line(
     with pytest.raises(SystemExit) as e:
         raise SystemExit(main(full))
     assert e.value.code == 2
-    assert one_error_line(capsys) == f"courteous.sweep: {line}"
+    assert one_error_line(capsys) == f"python -m courteous.sweep: {line}"
     assert not (tmp_path / "sw").exists()
 
 
@@ -341,6 +347,6 @@ def test_plot_of_a_file_without_rows_or_not_text_or_a_directory_is_one_line(
                           f"{tmp_path / 'sw' / RESULTS}?)"),
     ]:
         assert main(["plot", str(path), "--out", str(tmp_path / "p")]) == 2
-        assert one_error_line(capsys) == f"courteous.sweep: {message}"
+        assert one_error_line(capsys) == f"python -m courteous.sweep: {message}"
     assert not (tmp_path / "p").exists()
     assert read_results(empty) == [] and read_results(header) == []

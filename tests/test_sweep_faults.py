@@ -112,7 +112,8 @@ def test_a_second_sweep_into_a_held_directory_is_one_line(tmp_path, capsys) -> N
                    str(out), "--no-progress"])
         err = capsys.readouterr().err.strip().splitlines()
         assert rc == 2 and len(err) == 1
-        assert err[0] == (f"courteous.sweep: --out: {out} is in use by another sweep (pid "
+        assert err[0] == ("python -m "
+                          f"courteous.sweep: --out: {out} is in use by another sweep (pid "
                           "12345); wait for it to end or choose another --out")
         assert not (out / RESULTS).exists()
     # released: the sweep runs
@@ -130,7 +131,8 @@ def test_a_collision_fails_the_sweep_and_the_closing_line_counts_them(tmp_path,
     closing = [ln for ln in cap.out.splitlines() if " runs in " in ln]
     assert len(closing) == 1 and "(0 failed, 0 skipped)" in closing[0]
     assert "of 4 runs recorded: 1 with collisions, 1 with deadlocks" in closing[0]
-    assert cap.err.strip() == (f"courteous.sweep: 1 run had collisions (the collisions column "
+    assert cap.err.strip() == ("python -m "
+                               f"courteous.sweep: 1 run had collisions (the collisions column "
                                f"of {out / RESULTS})")
     rows = {(r["model"], r["seed"]): r for r in read_results(out / RESULTS)}
     assert rows[("dummy-collide", 1)]["collisions"] == 1.0
@@ -212,7 +214,8 @@ def test_a_signal_is_one_line_stops_the_workers_and_leaves_a_resumable_sweep(
     assert proc.returncode == code
     lines = err.strip().splitlines()
     assert len(lines) == 1, lines
-    assert lines[0].startswith(f"courteous.sweep: stopped by {signal.Signals(sig).name}: ")
+    assert lines[0].startswith("python -m "
+                               f"courteous.sweep: stopped by {signal.Signals(sig).name}: ")
     assert lines[0].endswith("; continue with --resume")
     _wait_for(lambda: not any(_alive(p) for p in workers), 10.0)
     done = _keys(out / RESULTS)

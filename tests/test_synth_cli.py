@@ -81,7 +81,7 @@ def test_bad_input_is_one_line_exit_2(tmp_path, capsys, text, name, where):
     rc = main([str(_write(tmp_path, text, name))])
     err = capsys.readouterr().err
     assert rc == 2
-    assert err.count("\n") == 1 and err.startswith("courteous.synth: ") and where in err
+    assert err.count("\n") == 1 and err.startswith("python -m courteous.synth: ") and where in err
 
 
 def test_vacuous_realizability_is_said(tmp_path, capsys):
@@ -123,7 +123,7 @@ def test_net_error_names_the_command_the_user_ran(tmp_path, capsys, net, msg) ->
     rc = main([str(repo / "specs" / "traffic.spec"), "--net", net,
                "--cache-dir", str(tmp_path)])
     err = capsys.readouterr().err
-    assert rc == 2 and err == f"courteous.synth: {msg}\n"
+    assert rc == 2 and err == f"python -m courteous.synth: {msg}\n"
 
 
 @pytest.mark.parametrize(("extra", "msg"), [
@@ -138,7 +138,7 @@ def test_no_strategy_with_an_output_is_a_usage_error(tmp_path, capsys, extra, ms
     extra = [str(tmp_path / a) if a.endswith((".json", ".dot")) else a for a in extra]
     rc = main([str(spec), "--no-strategy", *extra])
     cap = capsys.readouterr()
-    assert rc == 2 and cap.err == f"courteous.synth: {msg}\n"
+    assert rc == 2 and cap.err == f"python -m courteous.synth: {msg}\n"
     assert cap.out == ""                     # checked before reading or solving
     assert sorted(p.name for p in tmp_path.iterdir()) == ["s.structuredslugs"]
 
@@ -156,7 +156,7 @@ def test_no_strategy_with_an_output_is_a_usage_error(tmp_path, capsys, extra, ms
 def test_bad_budget_or_max_states_names_the_argument(tmp_path, capsys, arg, value, msg):
     rc = main([str(_write(tmp_path, UNREALIZABLE)), arg, value])
     cap = capsys.readouterr()
-    assert rc == 2 and cap.err == f"courteous.synth: argument {arg}: {msg}\n"
+    assert rc == 2 and cap.err == f"python -m courteous.synth: argument {arg}: {msg}\n"
     assert cap.out == ""
 
 
@@ -191,7 +191,7 @@ def test_spec_without_variables_is_an_error(tmp_path, capsys, text, name):
     rc = main([str(_write(tmp_path, text, name))])
     cap = capsys.readouterr()
     assert rc == 2 and cap.out == ""
-    assert cap.err == (f"courteous.synth: {tmp_path / name}:1: empty spec: no [INPUT] or "
+    assert cap.err == (f"python -m courteous.synth: {tmp_path / name}:1: empty spec: no [INPUT] or "
                        "[OUTPUT] variables\n")
 
 
@@ -220,7 +220,7 @@ def test_too_deep_formula_is_one_line_exit_2(tmp_path, capsys, name, formula):
     rc = main([str(spec)])
     err = capsys.readouterr().err
     assert rc == 2 and err.count("\n") == 1
-    assert err.startswith(f"courteous.synth: {spec}:6:")
+    assert err.startswith(f"python -m courteous.synth: {spec}:6:")
     assert "formula nested too deeply (over " in err
 
 
@@ -239,7 +239,7 @@ def test_named_sets_without_net_hint_at_net(capsys):
     line = next(k for k, t in enumerate(spec.read_text().splitlines(), 1)
                 if t.startswith("policy : Policies"))
     assert rc == 2 and err == (
-        f"courteous.synth: {spec}:{line}:10: expected a range LO...HI or a bound set "
+        f"python -m courteous.synth: {spec}:{line}:10: expected a range LO...HI or a bound set "
         "('Policies' is unbound; bound sets: none) after ':' (named sets and functions are "
         "bound from a network: add --net sumo_net/block.net.xml)\n")
 
@@ -274,7 +274,7 @@ def test_memory_error_anywhere_is_exit_3_never_1(tmp_path, capsys, monkeypatch):
     monkeypatch.setattr(strategy, "_sorted_minterms", boom)
     rc = main([str(_write(tmp_path, REALIZABLE))])
     err = capsys.readouterr().err
-    assert rc == 3 and err == "courteous.synth: out of memory (synthesis stopped)\n"
+    assert rc == 3 and err == "python -m courteous.synth: out of memory (synthesis stopped)\n"
 
 
 def test_max_cpu_stops_with_exit_3(tmp_path, capsys):
@@ -284,7 +284,7 @@ def test_max_cpu_stops_with_exit_3(tmp_path, capsys):
     limit = max(time.process_time() / 2, 0.001)
     rc = main([str(_write(tmp_path, REALIZABLE)), "--max-cpu", f"{limit:.6f}"])
     err = capsys.readouterr().err
-    assert rc == 3 and err.startswith("courteous.synth: out of time: --max-cpu") \
+    assert rc == 3 and err.startswith("python -m courteous.synth: out of time: --max-cpu") \
         and err.count("\n") == 1
 
 

@@ -38,7 +38,7 @@ from pathlib import Path
 
 from courteous.errors import ArgumentParser, ConfigError
 
-PROG = "courteous.bench gr1"
+PROG = "python -m courteous.bench gr1"
 DEFAULT_DIR = Path("tests") / "data" / "gr1"
 SUFFIXES = (".slugsin", ".structuredslugs")
 

@@ -23,7 +23,7 @@ def main(argv: list[str] | None = None) -> int:
     """Run the benchmark; return the exit code (2 for a bad argument)."""
     from courteous import sweep
 
-    p = sweep._Parser(prog="courteous.bench sweep", description=__doc__.splitlines()[0])
+    p = sweep._Parser(prog="python -m courteous.bench sweep", description=__doc__.splitlines()[0])
     p.add_argument("--net", default=None, help="SUMO block network (default: the shipped "
                    "block)")
     p.add_argument("--occupancy", type=sweep._floats, default=[0.0, 0.5, 0.9])
@@ -40,7 +40,7 @@ def main(argv: list[str] | None = None) -> int:
 
             args.net = str(block_net() if args.net is None else find(args.net))
         if needs_net and not Path(args.net).is_file():
-            print(f"courteous.bench sweep: argument --net: not found: {args.net}",
+            print(f"python -m courteous.bench sweep: argument --net: not found: {args.net}",
                   file=sys.stderr)
             return 2
         specs = sweep.make_specs(args.model, args.occupancy, list(range(args.seeds)),
@@ -55,7 +55,7 @@ def main(argv: list[str] | None = None) -> int:
             wall = time.perf_counter() - t0
             failed = sum(r["status"] != "ok" for r in rows)
             if failed:
-                print(f"courteous.bench sweep: {failed} runs failed (see {out})",
+                print(f"python -m courteous.bench sweep: {failed} runs failed (see {out})",
                       file=sys.stderr)
                 return 1
             rates[workers] = 60.0 * len(rows) / wall
@@ -64,7 +64,7 @@ def main(argv: list[str] | None = None) -> int:
         print(f"ratio 2 workers / 1 worker: {rates[2] / rates[1]:.2f}x")
         return 0
     except CourteousError as e:
-        print(f"courteous.bench sweep: {e}", file=sys.stderr)
+        print(f"python -m courteous.bench sweep: {e}", file=sys.stderr)
         return 2
 
 

@@ -255,7 +255,7 @@ def _median(runs: list[dict], key: str) -> float:
 def main(argv: list[str] | None = None) -> int:
     """Run the benchmark and print both tools' figures and their ratio; return 0 (2 on a bad
     argument)."""
-    ap = argparse.ArgumentParser(prog="courteous.bench synth", description=__doc__.split(
+    ap = argparse.ArgumentParser(prog="python -m courteous.bench synth", description=__doc__.split(
         "\n\n")[0])
     ap.add_argument("--repeat", type=int, default=3, help="runs per tool (median; default 3)")
     ap.add_argument("--rings", type=int, default=6)
@@ -269,7 +269,7 @@ def main(argv: list[str] | None = None) -> int:
                                ("--ring-length", args.ring_length, 1),
                                ("--goals", args.goals, 1)):
         if value < least:
-            print(f"courteous.bench synth: {name} must be >= {least}, got {value}",
+            print(f"python -m courteous.bench synth: {name} must be >= {least}, got {value}",
                   file=sys.stderr)
             return 2
     g = road_graph(args.rings, args.ring_length)
