@@ -358,16 +358,27 @@ def format_summary(summary: Mapping, cars: Iterable[str] | None = None) -> str:
         names = list(cars) if cars is not None else sorted(per_car)
         w = max([3] + [len(n) for n in names])
         lines.append("")
-        lines.append(f"{'car':<{w}}  " + "  ".join(f"{k:>12}" for k in keys))
+        lines.append(f"{'car':<{w}}  " + "  ".join(f"{_with_unit(k):>12}" for k in keys))
         for n in names:
             row = per_car.get(n, {})
             lines.append(f"{n:<{w}}  " + "  ".join(f"{_fmt(row.get(k, '')):>12}" for k in keys))
         for k in nested:                # one line per car (e.g. stop time by cause [s])
             lines.append("")
-            lines.append(f"{k}:")
+            lines.append(f"{k} [s]:" if k.startswith(("stop_time", "hazard_time")) else f"{k}:")
             for n in names:
                 lines.append(f"{n:<{w}}  {_fmt(per_car.get(n, {}).get(k, {}))}")
     return "\n".join(lines)
+
+
+#: units of the per-car columns of `format_summary` (times are simulation times)
+UNITS = {"parked": "s", "exited": "s", "distance": "m", "hazard_time": "s", "stop_time": "s",
+         "min_clearance": "m"}
+
+
+def _with_unit(key: str) -> str:
+    """Return a column header: the key and its unit, if it has one (``parked [s]``)."""
+    unit = UNITS.get(key)
+    return f"{key} [{unit}]" if unit else key
 
 
 def _fmt(v) -> str:

@@ -86,8 +86,8 @@ def test_console_table_lists_a_per_car_mapping_below_the_table():
         "b": {"stop_time": 0.0, "stop_time_by_cause": {}}}}
     lines = format_summary(s).splitlines()
     head = next(line for line in lines if line.startswith("car"))
-    assert head.split() == ["car", "stop_time"]
-    k = lines.index("stop_time_by_cause:")
+    assert head.split() == ["car", "stop_time", "[s]"]
+    k = lines.index("stop_time_by_cause [s]:")
     assert lines[k + 1].split() == ["a", "red_light", "1.50", "no_hazard", "0.50"]
     assert lines[k + 2].split() == ["b"]
 
@@ -99,6 +99,7 @@ def test_console_table_lists_every_car():
     assert "min_clearance: 0.41" in text
     rows = [ln.split() for ln in text.splitlines()]
     assert ["a", "True"] in rows and ["b", "False"] in rows
+    assert ["car", "parked", "[s]"] in rows             # the times' columns say their unit
 
 
 def test_blocks_of_rows_store_what_single_rows_store(tmp_path):
