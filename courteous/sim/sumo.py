@@ -375,6 +375,15 @@ SETTLE_NEAR = 1.0
 #: junctions regardless of the others
 ROGUE_SPEED_MODE = 2 | 4 | 16
 
+#: SUMO's cars yield to the bodies of ours on their path (`SumoPort` guard): the gap [m] a
+#: SUMO car stops short of one of our bodies along its path, the lateral margin [m] beyond
+#: half its width, the time [s] over which our body is swept along its motion, and the least
+#: look-ahead [m] (beyond its stopping distance)
+GUARD_GAP = 1.0
+GUARD_MARGIN = 0.3
+GUARD_SWEEP = 1.0
+GUARD_LOOK = 4.0
+
 
 def to_sumo_pose(x: float, y: float, theta: float, front: float) -> tuple[float, float, float]:
     """Convert a rear-axle pose (x [m], y [m], theta [rad] CCW from +x) to SUMO's convention.
@@ -522,6 +531,11 @@ class SumoPort:
         self._next_edges: dict[str, frozenset[str]] = {}
         self._background: set[str] = set()               # SUMO-driven cars added by us
         self.route_failures = 0                          # routes SUMO refused (`intend`)
+        self._rogues: set[str] = set()                   # SUMO cars that ignore ours
+        self._guarded: set[str] = set()                  # SUMO cars speed-capped now
+        self._lane_geom: dict[str, tuple[Any, Any]] = {}  # lane -> (points, arc lengths)
+        self._succ_lane: dict[str, str | None] = {}      # internal lane -> its successor
+        self._decel: dict[str, float] = {}               # SUMO car -> its decel [m/s^2]
 
     # -- time ---------------------------------------------------------------------------------
     @property
@@ -543,6 +557,7 @@ class SumoPort:
         self._tls_now.clear()
         if len(self._want_claim) != len(self._claims):
             self._place_claims()
+        self._guard()
         self.simulation.step()
         self._inserted = False
 
@@ -852,6 +867,146 @@ class SumoPort:
         self._route_set.pop(car_id, None)
         self._insert(car_id, x, y, theta, None, lot)
 
+    # -- SUMO's cars yield to the bodies of ours ------------------------------------------------
+    def _guard(self) -> None:
+        """Cap the speed of each SUMO car whose path ahead runs into the body of one of ours.
+
+        SUMO's junction model does not see a car we move by moveToXY as a foe on a crossing
+        path inside a junction (it waits for it only while SUMO maps it onto its own lane as
+        its leader), so without this a SUMO car standing behind our car in a junction starts
+        into it as soon as SUMO maps our car onto another internal lane. Here each SUMO car
+        (not a rogue, `ignore_ours`) near one of our moving cars looks along its own path
+        (its lane from its front bumper, then the lanes of its next links, over its stopping
+        distance plus `GUARD_LOOK` [m]) for the first point where its body, `GUARD_MARGIN`
+        [m] wider, would touch one of our bodies swept `GUARD_SWEEP` [s] along its motion;
+        its speed is then capped (``vehicle.setSpeed``) so that it can stop `GUARD_GAP` [m]
+        short of it at its deceleration, and released (``setSpeed(-1)``) once its path is
+        clear. This is SUMO's own rule of a body in the way, applied to our cars: a SUMO car
+        never drives into the body of one of ours, whatever the right of way.
+        """
+        api = self._api
+        caps: dict[str, float] = {}
+        moving = [c for cid, c in self._cars.items() if cid not in self._parked]
+        others = self.other_cars() if moving else {}
+        if others:
+            p = self.vehicle
+            boxes = []
+            for c in moving:
+                lo, hi = -p.rear_overhang, p.length - p.rear_overhang
+                ext = c.v * GUARD_SWEEP
+                if ext > 0.0:
+                    hi += ext
+                else:
+                    lo += ext
+                boxes.append((c.x, c.y, math.cos(c.theta), math.sin(c.theta), lo, hi,
+                              0.5 * p.width))
+            for vid, o in others.items():
+                if vid in self._rogues or not o.lane:
+                    continue
+                cap = self._guard_cap(vid, o, boxes)
+                if cap is not None:
+                    caps[vid] = cap
+        for vid in self._guarded - set(caps):
+            with contextlib.suppress(Exception):     # gone from SUMO meanwhile
+                api.vehicle.setSpeed(vid, -1.0)
+        for vid, cap in caps.items():
+            api.vehicle.setSpeed(vid, cap)
+        self._guarded = set(caps)
+
+    def _guard_cap(self, vid: str, o: CarState, boxes: list[tuple]) -> float | None:
+        """Return the speed cap [m/s] of SUMO car `vid` (state `o`) for our bodies `boxes`
+        (x, y, cos, sin, rear, front, half width: our body boxes in their frames [m]), or
+        None when its path ahead is clear (`_guard`)."""
+        import numpy as np
+
+        decel = self._decel.get(vid)
+        if decel is None:
+            decel = self._decel[vid] = max(0.5, float(self._api.vehicle.getDecel(vid)))
+        front = o.length - o.rear_overhang
+        fx, fy = o.x + front * math.cos(o.theta), o.y + front * math.sin(o.theta)
+        look = GUARD_LOOK + GUARD_GAP + o.v * o.v / (2.0 * decel)
+        near = [b for b in boxes if math.hypot(fx - b[0], fy - b[1])
+                < look + max(abs(b[4]), abs(b[5])) + b[6] + o.width]
+        if not near:
+            return None
+        pts = self._path_ahead(vid, o.lane, look)
+        if pts is None:
+            return None
+        reach = 0.5 * o.width + GUARD_MARGIN
+        first = math.inf
+        for bx, by, c, s, lo, hi, hw in near:
+            dx, dy = pts[:, 0] - bx, pts[:, 1] - by
+            u, w = dx * c + dy * s, -dx * s + dy * c
+            du = np.maximum(np.maximum(lo - u, u - hi), 0.0)
+            dw = np.maximum(np.abs(w) - hw, 0.0)
+            hit = np.nonzero(np.hypot(du, dw) < reach)[0]
+            if len(hit):
+                first = min(first, float(pts[hit[0], 2]))
+        if not math.isfinite(first):
+            return None
+        room = first - GUARD_GAP
+        return 0.0 if room < 0.5 else math.sqrt(2.0 * decel * room)
+
+    def _geom(self, lane: str) -> tuple[Any, Any]:
+        """Return a SUMO lane's shape points (n, 2) [m] and their arc lengths (n,) [m]."""
+        hit = self._lane_geom.get(lane)
+        if hit is None:
+            import numpy as np
+
+            xy = np.asarray(self._api.lane.getShape(lane), dtype=float).reshape(-1, 2)
+            seg = np.hypot(*np.diff(xy, axis=0).T) if len(xy) > 1 else np.zeros(0)
+            hit = self._lane_geom[lane] = (xy, np.concatenate([[0.0], np.cumsum(seg)]))
+        return hit
+
+    def _path_ahead(self, vid: str, lane: str, look: float) -> Any:
+        """Return points (x, y, s) every 0.5 m along SUMO car `vid`'s path from its front
+        bumper on `lane` over `look` [m] (its lane, then the lanes of its next links), or
+        None when SUMO cannot tell."""
+        import numpy as np
+
+        api = self._api
+        try:
+            pos = float(api.vehicle.getLanePosition(vid))
+            links = api.vehicle.getNextLinks(vid)
+        except Exception:
+            return None
+        seq = [lane]
+        cur = lane
+        while cur.startswith(":"):          # an internal lane leads on to one lane
+            nxt = self._succ_lane.get(cur, "")
+            if nxt == "":
+                got = api.lane.getLinks(cur)
+                nxt = self._succ_lane[cur] = str(got[0][0]) if got else None
+            if not nxt:
+                break
+            seq.append(nxt)
+            cur = nxt
+        for link in links:
+            if link[4]:
+                seq.append(str(link[4]))
+            seq.append(str(link[0]))
+        out = []
+        done = 0.0
+        start = pos
+        for ln in seq:
+            xy, arc = self._geom(ln)
+            if len(xy) < 2:
+                continue
+            total = float(arc[-1])
+            ss = np.arange(min(start, total), total, 0.5)
+            if len(ss):
+                out.append(np.column_stack([np.interp(ss, arc, xy[:, 0]),
+                                            np.interp(ss, arc, xy[:, 1]),
+                                            done + ss - start]))
+            done += total - min(start, total)
+            start = 0.0
+            if done >= look:
+                break
+        if not out:
+            return None
+        pts = np.concatenate(out)
+        return pts[pts[:, 2] <= look]
+
     def claims(self) -> dict[str, str]:
         """Return car id -> the SUMO lane whose stretch it claims now (see `intend`)."""
         return dict(self._claims)
@@ -884,6 +1039,7 @@ class SumoPort:
         api = self._api
         if vehicle_id in self._cars or vehicle_id not in api.vehicle.getIDList():
             return False
+        self._rogues.add(vehicle_id)
         api.vehicle.setSpeedMode(vehicle_id, ROGUE_SPEED_MODE)
         api.vehicle.setLaneChangeMode(vehicle_id, 0)
         return True
