@@ -106,3 +106,49 @@ def test_a_car_at_a_lot_stands_parked_in_sumo_until_it_drives_off(tmp_path):
         assert port.controlled_cars() == ("a", "b") and port.vanished == []
     finally:
         port.close()
+
+
+def _body(x: float, y: float, theta: float, length: float, width: float, rear: float):
+    """Return a car's body box as a shapely polygon (rear-axle pose [m, m, rad])."""
+    from shapely.geometry import Polygon
+
+    c, s = math.cos(theta), math.sin(theta)
+    pts = [(u, w) for u, w in ((-rear, -width / 2), (length - rear, -width / 2),
+                               (length - rear, width / 2), (-rear, width / 2))]
+    return Polygon([(x + u * c - w * s, y + u * s + w * c) for u, w in pts])
+
+
+@pytest.mark.sumo
+def test_a_sumo_car_stops_short_of_our_car_standing_across_its_junction_path():
+    """Our car stands inside junction NW across the internal path of a SUMO car entering
+    from the north towards N_in, moved there on a crossing internal lane (:NW_3_0, a U-turn
+    from the south): SUMO's junction model does not see it as a foe, so only the port's guard
+    (`SumoPort._guard`) keeps SUMO's car out of its body. It must stop short of it and stay
+    stopped while our car stands there."""
+    if not NET.exists():
+        pytest.skip("sumo_net/block.net.xml not built")
+    from courteous.sim.net import read_block
+    from courteous.sim.sumo import GUARD_GAP, SumoPort, SumoSimulation
+
+    block = read_block(NET)
+    port = SumoPort(SumoSimulation(block.net_path, [block.parking_path], step_length=0.05))
+    p = port.vehicle
+    # the pose of a courteous car in its U-turn at NW (front bumper (-43.22, 32.45), 40.7 deg)
+    x, y, th = from_sumo_pose(-43.22, 32.45, 40.71, p.length - p.rear_overhang)
+    ours = _body(x, y, th, p.length, p.width, p.rear_overhang)
+    try:
+        port.add_car("c", x, y, th, lane=":NW_3_0")
+        port.add_background("t", "entry_NW_N", "N_in_0", depart=0.0)
+        gaps = []
+        for _ in range(int(40.0 / port.dt)):
+            port.set_pose("c", x, y, th, 0.0, lane=":NW_3_0")
+            port.step()
+            o = port.other_cars().get("t")
+            if o is not None:
+                gaps.append(ours.distance(_body(o.x, o.y, o.theta, o.length, o.width,
+                                                o.rear_overhang)))
+        assert len(gaps) > 100 and min(gaps) > 0.5 * GUARD_GAP
+        o = port.other_cars().get("t")
+        assert o is not None and o.v == 0.0 and o.lane is not None and o.lane.startswith(":NW_")
+    finally:
+        port.close()
