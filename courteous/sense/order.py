@@ -34,9 +34,10 @@ how often that happens.
 **Assumptions** (the article's "correct modulo environment assumptions"): every controlled
 car senses and obeys these conditions each step; SUMO's own cars keep their lanes and
 their car-following and junction models (they are rank 0: ours yield to them, they do not
-wait by our rules); every car that matters is within `SensorParams.range`; a car's body
-stays within its tube around its path (the verified policies), so its corridor and claimed
-path cover where it goes.
+wait by our rules), and do not drive into the body of one of ours on their path (in SUMO the
+port caps their speed for it: `courteous.sim.sumo.SumoPort`); every car that matters is
+within `SensorParams.range`; a car's body stays within its tube around its path (the
+verified policies), so its corridor and claimed path cover where it goes.
 """
 
 from __future__ import annotations

@@ -454,7 +454,10 @@ class SumoPort:
     navigational angle here only. Like the fake, a controlled car not written during a step
     is removed at that step (listed in `vanished`): SUMO itself would otherwise drive it on
     (on a lane) or drop it (off a lane). Other cars are SUMO's own; their reference point is
-    taken `rear_overhang` = 1.1 / 5.1 of their length ahead of their rear bumper.
+    taken `rear_overhang` = 1.1 / 5.1 of their length ahead of their rear bumper. Before each
+    step, a SUMO car whose path ahead runs into the body of one of ours gets its speed capped
+    so that it stops short of it (`_guard`; SUMO's junction model alone misses our cars on
+    crossing internal lanes).
 
     Lots (`Lot`, loaded into SUMO with `write_lots`): a car inserted exactly at a lot's pose
     is parked in SUMO itself (a parking stop at the lot's parkingArea, inserted there):
