@@ -97,8 +97,10 @@ def test_parked_cars_outlive_sumos_jam_teleport(tmp_path) -> None:
 @pytest.mark.slow
 @pytest.mark.sumo
 def test_fcd_period_thins_sumos_fcd_output_not_our_trajectories(tmp_path) -> None:
-    """--fcd-period 0.5 keeps one fcd.xml timestep in 10 (0.05 s steps) from 0.5 s on; 0
-    keeps every step from the first; trajectories.npz has a row per step either way. In
+    """--fcd-period 0.5 keeps one fcd.xml timestep in 10 (0.05 s steps) at the trajectories'
+    times 0.5, 1.0, ... s; 0 keeps every step from the second (`article.fcd_begin`: SUMO
+    parks the standing cars one step after inserting them); trajectories.npz has a row per
+    step either way. In
     fcd.xml every parked car stands at its pose (SUMO's front bumper, navigational angle)
     from the first record."""
     import re
@@ -132,8 +134,8 @@ def test_fcd_period_thins_sumos_fcd_output_not_our_trajectories(tmp_path) -> Non
                                 MINIVAN.length - MINIVAN.rear_overhang)
             assert (float(fx), float(fy)) == pytest.approx(want[:2], abs=0.006)
             assert math.remainder(float(angle) - want[2], 360.0) == pytest.approx(0, abs=0.006)
-    assert got["0.5"][0] == pytest.approx([0.5, 1.0, 1.5, 2.0, 2.5])
-    assert len(got["0"][0]) == 59 and got["0"][0][0] == pytest.approx(0.05)
+    assert got["0.5"][0] == pytest.approx([0.5, 1.0, 1.5, 2.0, 2.5, 3.0])
+    assert len(got["0"][0]) == 59 and got["0"][0][0] == pytest.approx(0.1)
     assert got["0.5"][1] == got["0"][1] and len(got["0"][1]) == 60
 
 
