@@ -138,6 +138,7 @@ def _run_shown(cs: Any, view: Any, until: float, picture: Path | None,
             view.screenshot(picture)
         cs.run(until=sim.time() + sim.dt, summary=False, stop=stop)
         view.paint(gui_cars(cs))
+        view.pace()
 
 
 def run(net: str | Path, demand: Any, duration: float, out_dir: str | Path, *,

@@ -70,9 +70,10 @@ class GuiView:
     """Colour the controlled cars of a sumo-gui run by state (see the module docstring).
 
     sim: a started `SumoSimulation` with ``gui=True``; bounds: (xmin, ymin, xmax, ymax) [m]
-    shown at the start; delay: sumo-gui's delay per step [ms] (None: sumo-gui's own);
-    vehicle: the controlled cars' `VehicleParams` (body of the ellipse); schema: sumo-gui's
-    colour scheme (default "real world": cars drawn as car shapes in their colours; None:
+    shown at the start; delay: the least wall time of a step [ms] (`pace`; None: as fast as
+    it goes; TraCI's client drives the steps, so sumo-gui's own delay does not apply); vehicle:
+    the controlled cars' `VehicleParams` (body of the ellipse); schema: sumo-gui's colour
+    scheme (default "real world": cars drawn as car shapes in their colours; None:
     sumo-gui's own).
     """
 
@@ -84,6 +85,8 @@ class GuiView:
         if not sim.gui:
             raise SimulationError("GuiView needs a SumoSimulation started with gui=True")
         self._api = sim.api
+        self.delay = None if delay is None else float(delay) / 1000.0   # [s]
+        self._last = None                                # wall clock of the last pace
         self.vehicle = MINIVAN if vehicle is None else vehicle
         self._state: dict[str, str] = {}                 # car -> state last painted
         self._ellipse: dict[str, tuple[float, float, float]] = {}   # car -> pose drawn at
@@ -95,10 +98,19 @@ class GuiView:
                 gui.setBoundary(VIEW, xmin - 5.0, ymin - 5.0, xmax + 5.0, ymax + 5.0)
             if schema:
                 gui.setSchema(VIEW, schema)
-            if delay is not None:
-                gui.setDelay(VIEW, float(delay))
         except Exception as exc:
             raise SimulationError(f"sumo-gui refused its view settings: {exc}") from exc
+
+    def pace(self) -> None:
+        """Wait until `delay` has passed since the last call (one step's least wall time)."""
+        if self.delay is None:
+            return
+        import time
+
+        now = time.monotonic()
+        if self._last is not None and now - self._last < self.delay:
+            time.sleep(self.delay - (now - self._last))
+        self._last = time.monotonic()
 
     def colour(self, car_id: str, state: str) -> tuple[int, int, int, int]:
         """Return the colour (r, g, b, a) of a car in `state` (HAZARD, MOVING or PARKED)."""

@@ -135,8 +135,11 @@ def test_gui_run_shows_the_courteous_cars_in_sumo_gui(display, tmp_path):
     name, screen = display
     at = 30.0
     env = {**os.environ, "DISPLAY": name, "PYTHONPATH": str(REPO)}
-    cmd = [sys.executable, "-m", "courteous.run", "--net", str(NET), "--gui", "--duration",
-           f"{at:g}", "--snapshot-at", f"{at:g}", "--out", str(tmp_path / "out")]
+    # about real time (--gui-delay 50 ms a step): sumo-gui redraws its window as the run
+    # goes, however fast the machine (unthrottled, it may draw only the first steps)
+    cmd = [sys.executable, "-m", "courteous.run", "--net", str(NET), "--gui", "--gui-delay",
+           "50", "--duration", f"{at:g}", "--snapshot-at", f"{at:g}", "--out",
+           str(tmp_path / "out")]
     proc = subprocess.Popen(cmd, cwd=tmp_path, env=env, stdout=subprocess.PIPE,
                             stderr=subprocess.PIPE, text=True)
     w, h = (int(v) for v in GUI_ARGS[GUI_ARGS.index("--window-size") + 1].split(","))
