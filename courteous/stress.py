@@ -117,6 +117,7 @@ def unparked_while_free(events: list[dict[str, Any]], summary: dict[str, Any],
 def execute(run: StressRun, net: str, out: str) -> dict[str, Any]:
     """Run one campaign run into OUT/runs/<index> and return its row (never raises)."""
     from courteous import article
+    from courteous.runlog import read_events
     from courteous.scenario import make_demand
     from courteous.sim.net import read_block
 
@@ -130,8 +131,7 @@ def execute(run: StressRun, net: str, out: str) -> dict[str, Any]:
         run_dir = Path(out) / "runs" / f"{run.index:05d}"
         summary = article.run(net, demand, run.horizon, run_dir, simulator=run.simulator,
                               seed=run.seed, sumo_process=False)
-        events = [json.loads(line) for line in
-                  (run_dir / "events.jsonl").read_text().splitlines() if line]
+        events = read_events(run_dir)
         r = summary["run"]
         row.update(status="ok", collisions=int(r["collisions"]), deadlocks=int(r["deadlocks"]),
                    errors=int(r["errors"]), min_clearance=r["min_clearance"],

@@ -364,6 +364,18 @@ def strongly_connected(n: int, edges: Iterable[tuple[int, int]]) -> list[int]:
 LARGE_TRANSITIONS = 2_000   # from this many transitions on, the bulk check (numpy)
 
 
+def _report(aut: Automaton, max_violations: int):
+    """Return an empty `CheckReport` of `aut` and the function that adds a violation to it
+    (it returns whether `max_violations` are reached)."""
+    rep = CheckReport(states=len(aut.states))
+
+    def bad(msg: str) -> bool:
+        rep.violations.append(msg)
+        return len(rep.violations) >= max_violations
+
+    return rep, bad
+
+
 def check_automaton(spec: Spec, aut: Automaton, max_violations: int = 50,
                     large: bool | None = None) -> CheckReport:
     """Return the report of checking `aut` against `spec` (see module docstring).
@@ -375,15 +387,10 @@ def check_automaton(spec: Spec, aut: Automaton, max_violations: int = 50,
         large = sum(len(s.successors) for s in aut.states) >= LARGE_TRANSITIONS
     if large:
         return _check_large(spec, aut, max_violations)
-    rep = CheckReport(states=len(aut.states))
-
-    def bad(msg: str) -> bool:
-        rep.violations.append(msg)
-        return len(rep.violations) >= max_violations
-
+    rep, bad = _report(aut, max_violations)
     names_in = [v.name for v in aut.inputs]
-    names_out = [v.name for v in aut.outputs]
-    if names_in != [v.name for v in spec.inputs] or names_out != [v.name for v in spec.outputs]:
+    if names_in != [v.name for v in spec.inputs] or \
+            [v.name for v in aut.outputs] != [v.name for v in spec.outputs]:
         bad("automaton variables differ from the spec's")
         return rep
     env_init, sys_init = _Section(spec.env_init), _Section(spec.sys_init)
@@ -620,15 +627,10 @@ def _check_large(spec: Spec, aut: Automaton, max_violations: int) -> CheckReport
     short is named with a missing input found explicitly."""
     import numpy as np
 
-    rep = CheckReport(states=len(aut.states))
-
-    def bad(msg: str) -> bool:
-        rep.violations.append(msg)
-        return len(rep.violations) >= max_violations
-
+    rep, bad = _report(aut, max_violations)
     names_in = [v.name for v in aut.inputs]
-    names_out = [v.name for v in aut.outputs]
-    if names_in != [v.name for v in spec.inputs] or names_out != [v.name for v in spec.outputs]:
+    if names_in != [v.name for v in spec.inputs] or \
+            [v.name for v in aut.outputs] != [v.name for v in spec.outputs]:
         bad("automaton variables differ from the spec's")
         return rep
     vals = []

@@ -84,14 +84,21 @@ def _in_next_stretch(me: CarView, c: CarView, world: WorldView, params: SensorPa
     """Return whether my body lies in car c's next stretch: its corridor from its front
     bumper over `safe_gap` (plus `release` while it stands), where `ahead` stops c for me
     whatever my heading (c keeps its corridor: `_keeps_corridor`). Then I am inside the
-    conflict area and must not wait for c: right of way puts a car already inside first."""
+    conflict area and must not wait for c: right of way puts a car already inside first.
+    Memoised for this step's world (`ahead` and `holds` may both ask it of a pair)."""
+    key = ("_in_next", me.id, c.id, id(params))
+    hit = world.cache.get(key)
+    if hit is not None and hit[0] is me and hit[1] is c:
+        return hit[2]
+    out = False
     cc = _ctx(c, world, params)
-    if not _keeps_corridor(cc):
-        return False
-    keep = params.safe_gap + (params.release if c.stop else 0.0)
-    s, lat = cc.path.project(me.samples)
-    return bool(((s >= cc.s_front) & (s <= cc.s_front + keep) & (s < cc.path.length - 1e-6)
-                 & (np.abs(lat) <= cc.corridor_half)).any())
+    if _keeps_corridor(cc):
+        keep = params.safe_gap + (params.release if c.stop else 0.0)
+        s, lat = cc.path.project(me.samples)
+        out = bool(((s >= cc.s_front) & (s <= cc.s_front + keep)
+                    & (s < cc.path.length - 1e-6) & (np.abs(lat) <= cc.corridor_half)).any())
+    world.cache[key] = (me, c, out)
+    return out
 
 
 def _committed(me: CarView, world: WorldView) -> bool:

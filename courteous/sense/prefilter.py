@@ -24,6 +24,22 @@ EPS = 1e-6
 
 
 @numba.njit(cache=True)
+def _seg_d2(px, py, ux, uy, ln, k, x, y):
+    """Return (squared distance [m^2], arc length along it [m]) of point (x, y) to segment
+    k of a path."""
+    dx = x - px[k]
+    dy = y - py[k]
+    t = dx * ux[k] + dy * uy[k]
+    if t < 0.0:
+        t = 0.0
+    elif t > ln[k]:
+        t = ln[k]
+    cx = dx - t * ux[k]
+    cy = dy - t * uy[k]
+    return cx * cx + cy * cy, t
+
+
+@numba.njit(cache=True)
 def _project(px, py, ux, uy, ln, cum, a, b, x, y):
     """Return (s, |lat|, sure) of point (x, y) on the path of segments a..b-1 (the nearest
     segment, first of equals; sure False when another one is about as near at an arc
@@ -31,32 +47,14 @@ def _project(px, py, ux, uy, ln, cum, a, b, x, y):
     best = np.inf
     s_best = 0.0
     for k in range(a, b):
-        dx = x - px[k]
-        dy = y - py[k]
-        t = dx * ux[k] + dy * uy[k]
-        if t < 0.0:
-            t = 0.0
-        elif t > ln[k]:
-            t = ln[k]
-        cx = dx - t * ux[k]
-        cy = dy - t * uy[k]
-        d2 = cx * cx + cy * cy
+        d2, t = _seg_d2(px, py, ux, uy, ln, k, x, y)
         if d2 < best:
             best = d2
             s_best = cum[k] + t
     sure = True
     tol = 1e-9 * (1.0 + best)
     for k in range(a, b):
-        dx = x - px[k]
-        dy = y - py[k]
-        t = dx * ux[k] + dy * uy[k]
-        if t < 0.0:
-            t = 0.0
-        elif t > ln[k]:
-            t = ln[k]
-        cx = dx - t * ux[k]
-        cy = dy - t * uy[k]
-        d2 = cx * cx + cy * cy
+        d2, t = _seg_d2(px, py, ux, uy, ln, k, x, y)
         if d2 <= best + tol and abs(cum[k] + t - s_best) > EPS:
             sure = False
     return s_best, math.sqrt(best), sure
