@@ -51,6 +51,7 @@ from courteous.sense import (
     SensorParams,
     SpaceView,
     WorldView,
+    claimed_poses,
     first_hazard,
     park,
 )
@@ -614,6 +615,10 @@ def _other_view(cid: str, o: CarState) -> CarView:
                         0.0)
 
 
+#: a claim of no more than the car's body (`SumoPort.claim_path`)
+_HERE = np.zeros((1, 3))
+
+
 def _states_bytes(controllers: Sequence[Controller]) -> bytes:
     """Return the bytes of the controllers' states, one after the other."""
     return b"".join([c.state.tobytes() for c in controllers])
@@ -683,6 +688,9 @@ class Cosim:
         self._layout: _Layout | None = None
         # standing cars last written as they stand: car id -> its controller then
         self._settled: dict[str, Controller] = {}
+        #: the bodies of the step being taken for the safety monitor (`_check`): (t [s],
+        #: ids, rows of x, y, theta, length, width, rear overhang)
+        self._to_check: tuple[float, tuple[str, ...], np.ndarray] | None = None
 
     @property
     def safety(self) -> SafetyMonitor:
@@ -710,8 +718,9 @@ class Cosim:
             if None not in held:             # released unchecked (`release_events`): late
                 held.append(None)
             k = held.index(None)
-            held[k:k + 1] = [(t1, a, "collision", {"cars": [a, b], "depth": round(d, 4)})
-                             for t1, a, b, d in started]
+            held[k:k + 1] = [(t1, a, "sumo_collision" if env else "collision",
+                              {"cars": [a, b], "depth": round(d, 4)})
+                             for t1, a, b, d, env in started]
         self._release()
 
     def _release(self, all_: bool = False) -> None:
@@ -916,7 +925,11 @@ class Cosim:
         sim.step()
         t_end = time.perf_counter()
         ph["simulator"] += t_end - t_sim
+        self._check()
+        t_checked = time.perf_counter()
+        ph["write"] += t_checked - t_end
         ph["other"] += (t_end - t_start) - (t_end - t_sim) - (t_wrote - t_write) - acted
+        t_end = t_checked
         n_active = len(lay.active)
         by = self.wall_by_active.get(n_active)
         if by is None:
@@ -930,7 +943,8 @@ class Cosim:
 
     def _write(self, t: float, dt: float, lay: _Layout, cmds: Mapping[str, Command]) -> None:
         """Write every controlled pose to the simulator (standing cars held, exited cars
-        removed), log the trajectory rows and run the safety monitor, in controller order."""
+        removed) and log the trajectory rows, in controller order; leave the bodies for the safety
+        monitor, which runs after the simulator's step (`_check`)."""
         sim, log, t1 = self.sim, self.log, t + dt
         log_parked = self.config.log_parked
         rows = None
@@ -948,6 +962,10 @@ class Cosim:
         replan = False
         # a simulator whose own cars should react to ours (`SumoPort.intend`)
         intend = getattr(sim, "intend", None)
+        # and keep out of what ours claim ahead (`SumoPort.claim_path`), when it has cars
+        claim = getattr(sim, "claim_path", None) if intend is not None else None
+        if claim is not None and not sim.other_cars():
+            claim = None
         for held, cid, slot, bslot in lay.writes:
             if held is not None:
                 sim.hold(held)
@@ -968,6 +986,10 @@ class Cosim:
                 me = c.view(t1)
                 intend(cid, me.route, me.space if me.mode in ("park", "leave") else None,
                        stopped=bool(stop))
+                if claim is not None:
+                    was = self.world.cars.get(cid) if self.world is not None else None
+                    claim(cid, _HERE if stop or was is None else
+                          claimed_poses(was, self.world, self.config.sensors))
             sim.set_pose(cid, x, y, th, v,
                          signals=(SIGNAL_LEFT if sl else 0) | (SIGNAL_RIGHT if sr else 0))
             if cmd is None and type(c) is ParkedController:
@@ -998,7 +1020,17 @@ class Cosim:
             gone = set(drop_bodies)
             ids = tuple(cid for k, cid in enumerate(ids) if k not in gone)
             bodies = np.delete(bodies, drop_bodies, axis=0)
-        others = sim.other_cars()
+        self._to_check = (t1, ids, bodies)
+
+    def _check(self) -> None:
+        """Run the safety monitor on the bodies `_write` left (ours, at the end of the step)
+        with the simulator's own cars read now, after its step: every body at the same
+        time. (Before the step they stand where they were a step earlier: a car following one
+        of them would overlap it by a step's travel, a car meeting one would miss it.)"""
+        t1, ids, bodies = self._to_check
+        self._to_check = None
+        others = self.sim.other_cars()
+        n_ours = len(ids)
         if others:
             ids = ids + tuple(others)
             bodies = np.concatenate([bodies, np.array(
@@ -1007,13 +1039,14 @@ class Cosim:
         if self._post_check is not None:          # beside SUMO: the ids only when new
             same = ids == self._sent_ids
             self._sent_ids = ids
-            self._post_check(t1, None if same else ids, bodies.tobytes())
+            self._post_check(t1, None if same else ids, bodies.tobytes(), n_ours)
             self._held.append(None)
             return
-        for col in self._safety.check_bodies(t1, ids, bodies):
+        log = self.log
+        for col in self._safety.check_bodies(t1, ids, bodies, n_ours):
             if log:
-                self._event(t1, col.a, "collision", cars=[col.a, col.b],
-                            depth=round(col.depth, 4))
+                self._event(t1, col.a, "sumo_collision" if col.env else "collision",
+                            cars=[col.a, col.b], depth=round(col.depth, 4))
 
     def _act_all(self, t: float, world: WorldView, dt: float) -> dict[str, Command]:
         """Run every controller that acts (standing cars of the step plan do not) for one
@@ -1124,6 +1157,8 @@ class Cosim:
                 "max_depth": round(max((c.max_depth for c in saf.collisions),
                                        default=0.0), 4),
                 "min_clearance": round(mc, 4) if math.isfinite(mc) else None,
+                # overlaps of two of the simulator's own cars (its models, not ours)
+                "sumo_collisions": len(saf.env_collisions),
                 "deadlocks": len(self.watchdog.reported),
                 "errors": sum(s["errors"] for s in self.stats.values()),
                 "phase_wall_s": {k: round(v, 3) for k, v in self.phase_wall.items()},

@@ -356,6 +356,10 @@ def run_scenario(args: argparse.Namespace, block: Block, run_dir: Path) -> list[
         if r["collisions"] or r["deadlocks"]:
             print(f"{PROG}: {unsafe_line(read_events(out))}: seed {seed}, {out}",
                   file=sys.stderr)
+        if r.get("sumo_collisions"):
+            print(f"{PROG}: SUMO's own cars overlapped {r['sumo_collisions']} time(s), by "
+                  f"SUMO's models with none of ours involved (sumo_collision events): seed "
+                  f"{seed}, {out}", file=sys.stderr)
     return summaries
 
 

@@ -178,6 +178,8 @@ class Collision:
     depth: float
     t_end: float | None = None
     max_depth: float = 0.0
+    #: both cars are the simulator's own (its models drove both into the overlap)
+    env: bool = False
 
 
 @dataclass
@@ -191,6 +193,10 @@ class SafetyMonitor:
     min_clearance: float = math.inf
     car_min_clearance: dict[str, float] = field(default_factory=dict)
     collisions: list[Collision] = field(default_factory=list)
+    #: overlaps between two of the simulator's own cars (`check_bodies`' `n_ours`), kept
+    #: apart from `collisions`, which all involve a car we drive
+    env_collisions: list[Collision] = field(default_factory=list)
+    _env: frozenset[str] = frozenset()                      # this check's simulator cars
     _open: dict[tuple[str, str], Collision] = field(default_factory=dict)
     _prev_ids: tuple[str, ...] = ()                          # the last check's cars
     _prev_arr: np.ndarray = field(default_factory=lambda: np.zeros((0, 6)))  # their bodies
@@ -217,10 +223,12 @@ class SafetyMonitor:
                            for c in cars], dtype=float).reshape(len(ids), 6)
         return self.check_bodies(t, ids, bodies)
 
-    def check_bodies(self, t: float, ids: Sequence[str], bodies: np.ndarray
-                     ) -> list[Collision]:
+    def check_bodies(self, t: float, ids: Sequence[str], bodies: np.ndarray,
+                     n_ours: int | None = None) -> list[Collision]:
         """Do `check` on bodies given as rows: car `ids[k]` has body ``bodies[k]`` = (x, y,
-        theta, length, width, rear_overhang) [m, m, rad, m, m, m] (ids distinct).
+        theta, length, width, rear_overhang) [m, m, rad, m, m, m] (ids distinct). n_ours:
+        the rows from this one on are the simulator's own cars (None: none are); an overlap
+        of two of them goes to `env_collisions` (``env``), every other to `collisions`.
 
         Moved bodies are found by comparing the rows with the last check's (one array
         comparison when the ids are the same, in the same order, as last time).
@@ -228,6 +236,8 @@ class SafetyMonitor:
         started: list[Collision] = []
         current: set[tuple[str, str]] = set()
         ids = tuple(ids)
+        env = frozenset(ids[n_ours:]) if n_ours is not None and n_ours < len(ids) else None
+        self._env = env or frozenset()
         arr = np.array(bodies, dtype=float).reshape(len(ids), 6)
         prev_ids, prev_arr = self._prev_ids, self._prev_arr
         self._prev_ids, self._prev_arr = ids, arr
@@ -274,15 +284,16 @@ class SafetyMonitor:
                 self._open.pop(key).t_end = t
         return started
 
-    def check_packed(self, t: float, ids: Sequence[str] | None, data: bytes
-                     ) -> list[tuple[float, str, str, float]]:
+    def check_packed(self, t: float, ids: Sequence[str] | None, data: bytes,
+                     n_ours: int | None = None) -> list[tuple[float, str, str, float, bool]]:
         """Do `check_bodies` on the bodies as raw float64 bytes (rows of 6, in `ids` order;
         None: the last check's ids); return the collisions that started, as (t, a, b,
-        depth) (plain values, to travel between processes)."""
+        depth, env) (plain values, to travel between processes)."""
         if ids is None:
             ids = self._prev_ids
         bodies = np.frombuffer(data, dtype=np.float64).reshape(len(ids), 6)
-        return [(t, c.a, c.b, c.depth) for c in self.check_bodies(t, ids, bodies)]
+        return [(t, c.a, c.b, c.depth, c.env)
+                for c in self.check_bodies(t, ids, bodies, n_ours)]
 
     def _positions(self, ids: tuple[str, ...]) -> dict[str, int]:
         """Return car id -> index in `ids` (kept while the ids stay the same)."""
@@ -445,17 +456,20 @@ class SafetyMonitor:
         """Record the clearance d [m] of cars i, j (< 0: overlap by -d, a collision)."""
         a, b = (i, j) if i < j else (j, i)
         d = d if d != 0.0 else 0.0              # touching: 0, not -0
-        self._clear(a, d)
-        self._clear(b, d)
+        env = self._env
+        if not (env and a in env and b in env):    # clearances are of the cars we drive
+            self._clear(a, d)
+            self._clear(b, d)
         if d >= 0:
             return
         depth = -d
         current.add((a, b))
         col = self._open.get((a, b))
         if col is None:
-            col = Collision(a, b, t, depth, max_depth=depth)
+            env = bool(env) and a in env and b in env
+            col = Collision(a, b, t, depth, max_depth=depth, env=env)
             self._open[(a, b)] = col
-            self.collisions.append(col)
+            (self.env_collisions if env else self.collisions).append(col)
             started.append(col)
         else:
             col.max_depth = max(col.max_depth, depth)

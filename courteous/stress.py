@@ -134,6 +134,7 @@ def execute(run: StressRun, net: str, out: str) -> dict[str, Any]:
         events = read_events(run_dir)
         r = summary["run"]
         row.update(status="ok", collisions=int(r["collisions"]), deadlocks=int(r["deadlocks"]),
+                   sumo_collisions=int(r.get("sumo_collisions", 0)),
                    errors=int(r["errors"]), min_clearance=r["min_clearance"],
                    parked=int(r["parked"]), exited=int(r["exited"]),
                    unparked_while_free=unparked_while_free(
@@ -173,6 +174,7 @@ def totals(rows: list[dict[str, Any]]) -> dict[str, Any]:
         "collisions": sum(r["collisions"] for r in ok),
         "runs_with_collisions": sum(1 for r in ok if r["collisions"]),
         "deadlocks": sum(r["deadlocks"] for r in ok),
+        "sumo_collisions": sum(r.get("sumo_collisions", 0) for r in ok),
         "runs_with_deadlocks": sum(1 for r in ok if r["deadlocks"]),
         "errors": sum(r["errors"] for r in ok),
         "unparked_while_free": sum(r["unparked_while_free"] for r in ok),
@@ -288,6 +290,7 @@ def main(argv: list[str] | None = None) -> int:
           f"{tot['runs_with_collisions']} runs, {tot['deadlocks']} deadlocks in "
           f"{tot['runs_with_deadlocks']} runs, {tot['failed']} failed, "
           f"{tot['unparked_while_free']} searchers unparked while a space was free, "
+          f"{tot['sumo_collisions']} overlaps of two SUMO cars (SUMO's own), "
           f"smallest clearance {tot['min_clearance']} m; {tot['campaign_wall_s']} s; {log}")
     return 1 if loud else 0
 

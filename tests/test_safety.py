@@ -44,6 +44,27 @@ def test_cars_point_one_metre_apart_do_not_collide():
     assert mon.car_min_clearance["c"] == pytest.approx(0.1)
 
 
+def test_an_overlap_of_two_simulator_cars_is_kept_apart_from_ours():
+    # rows 0-1 ours, rows 2-4 the simulator's: s1/s2 overlap 0.5 m side by side, s3 overlaps
+    # our b by 0.3 m; ours are 1.0 m apart
+    rows = np.array([(0.0, 0.0, 0.0, 5.1, 2.0, 1.1), (0.0, 3.0, 0.0, 5.1, 2.0, 1.1),
+                     (30.0, 0.0, 0.0, 5.1, 2.0, 1.1), (30.5, 1.5, 0.0, 5.1, 2.0, 1.1),
+                     (0.0, 4.7, 0.0, 5.1, 2.0, 1.1)])
+    for n in (0, 12):   # plain floats; numpy + shapely (a column of n more simulator cars,
+        mon = SafetyMonitor()   # 0.5 m apart side by side: over 24 candidate pairs)
+        ids = ["a", "b", "s1", "s2", "s3"] + [f"f{k}" for k in range(n)]
+        col = np.array([(100.0, 100.0 + 2.5 * k, 0.0, 5.1, 2.0, 1.1) for k in range(n)])
+        new = mon.check_bodies(0.0, ids, np.vstack([rows, col.reshape(-1, 6)]), n_ours=2)
+        assert sorted((c.a, c.b, c.env) for c in new) == [("b", "s3", False),
+                                                          ("s1", "s2", True)]
+        assert [(c.a, c.b) for c in mon.collisions] == [("b", "s3")]
+        assert [(c.a, c.b) for c in mon.env_collisions] == [("s1", "s2")]
+        assert mon.collisions[0].depth == pytest.approx(0.3)
+        # clearances are those of pairs with a car of ours: b/s3's overlap, not s1/s2's
+        assert mon.min_clearance == pytest.approx(-0.3)
+        assert "s1" not in mon.car_min_clearance
+
+
 def test_far_pairs_are_not_examined():
     mon = SafetyMonitor(near=6.0)
     mon.check(0.0, [CarState("a", 0.0, 0.0, 0.0), CarState("b", 0.0, 10.0, 0.0)])

@@ -413,6 +413,34 @@ def test_stop_short_of_the_sweep_of_a_car_in_an_intersection():
     assert yield_turn(me, w).other == "q"      # its path sweeps my strip, and not my lane next
 
 
+def test_on_a_bend_my_next_stretch_is_my_swept_body():
+    # a left U-turn of radius R = 6 m about (0, 6), from (0, 0) heading east. Driving it,
+    # my front edge sweeps out to my front outer corner's radius, sqrt((R + w/2)^2 + f^2)
+    # = sqrt(7^2 + 4^2) = 8.06 m (w = 2.0 m, f = 4.0 m ahead of the rear axle), beyond
+    # the straight corridor's R + w/2 + margin = 7.3 m (the bodies that stood in my swept
+    # area, outside my corridor, are what a U-turn of ours touched among SUMO's cars)
+    r, cy = 6.0, 6.0
+    arc = tuple((r * math.cos(a), cy + r * math.sin(a))
+                for a in np.linspace(-PI / 2, PI / 2, 97))
+    lanes = dict(LANES, U=LaneView("U", arc, junction=True))
+    me = CarView("me", 0.0, 0.0, 0.0, route=("U",))
+    outer = math.hypot(r + me.width / 2, me.length - me.rear_overhang)
+    assert outer == pytest.approx(8.062, abs=1e-3)
+
+    def standing_at(rho):
+        # a standing body tangent to the circle of radius rho [m] about the centre, 30
+        # degrees of turn ahead of my front corner (within my 4 m next stretch: 38 deg)
+        a = math.atan2(-7.0, 4.0) + math.radians(30.0)
+        return CarView("s", (rho + 1.0) * math.cos(a), cy + (rho + 1.0) * math.sin(a),
+                       a + PI / 2, mode="other")
+
+    m = SensorParams().corridor_margin
+    for rho, hit in ((7.7, True), (outer + m + 0.05, False)):
+        s = standing_at(rho)
+        h = ahead(me, WorldView(0.0, {"me": me, "s": s}, lanes, SPACES))
+        assert (h.value, h.other) == ((True, "s") if hit else (False, None)), rho
+
+
 # -- two parkers in opposite lanes ----------------------------------------------------------
 def test_later_parker_pauses_for_the_earlier_one():
     a = CarView("a", 43.0, 0.0, 0.0, mode="park", space="P_E_2", since=10.0, route=("E",))

@@ -299,6 +299,47 @@ class _Ctx:
         """Return half the width of my forward corridor [m]."""
         return self.me.width / 2 + self.params.corridor_margin
 
+    def bends(self, keep: float) -> bool:
+        """Return whether my path turns, between my rear axle and `keep` [m] beyond my front,
+        by more than the corridor margin allows: beyond that heading change [rad],
+        corridor_margin / (2 front), my body driving along the path leaves the straight
+        corridor (its front corners swing out on the outside of a bend) and the next stretch
+        is my swept body instead (`swept_first`)."""
+        path = self.path
+        if path is None:
+            return False
+        me = self.me
+        front = me.length - me.rear_overhang
+        k = np.searchsorted(path.cum, (self.s_ref, self.s_front + keep), side="right") - 1
+        hd = path.headings[max(k[0], 0):min(k[1], len(path.u) - 1) + 1]
+        if len(hd) < 2:
+            return False
+        dev = np.abs((hd - hd[0] + math.pi) % (2 * math.pi) - math.pi)
+        return float(dev.max()) > self.params.corridor_margin / (2 * front)
+
+    def swept_first(self, pts: np.ndarray, keep: float) -> np.ndarray:
+        """Return, for each body of outline samples pts (N, k, 2) [m], how far [m] my rear
+        axle travels along my path before my body, `corridor_margin` larger all round,
+        covers one of its samples: my body placed on the path every 0.25 m from where I am
+        to `keep` [m] on (not past the path's end); inf when none does."""
+        me, path, m = self.me, self.path, self.params.corridor_margin
+        n = len(pts)
+        if path is None or n == 0:
+            return np.full(n, np.inf)
+        d_max = max(0.0, min(keep, path.length - 1e-6 - self.s_ref))
+        d = np.linspace(0.0, d_max, int(math.ceil(d_max / 0.25)) + 1)
+        px = path.point_at(self.s_ref + d)
+        hd = path.headings_at(self.s_ref + d)
+        cth, sth = np.cos(hd), np.sin(hd)
+        rx = pts[:, None, :, 0] - px[None, :, None, 0]          # (N, poses, k)
+        ry = pts[:, None, :, 1] - px[None, :, None, 1]
+        u = rx * cth[None, :, None] + ry * sth[None, :, None]
+        w = -rx * sth[None, :, None] + ry * cth[None, :, None]
+        hit = ((u >= -me.rear_overhang - m) & (u <= me.length - me.rear_overhang + m)
+               & (np.abs(w) <= me.width / 2 + m)).any(axis=2)  # (N, poses)
+        first = np.where(hit, d[None, :], np.inf).min(axis=1)
+        return first
+
     def neighbours(self) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
         """Return (s, lat) of every visible car's outline samples (V, 16) and of its rear
         axle (V,), projected on my route (`project_some` of all of them)."""

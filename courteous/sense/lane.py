@@ -52,6 +52,14 @@ def _swept_of(c: CarView, horizon: float, world: WorldView) -> np.ndarray:
     return hit[1]
 
 
+def _swept_reach(me: CarView, params: SensorParams) -> float:
+    """Return how far [m] from my path my body, `corridor_margin` larger all round, reaches
+    with my rear axle on the path (its farthest corner from the rear axle)."""
+    m = params.corridor_margin
+    return math.hypot(max(me.rear_overhang, me.length - me.rear_overhang) + m,
+                      me.width / 2 + m) + 1e-6
+
+
 def _band_circle(ctx: _Ctx, reach: float) -> tuple[float, float, float]:
     """Return a circle (x, y, r) [m] holding every point within the corridor half-width of
     my path between my front (s_front) and `reach` [m] (arc length bounds the chord)."""
@@ -95,6 +103,8 @@ def _clear_all(world: WorldView, params: SensorParams) -> dict[str, tuple[CarVie
         ctx = _ctx(c, world, params)
         if ctx.path is None or not _keeps_corridor(ctx):
             continue
+        if ctx.bends(params.safe_gap + (params.release if c.stop else 0.0)):
+            continue                    # its next stretch is its swept body: not sure
         p = where.get(id(ctx.path))
         if p is None:
             p = where[id(ctx.path)] = len(paths)
@@ -116,12 +126,15 @@ def ahead(me: CarView, world: WorldView, params: SensorParams = DEFAULT_PARAMS) 
     """Return a hazard for a car ahead in my forward corridor.
 
     A car heading along my path (within `aligned`) is a leader: I keep `safe_gap` to its
-    body. A car at any other heading whose body already lies in my corridor within
-    `safe_gap` of my front stops me too, whatever its priority: it is inside the area I
-    would sweep next, and no order lets me drive into a body. A car crossing my path
-    further on stops me only when it has priority over me (`priority`), and then as soon
-    as its body, swept straight ahead over `predict` seconds at its speed, comes within
-    `cross_range` of my front (so that I stop before its path, not on it).
+    body. A car at any other heading whose body already lies in my next stretch stops me
+    too, whatever its priority: it is inside the area I would sweep next, and no order lets
+    me drive into a body. My next stretch is my corridor within `safe_gap` of my front, and
+    where my path bends (`_Ctx.bends`) also my body swept along it over that distance
+    (`_Ctx.swept_first`: on a tight turn my front corners swing out of the corridor). A
+    car crossing my path further on stops me only when it has priority over me
+    (`priority`), and then as soon as its body, swept straight ahead over `predict` seconds
+    at its speed, comes within `cross_range` of my front (so that I stop before its path,
+    not on it).
     """
     ctx = _ctx(me, world, params)
     if not len(ctx.vis_idx) or not _keeps_corridor(ctx):
@@ -134,18 +147,25 @@ def ahead(me: CarView, world: WorldView, params: SensorParams = DEFAULT_PARAMS) 
     # only cars that can reach the band [s_front, max(reach, s_front + keep)] of my
     # corridor matter (every band point lies in this circle: arc length bounds the chord),
     # and no parked car that lies clear of my corridor
-    some = ctx.maybe_in_band(ctx.corridor_half)
+    # on a bend my next stretch is my swept body (`_Ctx.swept_first`): every point of it
+    # lies within `_swept_reach` of my path between my rear axle and my front + keep
+    bend = ctx.bends(keep)
+    half = _swept_reach(me, params) if bend else ctx.corridor_half
+    some = ctx.maybe_in_band(half)
     if not some:
         return NO_HAZARD
-    a, b = ctx.s_front, max(reach, ctx.s_front + keep)
+    a, b = (ctx.s_ref if bend else ctx.s_front), max(reach, ctx.s_front + keep)
     mx, my = ctx.path.point_at_1(0.5 * (a + b))
-    cand = ctx.near(some, mx, my, 0.5 * (b - a) + ctx.corridor_half + 1e-6, params.predict)
+    cand = ctx.near(some, mx, my, 0.5 * (b - a) + half + 1e-6, params.predict)
     if not cand:
         return NO_HAZARD
     s_out, lat_out, s_ref, _ = ctx.project_some(cand)
     inside = ((s_out >= ctx.s_front) & (s_out <= ctx.s_front + keep)
               & (np.abs(lat_out) <= ctx.corridor_half) & (s_out < ctx.path.length - 1e-6))
     first = np.where(inside, s_out, np.inf).min(axis=1)
+    if bend:
+        swept = ctx.swept_first(np.stack([ctx.vis[i].samples for i in cand]), keep)
+        first = np.minimum(first, ctx.s_front + swept)
     mine = None
     near_band: tuple[float, float, float] | None = None
     best: tuple[float, Hazard] | None = None

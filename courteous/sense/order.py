@@ -9,8 +9,9 @@ cars of a step.
 **The waits.** A car waits (its `hazard` holds for another car) in two ways:
 
 - *physically*: another body lies in my next stretch, my corridor from my front bumper
-  over `safe_gap` (`ahead`'s ``safe_distance``, whatever the other's heading or priority);
-  no order may let me drive into a body;
+  over `safe_gap`, or on a bend my body swept along my path over that distance (`ahead`'s
+  ``safe_distance``, whatever the other's heading or priority); no order may let me drive
+  into a body;
 - *by order*: every other condition that names a car (``crossing``, ``yield_turn``,
   ``parking_conflict``, ``passing``, ``parking_ahead``, ``space_leaving``) makes me wait
   only for a car ahead of me in the order, or for a car that by construction never waits
@@ -34,8 +35,9 @@ how often that happens.
 **Assumptions** (the article's "correct modulo environment assumptions"): every controlled
 car senses and obeys these conditions each step; SUMO's own cars keep their lanes and
 their car-following and junction models (they are rank 0: ours yield to them, they do not
-wait by our rules), and do not drive into the body of one of ours on their path (in SUMO the
-port caps their speed for it: `courteous.sim.sumo.SumoPort`); every car that matters is
+wait by our rules), and do not drive into the body of one of ours on their path, nor into
+what one of ours about to move on claims ahead (`claimed_poses`; in SUMO the port caps their
+speed for both: `courteous.sim.sumo.SumoPort`); every car that matters is
 within `SensorParams.range`; a car's body stays within its tube around its path (the
 verified policies), so its corridor and claimed path cover where it goes.
 """
@@ -82,7 +84,8 @@ def _keeps_corridor(ctx: _Ctx) -> bool:
 def _in_next_stretch(me: CarView, c: CarView, world: WorldView, params: SensorParams
                      ) -> bool:
     """Return whether my body lies in car c's next stretch: its corridor from its front
-    bumper over `safe_gap` (plus `release` while it stands), where `ahead` stops c for me
+    bumper over `safe_gap` (plus `release` while it stands), or on a bend its body swept
+    along its path over that distance (`_Ctx.swept_first`), where `ahead` stops c for me
     whatever my heading (c keeps its corridor: `_keeps_corridor`). Then I am inside the
     conflict area and must not wait for c: right of way puts a car already inside first.
     Memoised for this step's world (`ahead` and `holds` may both ask it of a pair)."""
@@ -97,8 +100,29 @@ def _in_next_stretch(me: CarView, c: CarView, world: WorldView, params: SensorPa
         s, lat = cc.path.project(me.samples)
         out = bool(((s >= cc.s_front) & (s <= cc.s_front + keep)
                     & (s < cc.path.length - 1e-6) & (np.abs(lat) <= cc.corridor_half)).any())
+        if not out and cc.bends(keep):      # on a bend: c's swept body (`ahead`)
+            out = bool(np.isfinite(cc.swept_first(me.samples[None], keep)[0]))
     world.cache[key] = (me, c, out)
     return out
+
+
+def claimed_poses(me: CarView, world: WorldView, params: SensorParams) -> np.ndarray:
+    """Return the rear-axle poses (k, 3) [m, m, rad] whose bodies make up what I claim for
+    the simulator's own cars to keep out of: my next stretch, my body placed on my path
+    every metre from where I am over `safe_gap` + `release`, while I keep my corridor
+    (`ahead` applies to me) and my stop output is off (I am about to move on, e.g. halted
+    between the legs of a manoeuvre); only my pose when I stand for a hazard or leave my
+    path (a car I wait for then meets only my body, and no wait of mine holds it)."""
+    here = np.array([[me.x, me.y, me.theta]])
+    if me.stop:
+        return here
+    ctx = _ctx(me, world, params)
+    if not _keeps_corridor(ctx):
+        return here
+    d_max = max(0.0, min(params.safe_gap + params.release,
+                         ctx.path.length - 1e-6 - ctx.s_ref))
+    d = ctx.s_ref + np.linspace(0.0, d_max, int(math.ceil(d_max)) + 1)
+    return np.column_stack([ctx.path.point_at(d), ctx.path.headings_at(d)])
 
 
 def _committed(me: CarView, world: WorldView) -> bool:

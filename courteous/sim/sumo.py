@@ -527,6 +527,7 @@ class SumoPort:
         self._space_lanes = dict(space_lanes or {})
         self.space_margin = float(space_margin)
         self._intent: dict[str, tuple] = {}              # car -> (route, space) last told
+        self._paths: dict[str, Any] = {}                 # car -> its claimed poses (k, 3)
         self._route_set: dict[str, tuple[str, ...]] = {}  # car -> SUMO route last set
         self._claims: dict[str, str] = {}              # car -> lane it claims now
         self._claim_args: dict[str, tuple] = {}          # car -> its moveToXY there
@@ -688,6 +689,7 @@ class SumoPort:
         self._unblock(car_id)
         self._want_claim.pop(car_id, None)
         self._intent.pop(car_id, None)
+        self._paths.pop(car_id, None)
         self._route_set.pop(car_id, None)
         del self._cars[car_id]
         self._others = None
@@ -706,6 +708,13 @@ class SumoPort:
         self._drop(car_id)
 
     # -- what SUMO's own cars see of ours ----------------------------------------------------
+    def claim_path(self, car_id: str, poses: Any) -> None:
+        """Set what a controlled car claims ahead of it: rear-axle poses (k, 3) [m, m, rad]
+        (`courteous.sense.claimed_poses`), whose bodies SUMO's cars are kept out of by the
+        guard (`_guard`) from the next step on, as they are kept out of its body."""
+        if car_id in self._cars:
+            self._paths[car_id] = poses
+
     def intend(self, car_id: str, route: Sequence[str], space: str | None,
                stopped: bool = False) -> None:
         """Tell SUMO what a controlled car will do, so that SUMO's cars react to it.
@@ -851,6 +860,7 @@ class SumoPort:
         off the lane's centre, within SUMO's 2.5 m = (3.0 m lane + 2.0 m car) / 2; giving
         SUMO a narrower car instead crashed SUMO when the car drove off again.)"""
         self._intent.pop(car_id, None)
+        self._paths.pop(car_id, None)
         self._want_claim.pop(car_id, None)
         self._unblock(car_id)
         if car_id not in self._cars or car_id in self._parked:
@@ -881,7 +891,9 @@ class SumoPort:
         (not a rogue, `ignore_ours`) near one of our moving cars looks along its own path
         (its lane from its front bumper, then the lanes of its next links, over its stopping
         distance plus `GUARD_LOOK` [m]) for the first point where its body, `GUARD_MARGIN`
-        [m] wider, would touch one of our bodies swept `GUARD_SWEEP` [s] along its motion;
+        [m] wider, would touch one of our bodies swept `GUARD_SWEEP` [s] along its motion, or
+        the bodies of what that car claims ahead on its path (`claim_path`: its next
+        stretch while it is about to move on);
         its speed is then capped (``vehicle.setSpeed``) so that it can stop `GUARD_GAP` [m]
         short of it at its deceleration, and released (``setSpeed(-1)``) once its path is
         clear. This is SUMO's own rule of a body in the way, applied to our cars: a SUMO car
@@ -889,12 +901,13 @@ class SumoPort:
         """
         api = self._api
         caps: dict[str, float] = {}
-        moving = [c for cid, c in self._cars.items() if cid not in self._parked]
+        moving = [(cid, c) for cid, c in self._cars.items() if cid not in self._parked]
         others = self.other_cars() if moving else {}
         if others:
             p = self.vehicle
             boxes = []
-            for c in moving:
+            paths = self._paths
+            for cid, c in moving:
                 lo, hi = -p.rear_overhang, p.length - p.rear_overhang
                 ext = c.v * GUARD_SWEEP
                 if ext > 0.0:
@@ -903,6 +916,11 @@ class SumoPort:
                     lo += ext
                 boxes.append((c.x, c.y, math.cos(c.theta), math.sin(c.theta), lo, hi,
                               0.5 * p.width))
+                poses = paths.get(cid)
+                if poses is not None and len(poses) > 1:     # its claimed next stretch
+                    lo, hi = -p.rear_overhang, p.length - p.rear_overhang
+                    boxes.extend((x, y, math.cos(th), math.sin(th), lo, hi, 0.5 * p.width)
+                                 for x, y, th in poses.tolist()[1:])
             for vid, o in others.items():
                 if vid in self._rogues or not o.lane:
                     continue
