@@ -918,6 +918,12 @@ class Cosim:
         self._write(t, dt, lay, cmds)
         t_wrote = time.perf_counter()
         ph["write"] += t_wrote - t_write
+        # SUMO's cars held back by the port's guard wait for the car of ours in their way
+        for vid, cid in getattr(sim, "guard_waits", {}).items():
+            o = world.cars.get(vid)
+            if o is not None and abs(o.v) <= 0.1:
+                waits[vid] = {cid}
+                stopped.add(vid)
         for cyc in self.watchdog.update(t + dt, waits, stopped):
             if self.log:
                 self._event(t + dt, cyc[0], "deadlock", cars=list(cyc))

@@ -528,6 +528,9 @@ class SumoPort:
         self.space_margin = float(space_margin)
         self._intent: dict[str, tuple] = {}              # car -> (route, space) last told
         self._paths: dict[str, Any] = {}                 # car -> its claimed poses (k, 3)
+        #: SUMO car -> the car of ours whose body or claim its speed is capped for, at the
+        #: last step (the deadlock watchdog's waits of SUMO's cars)
+        self.guard_waits: dict[str, str] = {}
         self._route_set: dict[str, tuple[str, ...]] = {}  # car -> SUMO route last set
         self._claims: dict[str, str] = {}              # car -> lane it claims now
         self._claim_args: dict[str, tuple] = {}          # car -> its moveToXY there
@@ -901,6 +904,7 @@ class SumoPort:
         """
         api = self._api
         caps: dict[str, float] = {}
+        waits: dict[str, str] = {}
         moving = [(cid, c) for cid, c in self._cars.items() if cid not in self._parked]
         others = self.other_cars() if moving else {}
         if others:
@@ -915,18 +919,19 @@ class SumoPort:
                 else:
                     lo += ext
                 boxes.append((c.x, c.y, math.cos(c.theta), math.sin(c.theta), lo, hi,
-                              0.5 * p.width))
+                              0.5 * p.width, cid))
                 poses = paths.get(cid)
                 if poses is not None and len(poses) > 1:     # its claimed next stretch
                     lo, hi = -p.rear_overhang, p.length - p.rear_overhang
-                    boxes.extend((x, y, math.cos(th), math.sin(th), lo, hi, 0.5 * p.width)
-                                 for x, y, th in poses.tolist()[1:])
+                    boxes.extend((x, y, math.cos(th), math.sin(th), lo, hi, 0.5 * p.width,
+                                  cid) for x, y, th in poses.tolist()[1:])
             for vid, o in others.items():
                 if vid in self._rogues or not o.lane:
                     continue
-                cap = self._guard_cap(vid, o, boxes)
-                if cap is not None:
-                    caps[vid] = cap
+                got = self._guard_cap(vid, o, boxes)
+                if got is not None:
+                    caps[vid], waits[vid] = got
+        self.guard_waits = waits
         for vid in self._guarded - set(caps):
             with contextlib.suppress(Exception):     # gone from SUMO meanwhile
                 api.vehicle.setSpeed(vid, -1.0)
@@ -934,10 +939,12 @@ class SumoPort:
             api.vehicle.setSpeed(vid, cap)
         self._guarded = set(caps)
 
-    def _guard_cap(self, vid: str, o: CarState, boxes: list[tuple]) -> float | None:
+    def _guard_cap(self, vid: str, o: CarState, boxes: list[tuple]
+                   ) -> tuple[float, str] | None:
         """Return the speed cap [m/s] of SUMO car `vid` (state `o`) for our bodies `boxes`
-        (x, y, cos, sin, rear, front, half width: our body boxes in their frames [m]), or
-        None when its path ahead is clear (`_guard`)."""
+        (x, y, cos, sin, rear, front, half width: our body boxes in their frames [m], and
+        our car's id), with the car of the first box on its path, or None when its path
+        ahead is clear (`_guard`)."""
         import numpy as np
 
         decel = self._decel.get(vid)
@@ -954,19 +961,19 @@ class SumoPort:
         if pts is None:
             return None
         reach = 0.5 * o.width + GUARD_MARGIN
-        first = math.inf
-        for bx, by, c, s, lo, hi, hw in near:
+        first, whose = math.inf, ""
+        for bx, by, c, s, lo, hi, hw, cid in near:
             dx, dy = pts[:, 0] - bx, pts[:, 1] - by
             u, w = dx * c + dy * s, -dx * s + dy * c
             du = np.maximum(np.maximum(lo - u, u - hi), 0.0)
             dw = np.maximum(np.abs(w) - hw, 0.0)
             hit = np.nonzero(np.hypot(du, dw) < reach)[0]
-            if len(hit):
-                first = min(first, float(pts[hit[0], 2]))
+            if len(hit) and float(pts[hit[0], 2]) < first:
+                first, whose = float(pts[hit[0], 2]), cid
         if not math.isfinite(first):
             return None
         room = first - GUARD_GAP
-        return 0.0 if room < 0.5 else math.sqrt(2.0 * decel * room)
+        return (0.0 if room < 0.5 else math.sqrt(2.0 * decel * room)), whose
 
     def _geom(self, lane: str) -> tuple[Any, Any]:
         """Return a SUMO lane's shape points (n, 2) [m] and their arc lengths (n,) [m]."""
