@@ -5,11 +5,12 @@ The same code as ``python -m courteous.run``, as functions::
     import courteous
 
     block = courteous.load_net()          # the shipped block; or load_net("my.net.xml")
+    spaces, entry, way_out = list(block.spaces), next(iter(block.entries)), next(iter(block.exits))
     demand = courteous.custom_demand(
         block,
-        occupied=[s for s in block.spaces if s != "P_N_in_2"],   # one free space
-        parkers=[courteous.Arrival("p00", 0.0, "entry_NW_W")],
-        leavers=[courteous.Leaver("l00", "P_E_in_1", 20.0, "exit_SE_S")],
+        occupied=spaces[1:],                                    # one free space
+        parkers=[courteous.Arrival("p00", 0.0, entry)],
+        leavers=[courteous.Leaver("l00", spaces[1], 20.0, way_out)],
     )
     result = courteous.simulate(demand, net=block, duration=300.0, out_dir="runs/mine")
     print(result.figures["n_parked"], result.outcome("p00").space)
@@ -24,9 +25,10 @@ world (``simulator="fake"``). Its `RunResult` holds the run's folder, its
 ``summary.json`` and one `courteous.metrics.CarOutcome` per moving car; `load_run` reads a
 finished run's folder (one written by ``python -m courteous.run`` too).
 
-A net of your own must follow the block's conventions (`courteous.sim.net`: ring lanes
-``N_in ... W_out``, spaces ``P_<ring lane>_<k>`` as parkingAreas in a parking file beside the
-net or given as ``parking``, stubs ``entry_*`` / ``exit_*``).
+A net of your own must be one block (`courteous.sim.net.read_block`, read by structure and
+geometry, no id read for its meaning): one ring of lanes around it, its spaces as
+parkingAreas on the ring lanes in a parking file beside the net or given as ``parking``, its
+entries and exits on the net's fringe.
 """
 
 from __future__ import annotations

@@ -1,9 +1,9 @@
-"""The block reader's `Block` built from a `RoadNetwork`, with no id read for its meaning.
+"""The runtime's `Block` built from a `RoadNetwork`, with no id read for its meaning.
 
-`courteous.sim.net.read_block` finds the ring lanes, spaces and stubs of the block by the
-spelling of their ids. `block_of` builds the same `Block` from the road model's structure and
-geometry alone, so that every consumer of a `Block` (deployment, sensors' views, pictures)
-can be fed from `courteous.road.read.read_network` while it moves to the road model:
+`block_of` builds the `Block` (`courteous.sim.net`) from the road model's structure and
+geometry alone; `courteous.sim.net.read_block` is `block_of(read_network(net, parking))`, so
+every consumer of a `Block` (deployment, sensors' views, pictures) is fed from
+`courteous.road.read.read_network`:
 
 - entry / exit stubs: the net's fringe edges (`RoadNetwork.entries` / `exits`), each at the
   junction it ends (entry) or starts (exit) at;
@@ -18,9 +18,10 @@ can be fed from `courteous.road.read.read_network` while it moves to the road mo
   lists them), their outlines and the bounds: as the road model has them, with each light's
   stop lines at the end of the lanes it governs.
 
-On the block, ``block_of(read_network(net)) == read_block(net)`` field by field (the test
-says so). A net whose chains do not form one such ring (two chains with one label, a space
-off every chain, no parking file) gets a NetworkError naming the file.
+On the block this gives the ring lanes, spaces and stubs its builder (`courteous.net`)
+names, in the net's order (tests/sim/test_net.py checks them against the names). A net whose
+chains do not form one such ring (two chains with one label, a space off every chain, no
+parking file) gets a NetworkError naming the file.
 """
 
 from __future__ import annotations

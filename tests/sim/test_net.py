@@ -1,8 +1,11 @@
-"""Tests of the block network and its readers (courteous.sim.net), against sumolib directly."""
+"""Tests of the block network and its reader (courteous.sim.net.read_block, the road model's
+Block), against sumolib and the builder's names directly."""
 
 from __future__ import annotations
 
 import math
+import re
+import xml.etree.ElementTree as ET
 from pathlib import Path
 
 import pytest
@@ -10,11 +13,14 @@ import sumolib
 from shapely.geometry import LineString, Polygon
 
 from courteous.errors import NetworkError
-from courteous.sim.net import RING_LANE_IDS, read_block
+from courteous.sim.net import read_block
 
 NET_DIR = Path(__file__).resolve().parents[2] / "sumo_net"
 NET = NET_DIR / "block.net.xml"
 PARKING = NET_DIR / "block.parking.add.xml"
+#: the builder's names (courteous.net): ring lane <side>_<in|out> is the edges <ring> or
+#: <ring>_<i> in travel order, space P_<ring lane>_<k> its k-th, stubs entry_* / exit_*
+RING_LANE_IDS = ("N_in", "N_out", "E_in", "E_out", "S_in", "S_out", "W_in", "W_out")
 
 
 @pytest.fixture(scope="module")
@@ -41,6 +47,32 @@ def test_forty_spaces_five_per_ring_lane(block):
             space = block.spaces[sid]
             assert (space.ring_lane, space.index, space.parking_area) == (ring.id, k, sid)
             assert space.lane in ring.lanes
+
+
+def test_the_block_is_what_the_builder_names_in_the_nets_order(block, net):
+    """The road model finds by structure and geometry what the builder names: the ring lanes
+    and their edges, each space's ring lane and its number in travel order, the stubs and the
+    junctions, each in the order of the net (and the parking file)."""
+    assert list(block.ring_lanes) == list(RING_LANE_IDS)
+    named = re.compile(r"^([NESW]_(?:in|out))(?:_(\d+))?$")
+    chains: dict[str, list[tuple[int, str]]] = {}
+    for e in net.getEdges(withInternal=False):
+        m = named.match(e.getID())
+        if m:
+            chains.setdefault(m.group(1), []).append((int(m.group(2) or 0), e.getID()))
+    for ring in RING_LANE_IDS:
+        assert block.ring_lanes[ring].edges == tuple(e for _, e in sorted(chains[ring])), ring
+    areas = [el.get("id") for el in ET.parse(PARKING).getroot().iter("parkingArea")]
+    assert list(block.spaces) == areas
+    for sid, space in block.spaces.items():
+        m = re.fullmatch(r"P_([NESW]_(?:in|out))_(\d+)", sid)
+        assert m and (space.ring_lane, space.index) == (m.group(1), int(m.group(2))), sid
+    edges = [e.getID() for e in net.getEdges(withInternal=False)]
+    assert list(block.entries) == [e for e in edges if e.startswith("entry_")]
+    assert list(block.exits) == [e for e in edges if e.startswith("exit_")]
+    plain = sumolib.net.readNet(str(NET))              # its nodes in the order edges name them
+    assert list(block.junctions) == [n.getID() for n in plain.getNodes()
+                                     if n.getType() != "dead_end"]
 
 
 def test_ring_lane_directions(block):
@@ -163,9 +195,9 @@ def test_missing_and_malformed_files(tmp_path):
     assert str(bad) in str(err.value) and err.value.line == 3
     with pytest.raises(NetworkError, match="parking file not found"):
         read_block(NET, tmp_path / "none.add.xml")
-    bad_parking = tmp_path / "p.add.xml"
-    bad_parking.write_text(PARKING.read_text().replace("P_E_in_2", "P_E_in_7"))
-    with pytest.raises(NetworkError, match="not numbered"):
+    bad_parking = tmp_path / "p.add.xml"            # a space on an entry stub: off the ring
+    bad_parking.write_text(PARKING.read_text().replace('lane="N_in_0_0"', 'lane="entry_NE_E_0"'))
+    with pytest.raises(NetworkError, match="lane entry_NE_E_0 is not on a ring lane"):
         read_block(NET, bad_parking)
     no_edges = tmp_path / "x.net.xml"
     no_edges.write_text("<net version='1.20'/>\n")
