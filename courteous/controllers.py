@@ -11,8 +11,9 @@ examples) name sets and functions; this module binds them from a `PolicySet`
   article's 306), the domain of the traffic and parking controllers; ``LeavingPolicies``:
   the leaving composites and the driving policies (no parking composites, no entry stubs),
   the domain of the leaving controller;
-- ``LeftRoadPolicies``: the ring-lane policies on the west halves of the north and south
-  streets (west of the T junctions), for the article's "avoid the left road" example;
+- ``LeftRoadPolicies``: the ring-lane policies on the west halves of the streets a junction
+  splits (on the block the north and south streets, west of the T junctions), for the
+  article's "avoid the left road" example;
 - ``Exit``: the one exit of ``leaving_per_exit.spec`` (a synthesis parameter);
 - the function ``Successors(p)`` (alias ``SuccessorsOfPolicy``): the prepares-graph
   successors of p, restricted to the domain of the spec's policy variable (the set named in
@@ -143,28 +144,48 @@ def _reference_point(policy_set: Any, pid: str) -> tuple[float, float] | None:
     return float(x), float(y)
 
 
-def left_road_policies(policy_set: Any, block: Any = None) -> tuple[str, ...]:
-    """Return the driving policies on the west halves of the north and south streets.
+def split_junctions(block: Any) -> dict[str, tuple[float, float]]:
+    """Return ring lane id -> the centre [m] of the junction it runs through between two of
+    its own lanes (the block's T junctions split the north and south ring lanes), from the
+    block's structure: where one stretch of a ring lane ends and its next one starts."""
+    from courteous.policy.deploy import stretches
 
-    A policy of ring lane N_* (S_*) is on the west half when the middle of its path lies west
-    of the T junction NT (ST). Parking/leaving composites are not included. Needs the policy
-    geometry and the block's junctions; an explicit group ``LeftRoadPolicies`` wins.
+    by_ring: dict[str, list] = {}
+    for st in stretches(block):
+        if st.kind == "ring":
+            by_ring.setdefault(st.owner, []).append(st)
+    out = {}
+    for ring, sts in by_ring.items():
+        joints = [a.to_junction for a, b in zip(sts[:-1], sts[1:], strict=True)
+                  if a.to_junction is not None and a.to_junction == b.from_junction]
+        if joints:
+            out[ring] = block.junctions[joints[0]]
+    return out
+
+
+def left_road_policies(policy_set: Any, block: Any = None) -> tuple[str, ...]:
+    """Return the driving policies on the west halves of the split streets.
+
+    A policy of a ring lane split by a junction (`split_junctions`: on the block, the north
+    and south ring lanes at their T junctions) is on the west half when the middle of its
+    path lies west of that junction. Parking/leaving composites are not included. Needs the
+    policy geometry and the block's junctions; an explicit group ``LeftRoadPolicies`` wins.
     """
     if "LeftRoadPolicies" in policy_set.groups:
         return tuple(policy_set.groups["LeftRoadPolicies"])
     block = block if block is not None else getattr(policy_set, "block", None)
     if block is None:
         return ()
-    split = {"N": block.junctions.get("NT"), "S": block.junctions.get("ST")}
+    split = split_junctions(block)
     out = []
     for pid in policy_set.ids:
         dp = policy_set.policies[pid]
         lane = getattr(dp, "ring_lane", None)
-        if not lane or _kind(policy_set, pid) in ("park", "leave") or lane[0] not in split:
+        if not lane or _kind(policy_set, pid) in ("park", "leave") or lane not in split:
             continue
-        junction = split[lane[0]]
+        junction = split[lane]
         ref = _reference_point(policy_set, pid)
-        if junction is not None and ref is not None and ref[0] < junction[0]:
+        if ref is not None and ref[0] < junction[0]:
             out.append(pid)
     return tuple(out)
 
@@ -254,7 +275,7 @@ def _read_text(path: str | Path) -> str:
 #: the functions of this module that turn a spec and a policy set into the automaton (the
 #: binding and the strategy extraction): their source is part of the cache key
 BINDING_CODE = ("declared_domain", "_kind", "domain_sets", "_reference_point",
-                "left_road_policies", "bind", "other_rings", "read_bound_spec",
+                "split_junctions", "left_road_policies", "bind", "other_rings", "read_bound_spec",
                 "extract_all_initial", "_state_key", "merge_automata")
 
 

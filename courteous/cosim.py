@@ -1212,8 +1212,9 @@ def policy_views(pset, samples: int = 9) -> tuple[dict[str, PolicyInfo], dict[st
     of kind ``uturn``: a left-signalled junction manoeuvre like ``turnL``) along their own
     path, parking / leaving composites show mode ``park`` / ``leave`` with their space; the
     last cell of an exit stub ends the car's trip (`PolicyInfo.exit`). lanes: a
-    `LaneView` (junction=True) per junction cell, its path sampled at `samples` points; add
-    them to the lanes of `views_from_block`.
+    `LaneView` (junction=True, node = the cell's junction, uturn for a U-turn cell) per
+    junction cell, its path sampled at `samples` points; add them to the lanes of
+    `views_from_block`.
     """
     infos: dict[str, PolicyInfo] = {}
     lanes: dict[str, LaneView] = {}
@@ -1230,7 +1231,7 @@ def policy_views(pset, samples: int = 9) -> tuple[dict[str, PolicyInfo], dict[st
             seg = p.policy().segment
             pts = seg.position(np.linspace(0.0, seg.length, samples))
             lanes[pid] = LaneView(pid, tuple((float(a), float(b)) for a, b in pts),
-                                  junction=True)
+                                  junction=True, node=p.junction, uturn=p.kind == "uturn")
             infos[pid] = PolicyInfo(route=(pid,))
     return infos, lanes
 

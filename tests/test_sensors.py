@@ -284,28 +284,27 @@ def test_yield_to_signalling_car_turning_across_my_path():
 
 
 def test_a_uturn_in_progress_keeps_others_out_of_its_intersection():
-    # intersection X: my next path "straight:X:from_W" (x 100..118); a U-turn "uturn:X:..."
+    # intersection X: my next path "a" (x 100..118); a U-turn "u1" through X (the paths'
+    # intersection and kind are their LaneView's fields, their ids mean nothing)
     lanes = dict(LANES,
-                 **{"straight:X:from_W": LaneView("straight:X:from_W",
-                                                  ((100.0, 0.0), (118.0, 0.0)), junction=True),
-                    "uturn:X:from_E:2": LaneView("uturn:X:from_E:2",
-                                                 ((112.0, 6.0), (104.0, 8.0)), junction=True),
-                    "straight:Y:from_W": LaneView("straight:Y:from_W",
-                                                  ((0.0, 50.0), (18.0, 50.0)), junction=True)})
-    u = CarView("u", 108.0, 7.0, PI, signal_l=True, route=("uturn:X:from_E:2",))
-    me = east("me", 90.0, route=("E", "straight:X:from_W"))
+                 a=LaneView("a", ((100.0, 0.0), (118.0, 0.0)), junction=True, node="X"),
+                 u1=LaneView("u1", ((112.0, 6.0), (104.0, 8.0)), junction=True, node="X",
+                             uturn=True),
+                 b=LaneView("b", ((0.0, 50.0), (18.0, 50.0)), junction=True, node="Y"))
+    u = CarView("u", 108.0, 7.0, PI, signal_l=True, route=("u1",))
+    me = east("me", 90.0, route=("E", "a"))
     w = WorldView(0.0, {"me": me, "u": u}, lanes, SPACES)
     h = yield_turn(me, w)
     assert (h.value, h.cause, h.other) == (True, "yield_turn", "u")
     # not when my next intersection is another one, nor from farther than uturn_range
-    other = east("me", 90.0, route=("E", "straight:Y:from_W"))
+    other = east("me", 90.0, route=("E", "b"))
     assert not yield_turn(other, WorldView(0.0, {"me": other, "u": u}, lanes, SPACES)).value
-    far = east("me", 60.0, route=("E", "straight:X:from_W"))
+    far = east("me", 60.0, route=("E", "a"))
     assert not yield_turn(far, WorldView(0.0, {"me": far, "u": u}, lanes, SPACES)).value
     # the U-turning car never waits on this rule (one-way wait-for relation)
     assert not yield_turn(u, w).value
     # hysteresis: 25.5 m away, a moving car goes on, a car already stopped stays
-    edge = east("me", 108.0 - math.sqrt(25.5 ** 2 - 49.0), route=("E", "straight:X:from_W"))
+    edge = east("me", 108.0 - math.sqrt(25.5 ** 2 - 49.0), route=("E", "a"))
     assert not yield_turn(edge, WorldView(0.0, {"me": edge, "u": u}, lanes, SPACES)).value
     held = east("me", edge.x, route=edge.route, stop=True)
     assert yield_turn(held, WorldView(0.0, {"me": held, "u": u}, lanes, SPACES)).other == "u"

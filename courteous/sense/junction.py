@@ -284,14 +284,9 @@ def _into_sweep(ctx: _Ctx, params: SensorParams) -> str | None:
     return None
 
 
-def _junction_of(lane_id: str) -> str | None:
-    """Return the intersection of a junction path id (``turnL:NW:from_E:1`` -> ``NW``)."""
-    parts = lane_id.split(":")
-    return parts[1] if len(parts) >= 3 else None
-
-
-#: id of a route tuple -> (the route, the lanes, the intersection of the first junction path
-#: on it after its first lane, or None): routes are the same tuple objects over many steps
+#: id of a route tuple -> (the route, the lanes, the intersection (`LaneView.node`) of the
+#: first junction path on it after its first lane, or None): routes are the same tuple objects
+#: over many steps
 _NEXT_JUNCTION: dict[int, tuple] = {}
 
 
@@ -304,10 +299,10 @@ def _uturn_ahead(me: CarView, world: WorldView, vis, params: SensorParams) -> st
     """
     hit = _NEXT_JUNCTION.get(id(me.route))
     if hit is None or hit[0] is not me.route or hit[1] is not world.lanes:
-        nxt = next((r for r in me.route[1:] if r in world.lanes and world.lanes[r].junction),
-                   None)
+        nxt = next((world.lanes[r] for r in me.route[1:]
+                    if r in world.lanes and world.lanes[r].junction), None)
         hit = _NEXT_JUNCTION[id(me.route)] = (me.route, world.lanes,
-                                              _junction_of(nxt) if nxt is not None else None)
+                                              nxt.node if nxt is not None else None)
         if len(_NEXT_JUNCTION) > 4096:
             _NEXT_JUNCTION.clear()
             _NEXT_JUNCTION[id(me.route)] = hit
@@ -315,9 +310,10 @@ def _uturn_ahead(me: CarView, world: WorldView, vis, params: SensorParams) -> st
     if j is None:
         return None
     reach = params.uturn_range + (params.release if me.stop else 0.0)   # hysteresis
+    lanes = world.lanes
     for c in vis:
-        r = c.route[0] if c.route else ""
-        if (r.startswith("uturn:") and _junction_of(r) == j and c.id != me.id
+        ln = lanes.get(c.route[0]) if c.route else None
+        if (ln is not None and ln.uturn and ln.node == j and c.id != me.id
                 and math.hypot(c.x - me.x, c.y - me.y) <= reach):
             return c.id
     return None

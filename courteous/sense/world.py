@@ -220,7 +220,10 @@ class LaneView:
     """A lane (or a path through an intersection): centre line in travel order [m].
 
     width [m]; junction: True for a path inside an intersection; stop_line: arc length of
-    the stop line along this lane [m] (None: no light).
+    the stop line along this lane [m] (None: no light); node: the id of the intersection a
+    path inside one runs through (None: not known, or not such a path); uturn: True for a
+    U-turn path (it turns back across its intersection's approaches). Ids are never parsed:
+    a path's intersection and kind are these fields.
     """
 
     id: str
@@ -228,6 +231,8 @@ class LaneView:
     width: float = 3.0
     junction: bool = False
     stop_line: float | None = None
+    node: str | None = None
+    uturn: bool = False
 
     @cached_property
     def line(self) -> LineString:
