@@ -155,9 +155,10 @@ class _Router:
 
 
 def _space_edge(block: Block, space: str) -> str:
-    """Return the SUMO edge id of a space's lane."""
-    lane = block.spaces[space].lane
-    return lane.rsplit("_", 1)[0]
+    """Return the SUMO edge id of a space's lane (its ring lane's edge of that lane)."""
+    sp = block.spaces[space]
+    ring = block.ring_lanes[sp.ring_lane]
+    return ring.edges[ring.lanes.index(sp.lane)]
 
 
 def informed_destination(block: Block, demand: Demand, entry: str, router: _Router) -> str:
@@ -268,21 +269,21 @@ def write_rerouters(block: Block, path: Path, duration: float, informed: bool = 
     return path
 
 
-def uturn_connections(net_path: str | Path) -> list[tuple[str, str]]:
+def uturn_connections(block: Block) -> list[tuple[str, str]]:
     """Return the U-turns (from edge, to edge) of the courteous cars missing from a block net:
     at every signalised junction, from each ring edge arriving there to the ring edge running
-    back to where it came from (not from or to a stub)."""
+    back to where it came from (not from or to an entry or exit stub)."""
     import sumolib
 
-    net = sumolib.net.readNet(str(net_path))
-    stub = ("entry_", "exit_")
+    net = sumolib.net.readNet(str(block.net_path))
+    stubs = {s.edge for s in (*block.entries.values(), *block.exits.values())}
     out = []
     for e in net.getEdges():
         to = e.getToNode()
-        if to.getType() != "traffic_light" or e.getID().startswith(stub):
+        if to.getType() != "traffic_light" or e.getID() in stubs:
             continue
         for o in to.getOutgoing():
-            if o.getToNode() == e.getFromNode() and not o.getID().startswith(stub) \
+            if o.getToNode() == e.getFromNode() and o.getID() not in stubs \
                     and o not in e.getOutgoing():
                 out.append((e.getID(), o.getID()))
     return sorted(out)
@@ -314,7 +315,7 @@ def write_uturn_net(block: Block, out: Path) -> Path:
     the eclipse-sumo wheel; the light programs rebuilt with the block's times, the U-turns on
     a permissive green). Returns its path (the block's own net when nothing is missing)."""
     src = Path(block.net_path).resolve()
-    pairs = uturn_connections(src)
+    pairs = uturn_connections(block)
     if not pairs:
         return src
     con = out / "uturns.con.xml"

@@ -154,7 +154,7 @@ def test_uturn_net_joins_the_rings_at_the_corners_with_the_blocks_light_times(bl
 
     from courteous.baseline import uturn_connections, write_uturn_net
 
-    pairs = uturn_connections(NET)
+    pairs = uturn_connections(block)
     # 2 ring lanes arrive at each of the 4 signalised corners, each turns back onto the
     # opposite ring (as the courteous cars' U-turn policies do)
     assert len(pairs) == 8 and ("E_out", "E_in") in pairs and ("N_in_1", "N_out_0") in pairs

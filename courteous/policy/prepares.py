@@ -217,7 +217,8 @@ class Obstacles:
 
 def block_rectangle(block: Block) -> tuple[float, float, float, float]:
     """Return the block's curb rectangle (xmin, ymin, xmax, ymax) [m] from its spaces' curbs."""
-    curbs = [sp.curb for sp in block.spaces.values() if sp.ring_lane.endswith("_in")]
+    curbs = [sp.curb for sp in block.spaces.values()
+             if block.ring_lanes[sp.ring_lane].direction == "cw"]   # the block-side lanes
     if not curbs:
         raise NetworkError("no block-side spaces: cannot find the block curb", block.net_path)
     xs = [p[0] for c in curbs for p in c]
@@ -256,7 +257,7 @@ def drivable_surface(block: Block, lane_width: float = 3.0, parking_width: float
         def world(g: shapely.Geometry, x=x, y=y, c=c, s=s) -> shapely.Geometry:
             return shapely.affinity.affine_transform(g, [c, -s, s, c, x, y])
 
-        outer = st.kind == "ring" and st.owner.endswith("_out")
+        outer = st.kind == "ring" and block.ring_lanes[st.owner].direction == "ccw"
         stub = st.kind in ("entry", "exit")
         far = hw + (parking_width if outer or stub else 0.0)
         a0 = -stub_run_out if st.kind == "entry" else 0.0
