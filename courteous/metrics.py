@@ -775,10 +775,12 @@ def outcomes_from_courteous_run(run_dir: str | Path, v_max: float = 5.0) -> list
         t_leave = float(leave["t"]) if leave else NAN
         t_exit = float(exit_["t"]) if exit_ else NAN
         t_out = NAN                 # a leaver is out of its space: its composite is done
-        if leave is not None:
-            t_out = next((float(e["t"]) for e in evs if e["type"] == "transition"
-                          and e["t"] >= t_leave
-                          and not str(e.get("policy", "")).startswith("leave:")), NAN)
+        if leave is not None:       # the first transition to another policy than the one
+            trans = [e for e in evs if e["type"] == "transition"]   # it leaves its space by
+            before = [e for e in trans if e["t"] <= t_leave]
+            after = [e for e in trans if e["t"] >= t_leave]
+            by = (before[-1] if before else after[0] if after else {}).get("policy")
+            t_out = next((float(e["t"]) for e in after if e.get("policy") != by), NAN)
         i = index.get(cid)
         cruise = NAN
         if i is not None:

@@ -617,7 +617,7 @@ def main(argv: list[str] | None = None) -> int:
             if args.picture is not None:
                 print(f"wrote {draw.draw(pset, args.picture)}")
             if args.zoom is not None:
-                print(f"wrote {draw.draw(pset, args.zoom, zoom='NW')}")
+                print(f"wrote {draw.draw(pset, args.zoom, zoom=draw.north_west_corner(block))}")
     except CourteousError as exc:
         print(f"{parser.prog}: {exc}", file=sys.stderr)
         return 2

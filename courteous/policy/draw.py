@@ -1,8 +1,9 @@
 """Draw the deployed policies over the block: cell outlines by kind, prepares arrows, spaces.
 
 `draw(pset, path)` writes a PNG (matplotlib, Agg backend) of the whole block;
-``zoom='NW'`` (any junction id) draws the 30 m around that junction instead, where single
-cells and arrows can be told apart. Used by `python -m courteous.policy deploy --picture`.
+``zoom=<junction id>`` (`north_west_corner(block)` for the command's ``--zoom``) draws the
+30 m around that junction instead, where single cells and arrows can be told apart. Used by
+`python -m courteous.policy deploy --picture`.
 """
 
 from __future__ import annotations
@@ -12,7 +13,7 @@ from pathlib import Path
 
 import numpy as np
 
-__all__ = ["COLOURS", "cell_outline", "draw"]
+__all__ = ["COLOURS", "cell_outline", "draw", "north_west_corner"]
 
 COLOURS = {
     "entry": "tab:green",
@@ -25,6 +26,11 @@ COLOURS = {
     "park": "saddlebrown",
     "leave": "deeppink",
 }
+
+
+def north_west_corner(block) -> str:
+    """Return the id of the junction farthest north-west (largest y - x [m]) of a block."""
+    return max(block.junctions, key=lambda j: block.junctions[j][1] - block.junctions[j][0])
 
 
 def cell_outline(cell, n: int = 24) -> np.ndarray:
