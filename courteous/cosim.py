@@ -1332,8 +1332,8 @@ def populate(cs: Cosim, demand, block: Block, pset, park_automaton, leave_automa
 
     Parked cars (``demand.occupied``) stand in their spaces from t = 0 (`parked_state`;
     ids: the leaver's id for a leaver's space, else `courteous.scenario.parked_car_id`);
-    each parker enters at its time at the start of its entry stub's first cell
-    (``entry:<stub>:0``) under `park_automaton` (mode "search"; event ``enter``); each
+    each parker enters at its time at the start of its entry stub's first cell (its
+    InitialPolicy) under `park_automaton` (mode "search"; event ``enter``); each
     leaver is handed at its time to `leave_automata[exit stub]` (mode "drive"), with the
     constant inputs ``leave_inputs(exit stub)`` when one automaton serves every exit.
     Through traffic is the simulator's own (`courteous.article.schedule_through`), not
@@ -1347,8 +1347,9 @@ def populate(cs: Cosim, demand, block: Block, pset, park_automaton, leave_automa
         cid = leaver_of[sid].car_id if sid in leaver_of else parked_car_id(sid)
         cs.add(ParkedController(cid, parked_state(block.spaces[sid]), sid), at=0.0,
                event=None)
+    first = {pset[pid].stub: pid for pid in pset.groups["InitialPolicy"]}   # entry -> cell
     for a in demand.parkers:
-        start = pols[f"entry:{a.entry}:0"].start_pose
+        start = pols[first[a.entry]].start_pose
         ex = Executive(park_automaton, domain_test(pols))
         cs.add(AutomatonController(a.car_id, ex, pols, (*start, 0.0), infos,
                                    base_mode="search", sensor_params=sensor_params),

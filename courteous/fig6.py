@@ -240,10 +240,50 @@ def _g(run: Path, pols) -> tuple[Cosim, Callable, dict]:
                                                       ParkedController)}
 
 
+def _ring_lane(block, side: str, direction: str) -> str:
+    """Return the id of the block's ring lane on `side` (N, E, S, W) running `direction`
+    ('cw' | 'ccw')."""
+    return next(r.id for r in block.ring_lanes.values() if (r.side, r.direction)
+                == (side, direction))
+
+
+def _junctions_along(block, ring: str) -> list[str | None]:
+    """Return the junctions a ring lane runs through, in travel order, its two ends included
+    (from the block's stretches)."""
+    from courteous.policy.deploy import stretches
+
+    sts = [st for st in stretches(block) if st.kind == "ring" and st.owner == ring]
+    return [sts[0].from_junction, *(st.to_junction for st in sts)]
+
+
+def _stub(block, kind: str, junction: str | None, heading: float) -> str:
+    """Return the id of the entry or exit stub (`kind`) at `junction` whose travel heading
+    is nearest `heading` [rad]."""
+    stubs = [s for s in (block.entries if kind == "entry" else block.exits).values()
+             if s.junction == junction]
+
+    def off(s) -> float:
+        (x0, y0), (x1, y1) = s.shape[0], s.shape[-1]
+        return abs(_turned(math.atan2(y1 - y0, x1 - x0), heading))
+    return min(stubs, key=off).id
+
+
+def _cells(pset, kind: str, **where: str) -> list[str]:
+    """Return the ids of the policies of `kind` whose fields equal `where`, in policy order."""
+    return [p for p in pset.ids if pset[p].kind == kind
+            and all(getattr(pset[p], k) == v for k, v in where.items())]
+
+
 def _c(run: Path, setup) -> tuple[Cosim, Callable, dict]:
-    pset = setup[1]
-    pg = drive_path(pset, "entry:entry_NT_N:0", "exit:exit_NE_N:4")
-    po = drive_path(pset, "flow:N_out:1", "flow:N_out:9")
+    block, pset = setup[0], setup[1]
+    east, west = _ring_lane(block, "N", "cw"), _ring_lane(block, "N", "ccw")
+    _, tee, corner = _junctions_along(block, east)   # the north street: its T, its NE corner
+    entry = _stub(block, "entry", tee, -math.pi / 2)                  # into the T southbound
+    out = _stub(block, "exit", corner, math.pi / 2)                   # out of the corner north
+    pg = drive_path(pset, _cells(pset, "entry", stub=entry)[0],
+                    _cells(pset, "exit", stub=out)[-1])
+    flows = _cells(pset, "flow", ring_lane=west)
+    po = drive_path(pset, flows[1], flows[9])
     cs = _block(run, setup, (("G", pg, 0.0), ("O", po, 4.0)), 22.0)
 
     def moment(cs, ev):         # O waits while G is well into its left turn
@@ -264,8 +304,11 @@ def _turned(theta: float, start: float) -> float:
 
 
 def _d(run: Path, setup) -> tuple[Cosim, Callable, dict]:
-    pset = setup[1]
-    pd = drive_path(pset, "flow:N_out:5", "exit:exit_NW_W:4")
+    block, pset = setup[0], setup[1]
+    west = _ring_lane(block, "N", "ccw")                        # the north street westbound
+    out = _stub(block, "exit", _junctions_along(block, west)[-1], math.pi)   # on west
+    pd = drive_path(pset, _cells(pset, "flow", ring_lane=west)[5],
+                    _cells(pset, "exit", stub=out)[-1])
     cs = _block(run, setup, (("D1", pd, 18.0), ("D2", pd, 20.0)), 75.0)
 
     def moment(cs, ev):
