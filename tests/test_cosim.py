@@ -320,7 +320,8 @@ def test_watchdog_catches_the_articles_bad_sensor(tmp_path, policies):
 
 
 def test_policy_views_treat_a_uturn_as_a_junction_path():
-    """A deployed policy of kind 'uturn' gets its own junction LaneView, like a turn half."""
+    """A deployed policy of kind 'uturn' gets its own junction LaneView, like a turn half,
+    naming its junction and marked a U-turn (the sensors read these, not the id)."""
     from types import SimpleNamespace
 
     from courteous.cosim import policy_views
@@ -328,13 +329,14 @@ def test_policy_views_treat_a_uturn_as_a_junction_path():
 
     seg = Line(1.0, 2.0, 0.0, 8.0)
     pol = SimpleNamespace(kind="uturn", stub=None, ring_lane=None, spaces=(), space=None,
-                          policy=lambda: SimpleNamespace(segment=seg))
+                          junction="J7", policy=lambda: SimpleNamespace(segment=seg))
     pset = type("P", (), {"ids": ("uturn:NE:from_S:1",), "__getitem__": lambda self, k: pol,
                           "successors": lambda self, k: ()})()
     infos, lanes = policy_views(pset, samples=3)
     lane = lanes["uturn:NE:from_S:1"]
     assert lane.junction and infos["uturn:NE:from_S:1"].route == ("uturn:NE:from_S:1",)
     assert lane.shape == ((1.0, 2.0), (5.0, 2.0), (9.0, 2.0))
+    assert (lane.node, lane.uturn) == ("J7", True)
 
 
 @pytest.mark.parametrize("recheck", [0.0, 0.2, 0.5])

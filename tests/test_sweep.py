@@ -232,9 +232,10 @@ def one_error_line(capsys) -> str:
 @pytest.mark.parametrize("arg, make, words", [
     ("--net", lambda d: BLOCK / "block.png", ["block.png:1:0: malformed network XML"]),
     ("--net", lambda d: BLOCK / "block.edg.xml", ["block.edg.xml: "]),
-    ("--net", lambda d: d / "one.net.xml", ["one.net.xml: ring lane 'N_in' has no edge"]),
-    ("--parking", lambda d: d / "empty.xml", ["empty.xml:1:0: malformed parking XML"]),
-    ("--parking", lambda d: REPO / "README.md", ["README.md:1:1: malformed parking XML"]),
+    ("--net", lambda d: d / "one.net.xml",
+     ["one.net.xml: not one block ring: no junction but dead ends"]),
+    ("--parking", lambda d: d / "empty.xml", ["empty.xml:1:1: malformed parking XML"]),
+    ("--parking", lambda d: REPO / "README.md", ["README.md:1:2: malformed parking XML"]),
     ("--parking", lambda d: d, ["a directory, not a parking file"]),
     ("--parking", lambda d: BLOCK / "block.net.xml",
      ["block.net.xml: no parkingArea (not the block's parking file)"]),

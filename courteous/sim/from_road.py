@@ -85,11 +85,10 @@ def _side(centre: tuple[float, float], p: tuple[float, float]) -> str:
     return "N" if dy > 0 else "S"
 
 
-def block_of(road: RoadNetwork) -> Block:
+def block_of(road: RoadNetwork, parking_path: str | None = None) -> Block:
     """Return the `Block` of a road network (module docstring); NetworkError naming the
-    file when the network is not one block ring."""
-    if road.parking_source is None:
-        raise NetworkError("no parking file (a block has spaces)", road.source)
+    file when the network is not one block ring, or has no parking file (naming
+    `parking_path`, the file looked for, when given)."""
     # the junctions in the order the edges name them (from, to), as sumolib lists its nodes
     named = [j for e in road.edges.values() for j in (e.from_junction, e.to_junction)]
     first = list(dict.fromkeys([*named, *road.junctions]))
@@ -97,7 +96,7 @@ def block_of(road: RoadNetwork) -> Block:
                  if road.junctions[jid].kind != "dead_end"}
     shapes = {jid: road.junctions[jid].shape for jid in junctions}
     if not junctions:
-        raise NetworkError("no junction but dead ends", road.source)
+        raise NetworkError("not one block ring: no junction but dead ends", road.source)
     centre = (sum(x for x, _ in junctions.values()) / len(junctions),
               sum(y for _, y in junctions.values()) / len(junctions))
     labelled: dict[str, tuple[str, str, tuple[str, ...]]] = {}
@@ -113,7 +112,15 @@ def block_of(road: RoadNetwork) -> Block:
             raise NetworkError(f"not one block ring: lanes {labelled[label][2][0]} and "
                                f"{chain[0]} are both ring lane {label}", road.source)
         labelled[label] = (side, "cw" if right else "ccw", chain)
-    order = sorted(labelled, key=lambda k: (SIDES.index(k[0]), not k.endswith("_in")))
+    if not labelled:
+        raise NetworkError("not one block ring: no lane off the net's fringe (every edge is "
+                           "an entry or an exit)", road.source)
+    if road.parking_source is None:
+        if parking_path is not None:
+            raise NetworkError("parking file not found", parking_path)
+        raise NetworkError("no parking file (a block has spaces)", road.source)
+    order = sorted(labelled, key=lambda k: (SIDES.index(labelled[k][0]),
+                                            labelled[k][1] != "cw"))
     ring_of = {lid: label for label, (_, _, chain) in labelled.items() for lid in chain}
     for s in road.spaces.values():
         if s.lane not in ring_of:

@@ -137,5 +137,11 @@ def read_block(net_path: str | Path, parking_path: str | Path | None = None) -> 
     from courteous.sim.from_road import block_of
 
     npath = find(net_path)
-    ppath = find(parking_path) if parking_path is not None else default_parking_path(npath)
-    return block_of(read_network(npath, ppath))
+    if parking_path is not None:
+        ppath: Path | None = find(parking_path)
+    else:
+        ppath = default_parking_path(npath) if npath.is_file() else None
+    # a parking file that is not there: block_of names it once the net is known to be a block
+    there = ppath is not None and ppath.exists()
+    road = read_network(npath, ppath if there else None, with_parking=there)
+    return block_of(road, str(ppath) if ppath is not None else None)
