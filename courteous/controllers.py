@@ -567,7 +567,7 @@ def explain_unrealizable(result: Any, spec_path: str | None = None,
                          value_names: Mapping[str, Sequence[str]] | None = None) -> str:
     """Return a reader's explanation of why `result` is unrealizable (goal, counter-play).
 
-    Integer values in the counter-play are replaced by their names (``policy=flow:N_in:3``).
+    Integer values in the counter-play are replaced by their names (``policy=<policy id>``).
     """
     from courteous.gr1 import explain
 
@@ -791,7 +791,7 @@ def load_controller(spec_path: str | Path, net_path: str | Path,
     """Return (automaton, policy set) of `spec_path` on the network `net_path`.
 
     Synthesizes once and caches (default ``runs/cache/``); later calls read the cache.
-    exit: the exit of leaving_per_exit.spec (a stub id such as ``exit_NE_E``, as in
+    exit: the exit of leaving_per_exit.spec (an exit stub's id, as in
     `courteous.scenario.Leaver.exit`, or an exit policy id); policy_set: an already deployed
     set of `net_path` to reuse (so that several controllers share one PolicySet).
     SynthesisError if the spec is unrealizable (with the explanation in the message).
@@ -810,8 +810,8 @@ def load_controller(spec_path: str | Path, net_path: str | Path,
 
 
 def exit_policy_of(policy_set: Any, stub: str) -> str:
-    """Return the exit policy (member of ExitPolicies) of the exit stub `stub` (e.g.
-    ``exit_NE_E``), as `load_controller` needs for leaving_per_exit.spec; an exit policy id
+    """Return the exit policy (member of ExitPolicies) of the exit stub `stub` (its edge
+    id), as `load_controller` needs for leaving_per_exit.spec; an exit policy id
     is returned unchanged. SpecError naming the valid stubs if there is none."""
     exits = policy_set.groups.get("ExitPolicies", ())
     if stub in exits:
@@ -926,7 +926,7 @@ def main(argv: list[str] | None = None, prog: str = "courteous.controllers") -> 
                     help="cache directory for automata (default runs/cache)")
     ap.add_argument("--no-cache", action="store_true", help="synthesize again, write no cache")
     ap.add_argument("--exit", default=None,
-                    help="exit (stub id such as exit_NE_E, or exit policy id) for "
+                    help="exit (an exit stub's edge id, or exit policy id) for "
                          "leaving_per_exit.spec; 'all': every exit")
     ap.add_argument("--no-check", action="store_true", help="skip the independent checker")
     ap.add_argument("--out", default=None, help="also write the automaton JSON here")

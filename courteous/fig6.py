@@ -277,7 +277,7 @@ def _cells(pset, kind: str, **where: str) -> list[str]:
 def _c(run: Path, setup) -> tuple[Cosim, Callable, dict]:
     block, pset = setup[0], setup[1]
     east, west = _ring_lane(block, "N", "cw"), _ring_lane(block, "N", "ccw")
-    _, tee, corner = _junctions_along(block, east)   # the north street: its T, its NE corner
+    _, tee, corner = _junctions_along(block, east)   # the north street: its T, its east corner
     entry = _stub(block, "entry", tee, -math.pi / 2)                  # into the T southbound
     out = _stub(block, "exit", corner, math.pi / 2)                   # out of the corner north
     pg = drive_path(pset, _cells(pset, "entry", stub=entry)[0],

@@ -108,7 +108,7 @@ with a network (named sets bound from the deployed policies):
   that are bound from the policies deployed on NET; the work is done by
   courteous.controllers (same exit codes). Options of this mode:
   --net NET        SUMO network, e.g. sumo_net/block.net.xml
-  --exit STUB|all  exit (stub id such as exit_NE_E, or exit policy id) for
+  --exit STUB|all  exit (an exit stub's edge id, or exit policy id) for
                    leaving_per_exit.spec; 'all': every exit
   --cache-dir DIR  cache directory for automata (default runs/cache)
   --no-cache       synthesize again, write no cache

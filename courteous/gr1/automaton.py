@@ -11,7 +11,7 @@ JSON layout (``to_json`` / ``from_json``)::
     {"format": "courteous-automaton/1",
      "inputs":  [{"name": "hazard", "is_bool": true, "lo": 0, "hi": 1}, ...],
      "outputs": [{"name": "policy", "is_bool": false, "lo": 0, "hi": 305}, ...],
-     "value_names": {"policy": ["flow:N_in:0", ...]},
+     "value_names": {"policy": ["<policy id>", ...]},
      "initial": [0, 1, ...],
      "states": [{"id": 0, "inputs": {"hazard": false}, "outputs": {"policy": 3, ...},
                  "goal": 0, "successors": [1, 2]}, ...],

@@ -34,7 +34,7 @@ functions and quantifiers bound by the caller::
                   | 'exists' ID 'in' setexpr ':' formula      disjunction over members
                   | term 'in' setexpr                         membership
     setexpr     ::= SET | FUNC '(' arg ')' | '{' value (',' value)* '}'
-    atom        ::= ... | ID (a bound member) | STRING (a value name, "park:P_N_in_3")
+    atom        ::= ... | ID (a bound member) | STRING (a value name, "park:<space>")
                   | NAME '[' index ']' ["'"]                  member of a Boolean family
     index       ::= ID | NUMBER | STRING
 
