@@ -31,7 +31,7 @@ from dataclasses import asdict, dataclass
 from pathlib import Path
 from typing import Any
 
-from courteous.errors import ConfigError
+from courteous.errors import ConfigError, CourteousError
 
 WINDOWS = (0.0, 15.0, 60.0, 120.0, 300.0)
 SWEEP_OCCUPANCIES = (0.5, 0.575, 0.65, 0.725, 0.8, 0.875, 0.9, 0.95)
@@ -232,6 +232,12 @@ def main(argv: list[str] | None = None) -> int:
         net = str(Path(args.net) if args.net is not None else block_net())
         if not Path(net).is_file():
             raise ConfigError(f"--net: no such file: {net}")
+        from courteous.sim.net import read_block
+
+        try:                        # a net that is not one block: one line, before any run
+            read_block(net)
+        except CourteousError as exc:
+            raise ConfigError(f"--net: {exc}") from None
         if args.preset == "sweep":
             plan = sweep_runs(args.seeds)
         else:

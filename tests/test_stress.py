@@ -70,6 +70,20 @@ def test_bad_arguments_are_one_line_and_exit_2(argv, msg, capsys, tmp_path):
     assert err.count("\n") == 0 and msg in err and err.startswith("python -m courteous.stress:")
 
 
+def test_a_net_that_is_not_the_block_is_one_line_before_any_run(capsys, tmp_path):
+    """The block's net without its parking file: named in one line, exit 2, no campaign."""
+    from pathlib import Path
+
+    net = tmp_path / "bare.net.xml"
+    net.write_text((Path(__file__).resolve().parents[1] / "sumo_net" / "block.net.xml")
+                   .read_text())
+    assert stress.main(["--net", str(net), "--out", str(tmp_path / "o"), "--no-progress"]) == 2
+    err = capsys.readouterr().err.strip()
+    assert err == (f"python -m courteous.stress: --net: {tmp_path / 'bare.parking.add.xml'}: "
+                   "parking file not found")
+    assert not (tmp_path / "o").exists()
+
+
 def _collide(run, net, out):
     """A stand-in for `stress.execute`: run 1 has a collision."""
     return {**stress.asdict(run), "status": "ok", "collisions": int(run.index == 1),

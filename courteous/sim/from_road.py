@@ -35,6 +35,7 @@ from courteous.sim.net import Block, RingLane, Space, Stub, TrafficLight, headin
 __all__ = ["block_of", "ring_chains"]
 
 SIDES = "NESW"
+_SIDE_NAMES = {"N": "north", "E": "east", "S": "south", "W": "west"}
 
 
 def ring_chains(road: RoadNetwork) -> list[tuple[str, ...]]:
@@ -109,8 +110,10 @@ def block_of(road: RoadNetwork, parking_path: str | None = None) -> Block:
         right = math.cos(h) * (centre[1] - y0) - math.sin(h) * (centre[0] - x0) < 0
         label = f"{side}_{'in' if right else 'out'}"
         if label in labelled:
+            way = "clockwise" if right else "counter-clockwise"
             raise NetworkError(f"not one block ring: lanes {labelled[label][2][0]} and "
-                               f"{chain[0]} are both ring lane {label}", road.source)
+                               f"{chain[0]} both run {way} on the {_SIDE_NAMES[side]} side "
+                               "(one block has one ring lane each way per side)", road.source)
         labelled[label] = (side, "cw" if right else "ccw", chain)
     if not labelled:
         raise NetworkError("not one block ring: no lane off the net's fringe (every edge is "
