@@ -11,8 +11,9 @@ examples) name sets and functions; this module binds them from a `PolicySet`
   article's 306), the domain of the traffic and parking controllers; ``LeavingPolicies``:
   the leaving composites and the driving policies (no parking composites, no entry stubs),
   the domain of the leaving controller;
-- ``LeftRoadPolicies``: the ring-lane policies on the west halves of the north and south
-  streets (west of the T junctions), for the article's "avoid the left road" example;
+- ``LeftRoadPolicies``: the ring-lane policies on the west halves of the streets a junction
+  splits (on the block the north and south streets, west of the T junctions), for the
+  article's "avoid the left road" example;
 - ``Exit``: the one exit of ``leaving_per_exit.spec`` (a synthesis parameter);
 - the function ``Successors(p)`` (alias ``SuccessorsOfPolicy``): the prepares-graph
   successors of p, restricted to the domain of the spec's policy variable (the set named in
@@ -143,28 +144,48 @@ def _reference_point(policy_set: Any, pid: str) -> tuple[float, float] | None:
     return float(x), float(y)
 
 
-def left_road_policies(policy_set: Any, block: Any = None) -> tuple[str, ...]:
-    """Return the driving policies on the west halves of the north and south streets.
+def split_junctions(block: Any) -> dict[str, tuple[float, float]]:
+    """Return ring lane id -> the centre [m] of the junction it runs through between two of
+    its own lanes (the block's T junctions split the north and south ring lanes), from the
+    block's structure: where one stretch of a ring lane ends and its next one starts."""
+    from courteous.policy.deploy import stretches
 
-    A policy of ring lane N_* (S_*) is on the west half when the middle of its path lies west
-    of the T junction NT (ST). Parking/leaving composites are not included. Needs the policy
-    geometry and the block's junctions; an explicit group ``LeftRoadPolicies`` wins.
+    by_ring: dict[str, list] = {}
+    for st in stretches(block):
+        if st.kind == "ring":
+            by_ring.setdefault(st.owner, []).append(st)
+    out = {}
+    for ring, sts in by_ring.items():
+        joints = [a.to_junction for a, b in zip(sts[:-1], sts[1:], strict=True)
+                  if a.to_junction is not None and a.to_junction == b.from_junction]
+        if joints:
+            out[ring] = block.junctions[joints[0]]
+    return out
+
+
+def left_road_policies(policy_set: Any, block: Any = None) -> tuple[str, ...]:
+    """Return the driving policies on the west halves of the split streets.
+
+    A policy of a ring lane split by a junction (`split_junctions`: on the block, the north
+    and south ring lanes at their T junctions) is on the west half when the middle of its
+    path lies west of that junction. Parking/leaving composites are not included. Needs the
+    policy geometry and the block's junctions; an explicit group ``LeftRoadPolicies`` wins.
     """
     if "LeftRoadPolicies" in policy_set.groups:
         return tuple(policy_set.groups["LeftRoadPolicies"])
     block = block if block is not None else getattr(policy_set, "block", None)
     if block is None:
         return ()
-    split = {"N": block.junctions.get("NT"), "S": block.junctions.get("ST")}
+    split = split_junctions(block)
     out = []
     for pid in policy_set.ids:
         dp = policy_set.policies[pid]
         lane = getattr(dp, "ring_lane", None)
-        if not lane or _kind(policy_set, pid) in ("park", "leave") or lane[0] not in split:
+        if not lane or _kind(policy_set, pid) in ("park", "leave") or lane not in split:
             continue
-        junction = split[lane[0]]
+        junction = split[lane]
         ref = _reference_point(policy_set, pid)
-        if junction is not None and ref is not None and ref[0] < junction[0]:
+        if ref is not None and ref[0] < junction[0]:
             out.append(pid)
     return tuple(out)
 
@@ -254,7 +275,7 @@ def _read_text(path: str | Path) -> str:
 #: the functions of this module that turn a spec and a policy set into the automaton (the
 #: binding and the strategy extraction): their source is part of the cache key
 BINDING_CODE = ("declared_domain", "_kind", "domain_sets", "_reference_point",
-                "left_road_policies", "bind", "other_rings", "read_bound_spec",
+                "split_junctions", "left_road_policies", "bind", "other_rings", "read_bound_spec",
                 "extract_all_initial", "_state_key", "merge_automata")
 
 
@@ -546,7 +567,7 @@ def explain_unrealizable(result: Any, spec_path: str | None = None,
                          value_names: Mapping[str, Sequence[str]] | None = None) -> str:
     """Return a reader's explanation of why `result` is unrealizable (goal, counter-play).
 
-    Integer values in the counter-play are replaced by their names (``policy=flow:N_in:3``).
+    Integer values in the counter-play are replaced by their names (``policy=<policy id>``).
     """
     from courteous.gr1 import explain
 
@@ -770,7 +791,7 @@ def load_controller(spec_path: str | Path, net_path: str | Path,
     """Return (automaton, policy set) of `spec_path` on the network `net_path`.
 
     Synthesizes once and caches (default ``runs/cache/``); later calls read the cache.
-    exit: the exit of leaving_per_exit.spec (a stub id such as ``exit_NE_E``, as in
+    exit: the exit of leaving_per_exit.spec (an exit stub's id, as in
     `courteous.scenario.Leaver.exit`, or an exit policy id); policy_set: an already deployed
     set of `net_path` to reuse (so that several controllers share one PolicySet).
     SynthesisError if the spec is unrealizable (with the explanation in the message).
@@ -789,8 +810,8 @@ def load_controller(spec_path: str | Path, net_path: str | Path,
 
 
 def exit_policy_of(policy_set: Any, stub: str) -> str:
-    """Return the exit policy (member of ExitPolicies) of the exit stub `stub` (e.g.
-    ``exit_NE_E``), as `load_controller` needs for leaving_per_exit.spec; an exit policy id
+    """Return the exit policy (member of ExitPolicies) of the exit stub `stub` (its edge
+    id), as `load_controller` needs for leaving_per_exit.spec; an exit policy id
     is returned unchanged. SpecError naming the valid stubs if there is none."""
     exits = policy_set.groups.get("ExitPolicies", ())
     if stub in exits:
@@ -905,7 +926,7 @@ def main(argv: list[str] | None = None, prog: str = "courteous.controllers") -> 
                     help="cache directory for automata (default runs/cache)")
     ap.add_argument("--no-cache", action="store_true", help="synthesize again, write no cache")
     ap.add_argument("--exit", default=None,
-                    help="exit (stub id such as exit_NE_E, or exit policy id) for "
+                    help="exit (an exit stub's edge id, or exit policy id) for "
                          "leaving_per_exit.spec; 'all': every exit")
     ap.add_argument("--no-check", action="store_true", help="skip the independent checker")
     ap.add_argument("--out", default=None, help="also write the automaton JSON here")

@@ -1,9 +1,9 @@
-"""The block reader's `Block` built from a `RoadNetwork`, with no id read for its meaning.
+"""The runtime's `Block` built from a `RoadNetwork`, with no id read for its meaning.
 
-`courteous.sim.net.read_block` finds the ring lanes, spaces and stubs of the block by the
-spelling of their ids. `block_of` builds the same `Block` from the road model's structure and
-geometry alone, so that every consumer of a `Block` (deployment, sensors' views, pictures)
-can be fed from `courteous.road.read.read_network` while it moves to the road model:
+`block_of` builds the `Block` (`courteous.sim.net`) from the road model's structure and
+geometry alone; `courteous.sim.net.read_block` is `block_of(read_network(net, parking))`, so
+every consumer of a `Block` (deployment, sensors' views, pictures) is fed from
+`courteous.road.read.read_network`:
 
 - entry / exit stubs: the net's fringe edges (`RoadNetwork.entries` / `exits`), each at the
   junction it ends (entry) or starts (exit) at;
@@ -18,9 +18,10 @@ can be fed from `courteous.road.read.read_network` while it moves to the road mo
   lists them), their outlines and the bounds: as the road model has them, with each light's
   stop lines at the end of the lanes it governs.
 
-On the block, ``block_of(read_network(net)) == read_block(net)`` field by field (the test
-says so). A net whose chains do not form one such ring (two chains with one label, a space
-off every chain, no parking file) gets a NetworkError naming the file.
+On the block this gives the ring lanes, spaces and stubs its builder (`courteous.net`)
+names, in the net's order (tests/sim/test_net.py checks them against the names). A net whose
+chains do not form one such ring (two chains with one label, a space off every chain, no
+parking file) gets a NetworkError naming the file.
 """
 
 from __future__ import annotations
@@ -34,6 +35,7 @@ from courteous.sim.net import Block, RingLane, Space, Stub, TrafficLight, headin
 __all__ = ["block_of", "ring_chains"]
 
 SIDES = "NESW"
+_SIDE_NAMES = {"N": "north", "E": "east", "S": "south", "W": "west"}
 
 
 def ring_chains(road: RoadNetwork) -> list[tuple[str, ...]]:
@@ -84,11 +86,10 @@ def _side(centre: tuple[float, float], p: tuple[float, float]) -> str:
     return "N" if dy > 0 else "S"
 
 
-def block_of(road: RoadNetwork) -> Block:
+def block_of(road: RoadNetwork, parking_path: str | None = None) -> Block:
     """Return the `Block` of a road network (module docstring); NetworkError naming the
-    file when the network is not one block ring."""
-    if road.parking_source is None:
-        raise NetworkError("no parking file (a block has spaces)", road.source)
+    file when the network is not one block ring, or has no parking file (naming
+    `parking_path`, the file looked for, when given)."""
     # the junctions in the order the edges name them (from, to), as sumolib lists its nodes
     named = [j for e in road.edges.values() for j in (e.from_junction, e.to_junction)]
     first = list(dict.fromkeys([*named, *road.junctions]))
@@ -96,7 +97,7 @@ def block_of(road: RoadNetwork) -> Block:
                  if road.junctions[jid].kind != "dead_end"}
     shapes = {jid: road.junctions[jid].shape for jid in junctions}
     if not junctions:
-        raise NetworkError("no junction but dead ends", road.source)
+        raise NetworkError("not one block ring: no junction but dead ends", road.source)
     centre = (sum(x for x, _ in junctions.values()) / len(junctions),
               sum(y for _, y in junctions.values()) / len(junctions))
     labelled: dict[str, tuple[str, str, tuple[str, ...]]] = {}
@@ -109,10 +110,20 @@ def block_of(road: RoadNetwork) -> Block:
         right = math.cos(h) * (centre[1] - y0) - math.sin(h) * (centre[0] - x0) < 0
         label = f"{side}_{'in' if right else 'out'}"
         if label in labelled:
+            way = "clockwise" if right else "counter-clockwise"
             raise NetworkError(f"not one block ring: lanes {labelled[label][2][0]} and "
-                               f"{chain[0]} are both ring lane {label}", road.source)
+                               f"{chain[0]} both run {way} on the {_SIDE_NAMES[side]} side "
+                               "(one block has one ring lane each way per side)", road.source)
         labelled[label] = (side, "cw" if right else "ccw", chain)
-    order = sorted(labelled, key=lambda k: (SIDES.index(k[0]), not k.endswith("_in")))
+    if not labelled:
+        raise NetworkError("not one block ring: no lane off the net's fringe (every edge is "
+                           "an entry or an exit)", road.source)
+    if road.parking_source is None:
+        if parking_path is not None:
+            raise NetworkError("parking file not found", parking_path)
+        raise NetworkError("no parking file (a block has spaces)", road.source)
+    order = sorted(labelled, key=lambda k: (SIDES.index(labelled[k][0]),
+                                            labelled[k][1] != "cw"))
     ring_of = {lid: label for label, (_, _, chain) in labelled.items() for lid in chain}
     for s in road.spaces.values():
         if s.lane not in ring_of:
