@@ -994,8 +994,14 @@ class Cosim:
                        stopped=bool(stop))
                 if claim is not None:
                     was = self.world.cars.get(cid) if self.world is not None else None
-                    claim(cid, _HERE if stop or was is None else
-                          claimed_poses(was, self.world, self.config.sensors))
+                    hz = cmd.hazards if cmd is not None else ()
+                    red = any(h.cause == "red_light" for h in hz)
+                    sp = self.config.sensors
+                    claim(cid, _HERE if red or was is None else
+                          claimed_poses(was, self.world, sp),
+                          frozenset(h.other for h in hz
+                                    if h.other and h.cause != "safe_distance"),
+                          sp.corridor_margin)
             sim.set_pose(cid, x, y, th, v,
                          signals=(SIGNAL_LEFT if sl else 0) | (SIGNAL_RIGHT if sr else 0))
             if cmd is None and type(c) is ParkedController:

@@ -317,13 +317,17 @@ class _Ctx:
         dev = np.abs((hd - hd[0] + math.pi) % (2 * math.pi) - math.pi)
         return float(dev.max()) > self.params.corridor_margin / (2 * front)
 
-    def swept_first(self, pts: np.ndarray, keep: float) -> np.ndarray:
+    def swept_first(self, pts: np.ndarray, keep: float, margin: np.ndarray | None = None
+                    ) -> np.ndarray:
         """Return, for each body of outline samples pts (N, k, 2) [m], how far [m] my rear
-        axle travels along my path before my body, `corridor_margin` larger all round,
-        covers one of its samples: my body placed on the path every 0.25 m from where I am
-        to `keep` [m] on (not past the path's end); inf when none does."""
-        me, path, m = self.me, self.path, self.params.corridor_margin
+        axle travels along my path before my body, larger all round by its margin (N,) [m]
+        (default `corridor_margin`), covers one of its samples: my body placed on the path
+        every 0.25 m from where I am to `keep` [m] on (not past the path's end); inf when
+        none does."""
+        me, path = self.me, self.path
         n = len(pts)
+        m = (np.full(n, self.params.corridor_margin) if margin is None
+             else np.asarray(margin, dtype=float))[:, None, None]
         if path is None or n == 0:
             return np.full(n, np.inf)
         d_max = max(0.0, min(keep, path.length - 1e-6 - self.s_ref))

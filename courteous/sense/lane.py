@@ -164,7 +164,10 @@ def ahead(me: CarView, world: WorldView, params: SensorParams = DEFAULT_PARAMS) 
               & (np.abs(lat_out) <= ctx.corridor_half) & (s_out < ctx.path.length - 1e-6))
     first = np.where(inside, s_out, np.inf).min(axis=1)
     if bend:
-        swept = ctx.swept_first(np.stack([ctx.vis[i].samples for i in cand]), keep)
+        others = [ctx.vis[i] for i in cand]
+        margin = [params.corridor_margin if abs(c.v) > params.moving
+                  else min(params.standing_margin, params.corridor_margin) for c in others]
+        swept = ctx.swept_first(np.stack([c.samples for c in others]), keep, margin)
         first = np.minimum(first, ctx.s_front + swept)
     mine = None
     near_band: tuple[float, float, float] | None = None

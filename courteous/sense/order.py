@@ -36,8 +36,9 @@ how often that happens.
 car senses and obeys these conditions each step; SUMO's own cars keep their lanes and
 their car-following and junction models (they are rank 0: ours yield to them, they do not
 wait by our rules), and do not drive into the body of one of ours on their path, nor into
-what one of ours about to move on claims ahead (`claimed_poses`; in SUMO the port caps their
-speed for both: `courteous.sim.sumo.SumoPort`); every car that matters is
+what one of ours claims ahead (`claimed_poses`: its next stretch, but not while a red light
+holds it, nor against a car it waits for; in SUMO the port caps their speed for both:
+`courteous.sim.sumo.SumoPort`); every car that matters is
 within `SensorParams.range`; a car's body stays within its tube around its path (the
 verified policies), so its corridor and claimed path cover where it goes.
 """
@@ -101,7 +102,9 @@ def _in_next_stretch(me: CarView, c: CarView, world: WorldView, params: SensorPa
         out = bool(((s >= cc.s_front) & (s <= cc.s_front + keep)
                     & (s < cc.path.length - 1e-6) & (np.abs(lat) <= cc.corridor_half)).any())
         if not out and cc.bends(keep):      # on a bend: c's swept body (`ahead`)
-            out = bool(np.isfinite(cc.swept_first(me.samples[None], keep)[0]))
+            m = (params.corridor_margin if abs(me.v) > params.moving
+                 else min(params.standing_margin, params.corridor_margin))
+            out = bool(np.isfinite(cc.swept_first(me.samples[None], keep, [m])[0]))
     world.cache[key] = (me, c, out)
     return out
 
@@ -110,12 +113,12 @@ def claimed_poses(me: CarView, world: WorldView, params: SensorParams) -> np.nda
     """Return the rear-axle poses (k, 3) [m, m, rad] whose bodies make up what I claim for
     the simulator's own cars to keep out of: my next stretch, my body placed on my path
     every metre from where I am over `safe_gap` + `release`, while I keep my corridor
-    (`ahead` applies to me) and my stop output is off (I am about to move on, e.g. halted
-    between the legs of a manoeuvre); only my pose when I stand for a hazard or leave my
-    path (a car I wait for then meets only my body, and no wait of mine holds it)."""
+    (`ahead` applies to me); only my pose when I leave my path. The caller leaves out what
+    I am not entitled to: my next stretch while a red light holds me, and any claim
+    against a car I wait for by right of way (`courteous.sim.sumo.SumoPort.claim_path`),
+    so that no wait of mine holds a car I let go first. A car whose body is in my next
+    stretch (``safe_distance``) is still kept from coming further in."""
     here = np.array([[me.x, me.y, me.theta]])
-    if me.stop:
-        return here
     ctx = _ctx(me, world, params)
     if not _keeps_corridor(ctx):
         return here

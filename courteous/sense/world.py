@@ -187,6 +187,10 @@ class SensorParams:
     counts as travelling along my path [rad]; uturn_range: distance [m] within which a U-turn
     in progress in the next intersection on my route keeps me out of it (plus `release`
     while I am stopped, as for `stop_window` before an intersection I may not enter);
+    standing_margin: the margin [m] my swept body keeps on a bend to a car standing still
+    (below `moving`) instead of `corridor_margin` (it does not come towards me: what is
+    left is my own tracking; a SUMO car held back at the end of its lane beside a turn I
+    sweep stands closer than `corridor_margin` to my sweep, and would hold me there);
     standing_wait: how long [s] into its manoeuvre a parking or leaving car still waits for
     a standing car alongside in the opposite lane (`oncoming`); recheck: how often [s] a car
     standing still for a hazard senses again (in between it keeps its inputs: standing is the
@@ -209,6 +213,7 @@ class SensorParams:
     standing_wait: float = 10.0
     recheck: float = 0.2
     moving: float = 0.1
+    standing_margin: float = 0.1
     aligned: float = math.radians(45.0)
 
 

@@ -383,6 +383,7 @@ GUARD_GAP = 1.0
 GUARD_MARGIN = 0.3
 GUARD_SWEEP = 1.0
 GUARD_LOOK = 4.0
+_NO_ONE: frozenset[str] = frozenset()   # a body box holds back every SUMO car
 
 
 def to_sumo_pose(x: float, y: float, theta: float, front: float) -> tuple[float, float, float]:
@@ -527,7 +528,8 @@ class SumoPort:
         self._space_lanes = dict(space_lanes or {})
         self.space_margin = float(space_margin)
         self._intent: dict[str, tuple] = {}              # car -> (route, space) last told
-        self._paths: dict[str, Any] = {}                 # car -> its claimed poses (k, 3)
+        # car -> its claimed poses (k, 3), the cars it waits for, margin [m] (`claim_path`)
+        self._paths: dict[str, tuple[Any, frozenset[str], float]] = {}
         #: SUMO car -> the car of ours whose body or claim its speed is capped for, at the
         #: last step (the deadlock watchdog's waits of SUMO's cars)
         self.guard_waits: dict[str, str] = {}
@@ -711,12 +713,16 @@ class SumoPort:
         self._drop(car_id)
 
     # -- what SUMO's own cars see of ours ----------------------------------------------------
-    def claim_path(self, car_id: str, poses: Any) -> None:
+    def claim_path(self, car_id: str, poses: Any, yields: frozenset[str] = frozenset(),
+                   margin: float = 0.0) -> None:
         """Set what a controlled car claims ahead of it: rear-axle poses (k, 3) [m, m, rad]
-        (`courteous.sense.claimed_poses`), whose bodies SUMO's cars are kept out of by the
-        guard (`_guard`) from the next step on, as they are kept out of its body."""
+        (`courteous.sense.claimed_poses`), whose bodies, `margin` [m] larger all round (the
+        margin its own sensors add to its swept body), SUMO's cars are kept out of by the
+        guard (`_guard`) from the next step on, as they are kept out of its body; but not
+        the cars in `yields` (ids of the cars it lets go first by right of way: a claim
+        against one would hold us both). A single pose claims nothing beyond the body."""
         if car_id in self._cars:
-            self._paths[car_id] = poses
+            self._paths[car_id] = (poses, yields, margin)
 
     def intend(self, car_id: str, route: Sequence[str], space: str | None,
                stopped: bool = False) -> None:
@@ -896,7 +902,7 @@ class SumoPort:
         distance plus `GUARD_LOOK` [m]) for the first point where its body, `GUARD_MARGIN`
         [m] wider, would touch one of our bodies swept `GUARD_SWEEP` [s] along its motion, or
         the bodies of what that car claims ahead on its path (`claim_path`: its next
-        stretch while it is about to move on);
+        stretch, unless a red light holds it or it waits for this SUMO car);
         its speed is then capped (``vehicle.setSpeed``) so that it can stop `GUARD_GAP` [m]
         short of it at its deceleration, and released (``setSpeed(-1)``) once its path is
         clear. This is SUMO's own rule of a body in the way, applied to our cars: a SUMO car
@@ -919,12 +925,14 @@ class SumoPort:
                 else:
                     lo += ext
                 boxes.append((c.x, c.y, math.cos(c.theta), math.sin(c.theta), lo, hi,
-                              0.5 * p.width, cid))
-                poses = paths.get(cid)
-                if poses is not None and len(poses) > 1:     # its claimed next stretch
-                    lo, hi = -p.rear_overhang, p.length - p.rear_overhang
-                    boxes.extend((x, y, math.cos(th), math.sin(th), lo, hi, 0.5 * p.width,
-                                  cid) for x, y, th in poses.tolist()[1:])
+                              0.5 * p.width, cid, _NO_ONE))
+                got = paths.get(cid)
+                if got is not None and len(got[0]) > 1:     # its claimed next stretch
+                    poses, yields, m = got
+                    lo, hi = -p.rear_overhang - m, p.length - p.rear_overhang + m
+                    boxes.extend((x, y, math.cos(th), math.sin(th), lo, hi,
+                                  0.5 * p.width + m, cid, yields)
+                                 for x, y, th in poses.tolist())
             for vid, o in others.items():
                 if vid in self._rogues or not o.lane:
                     continue
@@ -942,9 +950,9 @@ class SumoPort:
     def _guard_cap(self, vid: str, o: CarState, boxes: list[tuple]
                    ) -> tuple[float, str] | None:
         """Return the speed cap [m/s] of SUMO car `vid` (state `o`) for our bodies `boxes`
-        (x, y, cos, sin, rear, front, half width: our body boxes in their frames [m], and
-        our car's id), with the car of the first box on its path, or None when its path
-        ahead is clear (`_guard`)."""
+        (x, y, cos, sin, rear, front, half width: our body boxes in their frames [m]; our
+        car's id; the cars that box does not hold back), with the car of the first box on
+        its path, or None when its path ahead is clear (`_guard`)."""
         import numpy as np
 
         decel = self._decel.get(vid)
@@ -953,7 +961,7 @@ class SumoPort:
         front = o.length - o.rear_overhang
         fx, fy = o.x + front * math.cos(o.theta), o.y + front * math.sin(o.theta)
         look = GUARD_LOOK + GUARD_GAP + o.v * o.v / (2.0 * decel)
-        near = [b for b in boxes if math.hypot(fx - b[0], fy - b[1])
+        near = [b for b in boxes if vid not in b[8] and math.hypot(fx - b[0], fy - b[1])
                 < look + max(abs(b[4]), abs(b[5])) + b[6] + o.width]
         if not near:
             return None
@@ -962,7 +970,7 @@ class SumoPort:
             return None
         reach = 0.5 * o.width + GUARD_MARGIN
         first, whose = math.inf, ""
-        for bx, by, c, s, lo, hi, hw, cid in near:
+        for bx, by, c, s, lo, hi, hw, cid, _ in near:
             dx, dy = pts[:, 0] - bx, pts[:, 1] - by
             u, w = dx * c + dy * s, -dx * s + dy * c
             du = np.maximum(np.maximum(lo - u, u - hi), 0.0)
