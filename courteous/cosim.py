@@ -691,6 +691,9 @@ class Cosim:
         #: the bodies of the step being taken for the safety monitor (`_check`): (t [s],
         #: ids, rows of x, y, theta, length, width, rear overhang)
         self._to_check: tuple[float, tuple[str, ...], np.ndarray] | None = None
+        #: a step begun and not yet ended (`begin_step`): (its wall time so far [s], acting
+        #: cars, its world view)
+        self._begun: tuple[float, int, WorldView] | None = None
 
     @property
     def safety(self) -> SafetyMonitor:
@@ -865,7 +868,17 @@ class Cosim:
                          standing=lay.standing_views)
 
     def step(self) -> None:
-        """Run one step of the loop."""
+        """Run one step of the loop: `begin_step`, the simulator's step, `end_step`."""
+        self.begin_step()
+        t_sim = time.perf_counter()
+        self.sim.step()
+        self.end_step(time.perf_counter() - t_sim)
+
+    def begin_step(self) -> None:
+        """Run the part of one step before the simulator's: activate the cars due, sense,
+        decide, control, write every pose. A loop whose simulator is stepped by someone else
+        (`courteous.plugin`: the user's own script steps SUMO) calls it, lets the simulator
+        step, then calls `end_step`."""
         sim, dt = self.sim, self.sim.dt
         ph = self.phase_wall
         t_start = time.perf_counter()
@@ -927,21 +940,28 @@ class Cosim:
         for cyc in self.watchdog.update(t + dt, waits, stopped):
             if self.log:
                 self._event(t + dt, cyc[0], "deadlock", cars=list(cyc))
-        t_sim = time.perf_counter()
-        sim.step()
+        t_begun = time.perf_counter()
+        ph["other"] += (t_begun - t_start) - (t_wrote - t_write) - acted
+        self._begun = (t_begun - t_start, len(lay.active), world)
+
+    def end_step(self, sim_wall: float = 0.0) -> None:
+        """Run the part of one step after the simulator's (`begin_step`): the safety
+        monitor on every body at the step's end, the step's statistics; sim_wall: the wall
+        time [s] of the simulator's step, counted as its phase."""
+        begun, self._begun = self._begun, None
+        if begun is None:
+            raise RuntimeError("end_step without begin_step")
+        wall, n_active, world = begun
+        self.phase_wall["simulator"] += sim_wall
         t_end = time.perf_counter()
-        ph["simulator"] += t_end - t_sim
         self._check()
         t_checked = time.perf_counter()
-        ph["write"] += t_checked - t_end
-        ph["other"] += (t_end - t_start) - (t_end - t_sim) - (t_wrote - t_write) - acted
-        t_end = t_checked
-        n_active = len(lay.active)
+        self.phase_wall["write"] += t_checked - t_end
         by = self.wall_by_active.get(n_active)
         if by is None:
             by = self.wall_by_active[n_active] = [0, 0.0]
         by[0] += 1
-        by[1] += t_end - t_start
+        by[1] += wall + sim_wall + (t_checked - t_end)
         self.steps += 1
         # the sensors' per-step memo refers back to the world (a reference cycle): emptied,
         # the step's objects go by reference counting instead of the cyclic collector

@@ -95,6 +95,24 @@ class SumoSimulation:
         #: per step in flight, oldest first: what was predicted of the state after it
         self._said: deque[dict[str, Any]] = deque()
         self._tls_ids: tuple[str, ...] | None = None
+        self._external = False              # SUMO started and stepped by the caller
+
+    @classmethod
+    def attached(cls, api: ModuleType, net_path: str | Path | None = None) -> SumoSimulation:
+        """Return a simulation over a SUMO the caller has started in this process (the
+        ``libsumo`` module, or ``traci`` for sumo-gui) and steps itself: `step` does not
+        step SUMO (it returns SUMO's time), `close` leaves SUMO running. net_path: the net
+        file (default: SUMO's ``net-file`` option); the step length [s] is SUMO's.
+        SimulationError when no simulation is loaded."""
+        try:
+            dt = float(api.simulation.getDeltaT())
+            net = net_path if net_path is not None else api.simulation.getOption("net-file")
+        except Exception as exc:
+            raise SimulationError(f"no SUMO simulation is running: {exc}") from exc
+        sim = cls(net, step_length=dt)
+        sim._api = api
+        sim._external = True
+        return sim
 
     # -- life cycle -------------------------------------------------------------------------
     def command(self) -> list[str]:
@@ -171,7 +189,7 @@ class SumoSimulation:
         """Close SUMO (idempotent)."""
         api, self._api = self._api, None
         self._remote = None
-        if api is not None:
+        if api is not None and not self._external:
             try:
                 api.close()
             except Exception as exc:  # pragma: no cover - SUMO already gone
@@ -204,6 +222,8 @@ class SumoSimulation:
             remote.step_async()
             return self.time
         api = self.api
+        if self._external:                  # the caller steps SUMO
+            return float(api.simulation.getTime())
         try:
             api.simulationStep()
         except Exception as exc:
@@ -703,6 +723,19 @@ class SumoPort:
             self._api.vehicle.remove(car_id)
         except Exception:  # already gone from SUMO (e.g. it arrived)
             pass
+
+    def take(self, vehicle_id: str) -> None:
+        """Remove SUMO's own vehicle `vehicle_id` from the simulation, so that a controller
+        of ours inserts a car of that id (`add_car`) and drives it from then on
+        (`courteous.plugin`); SimulationError if SUMO has no such vehicle of its own."""
+        if vehicle_id in self._cars:
+            raise SimulationError(f"{vehicle_id!r} is already ours")
+        try:
+            self._api.vehicle.remove(vehicle_id)
+        except Exception as exc:
+            raise SimulationError(f"cannot take {vehicle_id} from SUMO: {exc}") from exc
+        self._others = None
+        self._sizes.pop(vehicle_id, None)
 
     def remove_car(self, car_id: str) -> None:
         """Remove a controlled car."""

@@ -1,0 +1,382 @@
+"""Courteous cars inside the user's own SUMO run: a plugin for a libsumo or TraCI script.
+
+The user starts SUMO on their own scenario and steps it; the plugin takes over every vehicle
+of one vType (or a list of ids) from the moment SUMO inserts it, and leaves every other
+vehicle to SUMO::
+
+    import libsumo
+    import courteous.plugin
+
+    libsumo.start(["sumo", "-c", "my.sumocfg"])
+    p = courteous.plugin.attach(libsumo, vtype="courteous", out="output")
+    while libsumo.simulation.getMinExpectedNumber() > 0 and not p.done():
+        libsumo.simulationStep()
+        p.step()                       # once per simulationStep, after it
+    p.close()                          # events.jsonl, trajectories.npz, summary.json
+    libsumo.close()
+
+With TraCI (e.g. sumo-gui), ``traci.addStepListener(p.listener())`` calls `Plugin.step`
+after every ``traci.simulationStep()``.
+
+What a taken vehicle does comes from its SUMO route and stops (`Plugin.goal`):
+
+- a stop at a parkingArea of the block ahead of it (inserted on an entry stub): it enters
+  at that stub under the parking automaton (``specs/parking.spec``) and parks in the first
+  free space it finds, as the article's cars do (the area named is not a target: the
+  automaton's ``park`` input is any free space beside it);
+- inserted parked at a parkingArea of the block (``departPos="stop"``, the first stop): it
+  stands in that space, and when the stop has an ``until`` (or a ``duration``) it leaves
+  then under the leaving automaton of the exit stub its route ends on
+  (``specs/leaving_per_exit.spec``); without either it stays parked;
+- anything else is handed back to SUMO with a one-line warning naming the vehicle and the
+  reason (on stderr, and a ``handed_back`` event), and the run goes on: a vehicle inserted
+  on an edge that is no entry stub, a route that ends on no exit stub, a parkingArea that
+  is no space of the block, a route with no parking stop (no deployed automaton drives
+  straight through: SUMO drives it).
+
+The cars are put in place and scheduled by `courteous.cosim.populate`, the same as in
+`courteous.article.run`; SUMO's own cars are sensed by ours and kept out of our cars' way
+by `courteous.sim.sumo.SumoPort` (its guard caps their speeds; it changes nothing of a SUMO
+car while no car of ours is near it).
+
+The runtime serves one article block: a net that `courteous.sim.net.read_block` cannot read
+as one block (the shipped ``sumo_net/block.net.xml`` is one) is refused with one line
+(NetworkError), as is a step length other than `STEP_LENGTH` (ConfigError). The policies
+are deployed on the net at attach time (about a second) and the automata come from the
+cache (``runs/cache`` by default; synthesized once per net).
+
+SUMO options a scenario with courteous cars should set: ``time-to-teleport -1`` (SUMO's jam
+teleport would remove a car of ours standing for long, e.g. parked) and ``collision.action
+warn`` or ``none`` (collisions with our cars are ours to find, with the body polygons:
+`courteous.safety`).
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import sys
+from collections.abc import Callable, Iterable
+from pathlib import Path
+from types import ModuleType
+from typing import Any
+
+from courteous.errors import ConfigError, SimulationError
+from courteous.resources import spec
+
+#: the step length [s] the policies and automata run at (`courteous.article.STEP_LENGTH`)
+STEP_LENGTH = 0.05
+
+
+def _stderr(line: str) -> None:
+    print(line, file=sys.stderr, flush=True)
+
+
+def _lots(api: ModuleType, block: Any) -> list[Any]:
+    """Return one `courteous.sim.sumo.Lot` per space of `block` whose parkingArea the
+    scenario has loaded (the block's parking file): a car of ours parked there is parked in
+    SUMO at that area, off SUMO's lanes, so that SUMO's cars drive past it (moved to its
+    pose by moveToXY, SUMO would keep it on the lane, `SumoPort.settle`), and the area is
+    full for SUMO's own parking cars."""
+    from courteous.cosim import parked_state
+    from courteous.sim.sumo import Lot
+
+    loaded = set(api.parkingarea.getIDList())
+    lots = []
+    for _sid, sp in sorted(block.spaces.items()):
+        if sp.parking_area in loaded:
+            x, y, th, _phi = parked_state(sp).tolist()
+            lots.append(Lot(sp.parking_area, sp.lane, sp.start_pos, sp.end_pos, x, y, th))
+    return lots
+
+
+class Plugin:
+    """Courteous control of some vehicles of a SUMO run stepped by the caller (module
+    docstring). Made by `attach`.
+
+    Attributes: ``taken`` (vehicle id -> its role, ``parker``, ``leaver`` or ``parked``),
+    ``handed_back`` (vehicle id -> the reason), ``cosim`` (the `courteous.cosim.Cosim`
+    driving the cars), ``port`` (the `courteous.sim.sumo.SumoPort` over the caller's
+    SUMO), ``block``.
+    """
+
+    def __init__(self, api: ModuleType, net: str | Path | None = None, *,
+                 vtype: str | None = "courteous", ids: Iterable[str] = (),
+                 parking: str | Path | None = None, out: str | Path | None = None,
+                 cache_dir: str | Path | None = None,
+                 warn: Callable[[str], None] | None = None) -> None:
+        from courteous.article import sumo_roads
+        from courteous.controllers import (
+            DEFAULT_CACHE,
+            load_controller,
+            refuse_failed_deployment,
+        )
+        from courteous.cosim import (
+            Cosim,
+            CosimConfig,
+            DeployedPolicies,
+            policy_views,
+            views_from_block,
+        )
+        from courteous.policy.deploy import deploy
+        from courteous.runlog import RunLog
+        from courteous.sim.net import read_block
+        from courteous.sim.sumo import SumoPort, SumoSimulation
+
+        sim = SumoSimulation.attached(api, net)
+        if abs(sim.step_length - STEP_LENGTH) > 1e-9:
+            raise ConfigError(f"step-length: the courteous cars run at {STEP_LENGTH} s "
+                              f"steps, the simulation has {sim.step_length} s")
+        self.api = api
+        self.vtype = vtype
+        self.ids = frozenset(ids)
+        if vtype is not None and vtype not in api.vehicletype.getIDList():
+            raise ConfigError(f"vtype: no vType {vtype!r} in the simulation (its route "
+                              f"files define {sorted(api.vehicletype.getIDList())})")
+        self.warn = warn or _stderr
+        self.block = block = read_block(sim.net_path, parking)   # NetworkError: not a block
+        cache = Path(cache_dir) if cache_dir is not None else DEFAULT_CACHE
+        self._cache = cache
+        self._net = sim.net_path
+        self.pset = deploy(block)
+        refuse_failed_deployment(self.pset, sim.net_path, cache)
+        self._park_aut, _ = load_controller(spec("parking.spec"), sim.net_path,
+                                            cache_dir=cache, policy_set=self.pset)
+        self._leave_auts: dict[str, Any] = {}
+        self.port = SumoPort(sim, lots=_lots(api, block), **sumo_roads(block))
+        lanes, spaces, light_lanes = views_from_block(block)
+        self._infos, junction_lanes = policy_views(self.pset)
+        lanes.update(junction_lanes)
+        self.out = Path(out) if out is not None else None
+        self._log = RunLog(self.out) if self.out is not None else None
+        self.cosim = Cosim(self.port, lanes, spaces, self._log,
+                           CosimConfig(horizon=math.inf), light_lanes)
+        self._policies = DeployedPolicies(self.pset)
+        self._entry_of = {st.edge: sid for sid, st in block.entries.items()}
+        self._exit_of = {st.edge: sid for sid, st in block.exits.items()}
+        self._space_of = {sp.parking_area: sid for sid, sp in block.spaces.items()}
+        self.taken: dict[str, str] = {}
+        self.handed_back: dict[str, str] = {}
+        self._demand: list[Any] = []        # the taken cars as `courteous.scenario` records
+        self._seen: set[str] = set()
+        self._scanned = False
+        self._begun_at: float | None = None
+        self._closed = False
+
+    # -- the step -------------------------------------------------------------------------
+    def step(self) -> None:
+        """Run our part of the step SUMO has just taken: take the vehicles SUMO inserted,
+        check the step's bodies (`courteous.cosim.Cosim.end_step`), then decide and write
+        our cars' poses for SUMO's next step. Call it once after every simulationStep
+        (a second call before SUMO steps again does nothing); SimulationError when SUMO
+        took more than one step since the last call."""
+        if self._closed:
+            raise SimulationError("the plugin is closed")
+        t = float(self.api.simulation.getTime())
+        cs = self.cosim
+        if self._begun_at is not None:
+            if t <= self._begun_at + 1e-9:
+                return
+            if t > self._begun_at + 1.5 * STEP_LENGTH:
+                raise SimulationError(f"SUMO stepped from {self._begun_at:g} s to {t:g} s "
+                                      f"between two calls: call step() after every "
+                                      f"simulationStep")
+        self._take_new(t)
+        if self._begun_at is not None:
+            cs.end_step()
+        cs.begin_step()
+        self.port.step()                     # the guard on SUMO's cars; SUMO not stepped
+        self._begun_at = t
+
+    def listener(self) -> Any:
+        """Return a TraCI step listener running `step` after each ``traci.simulationStep``
+        (``traci.addStepListener(p.listener())``)."""
+        import traci
+
+        plugin = self
+
+        class _Listener(traci.StepListener):
+            def step(self, t: float = 0) -> bool:
+                plugin.step()
+                return True
+
+        return _Listener()
+
+    def _mine(self, vid: str) -> bool:
+        """Return whether SUMO's vehicle `vid` is one the plugin is to take."""
+        if vid in self.ids:
+            return True
+        return self.vtype is not None and self.api.vehicle.getTypeID(vid) == self.vtype
+
+    def _take_new(self, t: float) -> None:
+        """Take over (or hand back) every vehicle of ours SUMO has inserted since the last
+        step (on the first call: every one in the net)."""
+        api = self.api
+        if self._scanned:
+            new = api.simulation.getDepartedIDList()
+        else:
+            new = api.vehicle.getIDList()
+            self._scanned = True
+        ours = self.cosim.controllers
+        for vid in new:
+            if vid in self._seen or vid in ours or vid in self.port.controlled_cars():
+                continue
+            if not self._mine(vid):
+                continue
+            self._seen.add(vid)
+            goal = self.goal(vid, t)
+            if isinstance(goal, str):
+                self._hand_back(vid, t, goal)
+            else:
+                self._take(vid, t, goal)
+
+    # -- goals ----------------------------------------------------------------------------
+    def goal(self, vid: str, t: float) -> dict[str, Any] | str:
+        """Return what SUMO's vehicle `vid`, inserted at time `t` [s], is to do, from its
+        route and stops: a dict with ``role`` (``parker``: with ``entry``; ``leaver``: with
+        ``space``, ``time`` [s], ``exit``; ``parked``: with ``space``) and ``area`` (the
+        parkingArea named), or a str: why the deployed policies cannot serve it."""
+        api = self.api
+        route = tuple(api.vehicle.getRoute(vid))
+        edge = str(api.vehicle.getRoadID(vid))
+        stops = list(api.vehicle.getStops(vid))
+        areas = [s.stoppingPlaceID for s in stops if s.stoppingPlaceID]
+        alien = [a for a in areas if a not in self._space_of]
+        if alien:
+            return f"stop at {alien[0]!r}, which is no parking space of the block"
+        if not areas:
+            return ("no parking stop: driving through is SUMO's (the deployed automata "
+                    "park and leave)")
+        first = stops[0]
+        if api.vehicle.isStoppedParking(vid) or (
+                str(first.lane).rpartition("_")[0] == edge
+                and float(first.startPos) - 1.0 <= float(api.vehicle.getLanePosition(vid))
+                <= float(first.endPos) + 1.0):      # inserted at its stop (departPos="stop")
+            space = self._space_of[first.stoppingPlaceID]
+            until = float(first.until)
+            if until < 0 and float(first.duration) >= 0:
+                until = t + float(first.duration)
+            if until < 0:
+                return {"role": "parked", "space": space, "area": first.stoppingPlaceID}
+            exit_stub = self._exit_of.get(route[-1]) if route else None
+            if exit_stub is None:
+                return (f"route ends on edge {route[-1] if route else '?'!r}, which is no "
+                        f"exit of the block")
+            return {"role": "leaver", "space": space, "time": max(until, t),
+                    "exit": exit_stub, "area": first.stoppingPlaceID}
+        entry = self._entry_of.get(edge)
+        if entry is None:
+            return f"inserted on edge {edge!r}, which is no entry of the block"
+        return {"role": "parker", "entry": entry, "area": areas[0]}
+
+    def _hand_back(self, vid: str, t: float, reason: str) -> None:
+        """Leave SUMO's vehicle `vid` to SUMO, with a one-line warning."""
+        self.handed_back[vid] = reason
+        self.warn(f"courteous.plugin: {vid} handed back to SUMO: {reason}")
+        self.cosim._event(t, vid, "handed_back", reason=reason)
+
+    def _leave_automaton(self, exit_stub: str) -> Any:
+        """Return the leaving automaton of `exit_stub` (from the cache, once per exit)."""
+        from courteous.controllers import load_controller
+
+        aut = self._leave_auts.get(exit_stub)
+        if aut is None:
+            aut, _ = load_controller(spec("leaving_per_exit.spec"), self._net,
+                                     cache_dir=self._cache, exit=exit_stub,
+                                     policy_set=self.pset)
+            self._leave_auts[exit_stub] = aut
+        return aut
+
+    def _take(self, vid: str, t: float, goal: dict[str, Any]) -> None:
+        """Take SUMO's vehicle `vid` out of SUMO and schedule our car of that id on the
+        loop (`courteous.cosim.populate`), from now on."""
+        from courteous.cosim import ParkedController, parked_state, populate
+        from courteous.scenario import Arrival, Demand, Leaver
+
+        role = goal["role"]
+        self.port.take(vid)
+        cs = self.cosim
+        cs._event(t, vid, "taken", role=role, area=goal["area"])
+        if role == "parked":
+            sid = goal["space"]
+            cs.add(ParkedController(vid, parked_state(self.block.spaces[sid]), sid), at=t,
+                   event=None)
+            self.taken[vid] = role
+            return
+        if role == "parker":
+            record: Any = Arrival(vid, t, goal["entry"])
+            demand = Demand(0, (), (record,), ())
+            auts: dict[str, Any] = {}
+        else:
+            record = Leaver(vid, goal["space"], goal["time"], goal["exit"])
+            demand = Demand(0, (goal["space"],), (), (record,))
+            auts = {goal["exit"]: self._leave_automaton(goal["exit"])}
+        populate(cs, demand, self.block, self.pset, self._park_aut, auts, self._infos,
+                 policies=self._policies)
+        self._demand.append(record)
+        self.taken[vid] = role
+
+    # -- the end --------------------------------------------------------------------------
+    def done(self) -> bool:
+        """Return True when no car of ours is driving or still to come (every one parked
+        or gone) and SUMO has no vehicle of its own left to run."""
+        from courteous.cosim import AutomatonController
+
+        cs = self.cosim
+        if cs.pending or any(isinstance(c, AutomatonController) and c.finished is None
+                             for c in cs.controllers.values()):
+            return False
+        left = int(self.api.simulation.getMinExpectedNumber())
+        return left - len(self.port.controlled_cars()) <= 0
+
+    def close(self) -> dict:
+        """Finish the last step SUMO took, write our outputs (when `out` was given:
+        events.jsonl, trajectories.npz, demand.json, summary.json with the collisions, each
+        car's park / exit time and the taken and handed-back vehicles) and
+        return the summary. SUMO is left running (the caller closes it)."""
+        if self._closed:
+            raise SimulationError("the plugin is already closed")
+        cs = self.cosim
+        if self._begun_at is not None:
+            t = float(self.api.simulation.getTime())
+            if t > self._begun_at + 1e-9:
+                cs.end_step()
+            else:
+                cs._begun = None         # begun, SUMO not stepped: nothing to check
+        self._closed = True
+        from courteous.scenario import Arrival, Demand, Leaver
+
+        demand = Demand(0, tuple(r.space for r in self._demand if isinstance(r, Leaver)),
+                        tuple(r for r in self._demand if isinstance(r, Arrival)),
+                        tuple(r for r in self._demand if isinstance(r, Leaver)))
+        if self.out is not None:
+            demand.to_json(self.out / "demand.json")
+        summary = cs.close()
+        summary["plugin"] = {"vtype": self.vtype, "taken": dict(sorted(self.taken.items())),
+                             "handed_back": dict(sorted(self.handed_back.items()))}
+        if self.out is not None:
+            tmp = self.out / "summary.json.tmp"
+            tmp.write_text(json.dumps(summary, indent=2, default=str) + "\n")
+            tmp.replace(self.out / "summary.json")
+        self.port.close()                    # SUMO itself keeps running
+        return summary
+
+
+def attach(api: ModuleType, net: str | Path | None = None, *, vtype: str | None = "courteous",
+           ids: Iterable[str] = (), parking: str | Path | None = None,
+           out: str | Path | None = None, cache_dir: str | Path | None = None,
+           warn: Callable[[str], None] | None = None) -> Plugin:
+    """Attach courteous control to the SUMO simulation running in this process and return
+    the `Plugin` (module docstring).
+
+    api: the ``libsumo`` module (or ``traci``) whose simulation the caller has started;
+    net: its net file (default: SUMO's ``net-file`` option); vtype: the vType whose
+    vehicles are ours (None: only `ids`); ids: vehicle ids that are ours whatever their
+    vType; parking: the block's parking file (default: the ``*.parking.add.xml`` beside
+    the net); out: the folder for our outputs (None: none written); cache_dir: the
+    automaton cache (default ``runs/cache``); warn: called with each one-line warning
+    (default: printed on stderr). NetworkError when the net is not one block, ConfigError
+    for a step length other than `STEP_LENGTH` or an unknown vType.
+    """
+    return Plugin(api, net, vtype=vtype, ids=ids, parking=parking, out=out,
+                  cache_dir=cache_dir, warn=warn)
