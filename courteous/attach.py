@@ -39,7 +39,8 @@ PROG = "python -m courteous.attach"
 
 def parse_args(argv: list[str] | None) -> Any:
     """Return the parsed command line (ConfigError for a bad one)."""
-    ap = ArgumentParser(prog=PROG, description=__doc__.split("\n\n")[0])
+    ap = ArgumentParser(prog=PROG, description="Run a SUMO scenario (.sumocfg) with its "
+                        "vehicles of one vType driven by the courteous controllers.")
     ap.add_argument("scenario", help="the scenario's .sumocfg")
     ap.add_argument("--vtype", default="courteous",
                     help="the vType whose vehicles are courteous (default: courteous)")

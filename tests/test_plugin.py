@@ -145,3 +145,25 @@ def test_refusals_are_one_line_exit_2(tmp_path, capsys):
         assert attach.main(argv) == 2, name
         err = capsys.readouterr().err
         assert err.count("\n") == 1 and said in err and "Traceback" not in err, (name, err)
+
+
+@pytest.mark.slow
+def test_traci_step_listener_logs_the_same_events(example_runs, tmp_path):
+    import traci
+
+    from courteous.plugin import attach as attach_plugin
+    from courteous.sim.sumo import sumo_binary
+
+    out = tmp_path / "traci"
+    out.mkdir()
+    traci.start([str(sumo_binary()), "-c", str(EXAMPLE / "scenario.sumocfg"),
+                 "--tripinfo-output", str(out / "tripinfo.xml")])
+    try:
+        p = attach_plugin(traci, vtype="courteous", out=out, warn=lambda line: None)
+        traci.addStepListener(p.listener())
+        while traci.simulation.getMinExpectedNumber() > 0 and not p.done():
+            traci.simulationStep()
+        p.close()
+    finally:
+        traci.close()
+    assert _events(out) == _events(example_runs["attach"])
