@@ -20,34 +20,19 @@ import pytest
 
 import courteous
 from courteous import attach
-from courteous.resources import find
 
 pytestmark = [pytest.mark.sumo]
 
 ROOT = Path(courteous.__file__).resolve().parents[1]
 EXAMPLE = ROOT / "examples" / "block_mix"
-ORDINARY = """<routes>  <!-- sorted by departure, as SUMO reads it -->
-    <vType id="courteous" length="5.1" width="2.0" minGap="1.5" maxSpeed="5.0"/>
-    <vType id="car" length="4.5" width="1.8" minGap="2.0" maxSpeed="8.0" sigma="0.5"/>
-    <trip id="car_0" type="car" depart="1.00" from="entry_NW_W" to="exit_NE_E"
-          departLane="best" departSpeed="max"/>
-    <trip id="car_park" type="car" depart="4.00" from="entry_ST_S" to="exit_NT_N" departLane="best">
-        <stop parkingArea="P_E_out_2" duration="20"/>
-    </trip>
-    <trip id="car_1" type="car" depart="6.00" from="entry_SE_S" to="exit_NW_N"
-          departLane="best" departSpeed="max"/>
-    <trip id="car_2" type="car" depart="10.00" from="entry_NE_N" to="exit_SW_S"
-          departLane="best" departSpeed="max"/>
-</routes>
-"""
+ORDINARY = EXAMPLE / "ordinary.sumocfg"      # the example's ordinary cars alone
 
 
-def _sumocfg(path: Path, net: Path, routes: str, additional: Path | None = None) -> Path:
+def _sumocfg(path: Path, net: Path, routes: str) -> Path:
     """Write a sumocfg like a user's (the example's options) with its routes file."""
     (path.parent / "routes.rou.xml").write_text(routes)
-    add = f'<additional-files value="{additional}"/>' if additional is not None else ""
     path.write_text(f"""<configuration>
-    <input><net-file value="{net}"/><route-files value="routes.rou.xml"/>{add}</input>
+    <input><net-file value="{net}"/><route-files value="routes.rou.xml"/></input>
     <output><tripinfo-output value="output/tripinfo.xml"/></output>
     <time><step-length value="0.05"/></time>
     <processing><time-to-teleport value="-1"/><collision.action value="warn"/></processing>
@@ -110,21 +95,18 @@ def test_example_courteous_cars_park_and_exit_without_collision(example_runs):
 
 @pytest.mark.slow
 def test_ordinary_scenario_tripinfo_unchanged_by_attaching(tmp_path):
-    net = find("sumo_net/block.net.xml").resolve()
-    parking = find("sumo_net/block.parking.add.xml").resolve()
-    cfg = _sumocfg(tmp_path / "ordinary.sumocfg", net, ORDINARY, parking)
     from courteous.sim.sumo import sumo_binary
 
     plain = tmp_path / "plain"
     plain.mkdir()
-    subprocess.run([str(sumo_binary()), "-c", str(cfg), "--tripinfo-output",
+    subprocess.run([str(sumo_binary()), "-c", str(ORDINARY), "--tripinfo-output",
                     str(plain / "tripinfo.xml")], check=True, capture_output=True, timeout=120)
-    assert attach.main([str(cfg), "--out", str(tmp_path / "attached")]) == 0
+    assert attach.main([str(ORDINARY), "--out", str(tmp_path / "attached")]) == 0
     reference = _trips_body(plain / "tripinfo.xml")
-    assert reference.count(b"<tripinfo ") == 4
+    assert reference.count(b"<tripinfo ") == 6
     assert _trips_body(tmp_path / "attached" / "tripinfo.xml") == reference
     # the comparison sees a car taken: the parking car, made ours, changes SUMO's output
-    assert attach.main([str(cfg), "--vtype", "car", "--out", str(tmp_path / "taken")]) == 0
+    assert attach.main([str(ORDINARY), "--vtype", "car", "--out", str(tmp_path / "taken")]) == 0
     assert _trips_body(tmp_path / "taken" / "tripinfo.xml") != reference
 
 
@@ -136,7 +118,8 @@ def test_refusals_are_one_line_exit_2(tmp_path, capsys):
                     "--grid.length", "100", "-o", str(grid)], check=True, capture_output=True,
                    timeout=60)
     cases = {
-        "grid": ([str(_sumocfg(tmp_path / "grid.sumocfg", grid, ORDINARY))],
+        "grid": ([str(_sumocfg(tmp_path / "grid.sumocfg", grid,
+                                 '<routes><vType id="courteous"/></routes>'))],
                  "grid.net.xml: not one block"),
         "missing": ([str(tmp_path / "nothing.sumocfg")], "nothing.sumocfg: scenario not found"),
         "vtype": ([str(EXAMPLE / "scenario.sumocfg"), "--vtype", "bus"], "--vtype: no vType"),

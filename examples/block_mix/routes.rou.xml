@@ -1,13 +1,14 @@
 <?xml version="1.0" encoding="UTF-8"?>
 <!-- Demand of the block_mix example (sorted by departure time, as SUMO reads it): ordinary
-     cars driving through the block and one parking the SUMO way; cars of vType "courteous"
+     cars (no random dawdling or speed factor, so that runs differ by the cars
+     alone) driving through the block and one parking the SUMO way; cars of vType "courteous"
      that park (a parkingArea stop ahead) or leave a space (inserted parked,
      departPos="stop", leaving at the stop's "until" by the exit their route ends on); and
      two courteous ones the plugin hands back to SUMO (no parking stop; inserted inside
      the block, not at an entry). -->
 <routes xmlns:xsi="http://www.w3.org/2001/XMLSchema-instance" xsi:noNamespaceSchemaLocation="http://sumo.dlr.de/xsd/routes_file.xsd">
     <vType id="courteous" length="5.1" width="2.0" minGap="1.5" maxSpeed="5.0" color="0,0.6,1"/>
-    <vType id="car" length="4.5" width="1.8" minGap="2.0" maxSpeed="8.0" accel="2.0" decel="4.5" sigma="0"/>
+    <vType id="car" length="4.5" width="1.8" minGap="2.0" maxSpeed="8.0" accel="2.0" decel="4.5" sigma="0" speedDev="0"/>
 
     <trip id="leaver_N" type="courteous" depart="0.00" departPos="stop" from="N_in_0" to="exit_NE_E">
         <stop parkingArea="P_N_in_1" until="5"/>
