@@ -162,8 +162,8 @@ def _report(summary: dict) -> str:
     """Return the console lines of a finished run: one per car of ours, then the totals."""
     lines = []
     for cid, c in summary["cars"].items():
-        what = (f"parked at {c['parked']:g} s" if "parked" in c else
-                f"exited at {c['exited']:g} s" if "exited" in c else "still driving")
+        done = [f"{k} at {c[k]:g} s" for k in ("parked", "exited") if k in c]
+        what = ", ".join(done) or "still driving"
         lines.append(f"  {cid}: {summary['plugin']['taken'].get(cid, '?')}, {what}")
     for vid, why in summary["plugin"]["handed_back"].items():
         lines.append(f"  {vid}: SUMO's ({why})")

@@ -23,7 +23,10 @@ What a taken vehicle does comes from its SUMO route and stops (`Plugin.goal`):
 - a stop at a parkingArea of the block ahead of it (inserted on an entry stub): it enters
   at that stub under the parking automaton (``specs/parking.spec``) and parks in the first
   free space it finds, as the article's cars do (the area named is not a target: the
-  automaton's ``park`` input is any free space beside it);
+  automaton's ``park`` input is any free space beside it); when the stop has a
+  ``duration`` (counted from the moment it has parked) or an ``until`` and its route ends
+  on an exit stub, it then leaves that space under the leaving automaton of that exit,
+  else it stays parked;
 - inserted parked at a parkingArea of the block (``departPos="stop"``, the first stop): it
   stands in that space, and when the stop has an ``until`` (or a ``duration``) it leaves
   then under the leaving automaton of the exit stub its route ends on
@@ -159,6 +162,8 @@ class Plugin:
         self.handed_back: dict[str, str] = {}
         self._demand: list[Any] = []        # the taken cars as `courteous.scenario` records
         self._seen: set[str] = set()
+        #: parkers that leave again (their stop's duration or until): vehicle id -> goal
+        self._then_leave: dict[str, dict[str, Any]] = {}
         self._scanned = False
         self._begun_at: float | None = None
         self._closed = False
@@ -185,6 +190,8 @@ class Plugin:
         if self._begun_at is not None:
             cs.end_step()
         cs.begin_step()
+        if self._then_leave:
+            self._schedule_leaving()
         self.port.step()                     # the guard on SUMO's cars; SUMO not stepped
         self._begun_at = t
 
@@ -233,9 +240,11 @@ class Plugin:
     # -- goals ----------------------------------------------------------------------------
     def goal(self, vid: str, t: float) -> dict[str, Any] | str:
         """Return what SUMO's vehicle `vid`, inserted at time `t` [s], is to do, from its
-        route and stops: a dict with ``role`` (``parker``: with ``entry``; ``leaver``: with
-        ``space``, ``time`` [s], ``exit``; ``parked``: with ``space``) and ``area`` (the
-        parkingArea named), or a str: why the deployed policies cannot serve it."""
+        route and stops: a dict with ``role`` (``parker``: with ``entry``, and ``stay`` [s]
+        / ``until`` [s] / ``exit`` when its stop has a duration or an until and its route
+        ends on an exit: it leaves then, else all None; ``leaver``: with ``space``, ``time``
+        [s], ``exit``; ``parked``: with ``space``) and ``area`` (the parkingArea named), or
+        a str: why the deployed policies cannot serve it."""
         api = self.api
         route = tuple(api.vehicle.getRoute(vid))
         edge = str(api.vehicle.getRoadID(vid))
@@ -267,7 +276,15 @@ class Plugin:
         entry = self._entry_of.get(edge)
         if entry is None:
             return f"inserted on edge {edge!r}, which is no entry of the block"
-        return {"role": "parker", "entry": entry, "area": areas[0]}
+        stop = next(s for s in stops if s.stoppingPlaceID)
+        stay = float(stop.duration) if float(stop.duration) >= 0 else None
+        until = float(stop.until) if float(stop.until) >= 0 else None
+        exit_stub = self._exit_of.get(route[-1]) if route else None
+        if exit_stub is None or (stay is None and until is None):
+            stay = until = None                  # it stays parked
+        return {"role": "parker", "entry": entry, "area": areas[0], "stay": stay,
+                "until": until, "exit": exit_stub if stay is not None or until is not None
+                else None}
 
     def _hand_back(self, vid: str, t: float, reason: str) -> None:
         """Leave SUMO's vehicle `vid` to SUMO, with a one-line warning."""
@@ -313,8 +330,35 @@ class Plugin:
             auts = {goal["exit"]: self._leave_automaton(goal["exit"])}
         populate(cs, demand, self.block, self.pset, self._park_aut, auts, self._infos,
                  policies=self._policies)
+        if role == "parker" and goal["exit"] is not None:
+            self._then_leave[vid] = goal
         self._demand.append(record)
         self.taken[vid] = role
+
+    def _schedule_leaving(self) -> None:
+        """Hand each parker that has just parked and whose stop ends (its duration after
+        it parked, or its until, whichever is later) to the leaving automaton of its
+        route's exit, from its space and its pose there, at that time (as
+        `courteous.cosim.populate` hands a leaver)."""
+        from courteous.cosim import (
+            AutomatonController,
+            ParkedController,
+            domain_test,
+        )
+        from courteous.executive import Executive
+
+        cs = self.cosim
+        for vid, goal in list(self._then_leave.items()):
+            c = cs.controllers.get(vid)
+            if not isinstance(c, ParkedController):
+                continue
+            del self._then_leave[vid]
+            parked = float(cs.stats[vid]["parked"])
+            at = max(parked + (goal["stay"] or 0.0), goal["until"] or 0.0)
+            ex = Executive(self._leave_automaton(goal["exit"]), domain_test(self._policies))
+            cs.add(AutomatonController(vid, ex, self._policies, c.state.copy(), self._infos,
+                                       base_mode="drive"), at=at, event=None)
+            self.taken[vid] = "parker, leaver"
 
     # -- the end --------------------------------------------------------------------------
     def done(self) -> bool:

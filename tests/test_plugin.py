@@ -77,14 +77,18 @@ def test_example_courteous_cars_park_and_exit_without_collision(example_runs):
     summary = json.loads((example_runs["attach"] / "summary.json").read_text())
     assert summary["run"]["collisions"] == 0
     assert summary["plugin"]["taken"] == {"leaver_N": "leaver", "leaver_S": "leaver",
-                                          "parker_E": "parker", "parker_W": "parker"}
+                                          "parker_E": "parker, leaver",
+                                          "parker_W": "parker"}
     cars = summary["cars"]
-    assert "parked" in cars["parker_W"] and "parked" in cars["parker_E"]
+    assert "parked" in cars["parker_W"] and "exited" not in cars["parker_W"]
+    assert "parked" in cars["parker_E"] and "exited" in cars["parker_E"]
     assert "exited" in cars["leaver_N"] and "exited" in cars["leaver_S"]
-    # a leaver starts at its stop's until (5 s, 20 s), not before
+    # a leaver starts at its stop's until (5 s, 20 s); parker_E 20 s (its stop's
+    # duration) after it has parked
     events = [json.loads(x) for x in _events(example_runs["attach"]).splitlines()]
     starts = {e["car"]: e["t"] for e in events if e["type"] == "leave_start"}
-    assert starts == {"leaver_N": 5.0, "leaver_S": 20.0}
+    assert starts == {"leaver_N": 5.0, "leaver_S": 20.0,
+                      "parker_E": round(cars["parker_E"]["parked"] + 20.0, 6)}
     # the ones the policies cannot serve are SUMO's, and SUMO drives them to their ends
     back = summary["plugin"]["handed_back"]
     assert set(back) == {"courteous_through", "courteous_inside"}

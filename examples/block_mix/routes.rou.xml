@@ -2,8 +2,9 @@
 <!-- Demand of the block_mix example (sorted by departure time, as SUMO reads it): ordinary
      cars (no random dawdling or speed factor, so that runs differ by the cars
      alone) driving through the block and one parking the SUMO way; cars of vType "courteous"
-     that park (a parkingArea stop ahead) or leave a space (inserted parked,
-     departPos="stop", leaving at the stop's "until" by the exit their route ends on); and
+     that park (a parkingArea stop ahead: parker_W stays, its trip ends there; parker_E
+     leaves again after the stop's duration by the exit its route ends on) or leave a
+     space (inserted parked, departPos="stop", leaving at the stop's "until"); and
      two courteous ones the plugin hands back to SUMO (no parking stop; inserted inside
      the block, not at an entry). -->
 <routes xmlns:xsi="http://www.w3.org/2001/XMLSchema-instance" xsi:noNamespaceSchemaLocation="http://sumo.dlr.de/xsd/routes_file.xsd">
@@ -17,7 +18,7 @@
         <stop parkingArea="P_S_out_2" until="20"/>
     </trip>
     <trip id="car_0" type="car" depart="1.00" from="entry_NW_W" to="exit_NE_E" departLane="best" departSpeed="max"/>
-    <trip id="parker_W" type="courteous" depart="2.00" from="entry_NW_W" to="exit_NE_E">
+    <trip id="parker_W" type="courteous" depart="2.00" from="entry_NW_W" to="N_in_1">
         <stop parkingArea="P_N_in_3" duration="10000"/>
     </trip>
     <trip id="car_park" type="car" depart="4.00" from="entry_ST_S" to="exit_NT_N" departLane="best">
@@ -25,7 +26,7 @@
     </trip>
     <trip id="car_1" type="car" depart="6.00" from="entry_SE_S" to="exit_NW_N" departLane="best" departSpeed="max"/>
     <trip id="parker_E" type="courteous" depart="8.00" from="entry_SE_E" to="exit_SW_W">
-        <stop parkingArea="P_S_in_1" duration="10000"/>
+        <stop parkingArea="P_S_in_1" duration="20"/>
     </trip>
     <trip id="car_2" type="car" depart="10.00" from="entry_NE_N" to="exit_SW_S" departLane="best" departSpeed="max"/>
     <trip id="courteous_through" type="courteous" depart="12.00" from="entry_NT_N" to="exit_ST_S"/>
