@@ -48,6 +48,16 @@ as one block (the shipped ``sumo_net/block.net.xml`` is one) is refused with one
 are deployed on the net at attach time (about a second) and the automata come from the
 cache (``runs/cache`` by default; synthesized once per net).
 
+Outputs (with `attach`'s ``out``): events.jsonl (the loop's events, see `courteous.runlog`,
+plus ``taken`` when a vehicle becomes ours, with its ``role`` and the parkingArea named, and
+``handed_back`` with the ``reason``), trajectories.npz (every step of our cars), demand.json
+(the parkers and leavers taken) and summary.json (`courteous.cosim.Cosim.summary`: the
+collisions, and per car its ``parked`` / ``exited`` times [s]; ``plugin``: the vehicles
+taken and handed back). SUMO's own outputs stay SUMO's: its tripinfo has a record with
+``vaporized="traci"`` for each SUMO vehicle of ours it let go (our cars' times are in
+summary.json); its records of the cars it drives are those of a run in which ours are
+there.
+
 SUMO options a scenario with courteous cars should set: ``time-to-teleport -1`` (SUMO's jam
 teleport would remove a car of ours standing for long, e.g. parked) and ``collision.action
 warn`` or ``none`` (collisions with our cars are ours to find, with the body polygons:
