@@ -1019,9 +1019,7 @@ class Cosim:
                     sp = self.config.sensors
                     claim(cid, _HERE if red or was is None else
                           claimed_poses(was, self.world, sp),
-                          frozenset(h.other for h in hz
-                                    if h.other and h.cause != "safe_distance"),
-                          sp.corridor_margin)
+                          frozenset(h.other for h in hz if h.other), sp.corridor_margin)
             sim.set_pose(cid, x, y, th, v,
                          signals=(SIGNAL_LEFT if sl else 0) | (SIGNAL_RIGHT if sr else 0))
             if cmd is None and type(c) is ParkedController:

@@ -115,9 +115,8 @@ def claimed_poses(me: CarView, world: WorldView, params: SensorParams) -> np.nda
     every metre from where I am over `safe_gap` + `release`, while I keep my corridor
     (`ahead` applies to me); only my pose when I leave my path. The caller leaves out what
     I am not entitled to: my next stretch while a red light holds me, and any claim
-    against a car I wait for by right of way (`courteous.sim.sumo.SumoPort.claim_path`),
-    so that no wait of mine holds a car I let go first. A car whose body is in my next
-    stretch (``safe_distance``) is still kept from coming further in."""
+    against a car I wait for (`courteous.sim.sumo.SumoPort.claim_path`), so that no wait
+    of mine holds the car I wait for: it passes, kept only from my body."""
     here = np.array([[me.x, me.y, me.theta]])
     ctx = _ctx(me, world, params)
     if not _keeps_corridor(ctx):

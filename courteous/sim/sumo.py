@@ -752,8 +752,8 @@ class SumoPort:
         (`courteous.sense.claimed_poses`), whose bodies, `margin` [m] larger all round (the
         margin its own sensors add to its swept body), SUMO's cars are kept out of by the
         guard (`_guard`) from the next step on, as they are kept out of its body; but not
-        the cars in `yields` (ids of the cars it lets go first by right of way: a claim
-        against one would hold us both). A single pose claims nothing beyond the body."""
+        the cars in `yields` (ids of the cars it waits for: a claim against one would hold
+        us both). A single pose claims nothing beyond the body."""
         if car_id in self._cars:
             self._paths[car_id] = (poses, yields, margin)
 
