@@ -28,6 +28,7 @@ from __future__ import annotations
 
 import argparse
 import math
+import os
 import signal
 import sys
 import time
@@ -145,9 +146,34 @@ def _states(text: str) -> int:
     return value
 
 
+def _columns() -> int:
+    """Return the terminal's width in columns as `shutil.get_terminal_size` does (COLUMNS,
+    else the terminal of stdout, else 80), without importing shutil (about 0.005 s CPU)."""
+    try:
+        columns = int(os.environ.get("COLUMNS", "0"))
+    except ValueError:
+        columns = 0
+    if columns <= 0:
+        try:
+            columns = os.get_terminal_size(sys.__stdout__.fileno()).columns  # type: ignore[union-attr]
+        except (AttributeError, ValueError, OSError):
+            columns = 0
+    return columns or 80
+
+
+class _Formatter(argparse.RawDescriptionHelpFormatter):
+    """argparse's formatter keeping the description's line breaks; its width from
+    `_columns` (argparse's own imports shutil to learn it)."""
+
+    def __init__(self, prog: str, indent_increment: int = 2, max_help_position: int = 24,
+                 width: int | None = None) -> None:
+        super().__init__(prog, indent_increment, max_help_position,
+                         _columns() - 2 if width is None else width)
+
+
 def _parser() -> argparse.ArgumentParser:
     ap = ArgumentParser(prog=PROG, description=__doc__.split("\n\n")[0], epilog=_NET_EPILOG,
-                 formatter_class=argparse.RawDescriptionHelpFormatter)
+                        formatter_class=_Formatter)
     ap.add_argument("spec", help=".slugsin, .structuredslugs or .spec file")
     ap.add_argument("--out", help="write the strategy automaton as JSON here")
     ap.add_argument("--dot", help="write the strategy automaton as Graphviz DOT here")
@@ -216,9 +242,10 @@ def _run(args: argparse.Namespace) -> int:
     try:
         check_output_files(("--out", args.out), ("--dot", args.dot),   # before the work
                            ("--emit-slugsin", args.emit_slugsin))
-        from courteous.resources import find
+        if not Path(args.spec).exists():     # specs/... from any folder: the shipped spec
+            from courteous.resources import find
 
-        args.spec = str(find(args.spec))     # specs/... from any folder: the shipped spec
+            args.spec = str(find(args.spec))
         spec = read_any(args.spec)
         if args.emit_slugsin:
             from courteous.gr1.slugsin import write_slugsin

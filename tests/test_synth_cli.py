@@ -290,12 +290,17 @@ def test_max_cpu_stops_with_exit_3(tmp_path, capsys):
 
 HEAVY = ("numpy", "scipy", "shapely", "matplotlib", "networkx", "sumolib", "libsumo", "omega",
          "courteous.controllers", "courteous.gr1.explain", "courteous.gr1.parse")
+#: imported by dd, dataclasses or argparse at their own import time, used only in methods
+#: a synthesis does not call (about 0.05 s CPU of start-up together)
+DEFERRED = ("inspect", "dd.bdd", "dd._parser", "dd._copy", "dd.autoref", "astutils",
+            "pickle", "pprint", "subprocess", "shutil")
 
 
 def test_synth_start_up_imports_no_heavy_module(tmp_path):
     """Synthesis of a tiny realizable slugsin spec (read, solve, extract, check) imports none
     of the heavy modules (networkx alone cost 0.3 s CPU of start-up, through dd and the
-    checker), nor the explanation or the infix parser it does not need."""
+    checker), nor the explanation or the infix parser it does not need, nor the modules that
+    its libraries import for methods it does not call."""
     spec = tmp_path / "s.slugsin"
     spec.write_text("[INPUT]\nx\n\n[OUTPUT]\ny\n\n[SYS_TRANS]\n| ! y' x'\n| y' ! x'\n\n"
                     "[ENV_LIVENESS]\nx\n\n[SYS_LIVENESS]\ny\n")
@@ -308,3 +313,4 @@ def test_synth_start_up_imports_no_heavy_module(tmp_path):
     loaded = set(p.stdout.split("MODULES ", 1)[1].split())
     assert "dd.cudd" in loaded        # the work was really done with CUDD
     assert not {m for m in loaded if m.split(".")[0] in HEAVY or m in HEAVY}
+    assert not loaded & set(DEFERRED), loaded & set(DEFERRED)

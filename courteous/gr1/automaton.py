@@ -21,45 +21,68 @@ JSON layout (``to_json`` / ``from_json``)::
 from __future__ import annotations
 
 import json
-from dataclasses import dataclass, field
 from pathlib import Path
 
 from courteous.errors import InputFileError
+from courteous.gr1.record import Frozen, Record
 
 FORMAT = "courteous-automaton/1"
 
 
-@dataclass(frozen=True)
-class VarInfo:
+_set = object.__setattr__
+
+
+class VarInfo(Frozen):
     """Name and domain of an automaton variable (Boolean, or integer in [lo, hi])."""
 
+    __slots__ = ("name", "is_bool", "lo", "hi")
     name: str
-    is_bool: bool = True
-    lo: int = 0
-    hi: int = 1
+    is_bool: bool
+    lo: int
+    hi: int
+
+    def __init__(self, name: str, is_bool: bool = True, lo: int = 0, hi: int = 1) -> None:
+        _set(self, "name", name)
+        _set(self, "is_bool", is_bool)
+        _set(self, "lo", lo)
+        _set(self, "hi", hi)
 
 
-@dataclass(frozen=True)
-class State:
+class State(Frozen):
     """One automaton state: inputs and outputs at one step, goal counter, successor ids."""
 
+    __slots__ = ("id", "inputs", "outputs", "goal", "successors")
     id: int
     inputs: dict[str, bool | int]
     outputs: dict[str, bool | int]
     goal: int
     successors: tuple[int, ...]
 
+    def __init__(self, id: int, inputs: dict[str, bool | int],  # noqa: A002 - the state id
+                 outputs: dict[str, bool | int], goal: int,
+                 successors: tuple[int, ...]) -> None:
+        _set(self, "id", id)
+        _set(self, "inputs", inputs)
+        _set(self, "outputs", outputs)
+        _set(self, "goal", goal)
+        _set(self, "successors", successors)
 
-@dataclass
-class Automaton:
+
+class Automaton(Record):
     """An explicit Mealy automaton with stable state ids (see module docstring)."""
 
-    inputs: tuple[VarInfo, ...]
-    outputs: tuple[VarInfo, ...]
-    states: list[State]
-    initial: tuple[int, ...]
-    value_names: dict[str, tuple[str, ...]] = field(default_factory=dict)
-    meta: dict = field(default_factory=dict)
+    _fields = ("inputs", "outputs", "states", "initial", "value_names", "meta")
+
+    def __init__(self, inputs: tuple[VarInfo, ...], outputs: tuple[VarInfo, ...],
+                 states: list[State], initial: tuple[int, ...],
+                 value_names: dict[str, tuple[str, ...]] | None = None,
+                 meta: dict | None = None) -> None:
+        self.inputs = inputs
+        self.outputs = outputs
+        self.states = states
+        self.initial = initial
+        self.value_names = {} if value_names is None else value_names
+        self.meta = {} if meta is None else meta
 
     def __len__(self) -> int:
         return len(self.states)

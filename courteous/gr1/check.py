@@ -21,7 +21,6 @@ from __future__ import annotations
 
 import math
 from collections.abc import Iterable
-from dataclasses import dataclass, field
 
 from courteous.errors import VerificationError
 from courteous.gr1.automaton import Automaton
@@ -41,6 +40,7 @@ from courteous.gr1.formula import (
     Variable,
     Xor,
 )
+from courteous.gr1.record import Record
 
 Value = bool | int
 MAX_INPUT_VALUATIONS = 1 << 16   # admissible valuations per state, at most
@@ -288,14 +288,17 @@ def _in_domain(v: Variable, val: object) -> bool:
     return isinstance(val, int) and not isinstance(val, bool) and v.lo <= val <= v.hi
 
 
-@dataclass
-class CheckReport:
+class CheckReport(Record):
     """Result of `check_automaton`: `ok` iff `violations` is empty; counts of what was checked."""
 
-    violations: list[str] = field(default_factory=list)
-    states: int = 0
-    transitions: int = 0
-    input_valuations: int = 0
+    _fields = ("violations", "states", "transitions", "input_valuations")
+
+    def __init__(self, violations: list[str] | None = None, states: int = 0,
+                 transitions: int = 0, input_valuations: int = 0) -> None:
+        self.violations = [] if violations is None else violations
+        self.states = states
+        self.transitions = transitions
+        self.input_valuations = input_valuations
 
     @property
     def ok(self) -> bool:

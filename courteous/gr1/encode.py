@@ -20,10 +20,10 @@ import sys
 import time
 import warnings
 from collections.abc import Iterable
-from dataclasses import dataclass, field
 from typing import Any
 
 from courteous.errors import SpecError
+from courteous.gr1._imports import dataclasses, import_deferring
 from courteous.gr1.formula import (
     Add,
     And,
@@ -42,19 +42,26 @@ from courteous.gr1.formula import (
     Xor,
 )
 
+#: modules that `dd.cudd` imports at its own import time but needs only in a few methods
+#: (JSON/pickle dumps, the expression parser, copying to `dd.autoref`, minterm enumeration,
+#: pretty printing, Graphviz): imported when dd first uses them (about 0.03 s CPU less)
+DD_DEFERRED = ("dd._copy", "dd._parser", "dd.autoref", "dd.bdd", "pickle", "pprint",
+               "subprocess")
+
 
 @functools.cache
 def _cudd() -> Any:
     """Return the module `dd.cudd`, imported on first use, or None if it does not import.
 
     dd imports networkx (an optional dependency it needs only for `to_nx`) at import time,
-    about 0.3 s CPU; it is kept out of that import and `to_nx` imports it when called."""
+    about 0.3 s CPU; it is kept out of that import and `to_nx` imports it when called. The
+    modules of `DD_DEFERRED` are imported when dd first uses them (`import_deferring`)."""
     blocked = "networkx" not in sys.modules
     if blocked:
         sys.modules["networkx"] = None  # type: ignore[assignment]  # dd: 'no networkx'
     try:
+        cudd = import_deferring("dd.cudd", DD_DEFERRED)
         import dd._utils
-        import dd.cudd
     except ImportError:  # pragma: no cover - CUDD ships in the dd wheel
         return None
     finally:
@@ -62,7 +69,7 @@ def _cudd() -> Any:
             del sys.modules["networkx"]
     if getattr(dd._utils, "_nx", 0) is None:
         dd._utils.import_module = importlib.import_module   # networkx on demand
-    return dd.cudd
+    return cudd
 
 
 def _is_cudd(bdd: Any) -> bool:
@@ -70,12 +77,26 @@ def _is_cudd(bdd: Any) -> bool:
     return mod is not None and isinstance(bdd, mod.BDD)
 
 
-def new_manager(reordering: bool = False) -> Any:
-    """Return a fresh BDD manager: `dd.cudd.BDD` if available, else `dd.autoref.BDD`."""
+#: CUDD's initial computed-table size [entries] for a manager of a small spec (CUDD grows
+#: it when its hit rate is high); dd's default, 2**18 entries, costs about 0.01 s CPU to
+#: allocate, more than the whole solve of a spec with a few bits
+SMALL_CACHE = 2**14
+#: the memory estimate [bytes] CUDD is started with: it sizes only CUDD's reserve for
+#: out-of-memory recovery and `LOOSE_UP_TO` (set apart below), not a limit; dd's default,
+#: 2**30, costs about 0.006 s CPU at start-up to reserve
+MEMORY_ESTIMATE = 2**28
+#: below this many nodes [nodes] CUDD's unique table grows fast (dd's default: what its
+#: 2**30-byte estimate gives, 2**30 / 32-byte nodes / 5)
+LOOSE_UP_TO = 2**30 // 32 // 5
+
+
+def new_manager(reordering: bool = False, small: bool = False) -> Any:
+    """Return a fresh BDD manager: `dd.cudd.BDD` if available, else `dd.autoref.BDD`;
+    `small`: start CUDD with a `SMALL_CACHE`-entry computed table (for a spec of few bits)."""
     cudd = _cudd()
     if cudd is not None:
-        bdd = cudd.BDD()
-        bdd.configure(reordering=reordering)
+        bdd = cudd.BDD(MEMORY_ESTIMATE, SMALL_CACHE if small else None)
+        bdd.configure(reordering=reordering, loose_up_to=LOOSE_UP_TO)
         return bdd
     import dd.autoref
 
@@ -113,15 +134,17 @@ def nbits(var: Variable) -> int:
     return max(1, (var.hi - var.lo).bit_length())
 
 
-@dataclass
 class Bits:
     """An integer term: value = ``offset + sum(2**k * bits[k])`` (bits are BDDs, LSB first)."""
 
-    offset: int
-    bits: list
+    __slots__ = ("offset", "bits")
+
+    def __init__(self, offset: int, bits: list) -> None:
+        self.offset = offset
+        self.bits = bits
 
 
-@dataclass
+@dataclasses.dataclass
 class Encoding:
     """A spec as BDDs: per-clause BDDs, section conjunctions and the bit layout.
 
@@ -148,8 +171,8 @@ class Encoding:
     sys_trans: Any
     env_live: list[Any]
     sys_live: list[Any]
-    prime_map: dict[str, str] = field(default_factory=dict)
-    unprime_map: dict[str, str] = field(default_factory=dict)
+    prime_map: dict[str, str] = dataclasses.field(default_factory=dict)
+    unprime_map: dict[str, str] = dataclasses.field(default_factory=dict)
     reorder_at: float | None = None   # CPU time [s] (process clock) to enable reordering at
 
     def maybe_reorder(self) -> None:
@@ -416,7 +439,9 @@ def encode(spec: Spec, reordering: bool | None = None, bdd: Any = None) -> Encod
     _check_sections(spec)
     if len({v.name for v in spec.variables}) != len(spec.variables):
         raise SpecError("a variable is declared twice", spec.path)
-    bdd = new_manager(reordering=False) if bdd is None else bdd
+    if bdd is None:
+        bdd = new_manager(reordering=False,
+                          small=sum(nbits(v) for v in spec.variables) <= SMALL_BITS)
     bits: dict[str, list[str]] = {}
     x, y = [], []
     k = 0

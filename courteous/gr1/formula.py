@@ -8,93 +8,143 @@ hashable. Integer variables are bounded: `Variable(lo, hi)`; Boolean ones have `
 from __future__ import annotations
 
 from collections.abc import Iterator
-from dataclasses import dataclass, field
 from typing import Literal
+
+from courteous.gr1.record import Frozen, Record
 
 # ---------------------------------------------------------------- terms and formulas
 
 
-@dataclass(frozen=True)
-class Const:
+_set = object.__setattr__
+
+
+class Const(Frozen):
     """Boolean constant TRUE / FALSE."""
 
+    __slots__ = ("value",)
     value: bool
 
+    def __init__(self, value: bool) -> None:
+        _set(self, "value", value)
 
-@dataclass(frozen=True)
-class Var:
+
+class Var(Frozen):
     """Reference to a variable; `primed` is its value at the next step (``x'``)."""
 
+    __slots__ = ("name", "primed")
     name: str
-    primed: bool = False
+    primed: bool
+
+    def __init__(self, name: str, primed: bool = False) -> None:
+        _set(self, "name", name)
+        _set(self, "primed", primed)
 
 
-@dataclass(frozen=True)
-class IntConst:
+class IntConst(Frozen):
     """Integer literal (only inside comparisons and sums)."""
 
+    __slots__ = ("value",)
     value: int
 
+    def __init__(self, value: int) -> None:
+        _set(self, "value", value)
 
-@dataclass(frozen=True)
-class Add:
+
+class _Binary(Frozen):
+    """A node with two operands `left` and `right`."""
+
+    __slots__ = ("left", "right")
+    left: Formula
+    right: Formula
+
+    def __init__(self, left: Formula | Term, right: Formula | Term) -> None:
+        _set(self, "left", left)
+        _set(self, "right", right)
+
+
+class Add(_Binary):
     """Exact integer sum of two terms (no wrap-around, as in slugs)."""
 
+    __slots__ = ()
     left: Term
     right: Term
 
 
-@dataclass(frozen=True)
-class Not:
+class Not(Frozen):
+    """Negation of `arg`."""
+
+    __slots__ = ("arg",)
     arg: Formula
 
+    def __init__(self, arg: Formula) -> None:
+        _set(self, "arg", arg)
 
-@dataclass(frozen=True)
-class And:
+
+class And(Frozen):
+    """Conjunction of `args`."""
+
+    __slots__ = ("args",)
     args: tuple[Formula, ...]
 
+    def __init__(self, args: tuple[Formula, ...]) -> None:
+        _set(self, "args", args)
 
-@dataclass(frozen=True)
-class Or:
+
+class Or(Frozen):
+    """Disjunction of `args`."""
+
+    __slots__ = ("args",)
     args: tuple[Formula, ...]
 
-
-@dataclass(frozen=True)
-class Xor:
-    left: Formula
-    right: Formula
+    def __init__(self, args: tuple[Formula, ...]) -> None:
+        _set(self, "args", args)
 
 
-@dataclass(frozen=True)
-class Implies:
-    left: Formula
-    right: Formula
+class Xor(_Binary):
+    """Exclusive or of `left` and `right`."""
+
+    __slots__ = ()
 
 
-@dataclass(frozen=True)
-class Iff:
-    left: Formula
-    right: Formula
+class Implies(_Binary):
+    """Implication `left` -> `right`."""
+
+    __slots__ = ()
+
+
+class Iff(_Binary):
+    """Equivalence `left` <-> `right`."""
+
+    __slots__ = ()
 
 
 CompareOp = Literal["=", "!=", "<", "<=", ">", ">="]
 
 
-@dataclass(frozen=True)
-class Compare:
+class Compare(Frozen):
     """Integer comparison `left op right` over terms."""
 
+    __slots__ = ("op", "left", "right")
     op: CompareOp
     left: Term
     right: Term
 
+    def __init__(self, op: CompareOp, left: Term, right: Term) -> None:
+        _set(self, "op", op)
+        _set(self, "left", left)
+        _set(self, "right", right)
 
-@dataclass(frozen=True)
-class InSet:
+
+class InSet(Frozen):
     """Membership of an integer variable in a finite set of values (a bound named set)."""
 
+    __slots__ = ("var", "values")
     var: Var
     values: frozenset[int]
+
+    def __init__(self, var: Var, values: frozenset[int]) -> None:
+        _set(self, "var", var)
+        _set(self, "values", values)
 
 
 Term = IntConst | Var | Add
@@ -169,39 +219,53 @@ def to_text(f: Formula | Term) -> str:
 # ---------------------------------------------------------------- specification
 
 
-@dataclass(frozen=True)
-class Variable:
+class Variable(Frozen):
     """A declared variable: an input (owner 'env') or an output (owner 'sys').
 
     Boolean variables have ``is_bool=True`` (and lo=0, hi=1); integers range over [lo, hi].
     """
 
+    __slots__ = ("name", "owner", "is_bool", "lo", "hi")
     name: str
     owner: Literal["env", "sys"]
-    is_bool: bool = True
-    lo: int = 0
-    hi: int = 1
+    is_bool: bool
+    lo: int
+    hi: int
+
+    def __init__(self, name: str, owner: Literal["env", "sys"], is_bool: bool = True,
+                 lo: int = 0, hi: int = 1) -> None:
+        _set(self, "name", name)
+        _set(self, "owner", owner)
+        _set(self, "is_bool", is_bool)
+        _set(self, "lo", lo)
+        _set(self, "hi", hi)
 
 
-@dataclass(frozen=True)
-class Clause:
+class Clause(Frozen):
     """One conjunct of a section (or one liveness goal), with where it came from.
 
     `text` is the source line (or a generated description, e.g. the member of a `forall`),
     `line` its 1-based line number in `Spec.path`, `label` a short human name.
     """
 
+    __slots__ = ("formula", "text", "line", "label")
     formula: Formula
-    text: str = ""
-    line: int | None = None
-    label: str = ""
+    text: str
+    line: int | None
+    label: str
+
+    def __init__(self, formula: Formula, text: str = "", line: int | None = None,
+                 label: str = "") -> None:
+        _set(self, "formula", formula)
+        _set(self, "text", text)
+        _set(self, "line", line)
+        _set(self, "label", label)
 
 
 SECTIONS = ("env_init", "sys_init", "env_trans", "sys_trans", "env_liveness", "sys_liveness")
 
 
-@dataclass
-class Spec:
+class Spec(Record):
     """A GR(1) specification: (env_init & []env_trans & []<>env_liveness) ->
     (sys_init & []sys_trans & []<>sys_liveness), Mealy semantics as in slugs.
 
@@ -209,17 +273,25 @@ class Spec:
     automaton can be read without the binding that produced the spec.
     """
 
-    inputs: tuple[Variable, ...] = ()
-    outputs: tuple[Variable, ...] = ()
-    env_init: tuple[Clause, ...] = ()
-    sys_init: tuple[Clause, ...] = ()
-    env_trans: tuple[Clause, ...] = ()
-    sys_trans: tuple[Clause, ...] = ()
-    env_liveness: tuple[Clause, ...] = ()
-    sys_liveness: tuple[Clause, ...] = ()
-    name: str = ""
-    path: str | None = None
-    value_names: dict[str, tuple[str, ...]] = field(default_factory=dict)
+    _fields = ("inputs", "outputs", *SECTIONS, "name", "path", "value_names")
+
+    def __init__(self, inputs: tuple[Variable, ...] = (), outputs: tuple[Variable, ...] = (),
+                 env_init: tuple[Clause, ...] = (), sys_init: tuple[Clause, ...] = (),
+                 env_trans: tuple[Clause, ...] = (), sys_trans: tuple[Clause, ...] = (),
+                 env_liveness: tuple[Clause, ...] = (), sys_liveness: tuple[Clause, ...] = (),
+                 name: str = "", path: str | None = None,
+                 value_names: dict[str, tuple[str, ...]] | None = None) -> None:
+        self.inputs = inputs
+        self.outputs = outputs
+        self.env_init = env_init
+        self.sys_init = sys_init
+        self.env_trans = env_trans
+        self.sys_trans = sys_trans
+        self.env_liveness = env_liveness
+        self.sys_liveness = sys_liveness
+        self.name = name
+        self.path = path
+        self.value_names = {} if value_names is None else value_names
 
     @property
     def variables(self) -> tuple[Variable, ...]:

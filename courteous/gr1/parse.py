@@ -51,7 +51,6 @@ from __future__ import annotations
 import os
 import re
 from collections.abc import Callable, Iterable, Mapping, Sequence
-from dataclasses import dataclass, field
 from typing import NamedTuple
 
 from courteous.errors import SpecError
@@ -79,6 +78,7 @@ from courteous.gr1.formula import (
     conj,
     disj,
 )
+from courteous.gr1.record import Frozen
 from courteous.gr1.slugsin import (
     SourceLine,
     build_spec,
@@ -142,16 +142,18 @@ SetLike = Iterable[Member]
 FunctionLike = Callable[[Member], SetLike] | Mapping[Member, SetLike]
 
 
-@dataclass
 class _Context:
     """Names bound at compile time (empty for plain structuredslugs)."""
 
-    extended: bool = False
-    sets: Mapping[str, SetLike] = field(default_factory=dict)
-    functions: Mapping[str, FunctionLike] = field(default_factory=dict)
-    families: dict[str, tuple[Member, ...]] = field(default_factory=dict)
-    value_names: dict[str, tuple[str, ...]] = field(default_factory=dict)
-    bound: dict[str, Member] = field(default_factory=dict)
+    def __init__(self, extended: bool = False, sets: Mapping[str, SetLike] | None = None,
+                 functions: Mapping[str, FunctionLike] | None = None,
+                 value_names: dict[str, tuple[str, ...]] | None = None) -> None:
+        self.extended = extended
+        self.sets: Mapping[str, SetLike] = {} if sets is None else sets
+        self.functions: Mapping[str, FunctionLike] = {} if functions is None else functions
+        self.families: dict[str, tuple[Member, ...]] = {}
+        self.value_names: dict[str, tuple[str, ...]] = {} if value_names is None else value_names
+        self.bound: dict[str, Member] = {}
 
 
 def _members(values: SetLike) -> tuple[Member, ...]:
@@ -161,12 +163,16 @@ def _members(values: SetLike) -> tuple[Member, ...]:
     return tuple(values)
 
 
-@dataclass(frozen=True)
-class _Named:
+class _Named(Frozen):
     """A value name not yet resolved to an integer (needs a variable with value names)."""
 
+    __slots__ = ("name", "col")
     name: str
     col: int
+
+    def __init__(self, name: str, col: int) -> None:
+        object.__setattr__(self, "name", name)
+        object.__setattr__(self, "col", col)
 
 
 class _T(NamedTuple):

@@ -22,7 +22,6 @@ from __future__ import annotations
 import os
 import re
 from collections.abc import Iterable, Iterator
-from dataclasses import dataclass
 from pathlib import Path
 
 from courteous.errors import SpecError
@@ -46,6 +45,7 @@ from courteous.gr1.formula import (
     Variable,
     Xor,
 )
+from courteous.gr1.record import Frozen
 
 #: section header -> Spec attribute ('inputs' / 'outputs' for the declarations)
 SECTION_HEADERS: dict[str, str] = {
@@ -78,19 +78,26 @@ _SECTION_USE = {
 _NAME = re.compile(r"[A-Za-z_][^\s']*\Z")  # slugsin: any token from a letter, no prime
 _INFIX_NAME = re.compile(r"[A-Za-z_][A-Za-z0-9_@.]*\Z")  # names the infix formats can refer to
 _BIT0 = re.compile(r"(?P<base>.+)@0\.(?P<lo>-?\d+)\.(?P<hi>-?\d+)\Z")
+_set = object.__setattr__
 
 
 # ---------------------------------------------------------------- shared reading helpers
 
 
-@dataclass(frozen=True)
-class SourceLine:
+class SourceLine(Frozen):
     """One line of a spec file: 1-based number, raw text, and the section it lies in."""
 
+    __slots__ = ("number", "text", "section", "comment")
     number: int
     text: str
     section: str  # Spec attribute name, see SECTION_HEADERS
     comment: str  # the comment line directly above ('' if none)
+
+    def __init__(self, number: int, text: str, section: str, comment: str) -> None:
+        _set(self, "number", number)
+        _set(self, "text", text)
+        _set(self, "section", section)
+        _set(self, "comment", comment)
 
 
 def read_source(path_or_text: str | os.PathLike[str], name: str | None = None,
@@ -197,15 +204,22 @@ def build_spec(decls: dict[str, list[Variable]], clauses: dict[str, list[Clause]
 # ---------------------------------------------------------------- integer bit groups
 
 
-@dataclass(frozen=True)
-class IntegerGroup:
+class IntegerGroup(Frozen):
     """Bits of one blasted integer ``x: lo...hi`` (little-endian, value = lo + sum 2^i b_i)."""
 
+    __slots__ = ("name", "owner", "lo", "hi", "bits")
     name: str
     owner: str
     lo: int
     hi: int
     bits: tuple[str, ...]
+
+    def __init__(self, name: str, owner: str, lo: int, hi: int, bits: tuple[str, ...]) -> None:
+        _set(self, "name", name)
+        _set(self, "owner", owner)
+        _set(self, "lo", lo)
+        _set(self, "hi", hi)
+        _set(self, "bits", bits)
 
 
 def integer_groups(variables: Iterable[Variable]) -> dict[str, IntegerGroup]:

@@ -22,36 +22,45 @@ detection (Z only shrinks, so once some Y_j fails the initial condition the spec
 from __future__ import annotations
 
 import time
-from dataclasses import dataclass, field
 from typing import Any, Literal
 
 from courteous.errors import SynthesisError
+from courteous.gr1._imports import dataclasses
 from courteous.gr1.encode import Encoding, and_exists, encode, or_forall
 from courteous.gr1.formula import Spec
+from courteous.gr1.record import Frozen, Record
 
 
-@dataclass(frozen=True)
-class Finding:
+class Finding(Frozen):
     """A diagnostic about the spec: `level` error / warning / info, a short `code`, text."""
 
+    __slots__ = ("level", "code", "message")
     level: Literal["error", "warning", "info"]
     code: str
     message: str
+
+    def __init__(self, level: Literal["error", "warning", "info"], code: str,
+                 message: str) -> None:
+        object.__setattr__(self, "level", level)
+        object.__setattr__(self, "code", code)
+        object.__setattr__(self, "message", message)
 
 
 class OutOfBudget(SynthesisError):
     """`solve` passed its CPU deadline before the fixpoint was reached."""
 
 
-@dataclass
-class Layer:
+class Layer(Record):
     """One Y-rank layer of goal j: the set Y_m and the greatest fixpoints X_{m,i} in it."""
 
-    y: Any
-    xs: list[Any]
+    _fields = ("y", "xs")
+
+    def __init__(self, y: Any, xs: list[Any]) -> None:
+        self.y = y
+        self.xs = xs
 
 
-@dataclass
+@dataclasses.dataclass
 class SolveResult:
     """Outcome of `solve`: never None; says realizable or not and what was computed.
 
@@ -73,14 +82,14 @@ class SolveResult:
     initial_winning: Any
     losing_inputs: Any
     complete: bool
-    layers: list[list[Layer]] = field(default_factory=list)
-    findings: list[Finding] = field(default_factory=list)
-    iterations: dict[str, int] = field(default_factory=dict)
-    times: dict[str, float] = field(default_factory=dict)
+    layers: list[list[Layer]] = dataclasses.field(default_factory=list)
+    findings: list[Finding] = dataclasses.field(default_factory=list)
+    iterations: dict[str, int] = dataclasses.field(default_factory=dict)
+    times: dict[str, float] = dataclasses.field(default_factory=dict)
     lost_at: tuple[int, int] | None = None
     lost_region: Any = None
     #: strategy extraction's symbolic relations, shared by copies (dataclasses.replace)
-    strategy_cache: dict = field(default_factory=dict, repr=False, compare=False)
+    strategy_cache: dict = dataclasses.field(default_factory=dict, repr=False, compare=False)
 
     @property
     def bdd_nodes(self) -> int:

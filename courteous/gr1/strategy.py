@@ -47,35 +47,35 @@ def _info(spec_vars: tuple) -> tuple[VarInfo, ...]:
                          v.hi if not v.is_bool else 1) for v in spec_vars)
 
 
-def _sorted_minterms(bdd: Any, u: Any, care: set[str], order: list[str],
-                     limit: int | None = None, what: str = "") -> list[dict]:
-    """Return the minterms of `u` over `care`, sorted by the bits of `order` (MSB last).
+def _sorted_minterms(bdd: Any, u: Any, order: list[str], limit: int | None = None,
+                     what: str = "") -> list[dict]:
+    """Return the minterms of `u` over the bits `order` (its support lies within them),
+    sorted as the integers with bit k = ``order[k]``.
 
     SynthesisError, before anything is enumerated, if there are more than `limit` of them
     (the bound that keeps a huge input space from filling the memory); `what` is its
     message, with ``{n}`` for the count."""
     if limit is not None:
-        n = bdd.count(u, nvars=len(care)) if care else (0 if u == bdd.false else 1)
+        n = bdd.count(u, nvars=len(order)) if order else (0 if u == bdd.false else 1)
         if n > limit:
             raise SynthesisError(what.format(n=n) if what else
                                  f"{n:.3g} minterms, beyond the bound {limit}")
-    ms = list(bdd.pick_iter(u, care_vars=care))
-    ms.sort(key=lambda m: tuple(m[b] for b in reversed(order)))
-    return ms
+    return [{b: bool(c >> k & 1) for k, b in enumerate(order)}
+            for c in sorted(_Codes(bdd, order).minterms(u))]
 
 
 class _Codes:
-    """Minterms of BDDs over the next bits as integers: bit k of a code is the k-th bit of
-    ``x + y`` (the current order of the encoding), so a next-state code is a state code."""
+    """Minterms of BDDs over the bits `bits` as integers: bit k of a code is ``bits[k]``.
+    Over the next bits ``xp + yp`` a code is a state code (the bits of ``x + y``)."""
 
-    def __init__(self, bdd: Any, xp: list[str], yp: list[str]) -> None:
+    def __init__(self, bdd: Any, bits: list[str]) -> None:
         self.bdd = bdd
-        self.pos = {b: k for k, b in enumerate(xp + yp)}
-        self.care = (1 << (len(xp) + len(yp))) - 1
+        self.pos = {b: k for k, b in enumerate(bits)}
+        self.care = (1 << len(bits)) - 1
         self.spread: dict[int, list[int]] = {}
 
     def minterms(self, u: Any) -> list[int]:
-        """Return the codes of the minterms of `u` (support within the next bits)."""
+        """Return the codes of the minterms of `u` (its support within the bits)."""
         bdd, pos = self.bdd, self.pos
         false = bdd.false
         memo: dict[tuple[int, bool], list[tuple[int, int]]] = {}
@@ -177,9 +177,8 @@ def _extract(result: SolveResult, max_states: int, max_transitions: int) -> Auto
     z = result.winning
     n_goals = len(result.layers)
     xy = enc.x + enc.y
-    codes = _Codes(bdd, enc.xp, enc.yp)
+    codes = _Codes(bdd, enc.xp + enc.yp)
     x_mask = (1 << len(enc.x)) - 1
-    care_x = set(enc.x)
 
     def assign(code: int) -> dict[str, bool]:
         return {b: bool(code >> k & 1) for k, b in enumerate(xy)}
@@ -209,14 +208,14 @@ def _extract(result: SolveResult, max_states: int, max_transitions: int) -> Auto
     for b in enc.y:                 # one initial output per input: each bit 0 when it may
         low = ~bdd.var(b)
         sys_ok &= ~bdd.exist(ys, sys_ok & low) | low
-    for xa in _sorted_minterms(bdd, enc.env_init, care_x, enc.x, max_states,
+    y_codes = _Codes(bdd, enc.y)
+    for xa in _sorted_minterms(bdd, enc.env_init, enc.x, max_states,
                                f"strategy exceeds {max_states} states "
                                "({n:.3g} initial inputs); explicit extraction stopped"):
-        cand = let(bdd, xa, sys_ok)
-        ya = bdd.pick(cand, care_vars=ys)
-        if ya is None:
+        ya = y_codes.minterms(let(bdd, xa, sys_ok))     # exactly one (the bits 0 first)
+        if not ya:
             raise SynthesisError("internal: an admissible initial input has no winning output")
-        initial.append(add(code_of({**xa, **ya}), 0))
+        initial.append(add(code_of(xa) | min(ya) << len(enc.x), 0))
     # the initial states' own transitions (one per admissible next input) bound the whole:
     # past the bound, stop before building anything large
     first = 0

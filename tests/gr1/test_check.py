@@ -2,8 +2,6 @@
 
 from __future__ import annotations
 
-import dataclasses
-
 import pytest
 
 from courteous.gr1.automaton import Automaton, State, VarInfo
@@ -120,7 +118,7 @@ def test_checker_rejects_strategy_with_a_dropped_edge(drop, large):
     spec = _copy_spec()
     aut = extract_strategy(solve(spec))
     s = aut.states[0]
-    broken = dataclasses.replace(s, successors=s.successors[:drop] + s.successors[drop + 1:])
+    broken = s.replace(successors=s.successors[:drop] + s.successors[drop + 1:])
     aut.states[0] = broken
     assert not check_automaton(spec, aut, large=large).ok
 
@@ -195,12 +193,12 @@ def test_bulk_check_on_a_large_extracted_strategy():
     s, bad = next((s, u) for s in aut.states for u in aut.states
                   if u.inputs == aut.states[s.successors[0]].inputs
                   and not sys_trans.holds(val(s), val(u)))
-    planted = dataclasses.replace(aut, states=list(aut.states))
-    planted.states[s.id] = dataclasses.replace(s, successors=(bad.id, *s.successors[1:]))
+    planted = aut.replace(states=list(aut.states))
+    planted.states[s.id] = s.replace(successors=(bad.id, *s.successors[1:]))
     rep = check_automaton(spec, planted)
     assert f"transition {s.id}->{bad.id} violates sys_trans" in rep.violations
-    dropped = dataclasses.replace(aut, states=list(aut.states))
-    dropped.states[s.id] = dataclasses.replace(s, successors=s.successors[1:])
+    dropped = aut.replace(states=list(aut.states))
+    dropped.states[s.id] = s.replace(successors=s.successors[1:])
     rep = check_automaton(spec, dropped)
     assert any(v.startswith(f"state {s.id}: no successor for admissible next input")
                for v in rep.violations)
