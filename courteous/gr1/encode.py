@@ -113,6 +113,30 @@ def let(bdd: Any, defs: dict, u: Any) -> Any:
     return bdd.let(defs, u) if defs else u
 
 
+def pick(bdd: Any, u: Any, care: Iterable[str]) -> dict[str, bool] | None:
+    """Return one satisfying assignment of `u` over the bits `care` (and any other bit on its
+    path), None if `u` is FALSE: the one dd's ``bdd.pick(u, care)`` gives - the first path
+    to TRUE, low branches first, the bits off the path False - without dd's enumeration
+    module (its import costs more than a small solve)."""
+    if u == bdd.false:
+        return None
+    out = dict.fromkeys(care, False)
+    value = True                   # the reference's parity: complement edges flip it
+    node = u
+    while True:
+        if node.negated:
+            value = not value
+        if node.var is None:       # CUDD's one terminal, TRUE under this parity
+            return out
+        low = node.low
+        if low.var is not None or value != low.negated:   # the low branch is satisfiable
+            out[node.var] = False
+            node = low
+        else:
+            out[node.var] = True
+            node = node.high
+
+
 def and_exists(bdd: Any, u: Any, v: Any, qvars: Iterable[str]) -> Any:
     r"""Return ``\E qvars: u /\ v`` (CUDD's and-abstract where available)."""
     if _is_cudd(bdd):

@@ -26,38 +26,56 @@ for, and only while the budget lasts.
 
 from __future__ import annotations
 
-import dataclasses
 import time
-from dataclasses import dataclass, field
 from typing import Any
 
-from courteous.gr1.encode import Encoding, let
+from courteous.gr1._imports import dataclasses
+from courteous.gr1.encode import Encoding, let, pick
 from courteous.gr1.formula import Clause
+from courteous.gr1.record import Frozen, Record
 from courteous.gr1.solve import Finding, OutOfBudget, SolveResult, solve
 
 
-@dataclass(frozen=True)
-class Step:
+class Step(Frozen):
     """One step of a counter-play: inputs chosen by the environment, a system reply."""
 
+    __slots__ = ("inputs", "outputs", "note")
     inputs: dict[str, bool | int]
     outputs: dict[str, bool | int] | None
-    note: str = ""
+    note: str
+
+    def __init__(self, inputs: dict[str, bool | int], outputs: dict[str, bool | int] | None,
+                 note: str = "") -> None:
+        object.__setattr__(self, "inputs", inputs)
+        object.__setattr__(self, "outputs", outputs)
+        object.__setattr__(self, "note", note)
 
 
-@dataclass
-class Explanation:
-    """Why a spec is (un)realizable: `kind`, a message, responsible clauses and goals, trace."""
+class Explanation(Record):
+    """Why a spec is (un)realizable: `kind`, a message, responsible clauses and goals, trace.
 
-    realizable: bool
-    kind: str                   # realizable | vacuous | init | safety | liveness | unknown
-    message: str
-    clauses: list[tuple[str, Clause]] = field(default_factory=list)  # (section, clause)
-    goals: list[int] = field(default_factory=list)
-    trace: list[Step] = field(default_factory=list)
-    findings: list[Finding] = field(default_factory=list)
-    complete: bool = True       # False if the clause search ran out of its time budget
-    searched: bool = True       # False if no clause search was asked for (or possible)
+    `kind` is realizable | vacuous | init | safety | liveness | unknown; `clauses` holds
+    (section, clause) pairs; `complete` is False if the clause search ran out of its time
+    budget, `searched` False if no clause search was asked for (or possible).
+    """
+
+    _fields = ("realizable", "kind", "message", "clauses", "goals", "trace", "findings",
+               "complete", "searched")
+
+    def __init__(self, realizable: bool, kind: str, message: str,
+                 clauses: list[tuple[str, Clause]] | None = None,
+                 goals: list[int] | None = None, trace: list[Step] | None = None,
+                 findings: list[Finding] | None = None, complete: bool = True,
+                 searched: bool = True) -> None:
+        self.realizable = realizable
+        self.kind = kind
+        self.message = message
+        self.clauses = [] if clauses is None else clauses
+        self.goals = [] if goals is None else goals
+        self.trace = [] if trace is None else trace
+        self.findings = [] if findings is None else findings
+        self.complete = complete
+        self.searched = searched
 
     def text(self, spec_path: str | None = None) -> str:
         """Return a readable multi-line explanation."""
@@ -136,11 +154,11 @@ def counter_play(enc: Encoding, winning: Any, losing_inputs: Any, steps: int = 6
     bdd = enc.bdd
     spec = enc.spec
     out: list[Step] = []
-    xa = bdd.pick(losing_inputs, care_vars=set(enc.x))
+    xa = pick(bdd, losing_inputs, enc.x)
     if xa is None:
         return out
     ys = let(bdd, xa, enc.sys_init & ~winning)
-    ya = bdd.pick(ys, care_vars=set(enc.y))
+    ya = pick(bdd, ys, enc.y)
     if ya is None:
         out.append(Step(enc.decode(xa, spec.inputs), None,
                         "no initial output satisfies sys_init"))
@@ -176,13 +194,13 @@ def counter_play(enc: Encoding, winning: Any, losing_inputs: Any, steps: int = 6
             if fair != bdd.false and len(spec.env_liveness) > 0:
                 note = f"environment assumption #{k} holds next"
                 k = (k + 1) % len(live_next)
-        xp = bdd.pick(pool, care_vars=set(enc.xp))
+        xp = pick(bdd, pool, enc.xp)
         if xp is None:
             out.append(Step({}, None, "no admissible input keeps the system losing"))
             break
         ins = enc.decode(xp, spec.inputs, primed=True)
         replies = let(bdd, xp, tr_s)
-        yp = bdd.pick(replies, care_vars=set(enc.yp))
+        yp = pick(bdd, replies, enc.yp)
         if yp is None:
             out.append(Step(ins, None, "the system has no reply satisfying sys_trans"))
             break
@@ -214,7 +232,7 @@ def explain(result: SolveResult, budget_s: float = 10.0, clauses: bool = True) -
     # 1. initial condition
     no_output = enc.env_init & ~bdd.exist(enc.y, enc.sys_init)
     if no_output != bdd.false:
-        xa = bdd.pick(no_output, care_vars=set(enc.x))
+        xa = pick(bdd, no_output, enc.x)
         ins = enc.decode(xa, spec.inputs)
         msg = ("unrealizable: sys_init has no solution for the admissible initial input "
                + " ".join(f"{n}={_fmt(v)}" for n, v in ins.items()))
