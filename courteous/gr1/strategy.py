@@ -66,19 +66,31 @@ def _sorted_minterms(bdd: Any, u: Any, order: list[str], limit: int | None = Non
 
 class _Codes:
     """Minterms of BDDs over the bits `bits` as integers: bit k of a code is ``bits[k]``.
-    Over the next bits ``xp + yp`` a code is a state code (the bits of ``x + y``)."""
+    Over the next bits ``xp + yp`` a code is a state code (the bits of ``x + y``).
+
+    The paths of every node met are kept (`MEMO_CUBES` at most, then forgotten), so the
+    sub-BDDs that the cofactors of one relation share are walked once per extraction; the
+    nodes are kept alive with them (a freed node's id could name another one)."""
+
+    #: bound on the (mask, value) pairs kept across calls [pairs]
+    MEMO_CUBES = 2_000_000
 
     def __init__(self, bdd: Any, bits: list[str]) -> None:
         self.bdd = bdd
         self.pos = {b: k for k, b in enumerate(bits)}
         self.care = (1 << len(bits)) - 1
         self.spread: dict[int, list[int]] = {}
+        self.memo: dict[tuple[int, bool], tuple[Any, list[tuple[int, int]]]] = {}
+        self.kept = 0
 
     def minterms(self, u: Any) -> list[int]:
         """Return the codes of the minterms of `u` (its support within the bits)."""
         bdd, pos = self.bdd, self.pos
         false = bdd.false
-        memo: dict[tuple[int, bool], list[tuple[int, int]]] = {}
+        if self.kept > self.MEMO_CUBES:
+            self.memo.clear()
+            self.kept = 0
+        memo = self.memo
 
         def cubes(v: Any, neg: bool) -> list[tuple[int, int]]:
             # (mask, value) pairs of the paths of v (complemented if neg) to TRUE
@@ -87,12 +99,13 @@ class _Codes:
             key = (int(v), neg)
             got = memo.get(key)
             if got is not None:
-                return got
+                return got[1]
             n = neg != v.negated
             bit = 1 << pos[v.var]
             out = [(m | bit, val) for m, val in cubes(v.low, n)]
             out += [(m | bit, val | bit) for m, val in cubes(v.high, n)]
-            memo[key] = out
+            memo[key] = (v, out)
+            self.kept += len(out)
             return out
 
         if u == false:
@@ -226,6 +239,10 @@ def _extract(result: SolveResult, max_states: int, max_transitions: int) -> Auto
             raise SynthesisError(f"strategy extraction would enumerate {first:.3g} input "
                                  f"valuations, beyond its bound of {max_transitions} "
                                  "transitions; explicit extraction stopped")
+    # no dynamic reordering from here on: the solve's order suits the relations, and
+    # sifting while they are built costs more than it saves (measured: slugs_fastslow_ICRA
+    # 0.77 s with it, 0.09 s without; amba_ahb_realizable_2 3.4 s, 2.0 s)
+    bdd.configure(reordering=False)
     if not order:
         strat: list[Any] = []
     else:                  # they do not depend on sys_init: one build for every copy
@@ -233,43 +250,56 @@ def _extract(result: SolveResult, max_states: int, max_transitions: int) -> Auto
         strat = result.strategy_cache.get(key)
         if strat is None:
             strat = result.strategy_cache[key] = _relations(result)
-    bdd.configure(reordering=False)
     bit_pos = {b: k for k, b in enumerate(xy)}
 
     def mask_of(u: Any) -> int:
         return sum(1 << bit_pos[b] for b in bdd.support(u) if b in bit_pos)
 
+    def bits_of(mask: int) -> list[tuple[int, str]]:
+        return [(k, b) for k, b in enumerate(xy) if mask >> k & 1]
+
+    # cofactors at a state, memoised on the state bits in the BDD's support: states that
+    # agree there share them (the relation of goal j and its count; the goals)
     goal_mask = [mask_of(g) for g in enc.sys_live]
-    goal_at: dict[tuple[int, int], Any] = {}     # cofactors of the goals, by their support
+    goal_bits = [bits_of(m) for m in goal_mask]
+    goal_at: dict[tuple[int, int], Any] = {}
+    strat_mask = [mask_of(u) for u in strat]
+    strat_bits = [bits_of(m) for m in strat_mask]
+    rel_at: dict[tuple[int, int], tuple[Any, int]] = {}
     succs: list[list[int]] = []
     n_trans = 0
     n_care = len(enc.xp) + len(enc.yp)
+    false = bdd.false
     done = 0
     while done < len(order):
         code, j = order[done]
         done += 1
-        s = assign(code)
-        r = let(bdd, s, strat[j])
-        n = bdd.count(r, nvars=n_care) if r != bdd.false else 0
+        rkey = (j, code & strat_mask[j])
+        got = rel_at.get(rkey)
+        if got is None:
+            r = let(bdd, {b: bool(code >> k & 1) for k, b in strat_bits[j]}, strat[j])
+            got = rel_at[rkey] = (r, int(bdd.count(r, nvars=n_care)) if r != false else 0)
+        r, n = got
         if n_trans + n > max_transitions:
             raise SynthesisError(f"strategy extraction would enumerate {n_trans + n:.3g} "
                                  f"input valuations, beyond its bound of {max_transitions} "
                                  "transitions; explicit extraction stopped")
-        n_trans += int(n)
+        n_trans += n
         out: list[tuple[int, int]] = []
         k = j
         rem = r
         for _ in range(n_goals):
-            if rem == bdd.false:
+            if rem == false:
                 break
             gkey = (k, code & goal_mask[k])
             g = goal_at.get(gkey)
             if g is None:
-                g = goal_at[gkey] = let(bdd, s, enc.sys_live[k])
+                g = goal_at[gkey] = let(bdd, {b: bool(code >> i & 1) for i, b in goal_bits[k]},
+                                        enc.sys_live[k])
             out += [(c, k) for c in codes.minterms(rem & ~g)]
             rem = rem & g
             k = (k + 1) % n_goals
-        if rem != bdd.false:           # every goal holds: the counter comes back to j
+        if rem != false:               # every goal holds: the counter comes back to j
             out += [(c, j) for c in codes.minterms(rem)]
         out.sort(key=lambda t: t[0] & x_mask)
         ids = []
@@ -277,20 +307,18 @@ def _extract(result: SolveResult, max_states: int, max_transitions: int) -> Auto
             sid = index.get(t)
             ids.append(sid if sid is not None else add(*t))
         succs.append(ids)
-    fields = []                      # (name, is_bool, lo, bit positions) per variable
+    fields = []       # (name, is_bool, lo, first bit position, mask) per variable
     for v in spec.variables:
-        fields.append((v.name, v.is_bool, 0 if v.is_bool else v.lo,
-                       [bit_pos[b] for b in enc.bits[v.name]]))
+        ps = [bit_pos[b] for b in enc.bits[v.name]]    # consecutive, LSB first
+        if ps != list(range(ps[0], ps[0] + len(ps))):
+            raise SynthesisError(f"internal: the bits of {v.name} are not consecutive")
+        fields.append((v.name, v.is_bool, 0 if v.is_bool else v.lo, ps[0],
+                       (1 << len(ps)) - 1))
     n_in = len(spec.inputs)
 
     def values(code: int, part: list) -> dict[str, bool | int]:
-        out: dict[str, bool | int] = {}
-        for name, is_bool, lo, ps in part:
-            c = 0
-            for k, p in enumerate(ps):
-                c |= (code >> p & 1) << k
-            out[name] = bool(c) if is_bool else lo + c
-        return out
+        return {name: bool(code >> p & 1) if is_bool else lo + (code >> p & mask)
+                for name, is_bool, lo, p, mask in part}
 
     states: list[State] = []
     for sid, (code, j) in enumerate(order):
