@@ -1,9 +1,10 @@
 """Check an explicit automaton against a GR(1) spec, independently of the BDD solver.
 
 Reads only the Spec's formulas (evaluated here, on explicit assignments, by this module's own
-evaluator) and the `Automaton`; for automata of `LARGE_TRANSITIONS` transitions or more, the
-number of admissible inputs is counted on a BDD of env_trans (or env_init) alone, built in a
-manager of its own (no fixpoint, nothing of the solve). The automaton is correct when:
+evaluator) and the `Automaton`; for inputs of more than `COUNT_INPUTS` valuations (and in the
+bulk check of large automata), the number of admissible inputs is counted on a BDD of
+env_trans (or env_init) alone, built in a manager of its own (no fixpoint, nothing of the
+solve), and enumerated only where the automaton falls short. The automaton is correct when:
 
 1. every state's values lie in the declared domains;
 2. every initial input allowed by env_init has an initial state, and every initial state
@@ -20,7 +21,8 @@ manager of its own (no fixpoint, nothing of the solve). The automaton is correct
 from __future__ import annotations
 
 import math
-from collections.abc import Iterable
+import sys
+from collections.abc import Callable, Iterable
 
 from courteous.errors import VerificationError
 from courteous.gr1.automaton import Automaton
@@ -224,6 +226,30 @@ class _Section:
         return True
 
 
+    def between(self, vals: list[dict]) -> Callable[[int, int], bool]:
+        """Return ``holds(s, t)``: whether every clause holds on (vals[s], vals[t]), for
+        states s, t. Each group's key values are numbered once per state, so a transition
+        costs one integer key per group (not a tuple of its values)."""
+        tables = []
+        for fs, cv, nv, _ in self.parts:
+            cid: dict[tuple, int] = {}
+            nid: dict[tuple, int] = {}
+            kc = [cid.setdefault(tuple([v[n] for n in cv]), len(cid)) for v in vals]
+            kn = [nid.setdefault(tuple([v[n] for n in nv]), len(nid)) for v in vals]
+            tables.append((fs, kc, kn, len(nid), {}))
+
+        def holds(s: int, t: int) -> bool:
+            for fs, kc, kn, width, cache in tables:
+                key = kc[s] * width + kn[t]
+                v = cache.get(key)
+                if v is None:
+                    v = cache[key] = all(f(vals[s], vals[t]) for f in fs)
+                if not v:
+                    return False
+            return True
+
+        return holds
+
     def solutions(self, inputs: list[Variable], base: dict, primed: bool,
                   limit: int) -> list[tuple]:
         """Return the input valuations (tuples in `inputs` order) satisfying every clause.
@@ -364,7 +390,14 @@ def strongly_connected(n: int, edges: Iterable[tuple[int, int]]) -> list[int]:
     return comp
 
 
-LARGE_TRANSITIONS = 2_000   # from this many transitions on, the bulk check (numpy)
+#: from this many transitions on, the bulk check (numpy); from `LARGE_NUMPY` on if numpy is
+#: imported already (the bulk check's fixed cost is numpy's import, about 0.1 s CPU;
+#: measured: 4,437 transitions 0.12 s explicit, 0.23 s bulk; 18,840: 0.44 s, 0.24 s)
+LARGE_TRANSITIONS = 8_000
+LARGE_NUMPY = 2_000
+#: beyond this many input valuations the explicit check counts the admissible inputs on a
+#: BDD (enumerating them is exponential in the inputs: 18 Boolean inputs took 11 s)
+COUNT_INPUTS = 16
 
 
 def _report(aut: Automaton, max_violations: int):
@@ -383,11 +416,13 @@ def check_automaton(spec: Spec, aut: Automaton, max_violations: int = 50,
                     large: bool | None = None) -> CheckReport:
     """Return the report of checking `aut` against `spec` (see module docstring).
 
-    `large` (default: at least `LARGE_TRANSITIONS` transitions) checks the same conditions
-    in bulk (`_check_large`): each clause group evaluated once per distinct valuation of
-    its support over all transitions, the admissible inputs counted on BDDs."""
+    `large` (default: at least `LARGE_TRANSITIONS` transitions, or `LARGE_NUMPY` with numpy
+    imported) checks the same conditions in bulk (`_check_large`): each clause group
+    evaluated once per distinct valuation of its support over all transitions, the
+    admissible inputs counted on BDDs."""
     if large is None:
-        large = sum(len(s.successors) for s in aut.states) >= LARGE_TRANSITIONS
+        n = sum(len(s.successors) for s in aut.states)
+        large = n >= (LARGE_NUMPY if "numpy" in sys.modules else LARGE_TRANSITIONS)
     if large:
         return _check_large(spec, aut, max_violations)
     rep, bad = _report(aut, max_violations)
@@ -408,36 +443,58 @@ def check_automaton(spec: Spec, aut: Automaton, max_violations: int = 50,
         vals.append(val)
     if rep.violations:
         return rep
+    # many inputs: the admissible ones are counted on a BDD, and enumerated only where the
+    # automaton falls short (as in the bulk check); few: enumerated
+    counting = math.prod(len(_domain(v)) for v in spec.inputs) > COUNT_INPUTS
     # 2. initial condition (forall env-init exists sys-init)
     init_inputs = {tuple(aut.states[i].inputs[n] for n in names_in) for i in aut.initial}
     for i in aut.initial:
         if not env_init.holds(vals[i]) or not sys_init.holds(vals[i]):
             if bad(f"initial state {i} violates env_init or sys_init"):
                 return rep
-    init_adm = env_init.solutions(list(spec.inputs), {}, False, MAX_INPUT_VALUATIONS)
-    rep.input_valuations = len(init_adm)
-    for key in init_adm:
-        if key not in init_inputs:
-            x = dict(zip(names_in, key, strict=True))
-            if bad(f"no initial state for admissible initial input {x}"):
-                return rep
+    want = _admissible_counts(spec, "env_init", [{}]) if counting else None
+    if want is not None and not rep.violations and want[0] == len(init_inputs):
+        rep.input_valuations = want[0]
+    else:
+        init_adm = env_init.solutions(list(spec.inputs), {}, False, MAX_INPUT_VALUATIONS)
+        rep.input_valuations = len(init_adm)
+        for key in init_adm:
+            if key not in init_inputs:
+                x = dict(zip(names_in, key, strict=True))
+                if bad(f"no initial state for admissible initial input {x}"):
+                    return rep
     # 3. transitions (env_trans admissibility cached on the current values it reads)
     env_cur = sorted(n for n, p in support(c.formula for c in spec.env_trans) if not p)
     admissible: dict[tuple, list[tuple]] = {}
+    counts: dict[tuple, int] = {}
+    if counting:
+        keys = list(dict.fromkeys(tuple(v[n] for n in env_cur) for v in vals))
+        got = _admissible_counts(spec, "env_trans",
+                                 [dict(zip(env_cur, k, strict=True)) for k in keys])
+        counts = dict(zip(keys, got, strict=True)) if got is not None else {}
+    counted: set[tuple] = set()
+    env_ok, sys_ok = env_trans.between(vals), sys_trans.between(vals)
     for s in aut.states:
         cur = vals[s.id]
         have = set()
+        fine = True
         for t in s.successors:
             rep.transitions += 1
             nxt = vals[t]
             have.add(tuple(nxt[n] for n in names_in))
-            if not env_trans.holds(cur, nxt):
+            if not env_ok(s.id, t):
+                fine = False
                 if bad(f"transition {s.id}->{t} answers an input env_trans forbids"):
                     return rep
-            elif not sys_trans.holds(cur, nxt):
+            elif not sys_ok(s.id, t):
                 if bad(f"transition {s.id}->{t} violates sys_trans"):
                     return rep
         ck = tuple(cur[n] for n in env_cur)
+        if fine and counts.get(ck) == len(have):   # every admissible input answered
+            if ck not in counted:
+                counted.add(ck)
+                rep.input_valuations += len(have)
+            continue
         adm = admissible.get(ck)
         if adm is None:
             adm = env_trans.solutions(list(spec.inputs), cur, True, MAX_INPUT_VALUATIONS)
@@ -450,13 +507,12 @@ def check_automaton(spec: Spec, aut: Automaton, max_violations: int = 50,
                     return rep
     # 4. liveness, per goal: an SCC of the graph minus goal-j edges holding every assumption
     edges = [(s.id, t) for s in aut.states for t in s.successors]
-    assumptions = [compile_formula(c.formula) for c in spec.env_liveness]
-    goals = [compile_formula(c.formula) for c in spec.sys_liveness]
-    lab_a = {e: frozenset(i for i, a in enumerate(assumptions)
-                          if a(vals[e[0]], vals[e[1]])) for e in edges}
+    assumptions = [_Section([c]).between(vals) for c in spec.env_liveness]
+    goals = [_Section([c]).between(vals) for c in spec.sys_liveness]
+    lab_a = {e: frozenset(i for i, a in enumerate(assumptions) if a(*e)) for e in edges}
     all_a = frozenset(range(len(assumptions)))
     for j, g in enumerate(goals):
-        g_edges = {e for e in edges if g(vals[e[0]], vals[e[1]])}
+        g_edges = {e for e in edges if g(*e)}
         kept = [e for e in edges if e not in g_edges]
         comp = strongly_connected(len(aut.states), kept)
         inner: dict[int, list[tuple[int, int]]] = {}

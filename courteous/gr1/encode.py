@@ -77,13 +77,14 @@ def _is_cudd(bdd: Any) -> bool:
     return mod is not None and isinstance(bdd, mod.BDD)
 
 
-#: CUDD's initial computed-table size [entries] for a manager of a small spec (CUDD grows
-#: it when its hit rate is high); dd's default, 2**18 entries, costs about 0.01 s CPU to
-#: allocate, more than the whole solve of a spec with a few bits
+#: CUDD's initial computed-table size [entries] for a manager of a spec of at most
+#: `SMALL_BITS` bits; dd's default, 2**18 entries, costs about 0.01 s CPU to allocate, more
+#: than the whole solve of a spec with a few bits (measured on the parking bench spec, 14
+#: bits: its solve is no slower with the small table)
 SMALL_CACHE = 2**14
-#: the memory estimate [bytes] CUDD is started with: it sizes only CUDD's reserve for
-#: out-of-memory recovery and `LOOSE_UP_TO` (set apart below), not a limit; dd's default,
-#: 2**30, costs about 0.006 s CPU at start-up to reserve
+#: the memory estimate [bytes] CUDD is started with; dd sets no memory limit from it, and
+#: the fast-growth bound it also sizes is set back to dd's default (`LOOSE_UP_TO`); dd's
+#: own estimate, 2**30, costs about 0.006 s CPU more at start-up
 MEMORY_ESTIMATE = 2**28
 #: below this many nodes [nodes] CUDD's unique table grows fast (dd's default: what its
 #: 2**30-byte estimate gives, 2**30 / 32-byte nodes / 5)

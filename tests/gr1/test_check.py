@@ -170,9 +170,11 @@ def test_scc_over_flat_lists_matches_networkx():
         assert ours == {frozenset(c) for c in nx.strongly_connected_components(g)}
 
 
-def test_bulk_check_on_a_large_extracted_strategy():
-    """A public spec whose strategy has thousands of transitions: the bulk check passes it,
-    and names a planted sys_trans violation and a dropped successor."""
+@BOTH
+def test_check_on_a_large_extracted_strategy(large):
+    """A public spec whose strategy has thousands of transitions and 18 Boolean inputs: the
+    bulk check and the explicit one (its admissible inputs counted on a BDD) pass it, and
+    name a planted sys_trans violation, a dropped successor and a dropped initial state."""
     from pathlib import Path
 
     from courteous.gr1.check import LARGE_TRANSITIONS, _Section
@@ -183,7 +185,7 @@ def test_bulk_check_on_a_large_extracted_strategy():
         pytest.skip("vendored specs not present")
     spec = read_slugsin(path)
     aut = extract_strategy(solve(spec))
-    rep = check_automaton(spec, aut)
+    rep = check_automaton(spec, aut, large=large)
     assert rep.ok and rep.transitions >= LARGE_TRANSITIONS, rep.violations
     sys_trans = _Section(spec.sys_trans)
 
@@ -195,10 +197,13 @@ def test_bulk_check_on_a_large_extracted_strategy():
                   and not sys_trans.holds(val(s), val(u)))
     planted = aut.replace(states=list(aut.states))
     planted.states[s.id] = s.replace(successors=(bad.id, *s.successors[1:]))
-    rep = check_automaton(spec, planted)
+    rep = check_automaton(spec, planted, large=large)
     assert f"transition {s.id}->{bad.id} violates sys_trans" in rep.violations
     dropped = aut.replace(states=list(aut.states))
     dropped.states[s.id] = s.replace(successors=s.successors[1:])
-    rep = check_automaton(spec, dropped)
+    rep = check_automaton(spec, dropped, large=large)
     assert any(v.startswith(f"state {s.id}: no successor for admissible next input")
+               for v in rep.violations)
+    rep = check_automaton(spec, aut.replace(initial=()), large=large)
+    assert any(v.startswith("no initial state for admissible initial input")
                for v in rep.violations)
