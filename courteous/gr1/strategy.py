@@ -86,7 +86,8 @@ class _Codes:
     def minterms(self, u: Any) -> list[int]:
         """Return the codes of the minterms of `u` (its support within the bits)."""
         bdd, pos = self.bdd, self.pos
-        false = bdd.false
+        if u == bdd.false:
+            return []
         if self.kept > self.MEMO_CUBES:
             self.memo.clear()
             self.kept = 0
@@ -108,11 +109,13 @@ class _Codes:
             self.kept += len(out)
             return out
 
-        if u == false:
-            return []
+        try:
+            paths = cubes(u, False)
+        finally:   # the recursive closure is a reference cycle holding BDD nodes: break it,
+            cubes = None  # type: ignore[assignment]  # so no node outlives its manager
         codes: list[int] = []
         spread = self.spread
-        for mask, val in cubes(u, False):
+        for mask, val in paths:
             free = self.care & ~mask
             offs = spread.get(free)
             if offs is None:          # every value of the free bits, as offsets

@@ -109,3 +109,26 @@ def test_transition_bound_stops_before_the_symbolic_strategy_is_built(monkeypatc
     monkeypatch.setattr(strategy, "_relations", never)
     with pytest.raises(SynthesisError, match="beyond its bound of 1 transitions"):
         extract_strategy(solve(_counter_spec()), max_transitions=1)
+
+
+def test_extraction_leaves_no_bdd_node_in_a_reference_cycle():
+    """Nothing extraction builds keeps BDD nodes in a garbage cycle: the cycle collector
+    frees such nodes in any order, possibly after their manager (dd then reports nodes
+    'still referenced upon shutdown')."""
+    import gc
+
+    spec = _counter_spec()
+    gc.collect()
+    gc.disable()
+    try:
+        result = solve(spec)
+        extract_strategy(result)
+        del result
+        gc.set_debug(gc.DEBUG_SAVEALL)
+        gc.collect()
+        held = [o for o in gc.garbage if type(o).__module__ == "dd.cudd"]
+    finally:
+        gc.set_debug(0)
+        gc.garbage.clear()
+        gc.enable()
+    assert held == []
