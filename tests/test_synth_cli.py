@@ -291,9 +291,9 @@ def test_max_cpu_stops_with_exit_3(tmp_path, capsys):
 HEAVY = ("numpy", "scipy", "shapely", "matplotlib", "networkx", "sumolib", "libsumo", "omega",
          "courteous.controllers", "courteous.gr1.explain", "courteous.gr1.parse")
 #: imported by dd, dataclasses or argparse at their own import time, used only in methods
-#: a synthesis does not call (about 0.05 s CPU of start-up together)
+#: a synthesis does not call (logging: only for a warning; about 0.06 s CPU of start-up)
 DEFERRED = ("inspect", "dd.bdd", "dd._parser", "dd._copy", "dd.autoref", "astutils",
-            "pickle", "pprint", "subprocess", "shutil")
+            "logging", "pickle", "pprint", "subprocess", "shutil")
 
 
 def test_synth_start_up_imports_no_heavy_module(tmp_path):
@@ -314,3 +314,20 @@ def test_synth_start_up_imports_no_heavy_module(tmp_path):
     assert "dd.cudd" in loaded        # the work was really done with CUDD
     assert not {m for m in loaded if m.split(".")[0] in HEAVY or m in HEAVY}
     assert not loaded & set(DEFERRED), loaded & set(DEFERRED)
+
+
+def test_dd_logging_deferred_yet_its_messages_kept():
+    """dd imports logging only when it logs beyond INFO: its warnings still reach stderr,
+    and its INFO messages reach a logging configured later."""
+    code = ("import sys\nfrom courteous.gr1.encode import new_manager\n"
+            "b = new_manager()\nb.declare('x')\n"
+            "print('LOGGING', 'logging' in sys.modules)\n"
+            "b.let({}, b.var('x'))\n"              # dd warns: a let without effect
+            "import logging\nlogging.basicConfig(level=logging.DEBUG, stream=sys.stdout)\n"
+            "new_manager()\n")
+    p = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                       timeout=60)
+    assert p.returncode == 0, p.stderr
+    assert "LOGGING False" in p.stdout
+    assert "`defs` is empty" in p.stderr
+    assert "INFO:dd.cudd:Using CUDD" in p.stdout
