@@ -126,21 +126,38 @@ def evaluate(f: object, cur: dict[str, Value], nxt: dict[str, Value] | None = No
     return memo[id(f)]
 
 
+#: deepest expression `compile_formula` nests before it names a node by a local (Python's
+#: parser refuses deeply nested parentheses)
+_INLINE_DEPTH = 40
+_BOOL_NODES = (Const, Not, And, Or, Xor, Implies, Iff, Compare, InSet)
+
+
 def compile_formula(f: object):
     """Return a function ``(cur, nxt) -> value`` evaluating formula or term `f`.
 
-    The formula DAG is turned into straight-line Python, one local per node (shared nodes
-    computed once), so evaluation is linear in the DAG and fast; same semantics as
-    `evaluate`.
+    The formula DAG is turned into straight-line Python: a node used once is written into
+    its parent's expression, a shared one (or one nested deeper than `_INLINE_DEPTH`) gets
+    a local, computed once; so evaluation is linear in the DAG and fast, and the source is
+    short (compiling costs about 30 us per line). Same semantics as `evaluate`.
     """
     order = _postorder(f)
     index = {id(n): k for k, n in enumerate(order)}
+    uses = [0] * len(order)
+    for n in order:
+        for m in _kids(n):
+            uses[index[id(m)]] += 1
     consts: dict[str, object] = {}
     lines = ["def _f(c, n):"]
     ops = {"=": "==", "!=": "!=", "<": "<", "<=": "<=", ">": ">", ">=": ">="}
+    expr: list[str] = [""] * len(order)
+    depth = [0] * len(order)
     for k, n in enumerate(order):
         def t(m: object) -> str:
-            return f"t{index[id(m)]}"
+            return expr[index[id(m)]]
+
+        def b(m: object) -> str:         # as a Boolean: the composite nodes are already
+            return t(m) if isinstance(m, _BOOL_NODES) else f"bool({t(m)})"
+
         if isinstance(n, Const):
             e = "True" if n.value else "False"
         elif isinstance(n, IntConst):
@@ -153,23 +170,31 @@ def compile_formula(f: object):
         elif isinstance(n, Not):
             e = f"(not {t(n.arg)})"
         elif isinstance(n, And):
-            e = "(" + " and ".join(f"bool({t(a)})" for a in n.args) + ")" if n.args else "True"
+            e = "(" + " and ".join(b(a) for a in n.args) + ")" if n.args else "True"
         elif isinstance(n, Or):
-            e = "(" + " or ".join(f"bool({t(a)})" for a in n.args) + ")" if n.args else "False"
+            e = "(" + " or ".join(b(a) for a in n.args) + ")" if n.args else "False"
         elif isinstance(n, Xor):
-            e = f"(bool({t(n.left)}) != bool({t(n.right)}))"
+            e = f"({b(n.left)} != {b(n.right)})"
         elif isinstance(n, Implies):
-            e = f"((not {t(n.left)}) or bool({t(n.right)}))"
+            e = f"((not {t(n.left)}) or {b(n.right)})"
         elif isinstance(n, Iff):
-            e = f"(bool({t(n.left)}) == bool({t(n.right)}))"
+            e = f"({b(n.left)} == {b(n.right)})"
         elif isinstance(n, Add):
             e = f"(int({t(n.left)}) + int({t(n.right)}))"
         elif isinstance(n, Compare):
             e = f"(int({t(n.left)}) {ops[n.op]} int({t(n.right)}))"
         else:
             raise TypeError(f"not a formula node: {n!r}")
-        lines.append(f"    t{k} = {e}")
-    lines.append(f"    return t{len(order) - 1}")
+        kids = _kids(n)
+        depth[k] = 1 + max((depth[index[id(m)]] for m in kids), default=0)
+        leaf = isinstance(n, Const | IntConst | Var)
+        if leaf or (uses[k] == 1 and depth[k] < _INLINE_DEPTH and k < len(order) - 1):
+            expr[k] = e
+        else:
+            lines.append(f"    t{k} = {e}")
+            expr[k] = f"t{k}"
+            depth[k] = 0
+    lines.append(f"    return {expr[-1]}")
     ns: dict[str, object] = dict(consts)
     exec(compile("\n".join(lines), "<formula>", "exec"), ns)  # noqa: S102 - generated here
     fn = ns["_f"]
