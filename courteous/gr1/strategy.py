@@ -265,7 +265,7 @@ def _extract(result: SolveResult, max_states: int, max_transitions: int) -> Auto
     # agree there share them (the relation of goal j and its count; the goals)
     goal_mask = [mask_of(g) for g in enc.sys_live]
     goal_bits = [bits_of(m) for m in goal_mask]
-    goal_at: dict[tuple[int, int], Any] = {}
+    goal_at: dict[tuple[int, int], tuple[Any, Any]] = {}   # (goal, its negation)
     strat_mask = [mask_of(u) for u in strat]
     strat_bits = [bits_of(m) for m in strat_mask]
     rel_at: dict[tuple[int, int], tuple[Any, int]] = {}
@@ -295,12 +295,15 @@ def _extract(result: SolveResult, max_states: int, max_transitions: int) -> Auto
             if rem == false:
                 break
             gkey = (k, code & goal_mask[k])
-            g = goal_at.get(gkey)
-            if g is None:
-                g = goal_at[gkey] = let(bdd, {b: bool(code >> i & 1) for i, b in goal_bits[k]},
-                                        enc.sys_live[k])
-            out += [(c, k) for c in codes.minterms(rem & ~g)]
-            rem = rem & g
+            got_g = goal_at.get(gkey)
+            if got_g is None:
+                g = let(bdd, {b: bool(code >> i & 1) for i, b in goal_bits[k]},
+                        enc.sys_live[k])
+                got_g = goal_at[gkey] = (g, ~g)
+            miss = rem & got_g[1]
+            if miss != false:          # the replies missing goal k keep the counter at k
+                out += [(c, k) for c in codes.minterms(miss)]
+                rem = rem & got_g[0]
             k = (k + 1) % n_goals
         if rem != false:               # every goal holds: the counter comes back to j
             out += [(c, j) for c in codes.minterms(rem)]
@@ -319,16 +322,22 @@ def _extract(result: SolveResult, max_states: int, max_transitions: int) -> Auto
                        (1 << len(ps)) - 1))
     n_in = len(spec.inputs)
 
-    def values(code: int, part: list) -> dict[str, bool | int]:
-        return {name: bool(code >> p & 1) if is_bool else lo + (code >> p & mask)
-                for name, is_bool, lo, p, mask in part}
+    def values(code: int, part: list, seen: dict[int, dict]) -> dict[str, bool | int]:
+        got = seen.get(code)        # states share valuations: decoded once, copied after
+        if got is None:
+            got = seen[code] = {name: bool(code >> p & 1) if is_bool else lo + (code >> p & mask)
+                                for name, is_bool, lo, p, mask in part}
+        return dict(got)
 
     states: list[State] = []
+    f_in, f_out = fields[:n_in], fields[n_in:]
+    seen_in: dict[int, dict] = {}
+    seen_out: dict[int, dict] = {}
     for sid, (code, j) in enumerate(order):
         states.append(State(
             id=sid,
-            inputs=values(code, fields[:n_in]),
-            outputs=values(code, fields[n_in:]),
+            inputs=values(code & x_mask, f_in, seen_in),
+            outputs=values(code & ~x_mask, f_out, seen_out),
             goal=j,
             successors=tuple(succs[sid]),
         ))
