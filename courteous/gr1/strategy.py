@@ -47,38 +47,51 @@ def _info(spec_vars: tuple) -> tuple[VarInfo, ...]:
                          v.hi if not v.is_bool else 1) for v in spec_vars)
 
 
-def _sorted_minterms(bdd: Any, u: Any, care: set[str], order: list[str],
-                     limit: int | None = None, what: str = "") -> list[dict]:
-    """Return the minterms of `u` over `care`, sorted by the bits of `order` (MSB last).
+def _sorted_minterms(bdd: Any, u: Any, order: list[str], limit: int | None = None,
+                     what: str = "") -> list[dict]:
+    """Return the minterms of `u` over the bits `order` (its support lies within them),
+    sorted as the integers with bit k = ``order[k]``.
 
     SynthesisError, before anything is enumerated, if there are more than `limit` of them
     (the bound that keeps a huge input space from filling the memory); `what` is its
     message, with ``{n}`` for the count."""
     if limit is not None:
-        n = bdd.count(u, nvars=len(care)) if care else (0 if u == bdd.false else 1)
+        n = bdd.count(u, nvars=len(order)) if order else (0 if u == bdd.false else 1)
         if n > limit:
             raise SynthesisError(what.format(n=n) if what else
                                  f"{n:.3g} minterms, beyond the bound {limit}")
-    ms = list(bdd.pick_iter(u, care_vars=care))
-    ms.sort(key=lambda m: tuple(m[b] for b in reversed(order)))
-    return ms
+    return [{b: bool(c >> k & 1) for k, b in enumerate(order)}
+            for c in sorted(_Codes(bdd, order).minterms(u))]
 
 
 class _Codes:
-    """Minterms of BDDs over the next bits as integers: bit k of a code is the k-th bit of
-    ``x + y`` (the current order of the encoding), so a next-state code is a state code."""
+    """Minterms of BDDs over the bits `bits` as integers: bit k of a code is ``bits[k]``.
+    Over the next bits ``xp + yp`` a code is a state code (the bits of ``x + y``).
 
-    def __init__(self, bdd: Any, xp: list[str], yp: list[str]) -> None:
+    The paths of every node met are kept (`MEMO_CUBES` at most, then forgotten), so the
+    sub-BDDs that the cofactors of one relation share are walked once per extraction; the
+    nodes are kept alive with them (a freed node's id could name another one)."""
+
+    #: bound on the (mask, value) pairs kept across calls [pairs]
+    MEMO_CUBES = 2_000_000
+
+    def __init__(self, bdd: Any, bits: list[str]) -> None:
         self.bdd = bdd
-        self.pos = {b: k for k, b in enumerate(xp + yp)}
-        self.care = (1 << (len(xp) + len(yp))) - 1
+        self.pos = {b: k for k, b in enumerate(bits)}
+        self.care = (1 << len(bits)) - 1
         self.spread: dict[int, list[int]] = {}
+        self.memo: dict[tuple[int, bool], tuple[Any, list[tuple[int, int]]]] = {}
+        self.kept = 0
 
     def minterms(self, u: Any) -> list[int]:
-        """Return the codes of the minterms of `u` (support within the next bits)."""
+        """Return the codes of the minterms of `u` (its support within the bits)."""
         bdd, pos = self.bdd, self.pos
-        false = bdd.false
-        memo: dict[tuple[int, bool], list[tuple[int, int]]] = {}
+        if u == bdd.false:
+            return []
+        if self.kept > self.MEMO_CUBES:
+            self.memo.clear()
+            self.kept = 0
+        memo = self.memo
 
         def cubes(v: Any, neg: bool) -> list[tuple[int, int]]:
             # (mask, value) pairs of the paths of v (complemented if neg) to TRUE
@@ -87,19 +100,22 @@ class _Codes:
             key = (int(v), neg)
             got = memo.get(key)
             if got is not None:
-                return got
+                return got[1]
             n = neg != v.negated
             bit = 1 << pos[v.var]
             out = [(m | bit, val) for m, val in cubes(v.low, n)]
             out += [(m | bit, val | bit) for m, val in cubes(v.high, n)]
-            memo[key] = out
+            memo[key] = (v, out)
+            self.kept += len(out)
             return out
 
-        if u == false:
-            return []
+        try:
+            paths = cubes(u, False)
+        finally:   # the recursive closure is a reference cycle holding BDD nodes: break it,
+            cubes = None  # type: ignore[assignment]  # so no node outlives its manager
         codes: list[int] = []
         spread = self.spread
-        for mask, val in cubes(u, False):
+        for mask, val in paths:
             free = self.care & ~mask
             offs = spread.get(free)
             if offs is None:          # every value of the free bits, as offsets
@@ -177,9 +193,8 @@ def _extract(result: SolveResult, max_states: int, max_transitions: int) -> Auto
     z = result.winning
     n_goals = len(result.layers)
     xy = enc.x + enc.y
-    codes = _Codes(bdd, enc.xp, enc.yp)
+    codes = _Codes(bdd, enc.xp + enc.yp)
     x_mask = (1 << len(enc.x)) - 1
-    care_x = set(enc.x)
 
     def assign(code: int) -> dict[str, bool]:
         return {b: bool(code >> k & 1) for k, b in enumerate(xy)}
@@ -209,14 +224,14 @@ def _extract(result: SolveResult, max_states: int, max_transitions: int) -> Auto
     for b in enc.y:                 # one initial output per input: each bit 0 when it may
         low = ~bdd.var(b)
         sys_ok &= ~bdd.exist(ys, sys_ok & low) | low
-    for xa in _sorted_minterms(bdd, enc.env_init, care_x, enc.x, max_states,
+    y_codes = _Codes(bdd, enc.y)
+    for xa in _sorted_minterms(bdd, enc.env_init, enc.x, max_states,
                                f"strategy exceeds {max_states} states "
                                "({n:.3g} initial inputs); explicit extraction stopped"):
-        cand = let(bdd, xa, sys_ok)
-        ya = bdd.pick(cand, care_vars=ys)
-        if ya is None:
+        ya = y_codes.minterms(let(bdd, xa, sys_ok))     # exactly one (the bits 0 first)
+        if not ya:
             raise SynthesisError("internal: an admissible initial input has no winning output")
-        initial.append(add(code_of({**xa, **ya}), 0))
+        initial.append(add(code_of(xa) | min(ya) << len(enc.x), 0))
     # the initial states' own transitions (one per admissible next input) bound the whole:
     # past the bound, stop before building anything large
     first = 0
@@ -227,6 +242,10 @@ def _extract(result: SolveResult, max_states: int, max_transitions: int) -> Auto
             raise SynthesisError(f"strategy extraction would enumerate {first:.3g} input "
                                  f"valuations, beyond its bound of {max_transitions} "
                                  "transitions; explicit extraction stopped")
+    # no dynamic reordering from here on: the solve's order suits the relations, and
+    # sifting while they are built costs more than it saves (measured: slugs_fastslow_ICRA
+    # 0.77 s with it, 0.09 s without; amba_ahb_realizable_2 3.4 s, 2.0 s)
+    bdd.configure(reordering=False)
     if not order:
         strat: list[Any] = []
     else:                  # they do not depend on sys_init: one build for every copy
@@ -234,43 +253,59 @@ def _extract(result: SolveResult, max_states: int, max_transitions: int) -> Auto
         strat = result.strategy_cache.get(key)
         if strat is None:
             strat = result.strategy_cache[key] = _relations(result)
-    bdd.configure(reordering=False)
     bit_pos = {b: k for k, b in enumerate(xy)}
 
     def mask_of(u: Any) -> int:
         return sum(1 << bit_pos[b] for b in bdd.support(u) if b in bit_pos)
 
+    def bits_of(mask: int) -> list[tuple[int, str]]:
+        return [(k, b) for k, b in enumerate(xy) if mask >> k & 1]
+
+    # cofactors at a state, memoised on the state bits in the BDD's support: states that
+    # agree there share them (the relation of goal j and its count; the goals)
     goal_mask = [mask_of(g) for g in enc.sys_live]
-    goal_at: dict[tuple[int, int], Any] = {}     # cofactors of the goals, by their support
+    goal_bits = [bits_of(m) for m in goal_mask]
+    goal_at: dict[tuple[int, int], tuple[Any, Any]] = {}   # (goal, its negation)
+    strat_mask = [mask_of(u) for u in strat]
+    strat_bits = [bits_of(m) for m in strat_mask]
+    rel_at: dict[tuple[int, int], tuple[Any, int]] = {}
     succs: list[list[int]] = []
     n_trans = 0
     n_care = len(enc.xp) + len(enc.yp)
+    false = bdd.false
     done = 0
     while done < len(order):
         code, j = order[done]
         done += 1
-        s = assign(code)
-        r = let(bdd, s, strat[j])
-        n = bdd.count(r, nvars=n_care) if r != bdd.false else 0
+        rkey = (j, code & strat_mask[j])
+        got = rel_at.get(rkey)
+        if got is None:
+            r = let(bdd, {b: bool(code >> k & 1) for k, b in strat_bits[j]}, strat[j])
+            got = rel_at[rkey] = (r, int(bdd.count(r, nvars=n_care)) if r != false else 0)
+        r, n = got
         if n_trans + n > max_transitions:
             raise SynthesisError(f"strategy extraction would enumerate {n_trans + n:.3g} "
                                  f"input valuations, beyond its bound of {max_transitions} "
                                  "transitions; explicit extraction stopped")
-        n_trans += int(n)
+        n_trans += n
         out: list[tuple[int, int]] = []
         k = j
         rem = r
         for _ in range(n_goals):
-            if rem == bdd.false:
+            if rem == false:
                 break
             gkey = (k, code & goal_mask[k])
-            g = goal_at.get(gkey)
-            if g is None:
-                g = goal_at[gkey] = let(bdd, s, enc.sys_live[k])
-            out += [(c, k) for c in codes.minterms(rem & ~g)]
-            rem = rem & g
+            got_g = goal_at.get(gkey)
+            if got_g is None:
+                g = let(bdd, {b: bool(code >> i & 1) for i, b in goal_bits[k]},
+                        enc.sys_live[k])
+                got_g = goal_at[gkey] = (g, ~g)
+            miss = rem & got_g[1]
+            if miss != false:          # the replies missing goal k keep the counter at k
+                out += [(c, k) for c in codes.minterms(miss)]
+                rem = rem & got_g[0]
             k = (k + 1) % n_goals
-        if rem != bdd.false:           # every goal holds: the counter comes back to j
+        if rem != false:               # every goal holds: the counter comes back to j
             out += [(c, j) for c in codes.minterms(rem)]
         out.sort(key=lambda t: t[0] & x_mask)
         ids = []
@@ -278,27 +313,31 @@ def _extract(result: SolveResult, max_states: int, max_transitions: int) -> Auto
             sid = index.get(t)
             ids.append(sid if sid is not None else add(*t))
         succs.append(ids)
-    fields = []                      # (name, is_bool, lo, bit positions) per variable
+    fields = []       # (name, is_bool, lo, first bit position, mask) per variable
     for v in spec.variables:
-        fields.append((v.name, v.is_bool, 0 if v.is_bool else v.lo,
-                       [bit_pos[b] for b in enc.bits[v.name]]))
+        ps = [bit_pos[b] for b in enc.bits[v.name]]    # consecutive, LSB first
+        if ps != list(range(ps[0], ps[0] + len(ps))):
+            raise SynthesisError(f"internal: the bits of {v.name} are not consecutive")
+        fields.append((v.name, v.is_bool, 0 if v.is_bool else v.lo, ps[0],
+                       (1 << len(ps)) - 1))
     n_in = len(spec.inputs)
 
-    def values(code: int, part: list) -> dict[str, bool | int]:
-        out: dict[str, bool | int] = {}
-        for name, is_bool, lo, ps in part:
-            c = 0
-            for k, p in enumerate(ps):
-                c |= (code >> p & 1) << k
-            out[name] = bool(c) if is_bool else lo + c
-        return out
+    def values(code: int, part: list, seen: dict[int, dict]) -> dict[str, bool | int]:
+        got = seen.get(code)        # states share valuations: decoded once, copied after
+        if got is None:
+            got = seen[code] = {name: bool(code >> p & 1) if is_bool else lo + (code >> p & mask)
+                                for name, is_bool, lo, p, mask in part}
+        return dict(got)
 
     states: list[State] = []
+    f_in, f_out = fields[:n_in], fields[n_in:]
+    seen_in: dict[int, dict] = {}
+    seen_out: dict[int, dict] = {}
     for sid, (code, j) in enumerate(order):
         states.append(State(
             id=sid,
-            inputs=values(code, fields[:n_in]),
-            outputs=values(code, fields[n_in:]),
+            inputs=values(code & x_mask, f_in, seen_in),
+            outputs=values(code & ~x_mask, f_out, seen_out),
             goal=j,
             successors=tuple(succs[sid]),
         ))

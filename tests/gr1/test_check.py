@@ -2,8 +2,6 @@
 
 from __future__ import annotations
 
-import dataclasses
-
 import pytest
 
 from courteous.gr1.automaton import Automaton, State, VarInfo
@@ -120,7 +118,7 @@ def test_checker_rejects_strategy_with_a_dropped_edge(drop, large):
     spec = _copy_spec()
     aut = extract_strategy(solve(spec))
     s = aut.states[0]
-    broken = dataclasses.replace(s, successors=s.successors[:drop] + s.successors[drop + 1:])
+    broken = s.replace(successors=s.successors[:drop] + s.successors[drop + 1:])
     aut.states[0] = broken
     assert not check_automaton(spec, aut, large=large).ok
 
@@ -172,9 +170,11 @@ def test_scc_over_flat_lists_matches_networkx():
         assert ours == {frozenset(c) for c in nx.strongly_connected_components(g)}
 
 
-def test_bulk_check_on_a_large_extracted_strategy():
-    """A public spec whose strategy has thousands of transitions: the bulk check passes it,
-    and names a planted sys_trans violation and a dropped successor."""
+@BOTH
+def test_check_on_a_large_extracted_strategy(large):
+    """A public spec whose strategy has thousands of transitions and 18 Boolean inputs: the
+    bulk check and the explicit one (its admissible inputs counted on a BDD) pass it, and
+    name a planted sys_trans violation, a dropped successor and a dropped initial state."""
     from pathlib import Path
 
     from courteous.gr1.check import LARGE_TRANSITIONS, _Section
@@ -185,7 +185,7 @@ def test_bulk_check_on_a_large_extracted_strategy():
         pytest.skip("vendored specs not present")
     spec = read_slugsin(path)
     aut = extract_strategy(solve(spec))
-    rep = check_automaton(spec, aut)
+    rep = check_automaton(spec, aut, large=large)
     assert rep.ok and rep.transitions >= LARGE_TRANSITIONS, rep.violations
     sys_trans = _Section(spec.sys_trans)
 
@@ -195,12 +195,15 @@ def test_bulk_check_on_a_large_extracted_strategy():
     s, bad = next((s, u) for s in aut.states for u in aut.states
                   if u.inputs == aut.states[s.successors[0]].inputs
                   and not sys_trans.holds(val(s), val(u)))
-    planted = dataclasses.replace(aut, states=list(aut.states))
-    planted.states[s.id] = dataclasses.replace(s, successors=(bad.id, *s.successors[1:]))
-    rep = check_automaton(spec, planted)
+    planted = aut.replace(states=list(aut.states))
+    planted.states[s.id] = s.replace(successors=(bad.id, *s.successors[1:]))
+    rep = check_automaton(spec, planted, large=large)
     assert f"transition {s.id}->{bad.id} violates sys_trans" in rep.violations
-    dropped = dataclasses.replace(aut, states=list(aut.states))
-    dropped.states[s.id] = dataclasses.replace(s, successors=s.successors[1:])
-    rep = check_automaton(spec, dropped)
+    dropped = aut.replace(states=list(aut.states))
+    dropped.states[s.id] = s.replace(successors=s.successors[1:])
+    rep = check_automaton(spec, dropped, large=large)
     assert any(v.startswith(f"state {s.id}: no successor for admissible next input")
+               for v in rep.violations)
+    rep = check_automaton(spec, aut.replace(initial=()), large=large)
+    assert any(v.startswith("no initial state for admissible initial input")
                for v in rep.violations)
