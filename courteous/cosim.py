@@ -864,8 +864,9 @@ class Cosim:
             cars[cid] = c.view(t)
         for cid, o in self.sim.other_cars().items():
             cars[cid] = _other_view(cid, o)
+        held = getattr(self.sim, "held", None)
         return WorldView(t, cars, self.lanes, self.spaces, RedLanes(self.sim, self.light_lanes),
-                         standing=lay.standing_views)
+                         standing=lay.standing_views, held=held() if held is not None else {})
 
     def step(self) -> None:
         """Run one step of the loop: `begin_step`, the simulator's step, `end_step`."""
@@ -931,11 +932,12 @@ class Cosim:
         self._write(t, dt, lay, cmds)
         t_wrote = time.perf_counter()
         ph["write"] += t_wrote - t_write
-        # SUMO's cars held back by the port's guard wait for the car of ours in their way
-        for vid, cid in getattr(sim, "guard_waits", {}).items():
+        # SUMO's cars held back for ours (the port's guard, SUMO's junction model) wait
+        # for the cars of ours in their way
+        for vid, cids in world.held.items():
             o = world.cars.get(vid)
             if o is not None and abs(o.v) <= 0.1:
-                waits[vid] = {cid}
+                waits[vid] = set(cids)
                 stopped.add(vid)
         for cyc in self.watchdog.update(t + dt, waits, stopped):
             if self.log:

@@ -9,7 +9,7 @@ import math
 import numpy as np
 
 from courteous.sense.index import _cars_table, _Ctx, _ctx, _nonzero, _visible_all
-from courteous.sense.order import _in_next_stretch, _keeps_corridor, priority
+from courteous.sense.order import _in_next_stretch, _keeps_corridor, priority, waits_for_me
 from courteous.sense.prefilter import clear_ahead
 from courteous.sense.world import (
     DEFAULT_PARAMS,
@@ -202,7 +202,8 @@ def ahead(me: CarView, world: WorldView, params: SensorParams = DEFAULT_PARAMS) 
             if float(np.abs(lat_out[i]).min()) > sweep + ctx.corridor_half + 1e-9:
                 continue
             mine = priority(me, world) if mine is None else mine
-            if not priority(c, world) < mine or _in_next_stretch(me, c, world, params):
+            if not priority(c, world) < mine or waits_for_me(c, me, world, params) \
+                    or _in_next_stretch(me, c, world, params):
                 continue
             s, lat = ctx.path.project(_swept_of(c, params.predict, world))
             hit = (s >= ctx.s_front) & (s <= reach) & (np.abs(lat) <= ctx.corridor_half)

@@ -21,7 +21,10 @@ cars of a step.
 
 **Inside the conflict area first** (`holds`). When my body already lies in car c's next
 stretch, c waits for me physically; then no order-wait of mine for c counts (it would hold
-us both), and the condition is asked again without c.
+us both), and the condition is asked again without c. The same holds for a simulator-driven
+car that stands held back for me by the simulator's own account (`waits_for_me`: SUMO's
+guard keeps it out of my body or claim, or SUMO's junction model has it wait for me as a
+junction foe): it lets me go first, so waiting for it would hold us both.
 
 **Why no cycle forms among our cars.** Order-waits go strictly down the order, so a cycle
 of them alone is impossible. A physical wait and an order-wait between the same two cars
@@ -113,7 +116,10 @@ def claimed_poses(me: CarView, world: WorldView, params: SensorParams) -> np.nda
     """Return the rear-axle poses (k, 3) [m, m, rad] whose bodies make up what I claim for
     the simulator's own cars to keep out of: my next stretch, my body placed on my path
     every metre from where I am over `safe_gap` + `release`, while I keep my corridor
-    (`ahead` applies to me); only my pose when I leave my path. The caller leaves out what
+    (`ahead` applies to me), and inside an intersection on to the end of my path through
+    it (I am inside the conflict area: right of way puts me first, so a car of the
+    simulator's must not stop on my way out of it); only my pose when I leave my path.
+    The caller leaves out what
     I am not entitled to: my next stretch while a red light holds me, and any claim
     against a car I wait for (`courteous.sim.sumo.SumoPort.claim_path`), so that no wait
     of mine holds the car I wait for: it passes, kept only from my body."""
@@ -121,8 +127,10 @@ def claimed_poses(me: CarView, world: WorldView, params: SensorParams) -> np.nda
     ctx = _ctx(me, world, params)
     if not _keeps_corridor(ctx):
         return here
-    d_max = max(0.0, min(params.safe_gap + params.release,
-                         ctx.path.length - 1e-6 - ctx.s_ref))
+    want = params.safe_gap + params.release
+    if in_junction(me, world) and ctx.spans:
+        want = max(want, ctx.spans[0][2] - ctx.s_ref)     # to my junction path's end
+    d_max = max(0.0, min(want, ctx.path.length - 1e-6 - ctx.s_ref))
     d = ctx.s_ref + np.linspace(0.0, d_max, int(math.ceil(d_max)) + 1)
     return np.column_stack([ctx.path.point_at(d), ctx.path.headings_at(d)])
 
@@ -144,6 +152,15 @@ def _committed(me: CarView, world: WorldView) -> bool:
     return out
 
 
+def waits_for_me(c: CarView, me: CarView, world: WorldView, params: SensorParams) -> bool:
+    """Return whether car c stands waiting for me by the simulator's own account
+    (`WorldView.held`: SUMO's guard or its junction model holds c back for me): then c is
+    not ahead of me in the order, whatever its rank, and no order-wait of mine for it
+    counts (I am the one it lets go first)."""
+    held = world.held.get(c.id)
+    return held is not None and me.id in held and abs(c.v) <= params.moving
+
+
 def _physical(h: Hazard) -> bool:
     """Return whether a hazard is for a body in my next stretch (`ahead`'s
     ``safe_distance``) or for no car (a red light): waits that right of way never lifts."""
@@ -157,7 +174,7 @@ def _without(world: WorldView, cid: str) -> WorldView:
     if standing is not None and cid in standing:
         standing = None
     return WorldView(world.t, cars, world.lanes, world.spaces, world.red_lanes,
-                     standing=standing)
+                     standing=standing, held=world.held)
 
 
 def holds(cond, me: CarView, world: WorldView, params: SensorParams) -> Hazard:
@@ -169,7 +186,8 @@ def holds(cond, me: CarView, world: WorldView, params: SensorParams) -> Hazard:
     h = cond(me, world, params)
     while h.value and not _physical(h):
         other = world.cars.get(h.other)
-        if other is None or not _in_next_stretch(me, other, world, params):
+        if other is None or not (waits_for_me(other, me, world, params)
+                                 or _in_next_stretch(me, other, world, params)):
             return h
         world = _without(world, h.other)
         h = cond(me, world, params)

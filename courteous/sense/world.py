@@ -382,6 +382,11 @@ class WorldView:
     #: the same mapping object, never changed in place): their part of the sensors' table
     #: is built once for them
     standing: Mapping[str, CarView] | None = field(default=None, compare=False, repr=False)
+    #: simulator-driven cars held back for cars of ours, as the simulator reports them
+    #: (SUMO's guard caps their speed for our bodies and claims; its junction model has them
+    #: wait for ours as junction foes): car -> the ids of ours it waits for
+    held: Mapping[str, frozenset[str]] = field(default_factory=dict, compare=False,
+                                               repr=False)
 
 
 @dataclass(frozen=True)

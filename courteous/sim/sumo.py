@@ -403,6 +403,15 @@ GUARD_GAP = 1.0
 GUARD_MARGIN = 0.3
 GUARD_SWEEP = 1.0
 GUARD_LOOK = 4.0
+#: the lateral margin [m] beyond half its width by which a SUMO car keeps clear of the
+#: body of one of ours that waits for it: it passes wherever it does not touch, for our car
+#: stands until it has passed (kept within `SensorParams.standing_margin`, so that a SUMO
+#: car held by this margin is one our car need not wait for)
+GUARD_YIELD_MARGIN = 0.05
+#: a standing SUMO car this near one of ours moving [m] (either axis) is asked for the
+#: junction foes it waits for, over this much of its route [m] (`SumoPort._junction_waits`)
+JUNCTION_NEAR = 30.0
+JUNCTION_LOOK = 20.0
 _NO_ONE: frozenset[str] = frozenset()   # a body box holds back every SUMO car
 
 
@@ -553,6 +562,9 @@ class SumoPort:
         #: SUMO car -> the car of ours whose body or claim its speed is capped for, at the
         #: last step (the deadlock watchdog's waits of SUMO's cars)
         self.guard_waits: dict[str, str] = {}
+        #: SUMO car standing at the last step -> the moving cars of ours its junction model
+        #: has it wait for (``vehicle.getJunctionFoes``: ours on a foe lane ahead of it)
+        self.junction_waits: dict[str, frozenset[str]] = {}
         self._route_set: dict[str, tuple[str, ...]] = {}  # car -> SUMO route last set
         self._claims: dict[str, str] = {}              # car -> lane it claims now
         self._claim_args: dict[str, tuple] = {}          # car -> its moveToXY there
@@ -957,14 +969,15 @@ class SumoPort:
                     hi += ext
                 else:
                     lo += ext
-                boxes.append((c.x, c.y, math.cos(c.theta), math.sin(c.theta), lo, hi,
-                              0.5 * p.width, cid, _NO_ONE))
                 got = paths.get(cid)
+                boxes.append((c.x, c.y, math.cos(c.theta), math.sin(c.theta), lo, hi,
+                              0.5 * p.width, cid, _NO_ONE,
+                              got[1] if got is not None else _NO_ONE))
                 if got is not None and len(got[0]) > 1:     # its claimed next stretch
                     poses, yields, m = got
                     lo, hi = -p.rear_overhang - m, p.length - p.rear_overhang + m
                     boxes.extend((x, y, math.cos(th), math.sin(th), lo, hi,
-                                  0.5 * p.width + m, cid, yields)
+                                  0.5 * p.width + m, cid, yields, _NO_ONE)
                                  for x, y, th in poses.tolist())
             for vid, o in others.items():
                 if vid in self._rogues or not o.lane:
@@ -973,6 +986,7 @@ class SumoPort:
                 if got is not None:
                     caps[vid], waits[vid] = got
         self.guard_waits = waits
+        self.junction_waits = self._junction_waits(moving, others)
         for vid in self._guarded - set(caps):
             with contextlib.suppress(Exception):     # gone from SUMO meanwhile
                 api.vehicle.setSpeed(vid, -1.0)
@@ -980,11 +994,50 @@ class SumoPort:
             api.vehicle.setSpeed(vid, cap)
         self._guarded = set(caps)
 
+    def _junction_waits(self, moving: list[tuple[str, CarState]],
+                        others: dict[str, CarState]) -> dict[str, frozenset[str]]:
+        """Return, for each SUMO car standing within `JUNCTION_NEAR` [m] of a moving car
+        of ours, the cars of ours SUMO's junction model lists as its foes ahead
+        (``vehicle.getJunctionFoes`` over `JUNCTION_LOOK` [m] of its route): the cars it
+        stands for at a junction. SUMO sees our cars on the lanes it maps them to, so a SUMO
+        car inside a junction waits for one of ours on a foe lane there, which the guard
+        alone does not tell."""
+        out: dict[str, frozenset[str]] = {}
+        if not moving:
+            return out
+        get = getattr(self._api.vehicle, "getJunctionFoes", None)
+        if get is None:                 # a SUMO older than 1.17
+            return out
+        ours = {cid for cid, _ in moving}
+        for vid, o in others.items():
+            if abs(o.v) > 0.1 or vid in self._rogues or not any(
+                    abs(c.x - o.x) < JUNCTION_NEAR and abs(c.y - o.y) < JUNCTION_NEAR
+                    for _, c in moving):
+                continue
+            try:
+                foes = get(vid, JUNCTION_LOOK)
+            except Exception:           # gone from SUMO meanwhile
+                continue
+            mine = frozenset(str(f[0]) for f in foes if str(f[0]) in ours)
+            if mine:
+                out[vid] = mine
+        return out
+
+    def held(self) -> dict[str, frozenset[str]]:
+        """Return SUMO's cars held back for ours at the last step: car -> the cars of ours
+        it waits for (the guard's caps, `guard_waits`, and its junction model's foes,
+        `junction_waits`)."""
+        out = dict(self.junction_waits)
+        for vid, cid in self.guard_waits.items():
+            out[vid] = out.get(vid, frozenset()) | {cid}
+        return out
+
     def _guard_cap(self, vid: str, o: CarState, boxes: list[tuple]
                    ) -> tuple[float, str] | None:
         """Return the speed cap [m/s] of SUMO car `vid` (state `o`) for our bodies `boxes`
         (x, y, cos, sin, rear, front, half width: our body boxes in their frames [m]; our
-        car's id; the cars that box does not hold back), with the car of the first box on
+        car's id; the cars that box does not hold back; the cars that car waits for, which
+        the box holds back by `GUARD_YIELD_MARGIN` only), with the car of the first box on
         its path, or None when its path ahead is clear (`_guard`)."""
         import numpy as np
 
@@ -1001,9 +1054,9 @@ class SumoPort:
         pts = self._path_ahead(vid, o.lane, look)
         if pts is None:
             return None
-        reach = 0.5 * o.width + GUARD_MARGIN
         first, whose = math.inf, ""
-        for bx, by, c, s, lo, hi, hw, cid, _ in near:
+        for bx, by, c, s, lo, hi, hw, cid, _, waiting in near:
+            reach = 0.5 * o.width + (GUARD_YIELD_MARGIN if vid in waiting else GUARD_MARGIN)
             dx, dy = pts[:, 0] - bx, pts[:, 1] - by
             u, w = dx * c + dy * s, -dx * s + dy * c
             du = np.maximum(np.maximum(lo - u, u - hi), 0.0)
