@@ -1,4 +1,4 @@
-"""Two encounters between our cars and SUMO's that the stress campaign at the sweep's
+"""Three encounters between our cars and SUMO's that the stress campaign at the sweep's
 defaults found (`python -m courteous.stress --preset sweep`), replayed from their demand.
 
 - Insertion behind a SUMO car (occupancy 0.9, seed 1): p05 enters at entry_SW_W at 78.4 s,
@@ -10,6 +10,13 @@ defaults found (`python -m courteous.stress --preset sweep`), replayed from thei
   at NW, and the through car t08 comes round the corner; a body standing outside p01's
   straight corridor but inside its swept area must stop p01 (`courteous.sense.ahead`),
   and SUMO's car must keep out of what p01 claims ahead (`SumoPort.claim_path`).
+- A SUMO car held back inside a junction (occupancy 0.65, seed 3): p03 halts mid-turn at
+  NT for p01 parking ahead, and the through car t00 comes into the junction behind it.
+  t00 must stop before p03's path out of the junction (p03 claims it), and p03 must not
+  then yield to t00, which SUMO holds back for it; nor may p01, half way round its turn at
+  NW, wait for t00 standing in the opposite lane, held back by p01's own corner. Any of
+  these left the two cars waiting for each other, and the block jammed behind them (4 of
+  20 parked in 1,500 s).
 """
 
 from __future__ import annotations
@@ -47,4 +54,12 @@ def test_a_uturn_does_not_swing_into_a_sumo_car_round_the_corner(tmp_path):
     s, events = _replay(tmp_path, 0.8, 2, 320.0)
     assert any(e["type"] == "transition" and e["car"] == "p01"
                and str(e.get("policy", "")).startswith("uturn:NW") for e in events)
+    assert s["run"]["collisions"] == 0 and s["run"]["deadlocks"] == 0
+
+
+@pytest.mark.slow
+def test_no_car_waits_for_a_sumo_car_held_back_for_it(tmp_path):
+    s, events = _replay(tmp_path, 0.65, 3, 260.0)
+    done = {e["car"] for e in events if e["type"] in ("parked", "exit")}
+    assert {"p01", "p03", "l00"} <= done
     assert s["run"]["collisions"] == 0 and s["run"]["deadlocks"] == 0

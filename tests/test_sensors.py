@@ -144,6 +144,55 @@ def test_crossing_car_stops_only_the_lower_priority_car():
     assert not ahead(me, WorldView(0.0, {"me": me, "t2": t2}, lanes, SPACES)).value
 
 
+def test_a_simulator_car_held_back_for_me_is_no_car_i_yield_to():
+    """A simulator-driven car (rank 0) standing across my lane 5 m past my front makes me
+    yield (``crossing``); the same car held back for me by the simulator (`WorldView.held`:
+    SUMO's guard or junction model has it wait for me) does not, nor does it once I am the
+    one it waits for and it moves again (held only while it stands); held for another car,
+    it still does."""
+    me = east("me", 56.0, since=5.0)             # front at 60.0
+    lanes = dict(LANES, T=LaneView("T", ((66.0, -10.0), (66.0, 10.0)), junction=True))
+    bg = CarView("bg", 66.0, -1.0, PI / 2, mode="other")
+    cars = {"me": me, "bg": bg}
+    h = ahead(me, WorldView(0.0, cars, lanes, SPACES))
+    assert (h.value, h.cause, h.other) == (True, "crossing", "bg")
+    held = WorldView(0.0, cars, lanes, SPACES, held={"bg": frozenset({"me"})})
+    assert not ahead(me, held).value and not hazard(me, held).value
+    other = WorldView(0.0, cars, lanes, SPACES, held={"bg": frozenset({"x"})})
+    assert ahead(me, other).cause == "crossing"
+    moving = dict(cars, bg=CarView("bg", 66.0, -1.0, PI / 2, v=2.0, mode="other"))
+    assert ahead(me, WorldView(0.0, moving, lanes, SPACES,
+                               held={"bg": frozenset({"me"})})).cause == "crossing"
+
+
+def test_a_simulator_car_held_for_me_still_stops_me_by_its_body():
+    """Held back for me or not, a body in my next stretch stops me (no order lifts a
+    physical wait)."""
+    me = east("me", 60.0, since=5.0)             # front at 64.0
+    bg = CarView("bg", 66.0, -1.0, PI / 2, mode="other")
+    w = WorldView(0.0, {"me": me, "bg": bg}, LANES, SPACES, held={"bg": frozenset({"me"})})
+    h = hazard(me, w)
+    assert (h.value, h.cause, h.other) == (True, "safe_distance", "bg")
+
+
+def test_inside_a_junction_i_claim_my_path_out_of_it():
+    """On a junction path my claim runs from my rear axle to the path's end (the last
+    claimed pose is the end point), longer than `safe_gap` + `release`; before the
+    junction it is that much only."""
+    from courteous.sense import claimed_poses
+
+    lanes = dict(LANES, J2=LaneView("J2", ((50.0, -20.0), (80.0, -20.0)), junction=True),
+                 X=LaneView("X", ((80.0, -20.0), (120.0, -20.0))))
+    p = SensorParams()
+    me = CarView("me", 52.0, -20.0, 0.0, route=("J2", "X"))
+    got = claimed_poses(me, WorldView(0.0, {"me": me}, lanes, SPACES), p)
+    assert got[0, 0] == pytest.approx(52.0) and got[-1, 0] == pytest.approx(80.0)
+    assert 80.0 - 52.0 > p.safe_gap + p.release
+    before = CarView("me", 20.0, -20.0, 0.0, route=("A", "J"))
+    got = claimed_poses(before, WorldView(0.0, {"me": before}, lanes, SPACES), p)
+    assert got[-1, 0] == pytest.approx(20.0 + p.safe_gap + p.release)
+
+
 def test_a_body_in_my_next_stretch_stops_me_whatever_its_priority():
     me = east("me", 60.0, since=5.0)             # front at 64.0
     # a car across my lane, its body 1 m past my front: in my corridor within safe_gap
