@@ -672,6 +672,8 @@ class Cosim:
         #: collisions whose verdict has not come back (only with the monitor beside SUMO)
         self._held: list[tuple | None] = []
         self.watchdog = DeadlockWatchdog(timeout=config.deadlock_timeout)
+        #: who waited for whom at the last step (`WorldView.waits`)
+        self._waits: dict[str, dict[str, bool]] = {}
         self.stats: dict[str, dict] = {}
         self.steps = 0
         self.wall = 0.0
@@ -866,7 +868,8 @@ class Cosim:
             cars[cid] = _other_view(cid, o)
         held = getattr(self.sim, "held", None)
         return WorldView(t, cars, self.lanes, self.spaces, RedLanes(self.sim, self.light_lanes),
-                         standing=lay.standing_views, held=held() if held is not None else {})
+                         standing=lay.standing_views, held=held() if held is not None else {},
+                         waits=self._waits)
 
     def step(self) -> None:
         """Run one step of the loop: `begin_step`, the simulator's step, `end_step`."""
@@ -895,6 +898,7 @@ class Cosim:
         cmds = self._act_all(t, world, dt)
         acted = time.perf_counter() - t_act
         waits: dict[str, set[str]] = {}
+        shown: dict[str, dict[str, bool]] = {}       # the next step's `WorldView.waits`
         stopped: set[str] = set()
         self.hazard_cars = frozenset(cid for cid, cmd in cmds.items() if cmd.hazards)
         for cid, cmd in cmds.items():
@@ -913,6 +917,8 @@ class Cosim:
             if cmd.hazards:
                 st["hazard_time"] += dt
                 waits[cid] = {h.other for h in cmd.hazards if h.other}
+                shown[cid] = {h.other: h.cause == "safe_distance" for h in cmd.hazards
+                              if h.other}
             if abs(cmd.v) <= 0.1:
                 stopped.add(cid)
                 st["stop_time"] += dt
@@ -939,6 +945,8 @@ class Cosim:
             if o is not None and abs(o.v) <= 0.1:
                 waits[vid] = set(cids)
                 stopped.add(vid)
+                shown[vid] = dict.fromkeys(cids, True)
+        self._waits = shown
         for cyc in self.watchdog.update(t + dt, waits, stopped):
             if self.log:
                 self._event(t + dt, cyc[0], "deadlock", cars=list(cyc))

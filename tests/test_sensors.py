@@ -165,6 +165,25 @@ def test_a_simulator_car_held_back_for_me_is_no_car_i_yield_to():
                                held={"bg": frozenset({"me"})})).cause == "crossing"
 
 
+def test_an_order_wait_that_would_close_a_cycle_through_my_body_is_given_up():
+    """I yield to t crossing ahead (it is in the junction, I am not). If at the last step t
+    waited for x, and x for my body in its next stretch (a physical wait), my yield would
+    close a cycle: I go first. If x waited for me by order only, or the chain does not come
+    back to me, I still yield (`WorldView.waits`)."""
+    me = east("me", 56.0, since=5.0)             # front at 60.0
+    lanes = dict(LANES, T=LaneView("T", ((66.0, -10.0), (66.0, 10.0)), junction=True))
+    t = CarView("t", 66.0, -1.0, PI / 2, route=("T",), since=9.0)
+    cars = {"me": me, "t": t}
+
+    def cause(waits):
+        return hazard(me, WorldView(0.0, cars, lanes, SPACES, waits=waits)).cause
+
+    assert cause({}) == "crossing"
+    assert cause({"t": {"x": False}, "x": {"me": True}}) is None
+    assert cause({"t": {"x": True}, "x": {"me": False}}) == "crossing"
+    assert cause({"t": {"x": False}, "x": {"y": True}}) == "crossing"
+
+
 def test_a_simulator_car_held_for_me_still_stops_me_by_its_body():
     """Held back for me or not, a body in my next stretch stops me (no order lifts a
     physical wait)."""

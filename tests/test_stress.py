@@ -109,17 +109,17 @@ def test_a_collision_is_loud_and_exits_1_and_resume_runs_only_the_missing(tmp_pa
 @pytest.mark.slow
 def test_a_slice_of_the_campaign_has_no_collision(tmp_path, capsys):
     """Three randomised fake-world runs of 200 s (seeds 1-3) and one SUMO run with through
-    traffic: 0 collisions, 0 failed, and the exit status says whether a deadlock was
-    found (the third run, seed 3, has one: l01, p15 and p25 at 74.65 s, a cycle of a
-    physical wait behind a leaving car, a yield at an intersection and a wait behind a
-    parking manoeuvre, which the right-of-way argument does not exclude; the watchdog
-    reports it)."""
+    traffic: 0 collisions, 0 failed, 0 deadlocks in the fake world (seed 3 has a cycle
+    to break: p15 parking waits for the body of the leaving l01, which yields at an
+    intersection to p25, which waits behind p15's manoeuvre; l01 is inside p15's conflict
+    area and goes first, `courteous.sense.order`), and the exit status says whether a
+    deadlock was found."""
     out = tmp_path / "s"
     rc = stress.main(["--runs", "3", "--seed-base", "1", "--horizon", "200,200",
                       "--out", str(out), "--no-progress", "--workers", "2"])
     tot = json.loads((out / "totals.json").read_text())
     assert tot["runs"] == 3 and tot["collisions"] == 0 and tot["failed"] == 0
-    assert rc == (1 if tot["deadlocks"] else 0), capsys.readouterr()
+    assert tot["deadlocks"] == 0 and rc == 0, capsys.readouterr()
     rc = stress.main(["--runs", "1", "--simulator", "sumo", "--horizon", "200,200",
                       "--out", str(tmp_path / "sumo"), "--no-progress"])
     tot = json.loads((tmp_path / "sumo" / "totals.json").read_text())

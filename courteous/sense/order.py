@@ -26,14 +26,22 @@ car that stands held back for me by the simulator's own account (`waits_for_me`:
 guard keeps it out of my body or claim, or SUMO's junction model has it wait for me as a
 junction foe): it lets me go first, so waiting for it would hold us both.
 
-**Why no cycle forms among our cars.** Order-waits go strictly down the order, so a cycle
-of them alone is impossible. A physical wait and an order-wait between the same two cars
-in opposite directions cannot both hold (`holds`). A cycle of physical waits alone is a
-closed ring of bodies, each within `safe_gap` ahead of the one behind it: a gridlocked
-queue, which only the amount of traffic can make. What this argument does not exclude, a
-longer cycle mixing the two kinds of wait, and any ring, the deadlock watchdog
-(`courteous.safety`) reports; the stress campaign (`python -m courteous.stress`) measures
-how often that happens.
+**Inside someone's conflict area first, through a chain** (`holds`, `_leads_back`). Each
+car sees who waited for whom at the last step (`WorldView.waits`: every car stands before
+the car it waits for, and whether for its body). An order-wait of mine for c does not
+count when c's waits lead back to me and the last of them is physical: c waits, through
+others, for a car whose next stretch my body lies in. I am inside that car's conflict area
+and go first, as in the rule above, which is the chain of one. Only order-waits are given
+up so; a physical wait never is, so no car drives into a body.
+
+**Why no cycle lasts.** Order-waits go strictly down the order, so a cycle of them alone
+is impossible. A cycle with both kinds has a physical wait followed by an order-wait
+(somewhere its kind changes); that order-wait's car is inside the conflict area of the
+physical waiter, and gives its wait up at the next step. So such a cycle lasts one step at
+most. What remains is a cycle of physical waits alone: a closed ring of bodies, each within
+`safe_gap` ahead of the one behind it, a gridlocked queue which only the amount of traffic
+can make, and which the deadlock watchdog (`courteous.safety`) reports; the stress
+campaign (`python -m courteous.stress`) measures how often that happens.
 
 **Assumptions** (the article's "correct modulo environment assumptions"): every controlled
 car senses and obeys these conditions each step; SUMO's own cars keep their lanes and
@@ -161,6 +169,26 @@ def waits_for_me(c: CarView, me: CarView, world: WorldView, params: SensorParams
     return held is not None and me.id in held and abs(c.v) <= params.moving
 
 
+def _leads_back(world: WorldView, start: str, me: str) -> bool:
+    """Return whether the last step's waits (`WorldView.waits`) lead from car `start` to
+    car `me` with a physical wait last: start waits, directly or through other cars, for
+    a car that waits for my body in its next stretch."""
+    waits = world.waits
+    if not waits or start not in waits:
+        return False
+    seen = {start}
+    todo = [start]
+    while todo:
+        for nxt, physical in waits.get(todo.pop(), {}).items():
+            if nxt == me:
+                if physical:
+                    return True
+            elif nxt not in seen:
+                seen.add(nxt)
+                todo.append(nxt)
+    return False
+
+
 def _physical(h: Hazard) -> bool:
     """Return whether a hazard is for a body in my next stretch (`ahead`'s
     ``safe_distance``) or for no car (a red light): waits that right of way never lifts."""
@@ -174,7 +202,7 @@ def _without(world: WorldView, cid: str) -> WorldView:
     if standing is not None and cid in standing:
         standing = None
     return WorldView(world.t, cars, world.lanes, world.spaces, world.red_lanes,
-                     standing=standing, held=world.held)
+                     standing=standing, held=world.held, waits=world.waits)
 
 
 def holds(cond, me: CarView, world: WorldView, params: SensorParams) -> Hazard:
@@ -182,11 +210,15 @@ def holds(cond, me: CarView, world: WorldView, params: SensorParams) -> Hazard:
     stretch my body already lies in (`_in_next_stretch`) waits for me by its own corridor,
     so no other condition makes me wait for it (I am inside the conflict area; waiting
     there would hold us both). Such a car is taken out of my view and the condition asked
-    again, until it holds for a car I may wait for, or not at all."""
+    again, until it holds for a car I may wait for, or not at all. The same is done for a
+    car that waits for me by the simulator's account (`waits_for_me`), or whose waits at the
+    last step led back to me, the last for my body (`_leads_back`): waiting for it would
+    close a cycle."""
     h = cond(me, world, params)
     while h.value and not _physical(h):
         other = world.cars.get(h.other)
         if other is None or not (waits_for_me(other, me, world, params)
+                                 or _leads_back(world, h.other, me.id)
                                  or _in_next_stretch(me, other, world, params)):
             return h
         world = _without(world, h.other)

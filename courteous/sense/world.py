@@ -387,6 +387,11 @@ class WorldView:
     #: wait for ours as junction foes): car -> the ids of ours it waits for
     held: Mapping[str, frozenset[str]] = field(default_factory=dict, compare=False,
                                                repr=False)
+    #: who waited for whom at the last step: car -> {the car its hazard named: whether for
+    #: that car's body in its next stretch (``safe_distance``; the simulator's cars `held`
+    #: wait so too)}; what each car shows by standing before another
+    waits: Mapping[str, Mapping[str, bool]] = field(default_factory=dict, compare=False,
+                                                    repr=False)
 
 
 @dataclass(frozen=True)
