@@ -947,7 +947,7 @@ class Cosim:
                 stopped.add(vid)
                 shown[vid] = dict.fromkeys(cids, True)
         self._waits = shown
-        for cyc in self.watchdog.update(t + dt, waits, stopped):
+        for cyc in self.watchdog.update(t + dt, waits, stopped, ours=self.controllers):
             if self.log:
                 self._event(t + dt, cyc[0], "deadlock", cars=list(cyc))
         t_begun = time.perf_counter()

@@ -15,7 +15,10 @@ for two convex polygons by the separating-axis theorem).
 causes (car -> the car it waits for) and reports every group of cars on a cycle (a strongly
 connected component of two or more cars) that has persisted for longer than `timeout`
 seconds, once per episode. A chain (A waits for B, B for C, C moving) is not
-a deadlock: it resolves when C moves.
+a deadlock: it resolves when C moves. A car of ours that has stood without a break for
+longer than `stall_timeout` seconds is reported too, once per episode, with the chain of
+waits from it (a stall: a wait that does not end though no cycle of named waits closes,
+for example behind a car whose first hazard is a red light, which names no car).
 """
 
 from __future__ import annotations
@@ -485,19 +488,54 @@ class DeadlockWatchdog:
     """Report cycles of cars stopped for each other beyond `timeout` [s] (see module doc)."""
 
     timeout: float = 30.0
+    stall_timeout: float = 240.0
     reported: list[tuple[float, tuple[str, ...]]] = field(default_factory=list)
     _since: dict[frozenset[str], float] = field(default_factory=dict)
     _done: set[frozenset[str]] = field(default_factory=set)
+    _standing: dict[str, float] = field(default_factory=dict)    # car -> stopped since [s]
+    #: the head of each reported stall -> its chain of waits
+    _stalled: dict[str, tuple[str, ...]] = field(default_factory=dict)
 
     def update(self, t: float, waits: Mapping[str, str | Iterable[str] | None],
-               stopped: Iterable[str]) -> list[tuple[str, ...]]:
-        """Take one step's wait-for edges among stopped cars; return newly reported cycles.
+               stopped: Iterable[str], ours: Iterable[str] | None = None
+               ) -> list[tuple[str, ...]]:
+        """Take one step's wait-for edges among stopped cars; return newly reported cycles
+        and stalls.
 
         waits: car -> the car (or cars) it is stopped for (None: not waiting for a car);
-        stopped: the cars that are stopped now. A cycle is reported once, when it has lasted
-        more than `timeout`; it re-arms when it breaks.
+        stopped: the cars that are stopped now; ours: those of them we drive (None: all),
+        the cars that can stall. A cycle is reported once, when it has lasted more than
+        `timeout`; a stall (a car of ours stopped for more than `stall_timeout`, on no
+        cycle) as the chain of waits from the car, once per car that chain ends at (a
+        queue behind one stalled car is one stall); each re-arms when it breaks.
         """
         stopped = set(stopped)
+        new = self._cycles(t, waits, stopped)
+        mine = stopped if ours is None else stopped & set(ours)
+        for car in list(self._standing):
+            if car not in mine:
+                del self._standing[car]
+        for head in [h for h in self._stalled if h not in stopped]:
+            # its head drives off: the stall is over, and its queue's clocks start again
+            for car in self._stalled.pop(head):
+                if car in self._standing:
+                    self._standing[car] = t
+        looped = set().union(*self._since) if self._since else set()
+        for car in sorted(mine):
+            t0 = self._standing.setdefault(car, t)
+            if t - t0 > self.stall_timeout and car not in looped:
+                chain = _chain(car, waits, stopped)
+                if chain[-1] not in self._stalled and looped.isdisjoint(chain):
+                    # once per car the waits end at; a queue behind a cycle is the cycle's
+                    self._stalled[chain[-1]] = chain
+                    self.reported.append((t, chain))
+                    new.append(chain)
+        return new
+
+    def _cycles(self, t: float, waits: Mapping[str, str | Iterable[str] | None],
+                stopped: set[str]) -> list[tuple[str, ...]]:
+        """Return the cycles of this step's waits that have lasted more than `timeout`
+        and were not reported yet (`update`)."""
         edges: dict[tuple[str, str], None] = {}
         for car, w in waits.items():
             if car not in stopped or w is None:
@@ -525,6 +563,20 @@ class DeadlockWatchdog:
                 self.reported.append((t, cars))
                 new.append(cars)
         return new
+
+
+def _chain(car: str, waits: Mapping[str, str | Iterable[str] | None],
+           stopped: set[str]) -> tuple[str, ...]:
+    """Return the chain of waits from `car` among the stopped cars (each car's first named
+    car, in name order), until it ends or comes back."""
+    out = [car]
+    while True:
+        w = waits.get(out[-1])
+        nxt = sorted(o for o in ([w] if isinstance(w, str) else (w or ()))
+                     if o in stopped and o != out[-1])
+        if not nxt or nxt[0] in out:
+            return tuple(out)
+        out.append(nxt[0])
 
 
 def _has_cycle(edges: Iterable[tuple[str, str]]) -> bool:

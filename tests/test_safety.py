@@ -121,6 +121,29 @@ def test_watchdog_rearms_when_cycle_breaks():
     assert w.update(4.5, cyc, {"a", "b"}) == [("a", "b")]
 
 
+def test_watchdog_reports_a_stall_once_per_car_the_waits_end_at():
+    """A car of ours standing longer than `stall_timeout` with no cycle (c names no car:
+    a red light) is a stall, reported as its chain of waits; a queue behind it is the same
+    stall; it re-arms when the head moves; a standing car on a cycle is the cycle's."""
+    w = DeadlockWatchdog(timeout=1.0, stall_timeout=100.0)
+    queue = {"a": "b", "b": "c", "c": None}
+    assert w.update(0.0, queue, {"a", "b", "c"}) == []
+    assert w.update(100.0, queue, {"a", "b", "c"}) == []
+    assert w.update(100.1, queue, {"a", "b", "c"}) == [("a", "b", "c")]
+    assert w.update(200.0, queue, {"a", "b", "c"}) == []          # one stall, not three
+    assert w.update(200.1, queue, {"a", "b"}) == []               # c drives off: over
+    assert w.update(300.0, queue, {"a", "b"}) == []
+    assert w.update(300.2, queue, {"a", "b"}) == [("a", "b")]     # b heads the next
+    # only the cars we drive stall (ours); a cycle is reported as a cycle only
+    w = DeadlockWatchdog(timeout=1.0, stall_timeout=100.0)
+    w.update(0.0, queue, {"a", "b", "c"}, ours={"c"})
+    assert w.update(150.0, queue, {"a", "b", "c"}, ours={"c"}) == [("c",)]
+    w = DeadlockWatchdog(timeout=1.0, stall_timeout=5.0)
+    cyc = {"a": "b", "b": "a", "d": "a"}
+    w.update(0.0, cyc, {"a", "b", "d"})
+    assert w.update(10.0, cyc, {"a", "b", "d"}) == [("a", "b")]
+
+
 def test_body_corners_match_vehicle_module():
     vehicle = pytest.importorskip("courteous.vehicle")
     poses = np.array([[1.0, 2.0, 0.3], [-4.0, 0.5, -2.0]])
