@@ -1437,9 +1437,11 @@ def print_summary(summary: Mapping) -> None:
 def _warm_kernels() -> None:
     """Load every compiled kernel now (from numba's cache on disk; the first time on a
     machine, compile it), so that no step of a run pays it: the cell list
-    (`courteous.core.cells`) and the sensors' pre-filter (`courteous.sense.prefilter`)."""
+    (`courteous.core.cells`), the sensors' pre-filter (`courteous.sense.prefilter`) and
+    their kernel over every car (`courteous.sense.kernels`)."""
     from courteous.core import cells
-    from courteous.sense import prefilter
+    from courteous.sense import kernels, prefilter
 
     cells.warm()
     prefilter.warm()
+    kernels.warm()

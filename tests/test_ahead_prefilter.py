@@ -68,6 +68,7 @@ def _world(n: int, seed: int) -> WorldView:
 @pytest.mark.parametrize("n", (10, 60, 150, 400))
 def test_prefilter_gives_the_per_car_answers(n: int, monkeypatch) -> None:
     counts = {"cleared": 0, "hazards": 0, "causes": set()}
+    monkeypatch.setattr(lane, "FLEET", False)       # the pre-filter alone, and then none
     for seed in range(4):
         world = _world(n, 100 * n + seed)
         movers = _cars_table(world)[3]

@@ -73,6 +73,12 @@ def _band_circle(ctx: _Ctx, reach: float) -> tuple[float, float, float]:
 PREFILTER = True
 
 
+#: `ahead` takes the answer of the step's compiled kernel over every moving car where it is
+#: sure (`courteous.sense.kernels.fleet_ahead`): False runs the per-car code for every car
+#: (the reference: the same answers, slower)
+FLEET = True
+
+
 def _sure_clear(me: CarView, world: WorldView, params: SensorParams) -> bool:
     """Return whether the step's pre-filter (`clear_ahead`, run once per step and params for
     every moving car) is sure that `ahead` finds nothing for me."""
@@ -139,6 +145,12 @@ def ahead(me: CarView, world: WorldView, params: SensorParams = DEFAULT_PARAMS) 
     ctx = _ctx(me, world, params)
     if not len(ctx.vis_idx) or not _keeps_corridor(ctx):
         return NO_HAZARD
+    if FLEET:                           # the step's kernel over every car (`kernels`)
+        from courteous.sense.kernels import fleet_ahead
+
+        h = fleet_ahead(me, world, params)
+        if h is not None:
+            return h
     if PREFILTER and _sure_clear(me, world, params):
         return NO_HAZARD
     extra = params.release if me.stop else 0.0
