@@ -88,6 +88,12 @@ def _wrapped(a):
 
 
 @numba.njit(cache=True)
+def _beyond(dx, dy, r):
+    """Return whether (dx, dy) [m] is farther than r >= 0 [m] from the origin (squared)."""
+    return dx * dx + dy * dy > r * r
+
+
+@numba.njit(cache=True)
 def _bends(cumf, cf, nseg, sa, hd, s_ref, s_end, limit):
     """Return `_Ctx.bends` (1 yes, 0 no, -1 not sure): whether the path's heading between
     arc lengths s_ref and s_end [m] turns by more than limit [rad]; cumf[cf:cf + nseg + 1]
@@ -199,17 +205,20 @@ def _ahead_all(px, py, ux, uy, ln, cum, hd, plen, soff, cumf, path, s_ref, s_fro
         unsure = False
         for e in range(voff[q], voff[q + 1]):
             j = vis[e]
-            dist = math.hypot(x[j] - mx, y[j] - my)
-            if dist > big + speed[j] * predict + rad[j] + EPS:
+            # the filters on squared distances, their radii EPS larger (never tighter
+            # than the per-car code's)
+            if _beyond(x[j] - mx, y[j] - my, big + speed[j] * predict + rad[j] + EPS):
                 continue                # cannot reach the band (`_Ctx.near`)
             # no body point of it can be in my next stretch ([a, s_front + keep] within
             # hb of my path: arc length bounds the chord)
-            far = math.hypot(x[j] - nx_, y[j] - ny_) > small + rad[j] + EPS
-            r = me_row[q]
-            prio = rank[j] < rank[r] or (rank[j] == rank[r] and (
-                since[j] < since[r] or (since[j] == since[r] and j < r)))
-            if far and not prio:
-                continue                # nor can it stop me crossing: it has no priority
+            far = _beyond(x[j] - nx_, y[j] - ny_, small + rad[j] + EPS)
+            if far:
+                r = me_row[q]
+                prio = rank[j] < rank[r] or (rank[j] == rank[r] and (
+                    since[j] < since[r] or (since[j] == since[r] and j < r)))
+                if not prio or _beyond(x[j] - bx, y[j] - by,
+                                       br + speed[j] * predict + rad[j] + EPS):
+                    continue            # nor can it stop me crossing: no priority, too far
             s_ax, _, sure = _project(px, py, ux, uy, ln, cum, sa, sb, x[j], y[j])
             if not sure:
                 unsure = True
@@ -226,9 +235,8 @@ def _ahead_all(px, py, ux, uy, ln, cum, hd, plen, soff, cumf, path, s_ref, s_fro
                         unsure = True
                 if unsure:
                     break
-            if far and (al or math.hypot(x[j] - bx, y[j] - by) - br - speed[j] * predict
-                        - rad[j] > EPS):
-                continue                # a leader out of reach, or a crossing car too far
+            if far and al:
+                continue                # a leader out of reach
             # its outline samples on my path: in my corridor's next stretch?
             first = np.inf
             minlat = np.inf
@@ -292,7 +300,9 @@ def _ahead_all(px, py, ux, uy, ln, cum, hd, plen, soff, cumf, path, s_ref, s_fro
                 f2 = sweep + hq + 1e-9 - minlat
                 if f2 < -EPS:
                     continue
-                if not prio:
+                r = me_row[q]
+                if not (rank[j] < rank[r] or (rank[j] == rank[r] and (
+                        since[j] < since[r] or (since[j] == since[r] and j < r)))):
                     continue            # no priority over me: it cannot stop me
                 unsure = True           # it may: the rule of right of way decides
                 break
