@@ -969,8 +969,9 @@ class Cosim:
 
     def _write(self, t: float, dt: float, lay: _Layout, cmds: Mapping[str, Command]) -> None:
         """Write every controlled pose to the simulator (standing cars held, exited cars
-        removed) and log the trajectory rows, in controller order; leave the bodies for the safety
-        monitor, which runs after the simulator's step (`_check`)."""
+        removed; the others in one bulk write where the simulator takes one,
+        `SumoPort.set_poses`) and log the trajectory rows, in controller order; leave the
+        bodies for the safety monitor, which runs after the simulator's step (`_check`)."""
         sim, log, t1 = self.sim, self.log, t + dt
         log_parked = self.config.log_parked
         rows = None
@@ -992,6 +993,10 @@ class Cosim:
         claim = getattr(sim, "claim_path", None) if intend is not None else None
         if claim is not None and not sim.other_cars():
             claim = None
+        # a simulator that takes every pose of the step at once (`SumoPort.set_poses`)
+        bulk = getattr(sim, "set_poses", None)
+        pose_ids: list[str] = []
+        poses: list[tuple[float, float, float, float, int]] = []
         for held, cid, slot, bslot in lay.writes:
             if held is not None:
                 sim.hold(held)
@@ -1020,8 +1025,12 @@ class Cosim:
                     claim(cid, _HERE if red or was is None else
                           claimed_poses(was, self.world, sp),
                           frozenset(h.other for h in hz if h.other), sp.corridor_margin)
-            sim.set_pose(cid, x, y, th, v,
-                         signals=(SIGNAL_LEFT if sl else 0) | (SIGNAL_RIGHT if sr else 0))
+            sig = (SIGNAL_LEFT if sl else 0) | (SIGNAL_RIGHT if sr else 0)
+            if bulk is not None:
+                pose_ids.append(cid)
+                poses.append((x, y, th, v, sig))
+            else:
+                sim.set_pose(cid, x, y, th, v, signals=sig)
             if cmd is None and type(c) is ParkedController:
                 if settled.get(cid) is not c:   # written as it stands: hold it from now on
                     settled[cid] = c
@@ -1037,6 +1046,8 @@ class Cosim:
                     drop_rows.append(slot)
             body_at.append(bslot)
             body_new.append((x, y, th))
+        if pose_ids:
+            bulk(pose_ids, poses)
         if replan:
             self._layout = None
         _put_rows(bodies, body_at, body_new, slice(0, 3))

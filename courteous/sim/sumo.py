@@ -694,6 +694,41 @@ class SumoPort:
                                               float(v), lane, int(signals))
         self._written.add(car_id)
 
+    def set_poses(self, car_ids: Sequence[str],
+                  poses: Sequence[tuple[float, float, float, float, int]]) -> None:
+        """Write many controlled cars at once, in order: poses[i] = (x [m], y [m], theta
+        [rad], v [m/s], signal bits) of car_ids[i], lane hint None: the same as `set_pose`
+        for each in turn. A car moved by moveToXY without signals now or last written, and
+        not claiming its lane (the usual case) costs its one moveToXY, its arguments
+        computed here (`to_sumo_pose`'s arithmetic), and no call of `set_pose`; every other
+        car goes through `set_pose`."""
+        cars, parked, claims, moves = self._cars, self._parked, self._claim_args, self._moves
+        move, written = self._move_to_xy, self._written
+        front, thr = self._front, self.match_threshold
+        cos, sin, degrees = math.cos, math.sin, math.degrees
+        make = CarStateLike.make
+        for cid, (x, y, th, v, sig) in zip(car_ids, poses, strict=True):
+            old = cars.get(cid)
+            if (old is None or sig or old.signals or old.lane is not None or cid in parked
+                    or cid in claims):
+                self.set_pose(cid, x, y, th, v, signals=sig)
+                continue
+            key = (x, y, th, None)
+            hit = moves.get(cid)
+            if hit is not None and hit[0] == key:
+                args = hit[1]
+            else:
+                args = (cid, "", -1, x + front * cos(th), y + front * sin(th),
+                        (90.0 - degrees(th)) % 360.0, 2, thr)
+                moves[cid] = (key, args)
+            try:
+                move(*args)
+            except Exception as exc:
+                raise SimulationError(f"moveToXY({cid}) failed: {exc}") from exc
+            if old.x != x or old.y != y or old.theta != th or old.v != v:
+                cars[cid] = make(cid, float(x), float(y), float(th), float(v), None, 0)
+            written.add(cid)
+
     def hold(self, car_ids: Sequence[str]) -> None:
         """Write each car of `car_ids` again as last written: its last moveToXY again (the
         same as `set_pose` with its previous arguments, without the per-car Python); nothing
@@ -1237,3 +1272,13 @@ class CarStateLike:
     v: float
     lane: str | None
     signals: int
+
+    @classmethod
+    def make(cls, id: str, x: float, y: float, theta: float, v: float, lane: str | None,
+             signals: int) -> CarStateLike:
+        """Return ``CarStateLike(...)`` of every field, in order, made without the frozen
+        dataclass's one setattr per field (`SumoPort.set_poses` makes one per moving car
+        and step)."""
+        state = object.__new__(cls)
+        state.__dict__.update(id=id, x=x, y=y, theta=theta, v=v, lane=lane, signals=signals)
+        return state

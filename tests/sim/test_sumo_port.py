@@ -152,3 +152,35 @@ def test_a_sumo_car_stops_short_of_our_car_standing_across_its_junction_path():
         assert o is not None and o.v == 0.0 and o.lane is not None and o.lane.startswith(":NW_")
     finally:
         port.close()
+
+
+@pytest.mark.sumo
+def test_bulk_write_is_the_per_car_write():
+    """`SumoPort.set_poses` gives each car the moveToXY arguments `to_sumo_pose` gives (the
+    per-car write's), SUMO puts it there, and a car with a signal on goes the per-car way
+    (its signals set in SUMO)."""
+    if not NET.exists():
+        pytest.skip("sumo_net/block.net.xml not built")
+    from courteous.sim.net import pose_along, read_block
+    from courteous.sim.sumo import SIGNAL_LEFT, SumoPort, SumoSimulation
+
+    block = read_block(NET)
+    ring = block.ring_lanes["N_in"]
+    port = SumoPort(SumoSimulation(block.net_path, [block.parking_path], step_length=0.05))
+    try:
+        for k, cid in enumerate(("a", "b")):
+            port.add_car(cid, *pose_along(ring.shape, 1.0 + 10.0 * k))
+        port.step()
+        for s in (2.0, 2.5, 3.0):
+            pa, pb = pose_along(ring.shape, s), pose_along(ring.shape, s + 10.0)
+            port.set_poses(("a", "b"), [(*pa, 5.0, 0), (*pb, 5.0, SIGNAL_LEFT)])
+            port.step()
+            fx, fy, angle = to_sumo_pose(*pa, port._front)
+            assert port._moves["a"][1][3:6] == (fx, fy, angle)
+            for cid, (x, y, _th) in (("a", pa), ("b", pb)):
+                c = port.car(cid)
+                assert math.hypot(c.x - x, c.y - y) < 1e-3
+        assert port.car("b").signal_l and not port.car("a").signal_l
+        assert port.vanished == []
+    finally:
+        port.close()
