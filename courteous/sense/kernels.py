@@ -372,12 +372,14 @@ def ahead_all(world: WorldView, params: SensorParams
     paths: list = []
     where: dict[int, int] = {}
     n = len(movers)
-    cols = np.zeros((11, n))
+    rows: list[tuple] = []
     path = np.full(n, -1, dtype=np.int64)
     gap, release, margin = params.safe_gap, params.release, params.corridor_margin
+    cross, none = params.cross_range, (0.0,) * 10
     for m, c in enumerate(movers):
         ctx = _ctx(c, world, params)
         if ctx.path is None or not _keeps_corridor(ctx):
+            rows.append(none)
             continue
         p = where.get(id(ctx.path))
         if p is None:
@@ -386,10 +388,11 @@ def ahead_all(world: WorldView, params: SensorParams
         extra = release if c.stop else 0.0
         path[m] = p
         front = c.length - c.rear_overhang
-        cols[:, m] = (ctx.s_ref, ctx.s_front, gap + extra,
-                      min(ctx.path.length - 1e-6, ctx.s_front + params.cross_range + extra),
-                      ctx.corridor_half, _swept_reach(c, params), front, c.rear_overhang,
-                      c.width, margin / (2 * front), 0.0)
+        rows.append((ctx.s_ref, ctx.s_front, gap + extra,
+                     min(ctx.path.length - 1e-6, ctx.s_front + cross + extra),
+                     ctx.corridor_half, _swept_reach(c, params), front, c.rear_overhang,
+                     c.width, margin / (2 * front)))
+    cols = np.array(rows, dtype=float).reshape(n, 10).T.copy()
     seg = [len(p.seg_len) for p in paths]
     soff = np.zeros(len(paths) + 1, dtype=np.int64)
     np.cumsum(seg, out=soff[1:])
