@@ -11,7 +11,9 @@ Modules: `world` (the views), `index` (the per-step neighbour index), `order` (r
 way: the strict order, the rule that a car inside the conflict area goes first, and why no
 wait cycle forms among our cars), one module per family of conditions (`lane`,
 `manoeuvre`, `junction`), `registry` (the conditions and what each needs; `hazard`,
-`hazards`) and `park` (the park input).
+`hazards`), `park` (the park input), and the compiled kernels over every car of a step:
+`prefilter` (the cars `ahead` is sure to find clear) and `kernels` (`ahead` itself where
+it is sure; the per-car code is the reference and decides the rest).
 
 Conditions (each returns a `Hazard` with its cause and the car it is for):
 

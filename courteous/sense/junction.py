@@ -49,7 +49,7 @@ def yield_turn(me: CarView, world: WorldView, params: SensorParams = DEFAULT_PAR
         return NO_HAZARD
     inside = in_junction(me, world)
     if not inside:
-        uturner = _uturn_ahead(me, world, ctx.movers, params)
+        uturner = _uturn_ahead(me, world, ctx, params)
         if uturner is not None:
             return Hazard(True, "yield_turn", uturner)
         blocker = _box_blocked(ctx, params) or _into_sweep(ctx, params)
@@ -290,8 +290,10 @@ def _into_sweep(ctx: _Ctx, params: SensorParams) -> str | None:
 _NEXT_JUNCTION: dict[int, tuple] = {}
 
 
-def _uturn_ahead(me: CarView, world: WorldView, vis, params: SensorParams) -> str | None:
-    """Return the id of a car making a U-turn in the next intersection on my route, if near.
+def _uturn_ahead(me: CarView, world: WorldView, ctx: _Ctx, params: SensorParams
+                 ) -> str | None:
+    """Return the id of a car making a U-turn in the next intersection on my route, if near
+    (among the moving cars I see, `ctx.movers`, listed only when there is one ahead).
 
     A U-turn sweeps most of its intersection (its path bends back across every approach), so
     while one is in progress no other car enters that intersection: the cars outside wait,
@@ -311,7 +313,7 @@ def _uturn_ahead(me: CarView, world: WorldView, vis, params: SensorParams) -> st
         return None
     reach = params.uturn_range + (params.release if me.stop else 0.0)   # hysteresis
     lanes = world.lanes
-    for c in vis:
+    for c in ctx.movers:
         ln = lanes.get(c.route[0]) if c.route else None
         if (ln is not None and ln.uturn and ln.node == j and c.id != me.id
                 and math.hypot(c.x - me.x, c.y - me.y) <= reach):

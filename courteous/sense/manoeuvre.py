@@ -32,7 +32,7 @@ def parking_ahead(me: CarView, world: WorldView,
     I stop while my front bumper is within `park_clear` of the space's start (or past it),
     as long as the space's start is ahead of my rear bumper (spaces behind me are ignored).
     """
-    if me.mode not in ("search", "drive"):
+    if me.mode not in ("search", "drive") or not _parkers(world):
         return NO_HAZARD
     ctx = _ctx(me, world, params)
     if ctx.path is None:
@@ -50,6 +50,17 @@ def parking_ahead(me: CarView, world: WorldView,
         if s_start > rear + 1e-6 and s_start - ctx.s_front < params.park_clear:
             return Hazard(True, "parking_ahead", c.id)
     return NO_HAZARD
+
+
+def _parkers(world: WorldView) -> bool:
+    """Return whether a car of this step parks into one of the world's spaces (mode
+    ``park``), memoised in the world: without one no car has a ``parking_ahead`` hazard."""
+    hit = world.cache.get("_any_parker")
+    if hit is None:
+        spaces = world.spaces
+        hit = world.cache["_any_parker"] = any(
+            c.mode == "park" and c.space in spaces for c in world.cars.values())
+    return hit
 
 
 def _spaces_by_lane(world: WorldView) -> dict[str, list[SpaceView]]:
