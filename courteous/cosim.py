@@ -882,13 +882,14 @@ class Cosim:
         step, then calls `end_step`."""
         sim, dt = self.sim, self.sim.dt
         ph = self.phase_wall
+        t_start = time.perf_counter()
         if self.steps == 0 and self._begun is None and gc.get_freeze_count() == 0:
             # what lives for the whole loop (network, policies, automata, controllers,
             # the simulator's objects) out of the cyclic collector's way, as `courteous.run`
             # does (its full passes would walk them again and again: at 1,000 cars most of
-            # a step); left alone when the caller froze objects of its own
+            # a step); left alone when the caller froze objects of its own; its time is
+            # this step's "other"
             gc.freeze()
-        t_start = time.perf_counter()
         t = sim.time()
         self._activate(t)
         if self.disturber is not None:
