@@ -5,7 +5,8 @@ a turn, parked cars), every answer the kernel is sure of is the per-car code's (
 cause, car waited for), and it is sure of most cars, of cars on bends whose next stretch is
 their swept body among them; and a closed-form case: a car behind a leader on a straight
 lane waits for it exactly while the gap between its front and the leader's rear is within
-`safe_gap`."""
+`safe_gap`; and the article's default scenario writes the same events and trajectories
+with the kernel as without it (slow)."""
 
 from __future__ import annotations
 
@@ -131,3 +132,38 @@ def test_kernel_is_what_ahead_uses() -> None:
     world = _pair(1.0)
     assert lane.ahead(world.cars["a"], world) == Hazard(True, "safe_distance", "b")
     assert ("_fleet_ahead", id(DEFAULT_PARAMS)) in world.cache
+
+
+@pytest.mark.slow
+def test_default_scenario_events_are_the_per_car_codes(tmp_path, monkeypatch) -> None:
+    """The article's default scenario (seed 0, fake simulator, 200 s) writes the same
+    events and trajectories with the kernel as with the per-car code alone, and the kernel
+    decides most cars' `ahead` in it."""
+    from pathlib import Path
+
+    from courteous import run
+
+    net = Path(__file__).resolve().parents[1] / "sumo_net" / "block.net.xml"
+    decided = []
+    real = kernels.ahead_all
+
+    def counting(world, params):
+        out = real(world, params)
+        decided.extend(h is not None for _v, h in out.values())
+        return out
+
+    outs = {}
+    for fleet in (True, False):
+        monkeypatch.setattr(lane, "FLEET", fleet)
+        monkeypatch.setattr(kernels, "ahead_all", counting)
+        out = tmp_path / str(fleet)
+        assert run.main(["--net", str(net), "--seed", "0", "--simulator", "fake",
+                         "--duration", "200", "--no-snapshot-end", "--out", str(out)]) == 0
+        (d,) = list(out.iterdir())
+        (seed,) = list(d.glob("seed-*")) or [d]
+        outs[fleet] = ((seed / "events.jsonl").read_bytes(),
+                       dict(np.load(seed / "trajectories.npz")))
+    assert outs[True][0] == outs[False][0]
+    assert outs[True][1].keys() == outs[False][1].keys()
+    assert all(np.array_equal(outs[True][1][k], outs[False][1][k]) for k in outs[True][1])
+    assert len(decided) > 1000 and sum(decided) >= 0.9 * len(decided)
