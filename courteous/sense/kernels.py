@@ -413,8 +413,9 @@ def ahead_all(world: WorldView, params: SensorParams
     other = np.full(n, -1, dtype=np.int64)
     _ahead_all(px, py, ux, uy, ln, cum, hd, plen, soff, cumf, path, cols[0], cols[1],
                cols[2], cols[3], cols[4], cols[5], cols[6], cols[7], cols[8], cols[9],
-               np.asarray(me_row, dtype=np.int64), pt[4], pt[3],
-               np.asarray(voff, dtype=np.int64), np.asarray(vis, dtype=np.int64),
+               np.ascontiguousarray(me_row, dtype=np.int64), pt[4], pt[3],
+               np.ascontiguousarray(voff, dtype=np.int64),
+               np.ascontiguousarray(vis, dtype=np.int64),   # one signature to compile
                t[0], t[1], pt[0], t[2], pt[1], pt[2], t[3], t[4], pt[5] > 0.5, sx, sy,
                float(params.predict), float(params.aligned), float(margin),
                float(params.standing_margin), float(params.moving), code, other)
