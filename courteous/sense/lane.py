@@ -8,6 +8,7 @@ import math
 
 import numpy as np
 
+from courteous.sense import kernels
 from courteous.sense.index import _cars_table, _Ctx, _ctx, _nonzero, _visible_all
 from courteous.sense.order import _in_next_stretch, _keeps_corridor, priority
 from courteous.sense.prefilter import clear_ahead
@@ -145,13 +146,15 @@ def ahead(me: CarView, world: WorldView, params: SensorParams = DEFAULT_PARAMS) 
     ctx = _ctx(me, world, params)
     if not len(ctx.vis_idx) or not _keeps_corridor(ctx):
         return NO_HAZARD
-    if FLEET:                           # the step's kernel over every car (`kernels`)
-        from courteous.sense.kernels import fleet_ahead
-
-        h = fleet_ahead(me, world, params)
+    fleet = FLEET and kernels.ENABLED
+    if fleet:                           # the step's kernel over every car (`kernels`)
+        h = kernels.fleet_ahead(me, world, params)
         if h is not None:
             return h
-    if PREFILTER and _sure_clear(me, world, params):
+    # the pre-filter serves a step without the kernel: the cars the kernel leaves here are
+    # the few it is not sure of (on a bend, a crossing car with priority, a tie), which
+    # the pre-filter is not sure of either, and one run of it costs every car
+    if PREFILTER and not fleet and _sure_clear(me, world, params):
         return NO_HAZARD
     extra = params.release if me.stop else 0.0
     keep = params.safe_gap + extra
