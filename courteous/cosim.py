@@ -27,7 +27,6 @@ through the intersections (add them to the lanes).
 
 from __future__ import annotations
 
-import gc
 import math
 import time
 from collections.abc import Callable, Mapping, Sequence
@@ -883,13 +882,6 @@ class Cosim:
         sim, dt = self.sim, self.sim.dt
         ph = self.phase_wall
         t_start = time.perf_counter()
-        if self.steps == 0 and self._begun is None and gc.get_freeze_count() == 0:
-            # what lives for the whole loop (network, policies, automata, controllers,
-            # the simulator's objects) out of the cyclic collector's way, as `courteous.run`
-            # does (its full passes would walk them again and again: at 1,000 cars most of
-            # a step); left alone when the caller froze objects of its own; its time is
-            # this step's "other"
-            gc.freeze()
         t = sim.time()
         self._activate(t)
         if self.disturber is not None:

@@ -19,6 +19,9 @@ parked and up to 11 moving):
   safety monitor run on the second core; its CPU time adds the child's (Linux's /proc);
 - ``fake``: the same courteous loop over the pure-Python fake simulator (no SUMO).
 
+Each run's timed steps have what was built before them frozen out of Python's cyclic
+collector, as `courteous.run`'s loop has.
+
 The four runs are repeated R times (default 3), in rounds (sumo, cosim, cosim-process,
 fake, then again), so that a change of the machine's speed over a minute meets every mode
 alike; each figure printed is that of the mode's middle run of the R (by the figure's own
@@ -170,13 +173,33 @@ def _visible_per_car(cs) -> float:
 
 
 def run_one(mode: str, n_cars: int, steps: int, n_parked: int = 0) -> dict:
-    """Run one measurement in this process; return its figures."""
+    """Run one measurement in this process; return its figures. The timed steps run with
+    what was built before them frozen out of the cyclic collector (``gc.freeze``), as
+    `courteous.article.run`'s loop does (its full passes would walk the network, policies,
+    automata and SUMO's objects again and again: at 1,000 cars most of a step), and
+    unfrozen after; left alone when objects are frozen already."""
+    import gc
+
+    own = gc.get_freeze_count() == 0
+    try:
+        return _run_one(mode, n_cars, steps, n_parked, own)
+    finally:
+        if own:
+            gc.unfreeze()
+
+
+def _run_one(mode: str, n_cars: int, steps: int, n_parked: int, freeze: bool) -> dict:
+    """`run_one`; freeze: freeze what is alive just before the timed steps."""
+    import gc
+
     if mode == "fake":
         from courteous.sim.fake import FakeSimulator
 
         cs = _setup(n_cars, FakeSimulator(0.05), n_parked)
         cs.step()                                    # insertion step, not timed
         ph0 = dict(cs.phase_wall)
+        if freeze:
+            gc.freeze()
         t0, c0 = time.perf_counter(), time.process_time()
         for _ in range(steps):
             cs.step()
@@ -194,6 +217,8 @@ def run_one(mode: str, n_cars: int, steps: int, n_parked: int = 0) -> dict:
             cs = _setup(n_cars, port, n_parked)
             cs.step()
             ph0 = dict(cs.phase_wall)
+            if freeze:
+                gc.freeze()
             t0, c0 = time.perf_counter(), time.process_time() + _child_cpu(port)
             for _ in range(steps):
                 cs.step()
@@ -211,6 +236,8 @@ def run_one(mode: str, n_cars: int, steps: int, n_parked: int = 0) -> dict:
             for cid, x, y in poses + parked:
                 port.add_car(cid, x, y, 0.0)
             port.step()
+            if freeze:
+                gc.freeze()
             t0, c0 = time.perf_counter(), time.process_time()
             for n in range(steps):
                 dx = 0.25 * (n + 1)
