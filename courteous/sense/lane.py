@@ -8,6 +8,7 @@ import math
 
 import numpy as np
 
+from courteous.sense import kernels
 from courteous.sense.index import _cars_table, _Ctx, _ctx, _nonzero, _visible_all
 from courteous.sense.order import _in_next_stretch, _keeps_corridor, priority, waits_for_me
 from courteous.sense.prefilter import clear_ahead
@@ -71,6 +72,12 @@ def _band_circle(ctx: _Ctx, reach: float) -> tuple[float, float, float]:
 #: `ahead` asks the step's compiled pre-filter first (`courteous.sense.prefilter`): False runs the
 #: per-car code for every car (the same answers, slower)
 PREFILTER = True
+
+
+#: `ahead` takes the answer of the step's compiled kernel over every moving car where it is
+#: sure (`courteous.sense.kernels.fleet_ahead`): False runs the per-car code for every car
+#: (the reference: the same answers, slower)
+FLEET = True
 
 
 def _sure_clear(me: CarView, world: WorldView, params: SensorParams) -> bool:
@@ -139,7 +146,15 @@ def ahead(me: CarView, world: WorldView, params: SensorParams = DEFAULT_PARAMS) 
     ctx = _ctx(me, world, params)
     if not len(ctx.vis_idx) or not _keeps_corridor(ctx):
         return NO_HAZARD
-    if PREFILTER and _sure_clear(me, world, params):
+    fleet = FLEET and kernels.ENABLED
+    if fleet:                           # the step's kernel over every car (`kernels`)
+        h = kernels.fleet_ahead(me, world, params)
+        if h is not None:
+            return h
+    # the pre-filter serves a step without the kernel: the cars the kernel leaves here are
+    # the few it is not sure of (on a bend, a crossing car with priority, a tie), which
+    # the pre-filter is not sure of either, and one run of it costs every car
+    if PREFILTER and not fleet and _sure_clear(me, world, params):
         return NO_HAZARD
     extra = params.release if me.stop else 0.0
     keep = params.safe_gap + extra
