@@ -311,16 +311,17 @@ def _run(args: argparse.Namespace) -> int:
             aut.write_dot(args.dot, name=spec.name or "strategy")
             print(f"wrote {args.dot}")
         if not args.no_check:
-            from courteous.gr1.check import check_automaton
+            from courteous.gr1.check import check_automaton, check_method
 
-            rep = check_automaton(spec, aut)
+            method = check_method(aut, symbolic=True)
+            rep = check_automaton(spec, aut, method=method, enc=res.encoding)
             t3 = time.process_time()
             if not rep.ok:
                 print(f"{PROG}: CHECK FAILED: " + "; ".join(rep.violations[:5]),
                       file=sys.stderr)
                 return 3
-            print(f"check: passed ({rep.states} states, {rep.transitions} transitions); "
-                  f"CPU [s] {t3 - t2:.3f}")
+            print(f"check: passed ({rep.states} states, {rep.transitions} transitions; "
+                  f"{method}); CPU [s] {t3 - t2:.3f}")
     except (SynthesisError, VerificationError) as e:
         print(f"{PROG}: {e}", file=sys.stderr)
         return 3

@@ -437,19 +437,38 @@ def _report(aut: Automaton, max_violations: int):
     return rep, bad
 
 
+def check_method(aut: Automaton, symbolic: bool = False) -> str:
+    """Return the check `check_automaton` uses by default for `aut`: "bulk" from
+    `LARGE_TRANSITIONS` transitions on (`LARGE_NUMPY` with numpy imported), else "symbolic"
+    if `symbolic` (an encoding of the spec is at hand), else "explicit"."""
+    n = sum(len(s.successors) for s in aut.states)
+    if n >= (LARGE_NUMPY if "numpy" in sys.modules else LARGE_TRANSITIONS):
+        return "bulk"
+    return "symbolic" if symbolic else "explicit"
+
+
 def check_automaton(spec: Spec, aut: Automaton, max_violations: int = 50,
-                    large: bool | None = None) -> CheckReport:
+                    large: bool | None = None, method: str | None = None,
+                    enc: object = None) -> CheckReport:
     """Return the report of checking `aut` against `spec` (see module docstring).
 
-    `large` (default: at least `LARGE_TRANSITIONS` transitions, or `LARGE_NUMPY` with numpy
-    imported) checks the same conditions in bulk (`_check_large`): each clause group
-    evaluated once per distinct valuation of its support over all transitions, the
-    admissible inputs counted on BDDs."""
-    if large is None:
-        n = sum(len(s.successors) for s in aut.states)
-        large = n >= (LARGE_NUMPY if "numpy" in sys.modules else LARGE_TRANSITIONS)
-    if large:
+    `method`: "explicit" (this module's evaluator per transition), "bulk" (`_check_large`:
+    each clause group evaluated once per distinct valuation of its support over all
+    transitions, the admissible inputs counted on BDDs) or "symbolic"
+    (`courteous.gr1.symcheck.check_symbolic`: on BDDs of the spec's sections, those of the
+    encoding `enc` if given); None: `check_method`, symbolic only when `enc` is given.
+    `large` True / False is "bulk" / "explicit"."""
+    if method is None:
+        method = ("bulk" if large else "explicit") if large is not None else \
+            check_method(aut, symbolic=enc is not None)
+    if method == "symbolic":
+        from courteous.gr1.symcheck import check_symbolic
+
+        return check_symbolic(spec, aut, enc=enc, max_violations=max_violations)
+    if method == "bulk":
         return _check_large(spec, aut, max_violations)
+    if method != "explicit":
+        raise ValueError(f"unknown check method {method!r}")
     rep, bad = _report(aut, max_violations)
     names_in = [v.name for v in aut.inputs]
     if names_in != [v.name for v in spec.inputs] or \

@@ -55,14 +55,14 @@ def _copy_spec():
     return _spec(sys_trans=[Iff(YP, XP)], sys_liveness=[Y, Not(Y)], env_liveness=[X, Not(X)])
 
 
-BOTH = pytest.mark.parametrize("large", [False, True], ids=["explicit", "bulk"])
+BOTH = pytest.mark.parametrize("large", ["explicit", "bulk", "symbolic"])
 
 
 @BOTH
 def test_extracted_strategy_passes(large):
     spec = _copy_spec()
     aut = extract_strategy(solve(spec))
-    rep = check_automaton(spec, aut, large=large)
+    rep = check_automaton(spec, aut, method=large)
     assert rep.ok, rep.violations
     assert rep.transitions == sum(len(s.successors) for s in aut.states) > 0
 
@@ -78,15 +78,15 @@ def _hand(states, initial=(0,)):
 def test_missing_initial_and_missing_successor_are_found(large):
     spec = _spec(sys_trans=[Iff(YP, XP)])
     good = _hand([(False, False, (0, 1)), (True, True, (0, 1))], initial=(0, 1))
-    assert check_automaton(spec, good, large=large).ok
+    assert check_automaton(spec, good, method=large).ok
     rep = check_automaton(spec, _hand([(False, False, (0, 1)), (True, True, (0, 1))]),
-                          large=large)
+                          method=large)
     assert any("no initial state" in v for v in rep.violations)
     rep = check_automaton(spec, _hand([(False, False, (0,)), (True, True, (0, 1))], (0, 1)),
-                          large=large)
+                          method=large)
     assert any("no successor" in v for v in rep.violations)
     rep = check_automaton(spec, _hand([(False, False, (0, 1)), (True, False, (0, 1))],
-                                      (0, 1)), large=large)
+                                      (0, 1)), method=large)
     assert any("violates sys_trans" in v for v in rep.violations)
 
 
@@ -95,12 +95,12 @@ def test_unfair_goal_avoiding_cycle_is_found(large):
     spec = _spec(sys_liveness=[Y], env_liveness=[X])
     # y stays false forever on a cycle through x and !x: violates GF y under GF x
     aut = _hand([(False, False, (0, 1)), (True, False, (0, 1))], initial=(0, 1))
-    rep = check_automaton(spec, aut, large=large)
+    rep = check_automaton(spec, aut, method=large)
     assert any("goal 0" in v for v in rep.violations)
     # if the environment never gives x on the cycle, the assumption excuses it
     spec2 = _spec(env_init=[Not(X)], env_trans=[Not(XP)], sys_liveness=[Y], env_liveness=[X])
     aut2 = _hand([(False, False, (0,))])
-    assert check_automaton(spec2, aut2, large=large).ok
+    assert check_automaton(spec2, aut2, method=large).ok
 
 
 @BOTH
@@ -108,7 +108,7 @@ def test_domain_violation_is_found(large):
     spec = _spec(outputs=(Variable("c", "sys", False, 0, 2),))
     aut = Automaton(inputs=(VarInfo("x"),), outputs=(VarInfo("c", False, 0, 2),),
                     states=[State(0, {"x": False}, {"c": 3}, 0, (0,))], initial=(0,))
-    rep = check_automaton(spec, aut, large=large)
+    rep = check_automaton(spec, aut, method=large)
     assert any("outside its domain" in v for v in rep.violations)
 
 
@@ -120,7 +120,7 @@ def test_checker_rejects_strategy_with_a_dropped_edge(drop, large):
     s = aut.states[0]
     broken = s.replace(successors=s.successors[:drop] + s.successors[drop + 1:])
     aut.states[0] = broken
-    assert not check_automaton(spec, aut, large=large).ok
+    assert not check_automaton(spec, aut, method=large).ok
 
 
 def test_strongly_connected_matches_networkx():
@@ -185,7 +185,7 @@ def test_check_on_a_large_extracted_strategy(large):
         pytest.skip("vendored specs not present")
     spec = read_slugsin(path)
     aut = extract_strategy(solve(spec))
-    rep = check_automaton(spec, aut, large=large)
+    rep = check_automaton(spec, aut, method=large)
     assert rep.ok and rep.transitions >= LARGE_TRANSITIONS, rep.violations
     sys_trans = _Section(spec.sys_trans)
 
@@ -197,13 +197,64 @@ def test_check_on_a_large_extracted_strategy(large):
                   and not sys_trans.holds(val(s), val(u)))
     planted = aut.replace(states=list(aut.states))
     planted.states[s.id] = s.replace(successors=(bad.id, *s.successors[1:]))
-    rep = check_automaton(spec, planted, large=large)
+    rep = check_automaton(spec, planted, method=large)
     assert f"transition {s.id}->{bad.id} violates sys_trans" in rep.violations
     dropped = aut.replace(states=list(aut.states))
     dropped.states[s.id] = s.replace(successors=s.successors[1:])
-    rep = check_automaton(spec, dropped, large=large)
+    rep = check_automaton(spec, dropped, method=large)
     assert any(v.startswith(f"state {s.id}: no successor for admissible next input")
                for v in rep.violations)
-    rep = check_automaton(spec, aut.replace(initial=()), large=large)
+    rep = check_automaton(spec, aut.replace(initial=()), method=large)
     assert any(v.startswith("no initial state for admissible initial input")
                for v in rep.violations)
+
+
+@pytest.mark.parametrize("large", ["explicit", "bulk", "symbolic"])
+def test_transition_answering_a_forbidden_input_is_found(large):
+    spec = _spec(env_init=[Not(X)], env_trans=[Not(XP)], sys_trans=[Iff(YP, XP)])
+    good = _hand([(False, False, (0,))])
+    assert check_automaton(spec, good, method=large).ok
+    bad = _hand([(False, False, (0, 1)), (True, True, (0,))], initial=(0,))
+    rep = check_automaton(spec, bad, method=large)
+    assert "transition 0->1 answers an input env_trans forbids" in rep.violations
+
+
+@pytest.mark.parametrize("name", ["slugs_water_reservoir", "slugs_fastslow_orig"])
+def test_symbolic_check_on_the_solves_encoding_catches_mutations(name):
+    """The synthesis command's check (symbolic, on the solve's own encoding) passes the
+    extracted strategy and fails it once a transition is redirected to a state that breaks
+    sys_trans, once a successor is dropped and once a goal-state is cut out of a cycle;
+    it agrees with the explicit check on each."""
+    from pathlib import Path
+
+    from courteous.gr1.check import _Section, check_method
+    from courteous.gr1.slugsin import read_slugsin
+
+    path = Path(__file__).resolve().parents[1] / "data" / "gr1" / f"{name}.slugsin"
+    if not path.exists():
+        pytest.skip("vendored specs not present")
+    spec = read_slugsin(path)
+    res = solve(spec)
+    aut = extract_strategy(res)
+    assert check_method(aut, symbolic=True) == "symbolic"
+    rep = check_automaton(spec, aut, method="symbolic", enc=res.encoding)
+    assert rep.ok, rep.violations
+    assert rep.transitions == sum(len(s.successors) for s in aut.states)
+    sys_trans = _Section(spec.sys_trans)
+
+    def val(u: State) -> dict:
+        return {**u.inputs, **u.outputs}
+
+    s, bad = next((s, u) for s in aut.states for u in aut.states
+                  if u.inputs == aut.states[s.successors[0]].inputs
+                  and not sys_trans.holds(val(s), val(u)))
+    planted = aut.replace(states=list(aut.states))
+    planted.states[s.id] = s.replace(successors=(bad.id, *s.successors[1:]))
+    dropped = aut.replace(states=list(aut.states))
+    dropped.states[s.id] = s.replace(successors=s.successors[1:])
+    for broken in (planted, dropped, aut.replace(initial=())):
+        sym = check_automaton(spec, broken, method="symbolic", enc=res.encoding)
+        assert not sym.ok
+        assert not check_automaton(spec, broken, method="explicit").ok
+    sym = check_automaton(spec, planted, method="symbolic", enc=res.encoding)
+    assert f"transition {s.id}->{bad.id} violates sys_trans" in sym.violations
