@@ -15,6 +15,11 @@ slugs_strategy_nodes). Per spec, each in its own process, one after the other:
   explicit automaton and its check; the whole process's CPU and the automaton's states;
 - omega on the same formulas (realizability, whole process), when omega is installed.
 
+The children run as a user's Python does: modules compiled to bytecode once (the package
+is compiled before the first run, untimed) and read from the bytecode cache afterwards, also
+when the bench itself runs under PYTHONDONTWRITEBYTECODE (``--compile-each-run`` keeps that
+setting for the children: every run then compiles the package's modules, about 0.04 s CPU).
+
 CPU seconds are user + system of the child process [s]; each run is stopped after
 ``--limit`` seconds (default 60; then shown as ``>S``). Printed: one row per spec, then the
 verdict agreement, geomeans of the ratios to slugs' CPU (the manifest's median) and to
@@ -63,6 +68,24 @@ class Row:
     notes: list[str] = field(default_factory=list)
 
 
+#: the environment of the measured children (None: this process's own)
+_CHILD_ENV: dict[str, str] | None = None
+
+
+def use_bytecode_cache() -> None:
+    """Let the children read and write Python's bytecode cache, as a user's Python does
+    (drop PYTHONDONTWRITEBYTECODE from their environment), and compile the courteous
+    package they import now, in a child of its own (untimed)."""
+    global _CHILD_ENV
+    env = dict(os.environ)
+    env.pop("PYTHONDONTWRITEBYTECODE", None)
+    _CHILD_ENV = env
+    subprocess.run([sys.executable, "-c",
+                    "import compileall, os, courteous; "
+                    "compileall.compile_dir(os.path.dirname(courteous.__file__), quiet=1)"],
+                   env=env, capture_output=True, check=False, timeout=600)
+
+
 def _cpu_of(cmd: list[str], limit: float) -> tuple[int, str, str, float]:
     """Run `cmd` to its end or `limit` [s] CPU; return (exit code, stdout, stderr, CPU [s])."""
     before = resource.getrusage(resource.RUSAGE_CHILDREN)
@@ -72,7 +95,7 @@ def _cpu_of(cmd: list[str], limit: float) -> tuple[int, str, str, float]:
         resource.setrlimit(resource.RLIMIT_CPU, (hard, hard + 1))
 
     try:
-        p = subprocess.run(cmd, capture_output=True, text=True, preexec_fn=cap,
+        p = subprocess.run(cmd, capture_output=True, text=True, preexec_fn=cap, env=_CHILD_ENV,
                            timeout=20 * limit + 60, check=False)
         rc, out, err = p.returncode, p.stdout, p.stderr
     except subprocess.TimeoutExpired as e:
@@ -274,6 +297,9 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--no-strategy", action="store_true",
                     help="realizability only (no full synthesis of realizable specs)")
     ap.add_argument("--json", metavar="FILE", help="also write the rows as JSON here")
+    ap.add_argument("--compile-each-run", action="store_true",
+                    help="keep this environment's PYTHONDONTWRITEBYTECODE for the runs (each "
+                         "then compiles the package's modules)")
     try:
         args = ap.parse_args(argv)
         folder = Path(args.dir) if args.dir is not None else DEFAULT_DIR
@@ -304,8 +330,9 @@ def main(argv: list[str] | None = None) -> int:
             omega = False
     from tqdm import tqdm
 
-    env_note = os.environ.get("PYTHONDONTWRITEBYTECODE")
-    if env_note:
+    if not args.compile_each_run:
+        use_bytecode_cache()
+    elif os.environ.get("PYTHONDONTWRITEBYTECODE"):
         print("note: PYTHONDONTWRITEBYTECODE is set: every run compiles its modules "
               "(start-up CPU is higher than for a user)", file=sys.stderr)
     bar = tqdm(rows, desc="specs", unit="spec", file=sys.stderr, dynamic_ncols=True)
@@ -317,7 +344,9 @@ def main(argv: list[str] | None = None) -> int:
             run_omega(row, path, args.limit)
     bar.close()
     print(f"GR(1) folder benchmark: {folder} ({len(rows)} specs), CPU seconds per process "
-          f"(user + system), limit {args.limit:g} s per run")
+          f"(user + system), limit {args.limit:g} s per run"
+          + ("; modules compiled in every run" if args.compile_each_run
+             and os.environ.get("PYTHONDONTWRITEBYTECODE") else ""))
     print("\n".join(report(rows, args.limit)))
     if args.json:
         Path(args.json).write_text(json.dumps([asdict(r) for r in rows], indent=1))
