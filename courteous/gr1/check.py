@@ -21,6 +21,7 @@ solve), and enumerated only where the automaton falls short. The automaton is co
 from __future__ import annotations
 
 import math
+import operator
 import sys
 from collections.abc import Callable, Iterable
 
@@ -425,6 +426,27 @@ LARGE_NUMPY = 2_000
 COUNT_INPUTS = 16
 
 
+def state_values(spec: Spec, aut: Automaton, bad: Callable[[str], bool]) -> list[dict]:
+    """Return each state's values (inputs and outputs in one dict); a value missing or
+    outside its variable's domain is reported through `bad` (condition 1). Each variable's
+    distinct values are checked once; states are visited one by one only to name a
+    violation."""
+    vals = [{**s.inputs, **s.outputs} for s in aut.states]
+    for v in spec.variables:
+        try:
+            column = list(map(operator.itemgetter(v.name), vals))
+        except KeyError:
+            column = None
+        if column is not None and set(map(type, column)) <= ({bool} if v.is_bool else {int}) \
+                and all(_in_domain(v, x) for x in set(column)):
+            continue
+        for s, val in zip(aut.states, vals, strict=True):
+            if v.name not in val or not _in_domain(v, val[v.name]):
+                if bad(f"state {s.id}: {v.name}={val.get(v.name)!r} outside its domain"):
+                    return vals
+    return vals
+
+
 def _report(aut: Automaton, max_violations: int):
     """Return an empty `CheckReport` of `aut` and the function that adds a violation to it
     (it returns whether `max_violations` are reached)."""
@@ -437,14 +459,23 @@ def _report(aut: Automaton, max_violations: int):
     return rep, bad
 
 
+#: below this many transitions the symbolic check is used when an encoding of the spec is
+#: at hand (measured, with the solve's encoding: slugs_fastslow_ICRA, 18,840 transitions,
+#: 0.12 s symbolic, 0.24 s bulk plus numpy's import; genbuf_realizable_5, 78,214
+#: transitions, 0.95 s symbolic, 0.53 s bulk)
+SYMBOLIC_UP_TO = 40_000
+
+
 def check_method(aut: Automaton, symbolic: bool = False) -> str:
-    """Return the check `check_automaton` uses by default for `aut`: "bulk" from
-    `LARGE_TRANSITIONS` transitions on (`LARGE_NUMPY` with numpy imported), else "symbolic"
-    if `symbolic` (an encoding of the spec is at hand), else "explicit"."""
+    """Return the check `check_automaton` uses by default for `aut`. With `symbolic` (an
+    encoding of the spec is at hand): "symbolic" below `SYMBOLIC_UP_TO` transitions, else
+    "bulk". Without: "bulk" from `LARGE_TRANSITIONS` transitions on (`LARGE_NUMPY` with
+    numpy imported), else "explicit"."""
     n = sum(len(s.successors) for s in aut.states)
-    if n >= (LARGE_NUMPY if "numpy" in sys.modules else LARGE_TRANSITIONS):
-        return "bulk"
-    return "symbolic" if symbolic else "explicit"
+    if symbolic:
+        return "symbolic" if n < SYMBOLIC_UP_TO else "bulk"
+    return "bulk" if n >= (LARGE_NUMPY if "numpy" in sys.modules else LARGE_TRANSITIONS) \
+        else "explicit"
 
 
 def check_automaton(spec: Spec, aut: Automaton, max_violations: int = 50,
@@ -466,7 +497,7 @@ def check_automaton(spec: Spec, aut: Automaton, max_violations: int = 50,
 
         return check_symbolic(spec, aut, enc=enc, max_violations=max_violations)
     if method == "bulk":
-        return _check_large(spec, aut, max_violations)
+        return _check_large(spec, aut, max_violations, enc)
     if method != "explicit":
         raise ValueError(f"unknown check method {method!r}")
     rep, bad = _report(aut, max_violations)
@@ -477,14 +508,7 @@ def check_automaton(spec: Spec, aut: Automaton, max_violations: int = 50,
         return rep
     env_init, sys_init = _Section(spec.env_init), _Section(spec.sys_init)
     env_trans, sys_trans = _Section(spec.env_trans), _Section(spec.sys_trans)
-    vals = []
-    for s in aut.states:
-        val = {**s.inputs, **s.outputs}
-        for v in spec.variables:
-            if v.name not in val or not _in_domain(v, val[v.name]):
-                if bad(f"state {s.id}: {v.name}={val.get(v.name)!r} outside its domain"):
-                    return rep
-        vals.append(val)
+    vals = state_values(spec, aut, bad)
     if rep.violations:
         return rep
     # many inputs: the admissible ones are counted on a BDD, and enumerated only where the
@@ -644,8 +668,8 @@ class _Columns:
         self.size = {}
         for v in spec.variables:
             lo = 0 if v.is_bool else v.lo
-            self.col[v.name] = np.fromiter((int(x[v.name]) - lo for x in vals),
-                                           dtype=np.int64, count=len(vals))
+            self.col[v.name] = np.fromiter(map(operator.itemgetter(v.name), vals),
+                                           dtype=np.int64, count=len(vals)) - lo
             self.size[v.name] = 2 if v.is_bool else v.hi - v.lo + 1
 
     def ids(self, names: tuple) -> tuple[object, object]:
@@ -695,31 +719,59 @@ def _group_values(fs: list, cv: tuple, nv: tuple, cols: _Columns, src: object,
     return res[inv.reshape(-1)]
 
 
-def _admissible_counts(spec: Spec, section: str, keys: list[dict]) -> list[int] | None:
+def _admissible_counts(spec: Spec, section: str, keys: list[dict],
+                       enc: object = None) -> list[int] | None:
     """Return, for each assignment of current values in `keys`, the number of input
     valuations (next ones for env_trans, current ones for env_init) that the section
-    allows, counted on a BDD of the section alone in a manager of its own; None when the
-    section reads next outputs (then the counts would not be over inputs only)."""
+    allows, counted on a BDD of the section: that of the encoding `enc` of `spec` if given
+    (no sifting meanwhile), else of the section alone in a manager of its own; None when
+    the section reads next outputs (then the counts would not be over inputs only)."""
     from courteous.gr1.encode import encode, let
 
-    sub = Spec(inputs=spec.inputs, outputs=spec.outputs,
-               **{section: getattr(spec, section)})
-    enc = encode(sub, reordering=True)
-    u = enc.env_trans if section == "env_trans" else enc.env_init
-    primed = section == "env_trans"
-    over = set(enc.xp if primed else enc.x)
-    out = []
-    for values in keys:
-        a = enc.assignment(values)
-        r = let(enc.bdd, {b: v for b, v in a.items() if b not in over}, u)
-        if not enc.bdd.support(r) <= over:
-            return None
-        out.append(int(round(enc.bdd.count(r, nvars=len(over)))) if r != enc.bdd.false
-                   else 0)
-    return out
+    if enc is None:
+        sub = Spec(inputs=spec.inputs, outputs=spec.outputs,
+                   **{section: getattr(spec, section)})
+        enc = encode(sub, reordering=True)
+    bdd = enc.bdd
+    reordering = bdd.configure()["reordering"]
+    if reordering:
+        bdd.configure(reordering=False)
+    try:
+        u = enc.env_trans if section == "env_trans" else enc.env_init
+        primed = section == "env_trans"
+        over = set(enc.xp if primed else enc.x)
+        out = []
+        for values in keys:
+            a = enc.assignment(values)
+            r = let(bdd, {b: v for b, v in a.items() if b not in over}, u)
+            if not bdd.support(r) <= over:
+                return None
+            out.append(int(round(bdd.count(r, nvars=len(over)))) if r != bdd.false else 0)
+        return out
+    finally:
+        if reordering:
+            bdd.configure(reordering=True)
 
 
-def _check_large(spec: Spec, aut: Automaton, max_violations: int) -> CheckReport:
+def _on_cycles(n: int, src: object, dst: object, edges: object, rounds: int = 64) -> object:
+    """Return the edges (indices into `src`, `dst`: numpy arrays of node ids) of `edges`
+    left after removing, for up to `rounds` rounds, every edge at a node of no remaining
+    incoming or no remaining outgoing edge: such an edge lies on no cycle, so the strongly
+    connected components' inner edges are the same (and Tarjan's walk is shorter)."""
+    import numpy as np
+
+    for _ in range(rounds):
+        live = np.bincount(src[edges], minlength=n) > 0
+        live &= np.bincount(dst[edges], minlength=n) > 0
+        left = edges[live[src[edges]] & live[dst[edges]]]
+        if len(left) == len(edges):
+            break
+        edges = left
+    return edges
+
+
+def _check_large(spec: Spec, aut: Automaton, max_violations: int,
+                 enc: object = None) -> CheckReport:
     """`check_automaton` for large automata: the same four conditions, in bulk (numpy).
 
     Transitions: every clause group of env_trans and sys_trans (and every liveness formula)
@@ -736,14 +788,7 @@ def _check_large(spec: Spec, aut: Automaton, max_violations: int) -> CheckReport
             [v.name for v in aut.outputs] != [v.name for v in spec.outputs]:
         bad("automaton variables differ from the spec's")
         return rep
-    vals = []
-    for s in aut.states:
-        val = {**s.inputs, **s.outputs}
-        for v in spec.variables:
-            if v.name not in val or not _in_domain(v, val[v.name]):
-                if bad(f"state {s.id}: {v.name}={val.get(v.name)!r} outside its domain"):
-                    return rep
-        vals.append(val)
+    vals = state_values(spec, aut, bad)
     if rep.violations:
         return rep
     env_init, sys_init = _Section(spec.env_init), _Section(spec.sys_init)
@@ -760,7 +805,7 @@ def _check_large(spec: Spec, aut: Automaton, max_violations: int) -> CheckReport
                 return rep
         else:
             init_ok.add(int(inputs_of[i]))
-    want = _admissible_counts(spec, "env_init", [{}])
+    want = _admissible_counts(spec, "env_init", [{}], enc)
     if want is None or want[0] != len(init_ok):
         init_adm = env_init.solutions(list(spec.inputs), {}, False, MAX_INPUT_VALUATIONS)
         have_init = {tuple(aut.states[i].inputs[k] for k in names_in) for i in aut.initial}
@@ -790,7 +835,7 @@ def _check_large(spec: Spec, aut: Automaton, max_violations: int) -> CheckReport
     key_id: dict[tuple, int] = {}
     key_of = [key_id.setdefault(tuple(v[k] for k in env_cur), len(key_id)) for v in vals]
     counts = _admissible_counts(spec, "env_trans",
-                                [dict(zip(env_cur, k, strict=True)) for k in key_id])
+                                [dict(zip(env_cur, k, strict=True)) for k in key_id], enc)
     adm = src[env_ok] * len(in_id) + inputs_of[dst[env_ok]]
     distinct = np.bincount(np.unique(adm) // len(in_id), minlength=n)
     short = (range(n) if counts is None else
@@ -819,18 +864,25 @@ def _check_large(spec: Spec, aut: Automaton, max_violations: int) -> CheckReport
     lab_a = labels(spec.env_liveness)
     lab_g = labels(spec.sys_liveness)
     for j, g in enumerate(lab_g):
-        kept = np.flatnonzero(~g)
-        by_src = kept[np.argsort(src[kept], kind="stable")]
-        indptr = np.concatenate(([0], np.cumsum(np.bincount(src[kept], minlength=n))))
-        comp = np.asarray(_scc_csr(n, indptr.tolist(), dst[by_src].tolist()),
+        kept = _on_cycles(n, src, dst, np.flatnonzero(~g))
+        if not len(kept):
+            continue
+        nodes = np.unique(np.concatenate((src[kept], dst[kept])))   # Tarjan over these
+        loc = np.full(n, -1, dtype=np.int64)
+        loc[nodes] = np.arange(len(nodes))
+        s2, d2 = loc[src[kept]], loc[dst[kept]]
+        order = np.argsort(s2, kind="stable")
+        indptr = np.concatenate(([0], np.cumsum(np.bincount(s2, minlength=len(nodes)))))
+        comp = np.asarray(_scc_csr(len(nodes), indptr.tolist(), d2[order].tolist()),
                           dtype=np.int64)
-        inner = kept[comp[src[kept]] == comp[dst[kept]]]
-        fair = set(np.unique(comp[src[inner]]).tolist())
+        same = comp[s2] == comp[d2]
+        inner, inner_comp = kept[same], comp[s2[same]]
+        fair = set(np.unique(inner_comp).tolist())
         for a in lab_a:
-            fair &= set(np.unique(comp[src[inner[a[inner]]]]).tolist())
+            fair &= set(np.unique(inner_comp[a[inner]]).tolist())
         if fair:
             c = min(fair)
-            members = np.flatnonzero(comp == c).tolist()
+            members = nodes[comp == c].tolist()
             if bad(f"goal {j} ({spec.sys_liveness[j].text or j}) can be avoided forever "
                    f"on a fair cycle through states {members[:10]}"):
                 return rep

@@ -222,8 +222,11 @@ class Encoding:
     def assignment(self, values: dict[str, bool | int], primed: bool = False) -> dict[str, bool]:
         """Return the bit assignment of variable `values` (integers encoded as ``v - lo``)."""
         out: dict[str, bool] = {}
+        var_of = self.__dict__.get("_var_of")
+        if var_of is None:             # the spec's variables by name, once per encoding
+            var_of = self.__dict__["_var_of"] = {v.name: v for v in self.spec.variables}
         for name, val in values.items():
-            var = self.spec.variable(name)
+            var = var_of[name]
             names = self.bits[name]
             code = int(bool(val)) if var.is_bool else int(val) - var.lo
             for k, b in enumerate(names):

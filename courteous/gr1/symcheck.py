@@ -26,7 +26,7 @@ from __future__ import annotations
 from typing import Any
 
 from courteous.gr1.automaton import Automaton
-from courteous.gr1.check import CheckReport, _in_domain, _report, strongly_connected
+from courteous.gr1.check import CheckReport, _report, state_values, strongly_connected
 from courteous.gr1.encode import Encoding, encode, let, pick
 from courteous.gr1.formula import Spec
 
@@ -43,14 +43,7 @@ def check_symbolic(spec: Spec, aut: Automaton, enc: Encoding | None = None,
             names_out != [v.name for v in spec.outputs]:
         bad("automaton variables differ from the spec's")
         return rep
-    vals = []
-    for s in aut.states:
-        val = {**s.inputs, **s.outputs}
-        for v in spec.variables:
-            if v.name not in val or not _in_domain(v, val[v.name]):
-                if bad(f"state {s.id}: {v.name}={val.get(v.name)!r} outside its domain"):
-                    return rep
-        vals.append(val)
+    vals = state_values(spec, aut, bad)
     if rep.violations:
         return rep
     if enc is None:
@@ -165,22 +158,28 @@ def _check(spec: Spec, aut: Automaton, enc: Encoding, vals: list[dict], rep: Che
     edges = [(s.id, t) for s in aut.states for t in s.successors]
 
     def labels(fs: list[Any]) -> list[list[bool]]:
+        # each formula's value on an edge depends on the bits of its support only: one
+        # substitution per distinct (current part, next part) of the support's bits
         out = []
+        pos = {b: j for j, b in enumerate(cur_bits)}
         for f in fs:
-            memo: dict[tuple[int, int], bool] = {}
-            restricted: dict[int, Any] = {}
+            sup = bdd.support(f)
+            cs = [b for b in cur_bits if b in sup]
+            ns = [b for b in cur_bits if b + "'" in sup]
+            cpos = [pos[b] for b in cs]
+            npos = [pos[b] for b in ns]
+            nsp = [b + "'" for b in ns]
+            ccode = [tuple(k[j] for j in cpos) for k in keys]
+            ncode = [tuple(k[j] for j in npos) for k in keys]
+            memo: dict[tuple, bool] = {}
             lab = []
             for a, b in edges:
-                ka, kb = state_key[a], state_key[b]
-                r = restricted.get(ka)
-                if r is None:
-                    r = restricted[ka] = let(bdd, cur_assign[ka], f)
-                if r == bdd.true or r == false:
-                    lab.append(r == bdd.true)
-                    continue
-                v = memo.get((ka, kb))
+                c, m = ccode[state_key[a]], ncode[state_key[b]]
+                v = memo.get((c, m))
                 if v is None:
-                    v = memo[(ka, kb)] = (r & cube_p(kb)) != false
+                    d = dict(zip(cs, c, strict=True))
+                    d.update(zip(nsp, m, strict=True))
+                    v = memo[(c, m)] = let(bdd, d, f) == bdd.true
                 lab.append(v)
             out.append(lab)
         return out
