@@ -837,7 +837,12 @@ def _check_large(spec: Spec, aut: Automaton, max_violations: int,
     counts = _admissible_counts(spec, "env_trans",
                                 [dict(zip(env_cur, k, strict=True)) for k in key_id], enc)
     adm = src[env_ok] * len(in_id) + inputs_of[dst[env_ok]]
-    distinct = np.bincount(np.unique(adm) // len(in_id), minlength=n)
+    if n * len(in_id) <= 1 << 26:           # distinct inputs per state by marking
+        seen = np.zeros(n * len(in_id), dtype=bool)
+        seen[adm] = True
+        distinct = seen.reshape(n, len(in_id)).sum(axis=1)
+    else:
+        distinct = np.bincount(np.unique(adm) // len(in_id), minlength=n)
     short = (range(n) if counts is None else
              [s for s in range(n) if distinct[s] != counts[key_of[s]]])
     rep.input_valuations += int(distinct.sum())
@@ -867,7 +872,10 @@ def _check_large(spec: Spec, aut: Automaton, max_violations: int,
         kept = _on_cycles(n, src, dst, np.flatnonzero(~g))
         if not len(kept):
             continue
-        nodes = np.unique(np.concatenate((src[kept], dst[kept])))   # Tarjan over these
+        used = np.zeros(n, dtype=bool)
+        used[src[kept]] = True
+        used[dst[kept]] = True
+        nodes = np.flatnonzero(used)                # Tarjan over these
         loc = np.full(n, -1, dtype=np.int64)
         loc[nodes] = np.arange(len(nodes))
         s2, d2 = loc[src[kept]], loc[dst[kept]]
@@ -877,9 +885,13 @@ def _check_large(spec: Spec, aut: Automaton, max_violations: int,
                           dtype=np.int64)
         same = comp[s2] == comp[d2]
         inner, inner_comp = kept[same], comp[s2[same]]
-        fair = set(np.unique(inner_comp).tolist())
+        fair = np.zeros(len(nodes), dtype=bool)
+        fair[inner_comp] = True
         for a in lab_a:
-            fair &= set(np.unique(inner_comp[a[inner]]).tolist())
+            has = np.zeros(len(nodes), dtype=bool)
+            has[inner_comp[a[inner]]] = True
+            fair &= has
+        fair = set(np.flatnonzero(fair).tolist())
         if fair:
             c = min(fair)
             members = nodes[comp == c].tolist()
