@@ -90,5 +90,6 @@ def import_deferring(name: str, deferred: tuple[str, ...]) -> types.ModuleType:
                 del sys.modules[n]
 
 
-#: `dataclasses`, with `inspect` (about 0.01 s CPU of import) imported when first used
-dataclasses = import_deferring("dataclasses", ("inspect",))
+#: `dataclasses`, with `inspect` (about 0.01 s CPU of import) and `copy` (for `asdict`
+#: and `replace` of nested values) imported when first used
+dataclasses = import_deferring("dataclasses", ("inspect", "copy"))

@@ -44,10 +44,10 @@ from courteous.gr1.formula import (
 
 #: modules that `dd.cudd` imports at its own import time but needs only in a few methods
 #: (JSON/pickle dumps, the expression parser, copying to `dd.autoref`, minterm enumeration,
-#: pretty printing, Graphviz, logging beyond INFO): imported when dd first uses them
-#: (about 0.04 s CPU less)
+#: pretty printing, Graphviz, logging beyond INFO, the texts of a few error messages):
+#: imported when dd first uses them (about 0.04 s CPU less)
 DD_DEFERRED = ("dd._copy", "dd._parser", "dd.autoref", "dd.bdd", "pickle", "pprint",
-               "subprocess", "logging")
+               "subprocess", "logging", "shlex", "textwrap")
 
 
 @functools.cache
