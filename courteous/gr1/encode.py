@@ -390,32 +390,24 @@ class _Translator:
         return self.compare("<=", Var(var.name, primed), IntConst(var.hi))
 
 
-def _support(f: object, memo: dict[int, frozenset]) -> frozenset:
-    """Return the set of (name, primed) occurring in `f` (memoised on node identity)."""
-    hit = memo.get(id(f))
-    if hit is not None:
-        return hit
-    stack: list[tuple[object, bool]] = [(f, False)]
+def _leaves(fs: Iterable[object]) -> set[tuple[str, bool]]:
+    """Return the (name, primed) pairs of the variables occurring in the formulas `fs`
+    (one walk over their distinct nodes: slugsin formulas are DAGs)."""
+    out: set[tuple[str, bool]] = set()
+    seen: set[int] = set()
+    stack = list(fs)
     while stack:
-        n, done = stack.pop()
-        if id(n) in memo:
+        n = stack.pop()
+        if id(n) in seen:
             continue
+        seen.add(id(n))
         if isinstance(n, Var):
-            memo[id(n)] = frozenset([(n.name, n.primed)])
-            continue
-        if isinstance(n, InSet):
-            memo[id(n)] = frozenset([(n.var.name, n.var.primed)])
-            continue
-        kids = _children(n)
-        if done:
-            r: frozenset = frozenset()
-            for k in kids:
-                r = r | memo[id(k)]
-            memo[id(n)] = r
+            out.add((n.name, n.primed))
+        elif isinstance(n, InSet):
+            out.add((n.var.name, n.var.primed))
         else:
-            stack.append((n, True))
-            stack.extend((k, False) for k in kids if id(k) not in memo)
-    return memo[id(f)]
+            stack.extend(_children(n))
+    return out
 
 
 def _children(n: object) -> tuple:
@@ -432,20 +424,28 @@ def _check_sections(spec: Spec) -> None:
     """Raise SpecError when a section uses variables it may not (README of the benchmarks)."""
     inputs = {v.name for v in spec.inputs}
     declared = inputs | {v.name for v in spec.outputs}
-    memo: dict[int, frozenset] = {}
+
+    def fault(section: str, leaves: set[tuple[str, bool]]) -> str | None:
+        for name, primed in sorted(leaves):
+            if name not in declared:
+                return f"undeclared variable {name!r} in {section}"
+            if section in ("env_init", "sys_init") and primed:
+                return f"primed variable {name}' in {section}"
+            if section == "env_init" and name not in inputs:
+                return f"output {name!r} in env_init (inputs only)"
+            if section == "env_trans" and primed and name not in inputs:
+                return f"primed output {name}' in env_trans"
+        return None
+
     for section in ("env_init", "sys_init", "env_trans", "sys_trans", "env_liveness",
                     "sys_liveness"):
-        for c in getattr(spec, section):
-            for name, primed in _support(c.formula, memo):
-                where = (spec.path, c.line)
-                if name not in declared:
-                    raise SpecError(f"undeclared variable {name!r} in {section}", *where)
-                if section in ("env_init", "sys_init") and primed:
-                    raise SpecError(f"primed variable {name}' in {section}", *where)
-                if section == "env_init" and name not in inputs:
-                    raise SpecError(f"output {name!r} in env_init (inputs only)", *where)
-                if section == "env_trans" and primed and name not in inputs:
-                    raise SpecError(f"primed output {name}' in env_trans", *where)
+        clauses = getattr(spec, section)
+        if fault(section, _leaves(c.formula for c in clauses)) is None:
+            continue
+        for c in clauses:           # name the first clause at fault
+            msg = fault(section, _leaves([c.formula]))
+            if msg is not None:
+                raise SpecError(msg, spec.path, c.line)
 
 
 #: CPU seconds [s] of encoding + solving after which `reordering=None` turns sifting on
