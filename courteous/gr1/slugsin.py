@@ -255,67 +255,97 @@ def _tokens(raw: str) -> list[tuple[str, int]]:
     return [(m.group(0), m.start() + 1) for m in re.finditer(r"\S+", raw)]
 
 
+class _Columns:
+    """The (token, 1-based column) pairs of a line, split only when asked (for an error)."""
+
+    __slots__ = ("raw", "spans")
+
+    def __init__(self, raw: str) -> None:
+        self.raw = raw
+        self.spans: list[tuple[str, int]] | None = None
+
+    def __getitem__(self, i: int) -> tuple[str, int]:
+        if self.spans is None:
+            self.spans = _tokens(self.raw)
+        return self.spans[i]
+
+
 _EXPECT = "an operator (! & | ^ $ ?), a constant (0 1) or a variable"
 
 
 def parse_prefix(raw: str, section: str, variables: dict[str, Variable], path: str | None,
-                 line: int) -> Formula:
-    """Return the formula of one slugsin line (prefix notation), checking variable use."""
-    toks = _tokens(raw)
+                 line: int, leaves: dict[tuple[str, str], Var] | None = None) -> Formula:
+    """Return the formula of one slugsin line (prefix notation), checking variable use.
+
+    `leaves` (optional, one per spec): the variable leaves made so far, by (section, token),
+    shared by the formulas (the nodes are immutable; fewer of them to translate)."""
+    words = raw.split()
+    toks = _Columns(raw)
+    if leaves is None:
+        leaves = {}
     # frames: [operator, needed arguments, arguments, token column]
     stack: list[list] = []
     memories: list[list[Formula]] = []
     pos = 0
     result: Formula | None = None
     while result is None:
-        if pos >= len(toks):
+        if pos >= len(words):
             what = _EXPECT
             if stack:
                 f = stack[-1]
-                what += f" (operand {len(f[2]) + 1} of '{f[0]}' at column {f[3]})"
+                what += (f" (operand {len(f[2]) + 1} of '{f[0]}' at column "
+                         f"{toks[f[3]][1]})")
             raise SpecError(f"formula ends early: expected {what}", path, line, len(raw) + 1)
-        tok, col = toks[pos]
+        tok, col = words[pos], pos     # col: the token's index until an error names it
         pos += 1
         value: Formula
         if tok in ("!", "&", "|", "^"):
             stack.append([tok, 1 if tok == "!" else 2, [], col])
             continue
         if tok in ("$", "?"):
-            if pos >= len(toks) or not toks[pos][0].isdigit():
-                got = f"'{toks[pos][0]}'" if pos < len(toks) else "the end of the line"
-                c = toks[pos][1] if pos < len(toks) else len(raw) + 1
+            if pos >= len(words) or not words[pos].isdigit():
+                got = f"'{words[pos]}'" if pos < len(words) else "the end of the line"
+                c = toks[pos][1] if pos < len(words) else len(raw) + 1
                 raise SpecError(f"expected a number after '{tok}', found {got}", path, line, c)
-            n, ncol = int(toks[pos][0]), toks[pos][1]
+            n, ncol = int(words[pos]), pos
             pos += 1
             if tok == "$":
                 if n < 1:
-                    raise SpecError("a memory buffer '$ N' needs N >= 1", path, line, ncol)
+                    raise SpecError("a memory buffer '$ N' needs N >= 1", path, line,
+                                    toks[ncol][1])
                 frame = [tok, n, [], col]
                 stack.append(frame)
                 memories.append(frame[2])
                 continue
             if not memories:
-                raise SpecError("'? i' outside a memory buffer '$ N'", path, line, col)
+                raise SpecError("'? i' outside a memory buffer '$ N'", path, line,
+                                toks[col][1])
             mem = memories[-1]
             if n >= len(mem):
                 raise SpecError(
                     f"'? {n}' refers to a buffer element not yet defined (valid: 0..{len(mem) - 1})"
                     if mem else f"'? {n}' used in the first element of its buffer",
-                    path, line, ncol)
+                    path, line, toks[ncol][1])
             value = mem[n]
         elif tok == "0" or tok == "1":
             value = Const(tok == "1")
         else:
-            primed = tok.endswith("'")
-            vname = tok[:-1] if primed else tok
-            if vname not in variables:
-                if not _NAME.match(vname):
-                    raise SpecError(f"unexpected token {tok!r}: expected {_EXPECT}", path,
-                                    line, col)
-                raise SpecError(f"unknown variable {vname!r}: declare it in [INPUT] or "
-                                "[OUTPUT]", path, line, col)
-            check_use(section, variables[vname], primed, path, line, col)
-            value = Var(vname, primed)
+            leaf = leaves.get((section, tok))
+            if leaf is None:
+                primed = tok.endswith("'")
+                vname = tok[:-1] if primed else tok
+                if vname not in variables:
+                    if not _NAME.match(vname):
+                        raise SpecError(f"unexpected token {tok!r}: expected {_EXPECT}", path,
+                                        line, toks[col][1])
+                    raise SpecError(f"unknown variable {vname!r}: declare it in [INPUT] or "
+                                    "[OUTPUT]", path, line, toks[col][1])
+                try:
+                    check_use(section, variables[vname], primed, path, line, 0)
+                except SpecError:               # again, to name the column
+                    check_use(section, variables[vname], primed, path, line, toks[col][1])
+                leaf = leaves[(section, tok)] = Var(vname, primed)
+            value = leaf
         # reduce completed frames
         while True:
             if not stack:
@@ -340,7 +370,7 @@ def parse_prefix(raw: str, section: str, variables: dict[str, Variable], path: s
                 for a in args:
                     flat.extend(a.args if isinstance(a, cls) else (a,))
                 value = cls(tuple(flat))
-    if pos < len(toks):
+    if pos < len(words):
         tok, col = toks[pos]
         raise SpecError(f"unexpected {tok!r} after the end of the formula (one formula per "
                         "line)", path, line, col)
@@ -374,11 +404,12 @@ def read_slugsin(path_or_text: str | os.PathLike[str], name: str | None = None) 
             v = Variable(stripped, "env" if sl.section == "inputs" else "sys")
             variables[stripped] = v
             decls[sl.section].append(v)
+    leaves: dict[tuple[str, str], Var] = {}
     for sl in lines:
         if sl.section in decls:
             continue
         stripped = sl.text.strip()
-        f = parse_prefix(sl.text, sl.section, variables, path, sl.number)
+        f = parse_prefix(sl.text, sl.section, variables, path, sl.number, leaves)
         clauses[sl.section].append(Clause(f, stripped, sl.number, sl.comment))
     return build_spec(decls, clauses, name, path)
 
