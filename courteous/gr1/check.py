@@ -460,9 +460,9 @@ def _report(aut: Automaton, max_violations: int):
 
 
 #: below this many transitions the symbolic check is used when an encoding of the spec is
-#: at hand (measured, with the solve's encoding: slugs_fastslow_ICRA, 18,840 transitions,
-#: 0.12 s symbolic, 0.24 s bulk plus numpy's import; genbuf_realizable_5, 78,214
-#: transitions, 0.95 s symbolic, 0.53 s bulk)
+#: at hand (measured, CPU with the solve's encoding, numpy's import included:
+#: slugs_fastslow_ICRA, 18,840 transitions, 0.11 s symbolic, 0.19-0.25 s bulk;
+#: genbuf_realizable_5, 78,214 transitions, 1.0-1.1 s symbolic, 0.53-0.55 s bulk)
 SYMBOLIC_UP_TO = 40_000
 
 
