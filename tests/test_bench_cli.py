@@ -234,3 +234,20 @@ def test_gr1_bench_without_the_default_folder_is_one_line(tmp_path):
     assert p.stderr == ("python -m "
                         "courteous.bench gr1: no spec folder tests/data/gr1 (run from the "
                         "repository root, or name a folder)\n")
+
+
+def test_gr1_bench_children_use_the_bytecode_cache(monkeypatch):
+    """Under PYTHONDONTWRITEBYTECODE the bench's children still read (and write) Python's
+    bytecode cache, as a user's runs do, and the package is compiled before them."""
+    import importlib.util
+    from pathlib import Path
+
+    import courteous
+    from courteous.benches import gr1
+
+    monkeypatch.setenv("PYTHONDONTWRITEBYTECODE", "1")
+    monkeypatch.setattr(gr1, "_CHILD_ENV", None)
+    gr1.use_bytecode_cache()
+    assert gr1._CHILD_ENV is not None and "PYTHONDONTWRITEBYTECODE" not in gr1._CHILD_ENV
+    src = Path(courteous.__file__).with_name("synth.py")
+    assert Path(importlib.util.cache_from_source(str(src))).exists()

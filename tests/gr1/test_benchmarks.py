@@ -113,9 +113,16 @@ def test_structuredslugs_verdict_equals_manifest(row, verdict):
 @needs_bench
 @pytest.mark.parametrize(("row", "verdict"), _params("strategy"))
 def test_strategy_passes_the_checker(row, verdict):
+    from courteous.gr1.check import check_method
+
     spec = read_slugsin(BENCH / row["slugsin_file"])
-    aut = extract_strategy(solve(spec))
+    res = solve(spec)
+    aut = extract_strategy(res)
     rep = check_automaton(spec, aut)
+    assert rep.ok, rep.violations[:5]
+    # the synthesis command's check (symbolic or bulk, on the solve's encoding) agrees
+    rep = check_automaton(spec, aut, method=check_method(aut, symbolic=True),
+                          enc=res.encoding)
     assert rep.ok, rep.violations[:5]
     # at most twice the nodes of slugs' explicit strategy (slugs keeps every winning initial
     # output, we one per initial input, so ours may be smaller)
