@@ -35,7 +35,7 @@ from typing import Any
 
 from courteous.errors import SynthesisError
 from courteous.gr1.automaton import Automaton, State, VarInfo
-from courteous.gr1.encode import let
+from courteous.gr1.encode import and_exists, let
 from courteous.gr1.solve import SolveResult
 
 DEFAULT_MAX_STATES = 200_000
@@ -176,7 +176,7 @@ def _relations(result: SolveResult) -> list[Any]:
         rel = (goal | (rest & ~bdd.exist(yp, goal))) & enc.env_trans & result.winning
         for b in enc.yp:            # one reply per (x, y, x'): b' = 0 whenever possible
             low = ~bdd.var(b)
-            rel &= ~bdd.exist(yp, rel & low) | low
+            rel &= ~and_exists(bdd, rel, low, yp) | low
         out.append(rel)
     return out
 
@@ -223,7 +223,7 @@ def _extract(result: SolveResult, max_states: int, max_transitions: int) -> Auto
     ys = set(enc.y)
     for b in enc.y:                 # one initial output per input: each bit 0 when it may
         low = ~bdd.var(b)
-        sys_ok &= ~bdd.exist(ys, sys_ok & low) | low
+        sys_ok &= ~and_exists(bdd, sys_ok, low, ys) | low
     y_codes = _Codes(bdd, enc.y)
     for xa in _sorted_minterms(bdd, enc.env_init, enc.x, max_states,
                                f"strategy exceeds {max_states} states "
