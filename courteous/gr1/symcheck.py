@@ -12,8 +12,9 @@ encoding can be passed, or one is built) instead of evaluating every clause per 
   ``succ & env_trans|v & ~sys_trans|v`` is, and an admissible input is missing iff
   ``env_trans|v & ~exists(next outputs, succ)`` is (the witness picked from that BDD);
 - the initial condition likewise, over the initial states' cubes;
-- liveness: each formula is evaluated per transition on its restriction to the source's
-  values (a constant when it reads no next value), then the graph condition of the explicit
+- liveness: each formula's BDD is evaluated once per distinct valuation of its support's
+  bits (current ones from a transition's source, next ones from its target) and the value
+  shared by the transitions with that valuation; then the graph condition of the explicit
   check (a fair strongly connected component avoiding a goal) is decided by Tarjan's
   algorithm over the automaton's edges.
 
@@ -189,7 +190,6 @@ def _check(spec: Spec, aut: Automaton, enc: Encoding, vals: list[dict], rep: Che
     for j, g in enumerate(lab_g):
         kept = [e for e, gj in zip(edges, g, strict=True) if not gj]
         comp = strongly_connected(n, kept)
-        fair: set[int] | None = None
         inner = [i for i, (a, b) in enumerate(edges) if not g[i] and comp[a] == comp[b]]
         fair = {comp[edges[i][0]] for i in inner}
         for la in lab_a:
