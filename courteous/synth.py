@@ -3,8 +3,8 @@
 Usage::
 
     python -m courteous.synth SPEC [--out automaton.json] [--dot FILE] [--emit-slugsin FILE]
-                              [--no-strategy] [--no-check] [--max-states N] [--explain]
-                              [--budget S] [--max-cpu S]
+                              [--no-strategy] [--no-check] [--explicit-check]
+                              [--max-states N] [--explain] [--budget S] [--max-cpu S]
     python -m courteous.synth SPEC... --net sumo_net/block.net.xml [--exit STUB|all]
                               [--cache-dir DIR] [--no-cache] [--no-check] [--out FILE]
 
@@ -14,7 +14,10 @@ Prints the verdict, sizes (BDD nodes, automaton states) and CPU times [s]; for a
 spec the reason (initial condition / safety / which goal) and an environment counter-play,
 within a CPU budget tied to the solve time; with ``--explain`` also the responsible clauses
 (the whole explanation within ``--budget``, default 10 s).
-A realizable spec's strategy is extracted and checked by the independent explicit checker.
+A realizable spec's strategy is extracted and checked against the spec's formulas: on the
+BDDs of the solve's encoding (its sections, not the fixpoint or the strategy) up to
+40,000 transitions, in bulk beyond; ``--explicit-check`` uses the explicit evaluator instead,
+which shares no code with the BDD encoder.
 
 Exit codes: 0 realizable (strategy checked unless --no-check), 1 unrealizable, 2 bad input
 (one line ``courteous.synth: file:line:col: message`` on stderr), 3 synthesis could not
@@ -180,7 +183,11 @@ def _parser() -> argparse.ArgumentParser:
     ap.add_argument("--emit-slugsin", metavar="FILE", help="write the spec in slugsin format")
     ap.add_argument("--no-strategy", action="store_true",
                     help="decide realizability only (no --out, --dot)")
-    ap.add_argument("--no-check", action="store_true", help="skip the explicit checker")
+    ap.add_argument("--no-check", action="store_true", help="skip the automaton's check")
+    ap.add_argument("--explicit-check", action="store_true",
+                    help="check the automaton with the explicit evaluator, which shares no "
+                         "code with the BDD encoder (default: on the BDDs of the solve's "
+                         "encoding; slower on large automata)")
     ap.add_argument("--max-states", type=_states, default=200_000, metavar="N",
                     help="stop strategy extraction beyond N >= 1 states (default 200000)")
     ap.add_argument("--explain", action="store_true",
@@ -313,8 +320,10 @@ def _run(args: argparse.Namespace) -> int:
         if not args.no_check:
             from courteous.gr1.check import check_automaton, check_method
 
-            method = check_method(aut, symbolic=True)
-            rep = check_automaton(spec, aut, method=method, enc=res.encoding)
+            symbolic = not args.explicit_check
+            method = check_method(aut, symbolic=symbolic)
+            rep = check_automaton(spec, aut, method=method,
+                                  enc=res.encoding if symbolic else None)
             t3 = time.process_time()
             if not rep.ok:
                 print(f"{PROG}: CHECK FAILED: " + "; ".join(rep.violations[:5]),

@@ -46,6 +46,19 @@ def _write(tmp_path: Path, text: str, name: str = "s.structuredslugs") -> Path:
     return p
 
 
+@pytest.mark.parametrize(("flags", "method"), [((), "symbolic"),
+                                                (("--explicit-check",), "explicit")])
+def test_check_method_is_named(tmp_path, capsys, flags, method):
+    """By default the automaton is checked on the solve's BDDs; --explicit-check checks it
+    with the evaluator that shares no code with the encoder. Each says which it used."""
+    spec = _write(tmp_path, REALIZABLE)
+    rc = main([str(spec), "--out", str(tmp_path / "a.json"), *flags])
+    text = capsys.readouterr().out
+    assert rc == 0
+    assert any(line.startswith("check: passed") and f"; {method})" in line
+               for line in text.splitlines()), text
+
+
 def test_realizable_writes_checked_automaton(tmp_path, capsys):
     spec = _write(tmp_path, REALIZABLE)
     out, dot, sl = tmp_path / "a.json", tmp_path / "a.dot", tmp_path / "s.slugsin"
