@@ -157,13 +157,18 @@ def _ahead_all(px, py, ux, uy, ln, cum, hd, plen, soff, cumf, path, s_ref, s_fro
             code[q] = UNSURE
             continue
         hb = sweep_half[q] if bend == 1 else hq
+        # a car crossing further on counts out to my swept body where my path bends before
+        # reach (`ahead`); a bend not sure of widens too (the filters stay conservative)
+        bend_x = 1 if bend == 1 else _bends(cumf, sa + p, sb - sa, sa, hd, s_ref[q],
+                                            max(reach[q], sf + kp), limit[q])
+        hx = sweep_half[q] if bend_x != 0 else hq
         a = s_ref[q] if bend == 1 else sf
         b = max(reach[q], sf + kp)
         m = min(max(0.5 * (a + b), 0.0), L)
         k = _seg_at(cum, sa, sb, m)
         mx = px[k] + (m - cum[k]) * ux[k]
         my = py[k] + (m - cum[k]) * uy[k]
-        big = 0.5 * (b - a) + hb + 1e-6
+        big = 0.5 * (b - a) + max(hb, hx) + 1e-6
         # the next stretch alone: [a, s_front + keep], within hb of the path
         b2 = sf + kp
         m2 = min(max(0.5 * (a + b2), 0.0), L)
@@ -177,7 +182,7 @@ def _ahead_all(px, py, ux, uy, ln, cum, hd, plen, soff, cumf, path, s_ref, s_fro
         k = _seg_at(cum, sa, sb, m3)
         bx = px[k] + (m3 - cum[k]) * ux[k]
         by = py[k] + (m3 - cum[k]) * uy[k]
-        br = 0.5 * (b3 - sf) + hq + 1e-6
+        br = 0.5 * (b3 - sf) + hx + 1e-6
         n_sw = 0
         if bend == 1:       # my body's poses along the path (`_Ctx.swept_first`)
             d_max = max(0.0, min(kp, L - 1e-6 - s_ref[q]))
@@ -297,7 +302,7 @@ def _ahead_all(px, py, ux, uy, ln, cum, hd, plen, soff, cumf, path, s_ref, s_fro
                 f1 = br + sweep + rad[j] - math.hypot(x[j] - bx, y[j] - by)
                 if f1 < -EPS:
                     continue
-                f2 = sweep + hq + 1e-9 - minlat
+                f2 = sweep + hx + 1e-9 - minlat
                 if f2 < -EPS:
                     continue
                 r = me_row[q]

@@ -118,8 +118,11 @@ def _clear_all(world: WorldView, params: SensorParams) -> dict[str, tuple[CarVie
             paths.append(ctx.path)
         extra = params.release if c.stop else 0.0
         path[m] = p
-        a0[m], keep[m], half[m] = ctx.s_front, params.safe_gap + extra, ctx.corridor_half
         reach[m] = min(ctx.path.length - 1e-6, ctx.s_front + params.cross_range + extra)
+        # where its path bends before reach, a crossing car counts out to its swept body
+        a0[m], keep[m] = ctx.s_front, params.safe_gap + extra
+        half[m] = (_swept_reach(c, params) if ctx.bends(reach[m] - ctx.s_front)
+                   else ctx.corridor_half)
     cars = world.cars
     table = np.column_stack([xy, np.array([(cars[i].theta, cars[i].width,
                                             cars[i].rear_overhang) for i in ids],
@@ -171,7 +174,12 @@ def ahead(me: CarView, world: WorldView, params: SensorParams = DEFAULT_PARAMS) 
         return NO_HAZARD
     a, b = (ctx.s_ref if bend else ctx.s_front), max(reach, ctx.s_front + keep)
     mx, my = ctx.path.point_at_1(0.5 * (a + b))
-    cand = ctx.near(some, mx, my, 0.5 * (b - a) + half + 1e-6, params.predict)
+    # a car crossing further on counts where my path bends before `reach`, out to my body
+    # swept along it (`_swept_reach` of my path)
+    cross_bend = bend or ctx.bends(reach - ctx.s_front)
+    widen = _swept_reach(me, params) - ctx.corridor_half if cross_bend else 0.0
+    cand = ctx.near(some, mx, my, 0.5 * (b - a) + max(half, ctx.corridor_half + widen) + 1e-6,
+                    params.predict)
     if not cand:
         return NO_HAZARD
     s_out, lat_out, s_ref, _ = ctx.project_some(cand)
@@ -210,21 +218,27 @@ def ahead(me: CarView, world: WorldView, params: SensorParams = DEFAULT_PARAMS) 
             # cheap exact-conservative test: every swept sample lies within |v| predict +
             # the body's radius of its rear axle, every corridor point within br of (bx, by)
             sweep = abs(c.v) * params.predict
-            if math.hypot(c.x - bx, c.y - by) > br + sweep + _radius(c):
+            if math.hypot(c.x - bx, c.y - by) > br + widen + sweep + _radius(c):
                 continue
             # every swept sample is within `sweep` of an outline sample: one in my corridor
             # needs an outline sample within sweep + half of my path
-            if float(np.abs(lat_out[i]).min()) > sweep + ctx.corridor_half + 1e-9:
+            if float(np.abs(lat_out[i]).min()) > sweep + ctx.corridor_half + widen + 1e-9:
                 continue
             mine = priority(me, world) if mine is None else mine
             if not priority(c, world) < mine or waits_for_me(c, me, world, params) \
                     or _in_next_stretch(me, c, world, params):
                 continue
-            s, lat = ctx.path.project(_swept_of(c, params.predict, world))
+            swept_c = _swept_of(c, params.predict, world)
+            s, lat = ctx.path.project(swept_c)
             hit = (s >= ctx.s_front) & (s <= reach) & (np.abs(lat) <= ctx.corridor_half)
-            if not hit.any():
+            gap = max(0.0, float(s[hit].min()) - ctx.s_front) if hit.any() else math.inf
+            if cross_bend:
+                m = (params.corridor_margin if abs(c.v) > params.moving
+                     else min(params.standing_margin, params.corridor_margin))
+                gap = min(gap, float(ctx.swept_first(swept_c[None], reach - ctx.s_front,
+                                                     [m])[0]))
+            if not math.isfinite(gap):
                 continue
-            gap = max(0.0, float(s[hit].min()) - ctx.s_front)
             h = Hazard(True, "crossing", c.id)
         if best is None or gap < best[0]:
             best = (gap, h)
