@@ -20,9 +20,10 @@ and body from step to step (a plan rebuilt when the controllers change), writing
 with `Simulator.hold` (the same as `set_pose` with the same arguments) and logging all
 standing cars' rows with one `RunLog.record_rows` per step.
 
-Wiring the block: `views_from_block(block)` gives the sensors' lanes, spaces and light
-lanes; `policy_views(policy_set)` gives each deployed policy's `PolicyInfo` and the paths
-through the intersections (add them to the lanes).
+Wiring a road network: `views_from_road(road)` gives the sensors' lanes, spaces and light
+lanes (`views_from_block(block)`: those of the block, its ring lanes as the sensors' lanes);
+`policy_views(policy_set)` gives each deployed policy's `PolicyInfo` and the paths through
+the intersections (add them to the lanes).
 """
 
 from __future__ import annotations
@@ -60,6 +61,7 @@ from courteous.vehicle import MINIVAN, VehicleParams
 from courteous.vehicle import step as vehicle_step
 
 if TYPE_CHECKING:
+    from courteous.road.model import RoadNetwork
     from courteous.sim.net import Block
 
 
@@ -1232,40 +1234,83 @@ class Cosim:
         self._release(all_=True)
 
 
-def views_from_block(block: Block, lane_width: float = 3.0
-                     ) -> tuple[dict[str, LaneView], dict[str, SpaceView], dict[str, str]]:
-    """Return the sensors' geometry of a block: lanes, spaces and the lights' lanes.
+def sensor_lanes(road: RoadNetwork) -> dict[str, tuple[str, ...]]:
+    """Return the sensors' lanes of a road network as chains of its driving lanes: one per
+    lane open to passenger cars, in the net's order, named as `courteous.policy.deploy_road`
+    names the lane its policies drive along (an entry or exit lane of the net's fringe by its
+    edge id, any other lane by its own id)."""
+    fringe = set(road.entries) | set(road.exits)
+    return {(ln.edge if ln.edge in fringe else lid): (lid,)
+            for lid, ln in road.lanes.items() if ln.cars}
 
-    Lanes: the ring lanes (id = ring lane id) and the entry / exit stubs (id = stub id), each
-    with its stop line (arc length of the light's stop line along it) when a light governs
-    its last SUMO lane. Spaces: id = space id, lane = its ring lane, start / end = its curb
-    segment's ends (travel order). light_lanes: lane id -> SUMO lane id whose light to ask.
-    Paths through intersections come from the policy deployment (`LaneView(...,
-    junction=True)`).
+
+def _joined(shapes) -> tuple[tuple[float, float], ...]:
+    """Return the centre lines of consecutive lanes as one polyline [m] (shared ends once)."""
+    out: list[tuple[float, float]] = []
+    for shape in shapes:
+        for p in shape:
+            q = (float(p[0]), float(p[1]))
+            if not out or math.dist(out[-1], q) > 1e-9:
+                out.append(q)
+    return tuple(out)
+
+
+def views_from_road(road: RoadNetwork, chains: Mapping[str, Sequence[str]] | None = None,
+                    lane_width: float = 3.0
+                    ) -> tuple[dict[str, LaneView], dict[str, SpaceView], dict[str, str]]:
+    """Return the sensors' geometry of a road network: lanes, spaces and the lights' lanes.
+
+    chains: sensor lane id -> the driving lanes (`RoadNetwork.lanes` ids) it runs along, in
+    travel order (default `sensor_lanes`: one sensor lane per car lane). Lanes: one
+    `LaneView` per chain, its centre line the lanes' centre lines joined, with its stop line
+    (the arc length [m] along it of the end of its last lane) when a traffic light governs
+    that last lane. Spaces: one `SpaceView` per space on a chained lane (lane = the chain's
+    id, start / end = its curb segment's ends, travel order). light_lanes: sensor lane id ->
+    the SUMO lane whose light to ask. Paths through junctions come from the policy
+    deployment (`policy_views`).
     """
     from shapely.geometry import LineString, Point
 
-    stops: dict[str, tuple[float, float]] = {}
-    for tl in block.lights.values():
-        for lane, (x, y, _h) in tl.stop_lines.items():
-            stops[lane] = (x, y)
+    chains = sensor_lanes(road) if chains is None else chains
+    governed = {c.from_lane for tl in road.lights.values() for _, c in tl.links}
     lanes: dict[str, LaneView] = {}
     light_lanes: dict[str, str] = {}
-
-    def add(lid: str, shape, sumo_lane: str) -> None:
+    chain_of: dict[str, str] = {}
+    for cid, chain in chains.items():
+        shape = _joined(road.lanes[lid].shape for lid in chain)
+        last = chain[-1]
         stop = None
-        if sumo_lane in stops:
-            stop = float(LineString(shape).project(Point(stops[sumo_lane])))
-            light_lanes[lid] = sumo_lane
-        lanes[lid] = LaneView(lid, tuple(tuple(p) for p in shape), lane_width, False, stop)
-
-    for r in block.ring_lanes.values():
-        add(r.id, r.shape, r.lanes[-1])
-    for st in (*block.entries.values(), *block.exits.values()):
-        add(st.id, st.shape, st.lane)
-    spaces = {sp.id: SpaceView(sp.id, sp.ring_lane, tuple(sp.corners), tuple(sp.curb[0]),
-                               tuple(sp.curb[1])) for sp in block.spaces.values()}
+        if last in governed:
+            end = road.lanes[last].shape[-1]
+            stop = float(LineString(shape).project(Point(end)))
+            light_lanes[cid] = last
+        lanes[cid] = LaneView(cid, shape, lane_width, False, stop)
+        chain_of.update({lid: cid for lid in chain})
+    spaces = {sid: SpaceView(sid, chain_of[sp.lane], tuple(sp.corners), tuple(sp.curb[0]),
+                             tuple(sp.curb[1]))
+              for sid, sp in road.spaces.items() if sp.lane in chain_of}
     return lanes, spaces, light_lanes
+
+
+def block_chains(block: Block) -> dict[str, tuple[str, ...]]:
+    """Return the sensors' lanes of the block as chains of SUMO lanes: each ring lane (id =
+    ring lane id) over its SUMO lanes, each entry and exit stub (id = stub id) over its
+    lane."""
+    out = {r.id: tuple(r.lanes) for r in block.ring_lanes.values()}
+    out.update({st.id: (st.lane,) for st in (*block.entries.values(), *block.exits.values())})
+    return out
+
+
+def views_from_block(block: Block, lane_width: float = 3.0, road: RoadNetwork | None = None
+                     ) -> tuple[dict[str, LaneView], dict[str, SpaceView], dict[str, str]]:
+    """Return the sensors' geometry of a block: `views_from_road` over the block's road model
+    (``road``; default read from the block's net and parking files) with the block's ring
+    lanes and stubs as the sensors' lanes (`block_chains`)."""
+    if road is None:
+        from courteous.road.read import read_network
+
+        road = read_network(block.net_path, block.parking_path)
+    return views_from_road(road, block_chains(block), lane_width)
 
 
 def policy_views(pset, samples: int = 9) -> tuple[dict[str, PolicyInfo], dict[str, LaneView]]:
