@@ -7,6 +7,15 @@ used (``specs/leaving_per_exit.spec``; `courteous.resources`), schedules the dem
 `courteous.cosim.populate`, and steps the loop until every parker has parked and every leaver
 is gone, or the horizon.
 
+A net that is not one block ring (a city of blocks, a net the project did not build) runs on
+its road model (`courteous.city`): the policies deployed by
+`courteous.policy.deploy_road.deploy_road` (once per process; what cannot be deployed named
+on stderr, one line each), the sensors' views from `courteous.cosim.views_from_road`, one
+parking automaton per search area (the lanes with spaces of the block a car enters by;
+`courteous.city` says how the goal set is chosen), cached as the block's; the demand over
+the net's own entries, exits and spaces (`courteous.scenario.make_demand` on the
+`courteous.city.City`).
+
 Outputs in ``out_dir`` (see `courteous.runlog`): ``events.jsonl``, ``trajectories.npz``,
 ``summary.json`` (the loop's figures plus the per-car outcomes and per-run figures of
 `courteous.metrics`), ``demand.json``, SUMO's own ``fcd.xml`` (SUMO simulator only; its time
@@ -111,6 +120,22 @@ def schedule_through(sim: Any, demand: Any, block: Any) -> None:
                            t.time, type_id=VTYPE["id"])
 
 
+def _check_city_demand(city: Any, demand: Any) -> None:
+    """Raise ConfigError naming the first entry, exit or space of `demand` that the city's
+    deployment does not serve."""
+    for a in demand.parkers:
+        if a.entry not in city.entries:
+            raise ConfigError(f"parker {a.car_id}: entry {a.entry!r} carries no policies on "
+                              f"{city.net_path}")
+    for lv in demand.leavers:
+        if lv.exit not in city.exits:
+            raise ConfigError(f"leaver {lv.car_id}: exit {lv.exit!r} carries no policies on "
+                              f"{city.net_path}")
+    for sid in demand.occupied:
+        if sid not in city.spaces:
+            raise ConfigError(f"space {sid!r} is not a deployed space of {city.net_path}")
+
+
 def gui_cars(cs: Any) -> dict[str, tuple[str, float, float, float]]:
     """Return car id -> (state, x [m], y [m], theta [rad]) of every car `cs` (a
     `courteous.cosim.Cosim`) controls, for `courteous.sim.gui.GuiView.paint`: parked, hazard
@@ -148,7 +173,8 @@ def run(net: str | Path, demand: Any, duration: float, out_dir: str | Path, *,
         stop_when_done: bool = True, fcd_period: float = FCD_PERIOD,
         sumo_process: bool | None = None, snapshot_end: bool = False, gui: bool = False,
         gui_delay: float | None = None, disturbances: Sequence[Any] = ()) -> dict:
-    """Run `demand` on the block of `net` for at most `duration` [s]; return the summary.
+    """Run `demand` on `net` (the block, or any road network: module docstring) for at most
+    `duration` [s]; return the summary.
 
     simulator: 'sumo' (libsumo, one per process) or 'fake' (pure Python, no SUMO);
     snapshot_every [s] / snapshot_at [s]: times of PNG snapshots; cache_dir: the automaton
@@ -184,6 +210,7 @@ def run(net: str | Path, demand: Any, duration: float, out_dir: str | Path, *,
         policy_views,
         populate,
         views_from_block,
+        views_from_road,
     )
     from courteous.runlog import RunLog
 
@@ -205,23 +232,48 @@ def run(net: str | Path, demand: Any, duration: float, out_dir: str | Path, *,
 
         probe = CpuProbe().start()          # the other processes' load over the set-up
     cache = Path(cache_dir) if cache_dir is not None else DEFAULT_CACHE
-    pset, _ = deploy_block(net)
-    refuse_failed_deployment(pset, net, cache)   # before any synthesis
-    park_aut, pset = load_controller(spec("parking.spec"), net, cache_dir=cache,
-                                     policy_set=pset)
-    block = pset.block
-    if parking is not None and Path(parking).resolve() != Path(block.parking_path).resolve():
-        from courteous.sim.net import read_block
+    from courteous.city import is_block
 
-        block = read_block(net, parking)
+    city = None
+    park_auts = None
+    if is_block(net, parking):
+        pset, _ = deploy_block(net)
+        refuse_failed_deployment(pset, net, cache)   # before any synthesis
+        park_aut, pset = load_controller(spec("parking.spec"), net, cache_dir=cache,
+                                         policy_set=pset)
+        block = pset.block
+        if parking is not None and Path(parking).resolve() != Path(block.parking_path).resolve():
+            from courteous.sim.net import read_block
+
+            block = read_block(net, parking)
+        place: Any = block
+        exits_used = sorted({lv.exit for lv in demand.leavers})
+    else:
+        from courteous import city as citymod
+
+        city = citymod.load_city(net, parking)
+        _check_city_demand(city, demand)
+        citymod.check_city(city, cache)               # before any synthesis
+        pset = city.pset
+        park_aut = None
+        park_auts = citymod.park_automata(city, {a.car_id: a.entry for a in demand.parkers},
+                                          cache)
+        block = None
+        place = city
+        exits_used = sorted({lv.exit for lv in demand.leavers})
     leave_auts = {}
-    for exit_stub in sorted({lv.exit for lv in demand.leavers}):
+    for exit_stub in exits_used:
         leave_auts[exit_stub], _ = load_controller(
-            spec("leaving_per_exit.spec"), net, cache_dir=cache, exit=exit_stub,
+            spec("leaving_per_exit.spec"), place.net_path, cache_dir=cache, exit=exit_stub,
             policy_set=pset)
     setup_wall = time.perf_counter() - wall0
 
-    lanes, spaces, light_lanes = views_from_block(block)
+    if city is None:
+        lanes, spaces, light_lanes = views_from_block(block)
+        roads = sumo_roads(block)
+    else:
+        lanes, spaces, light_lanes = views_from_road(city.road, city.chains)
+        roads = citymod.sumo_roads(city)
     infos, junction_lanes = policy_views(pset)
     lanes.update(junction_lanes)
     sidecar = None
@@ -229,11 +281,11 @@ def run(net: str | Path, demand: Any, duration: float, out_dir: str | Path, *,
     if simulator == "sumo":
         from courteous.sim.sumo import SumoPort, SumoSimulation
 
-        lots, lots_path = lots_for_block(block, out)
+        lots, lots_path = lots_for_block(place, out)
         # SUMO must not act on the cars we drive: its jam teleport (a car standing for
         # 300 s, e.g. a parked one) and its lane-based collision handling would remove them;
         # collisions are ours to find, with the body polygons.
-        sumo = SumoSimulation(block.net_path, [block.parking_path, lots_path],
+        sumo = SumoSimulation(place.net_path, [place.parking_path, lots_path],
                               step_length=STEP_LENGTH, seed=seed,
                               extra_args=["--fcd-output", str(out / "fcd.xml"),
                                           "--device.fcd.period", repr(float(fcd_period)),
@@ -252,20 +304,21 @@ def run(net: str | Path, demand: Any, duration: float, out_dir: str | Path, *,
                                           *(GUI_ARGS if gui else ())],
                               gui=gui,
                               process=probe.choose() if probe is not None else sumo_process)
-        sim = SumoPort(sumo, lots=lots, **sumo_roads(block))
+        sim = SumoPort(sumo, lots=lots, **roads)
         if gui:
             from courteous.sim.gui import GuiView
 
-            view = GuiView(sumo, block.bounds, delay=gui_delay)
+            view = GuiView(sumo, place.bounds, delay=gui_delay)
         sidecar = sim.sidecar()
-        schedule_through(sim, demand, block)
+        schedule_through(sim, demand, place)
     else:
         if demand.through:
             raise ConfigError("through traffic is SUMO's: it needs simulator 'sumo'")
-        sim = fake_simulator(block)
+        sim = fake_simulator(block) if city is None else citymod.fake_simulator(city,
+                                                                                 STEP_LENGTH)
     demand.to_json(out / "demand.json")
     cs = Cosim(sim, lanes, spaces, RunLog(out), CosimConfig(horizon=duration), light_lanes)
-    populate(cs, demand, block, pset, park_aut, leave_auts, infos)
+    populate(cs, demand, place, pset, park_aut, leave_auts, infos, park_automata=park_auts)
     if disturbances:
         from courteous.disturbances import Disturber
 

@@ -713,15 +713,18 @@ def deploy_block(net_path: str | Path) -> tuple[Any, Any]:
 
 
 #: the modules whose code decides a deployment and its checks (`deployment_checks`' key)
-DEPLOY_MODULES = ("deploy", "prepares", "cells", "tube", "uturn")
+DEPLOY_MODULES = ("deploy", "deploy_road", "prepares", "cells", "tube", "uturn")
 
 
-def deployment_key(policy_set: Any) -> str:
-    """Return the cache key of a deployment's checks: a hash of the net and parking files,
-    the policy set (`policy_set_digest`) and the deployment code (`DEPLOY_MODULES`)."""
+def deployment_key(policy_set: Any, sources: Sequence[str | None] | None = None) -> str:
+    """Return the cache key of a deployment's checks: a hash of the net and parking files
+    (``sources``; default those of the set's block), the policy set (`policy_set_digest`)
+    and the deployment code (`DEPLOY_MODULES`)."""
     h = hashlib.sha256()
     block = getattr(policy_set, "block", None)
-    for path in (getattr(block, "net_path", None), getattr(block, "parking_path", None)):
+    if sources is None:
+        sources = (getattr(block, "net_path", None), getattr(block, "parking_path", None))
+    for path in sources:
         try:
             h.update(Path(path).read_bytes() if path else b"-")
         except OSError:
@@ -735,10 +738,13 @@ def deployment_key(policy_set: Any) -> str:
     return h.hexdigest()[:24]
 
 
-def deployment_checks(policy_set: Any, cache_dir: str | Path | None = None
+def deployment_checks(policy_set: Any, cache_dir: str | Path | None = None,
+                      sources: Sequence[str | None] | None = None
                       ) -> list[tuple[str, bool, str]]:
     """Return (name, passed, detail) of every required check of a deployed policy set
-    (`courteous.policy.prepares.run_checks`: reachability, cycles, collision-free cells).
+    (`courteous.policy.prepares.run_checks`: reachability, cycles, and, for a set deployed
+    on the block, collision-free cells); sources: the net and parking files of a set
+    deployed on a road network (`courteous.policy.deploy_road`, which has no block).
 
     The checks take seconds, so their result is kept in `cache_dir` (default ``runs/cache``)
     as ``deploy-checks-<key>.json`` (`deployment_key`); an entry that cannot be read as such
@@ -746,7 +752,7 @@ def deployment_checks(policy_set: Any, cache_dir: str | Path | None = None
     from courteous.policy import prepares
 
     cache = Path(cache_dir) if cache_dir is not None else DEFAULT_CACHE
-    path = cache / f"deploy-checks-{deployment_key(policy_set)}.json"
+    path = cache / f"deploy-checks-{deployment_key(policy_set, sources)}.json"
     try:
         rows = json.loads(path.read_bytes().decode("utf-8"))
         if (isinstance(rows, list) and rows and all(
@@ -755,8 +761,9 @@ def deployment_checks(policy_set: Any, cache_dir: str | Path | None = None
             return [(r[0], r[1], r[2]) for r in rows]
     except (OSError, UnicodeDecodeError, ValueError):
         pass
-    out = [(c.name, bool(c.ok), str(c.detail)) for c in prepares.run_checks(policy_set)
-           if c.required]
+    on_block = getattr(policy_set, "block", None) is not None
+    out = [(c.name, bool(c.ok), str(c.detail))
+           for c in prepares.run_checks(policy_set, collisions=on_block) if c.required]
     try:
         import tempfile
 
@@ -771,12 +778,14 @@ def deployment_checks(policy_set: Any, cache_dir: str | Path | None = None
 
 
 def refuse_failed_deployment(policy_set: Any, net_path: str | Path,
-                             cache_dir: str | Path | None = None) -> None:
+                             cache_dir: str | Path | None = None,
+                             sources: Sequence[str | None] | None = None) -> None:
     """Raise ConfigError naming the failed required checks of the policies deployed on
     `net_path` (`deployment_checks`); return when every one passes. A net whose cells touch
     an obstacle, or whose entries do not reach every space, cannot give the article's
-    guarantees, so it is not run."""
-    failed = [(n, d) for n, ok, d in deployment_checks(policy_set, cache_dir) if not ok]
+    guarantees, so it is not run. sources: as `deployment_checks`."""
+    failed = [(n, d) for n, ok, d in deployment_checks(policy_set, cache_dir, sources)
+              if not ok]
     if not failed:
         return
     what = "; ".join(f"{n}: {d}" for n, d in failed)

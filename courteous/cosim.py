@@ -1437,7 +1437,8 @@ def parked_state(space) -> np.ndarray:
 def populate(cs: Cosim, demand, block: Block, pset, park_automaton, leave_automata,
              infos: Mapping[str, PolicyInfo], policies: Mapping[str, Policy] | None = None,
              leave_inputs: Callable[[str], Mapping[str, bool | int]] | None = None,
-             sensor_params: SensorParams = DEFAULT_PARAMS) -> Mapping[str, Policy]:
+             sensor_params: SensorParams = DEFAULT_PARAMS,
+             park_automata: Mapping[str, object] | None = None) -> Mapping[str, Policy]:
     """Schedule a `courteous.scenario.Demand` on a `Cosim` (the article's scenario).
 
     Parked cars (``demand.occupied``) stand in their spaces from t = 0 (`parked_state`;
@@ -1447,7 +1448,11 @@ def populate(cs: Cosim, demand, block: Block, pset, park_automaton, leave_automa
     leaver is handed at its time to `leave_automata[exit stub]` (mode "drive"), with the
     constant inputs ``leave_inputs(exit stub)`` when one automaton serves every exit.
     Through traffic is the simulator's own (`courteous.article.schedule_through`), not
-    scheduled here. Returns the policy mapping used (default `DeployedPolicies(pset)`).
+    scheduled here. park_automata: parker id -> its own parking automaton (one per search
+    area on a road network, `courteous.city.park_automata`), `park_automaton` for the
+    parkers it does not name. block: any place with ``spaces`` by id (a `Block`, a
+    `courteous.city.City`). Returns the policy mapping used (default
+    `DeployedPolicies(pset)`).
     """
     from courteous.scenario import parked_car_id
 
@@ -1460,7 +1465,9 @@ def populate(cs: Cosim, demand, block: Block, pset, park_automaton, leave_automa
     first = {pset[pid].stub: pid for pid in pset.groups["InitialPolicy"]}   # entry -> cell
     for a in demand.parkers:
         start = pols[first[a.entry]].start_pose
-        ex = Executive(park_automaton, domain_test(pols))
+        aut = park_automaton if park_automata is None else park_automata.get(
+            a.car_id, park_automaton)
+        ex = Executive(aut, domain_test(pols))
         cs.add(AutomatonController(a.car_id, ex, pols, (*start, 0.0), infos,
                                    base_mode="search", sensor_params=sensor_params),
                at=a.time, entry=a.entry)

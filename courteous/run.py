@@ -1,4 +1,4 @@
-"""Run the article's scenario on the block: `python -m courteous.run [--net NET]`.
+"""Run the article's scenario on the block or a city: `python -m courteous.run [--net NET]`.
 
 By default (Kress-Gazit et al. 2008, "Results"): 35 of the 40 spaces occupied at random
 (seeded), 8 cars entering at different times from different entries looking for a space, 3
@@ -11,7 +11,12 @@ asked for); `--seeds N` runs N
 seeds (`--seed`, `--seed`+1, ...) into `seed-<k>/` folders and prints one line per seed.
 The run stops once every parker has parked and every leaver is gone, or at --duration.
 `--net` defaults to the block this package ships (`courteous.resources`; in a clone,
-`sumo_net/block.net.xml`), so the command runs from any folder.
+`sumo_net/block.net.xml`), so the command runs from any folder. Any other SUMO net with a
+parking file beside it (a city of blocks from `python -m courteous.net build --blocks RxC`,
+a `netgenerate` grid with spaces from `python -m courteous.net parking`) runs on its own
+road model (`courteous.city`): the policies deployed over it, one parking automaton per
+search area, the demand over its own entries, exits and spaces; what cannot be deployed is
+named on stderr, one line each, and the rest runs.
 
 `--skeleton` instead runs plain SUMO with a few SUMO-driven cars (the network check).
 `--gui` shows the run in sumo-gui (TraCI; needs a display): the courteous cars in their
@@ -35,6 +40,7 @@ import time
 from dataclasses import asdict, dataclass
 from datetime import UTC, datetime
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 from courteous.errors import (
     ArgumentParser,
@@ -50,6 +56,9 @@ from courteous.net import write_atomic
 from courteous.resources import block_net, find
 from courteous.runlog import read_events
 from courteous.sim.net import Block, read_block
+
+if TYPE_CHECKING:
+    from courteous.city import City
 from courteous.sim.sumo import SumoSimulation, has_display
 
 PROG = "python -m courteous.run"
@@ -197,6 +206,18 @@ def parse_args(argv: list[str] | None) -> argparse.Namespace:
     return args
 
 
+def read_place(net: str | Path) -> Block | City:
+    """Return the place a run of `net` drives on: its `Block` when the net is one block
+    ring, else its `courteous.city.City` (any other road network: a city of blocks, a net
+    the project did not build; its policies deployed, what cannot be deployed named on
+    stderr); NetworkError naming the file when it cannot be read."""
+    from courteous.city import is_block, load_city
+
+    if is_block(net):
+        return read_block(net)
+    return load_city(net)
+
+
 def plan_cars(block: Block, n: int, seed: int, spacing: float = DEPART_SPACING) -> list[CarPlan]:
     """Plan n cars: distinct entries (cycling when n > 10), random exits at other junctions.
 
@@ -310,8 +331,9 @@ def _where_sumo(timing: dict, simulator: str) -> str:
         + ")"
 
 
-def run_scenario(args: argparse.Namespace, block: Block, run_dir: Path) -> list[dict]:
-    """Run the article's scenario for each seed of `args` into `run_dir`; return summaries."""
+def run_scenario(args: argparse.Namespace, block: Block | City, run_dir: Path) -> list[dict]:
+    """Run the article's scenario for each seed of `args` into `run_dir` on `block` (the
+    block, or a `courteous.city.City`); return summaries."""
     from courteous import article
     from courteous.runlog import format_summary
     from courteous.scenario import make_demand
@@ -391,7 +413,7 @@ def main(argv: list[str] | None = None) -> int:
         args = parse_args(argv)
         if args.gui and not has_display():
             raise ConfigError("--gui needs a display, but DISPLAY is not set (run without --gui)")
-        block = read_block(args.net)
+        block = read_place(args.net)
         if args.cache_dir is not None:
             make_output_dir("--cache-dir", args.cache_dir)
         run_dir = make_run_dir(args.out)

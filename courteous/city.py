@@ -1,0 +1,273 @@
+"""The article's scenario on any road network: a city of blocks, or a net the project did
+not build.
+
+`load_city(net, parking)` reads the net's road model (`courteous.road.read.read_network`),
+deploys the policy cache over it (`courteous.policy.deploy_road.deploy_road`; kept per
+process, keyed by the files' contents, and its required checks kept on disk as the block's
+are: `courteous.controllers.deployment_checks`) and returns a `City`: what the run's wiring
+reads of a place (the deployed spaces, the entries and exits of the fringe that carry
+policies, the lights, the files, the bounds), the sensors' lanes and the search areas.
+
+Search areas. The article's parking goal "visit every ring lane" becomes "visit every lane of
+the car's search area". The search areas are the clusters of the lanes with deployed spaces:
+two such lanes are in one area when the middles of their paths lie within `AREA_LINK` [m]
+of one another, and areas are closed under that (single linkage). On a city of the article's
+blocks this gives one area per block (a block's 12 lanes with spaces lie within 60 m of the
+next one round the block; neighbouring blocks are 96 m apart), on a net with spaces along
+every street fewer and larger areas. A searching car's area is the one with a lane middle
+nearest the end of its entry lane (the block it enters by). One parking automaton is
+synthesized per search area (`courteous.policy.deploy_road.with_search_area`: the goal set
+is the area's visit cells, one per lane with spaces; the groups are part of the synthesis
+cache key) and cached on disk; the parkers of an area share it.
+
+Demand: `courteous.scenario.make_demand` draws on a `City` as on the block: occupied spaces
+among the deployed spaces, parkers from the deployed entries, leavers through the deployed
+exits, through traffic between entries and exits at different junctions.
+
+Lengths and coordinates [m] in the net frame.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import math
+import sys
+from collections.abc import Mapping
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+from courteous.errors import ConfigError, NetworkError
+
+__all__ = ["AREA_LINK", "City", "Gate", "area_of_entry", "load_city", "park_automata",
+           "search_areas"]
+
+#: [m] two lanes with spaces whose middles lie this close are in one search area
+AREA_LINK = 60.0
+
+_LOADED: dict[str, City] = {}
+
+
+@dataclass(frozen=True)
+class Gate:
+    """An entry (into the net) or exit (out of it) on the fringe: its edge (== id), its
+    lane and the junction it ends at (entry) or starts from (exit)."""
+
+    id: str
+    kind: str
+    edge: str
+    lane: str
+    junction: str
+
+
+@dataclass
+class City:
+    """A road network with its deployed policies, as the run's wiring reads a place.
+
+    road: the road model; deployment: `deploy_road`'s result (policy set, what was left
+    out); spaces: the deployed spaces by id (those with parking composites); entries /
+    exits: the fringe gates with an entry (exit) cell, by edge id; lights: the road's
+    traffic lights; chains: the sensors' lanes (`courteous.cosim.sensor_lanes`); areas:
+    search area id -> its lanes with spaces (`search_areas`); net_path, parking_path: the
+    files; bounds: (xmin, ymin, xmax, ymax) [m].
+    """
+
+    road: Any
+    deployment: Any
+    spaces: dict[str, Any]
+    entries: dict[str, Gate]
+    exits: dict[str, Gate]
+    lights: dict[str, Any]
+    chains: dict[str, tuple[str, ...]]
+    areas: dict[str, tuple[str, ...]]
+    net_path: str
+    parking_path: str | None
+    bounds: tuple[float, float, float, float]
+    _automata: dict[str, Any] = field(default_factory=dict, repr=False)
+
+    @property
+    def pset(self) -> Any:
+        """Return the deployed policy set."""
+        return self.deployment.pset
+
+    @property
+    def unserved(self) -> list[str]:
+        """Return what could not be deployed, one line each (naming the lane, junction or
+        space and the reason)."""
+        return self.deployment.unserved
+
+
+def _middle(lane: Any) -> tuple[float, float]:
+    x, y, _ = lane.path.pose_at(0.5 * lane.path.length)
+    return float(x), float(y)
+
+
+def search_areas(road: Any, lanes: Mapping[str, Any] | None = None, link: float = AREA_LINK
+                 ) -> dict[str, tuple[str, ...]]:
+    """Return the search areas (module docstring): area id (``area<k>``, k = 0.. in the
+    order of their first lanes in the net) -> its lanes with spaces, in the net's order.
+
+    lanes: the candidate lanes (id -> lane; default the road's lanes with spaces); link [m]:
+    the single-linkage distance between lane middles."""
+    cand = [lid for lid, ln in (lanes or road.lanes).items() if ln.spaces]
+    mids = {lid: _middle(road.lanes[lid]) for lid in cand}
+    parent = {lid: lid for lid in cand}
+
+    def root(a: str) -> str:
+        while parent[a] != a:
+            parent[a] = parent[parent[a]]
+            a = parent[a]
+        return a
+
+    for i, a in enumerate(cand):
+        for b in cand[i + 1:]:
+            if math.dist(mids[a], mids[b]) <= link:
+                ra, rb = root(a), root(b)
+                if ra != rb:
+                    parent[rb] = ra
+    groups: dict[str, list[str]] = {}
+    for lid in cand:
+        groups.setdefault(root(lid), []).append(lid)
+    return {f"area{k}": tuple(g) for k, g in enumerate(groups.values())}
+
+
+def area_of_entry(city: City, entry: str) -> str:
+    """Return the search area of a car entering by ``entry`` (an entry edge id): the area
+    with a lane middle nearest the end of the entry lane (ties: the first area)."""
+    lane = city.road.lanes[city.entries[entry].lane]
+    end = lane.shape[-1]
+    best = None
+    for aid, lids in city.areas.items():
+        d = min(math.dist(end, _middle(city.road.lanes[lid])) for lid in lids)
+        if best is None or d < best[0] - 1e-9:
+            best = (d, aid)
+    if best is None:
+        raise ConfigError(f"{city.net_path}: no search area (no deployed parking space)")
+    return best[1]
+
+
+def _digest(*paths: str | None) -> str:
+    h = hashlib.sha256()
+    for p in paths:
+        h.update(Path(p).read_bytes() if p else b"-")
+        h.update(b"\0")
+    return h.hexdigest()
+
+
+def load_city(net: str | Path, parking: str | Path | None = None,
+              report: Any = sys.stderr) -> City:
+    """Return the `City` of a SUMO net and its parking file (default the
+    ``X.parking.add.xml`` beside ``X.net.xml``; module docstring), deployed once per process
+    for the same files' contents. What could not be deployed is written to ``report``, one
+    line each (``courteous: not deployed: ...``), once per deployment; the rest runs.
+    NetworkError naming the file on a missing or malformed net; ConfigError when no space,
+    entry or exit carries policies."""
+    from courteous.cosim import sensor_lanes
+    from courteous.policy.deploy_road import deploy_road
+    from courteous.road.read import read_network
+
+    road = read_network(net, parking)
+    key = _digest(road.source, road.parking_source)
+    city = _LOADED.get(key)
+    if city is not None:
+        return city
+    dep = deploy_road(road)
+    pset = dep.pset
+    if report is not None:
+        for line in dep.unserved:
+            print(f"courteous: not deployed: {line}", file=report)
+    spaces = {sid: road.spaces[sid] for sid in sorted(
+        p.space for p in pset.policies.values() if p.kind == "park")}
+    gates: dict[str, dict[str, Gate]] = {"entry": {}, "exit": {}}
+    for kind in ("entry", "exit"):
+        for p in pset.policies.values():
+            if p.kind == kind and p.stub not in gates[kind]:
+                edge = road.edges[p.stub]
+                gates[kind][p.stub] = Gate(p.stub, kind, p.stub, edge.lanes[0],
+                                           edge.to_junction if kind == "entry"
+                                           else edge.from_junction)
+    if not spaces:
+        raise ConfigError(f"{road.source}: no parking space is deployed on this net (python "
+                          f"-m courteous.net parking {road.source} adds spaces along its "
+                          "straight curbs)")
+    if not gates["entry"] or not gates["exit"]:
+        raise ConfigError(f"{road.source}: no entry or no exit of the net's fringe is "
+                          "deployed")
+    lanes_with = {lid: ln for lid, ln in road.lanes.items()
+                  if any(s in spaces for s in ln.spaces)}
+    city = City(road=road, deployment=dep, spaces=spaces, entries=gates["entry"],
+                exits=gates["exit"], lights=road.lights, chains=sensor_lanes(road),
+                areas=search_areas(road, lanes_with), net_path=str(road.source),
+                parking_path=road.parking_source, bounds=road.bounds)
+    _LOADED[key] = city
+    return city
+
+
+def check_city(city: City, cache_dir: str | Path | None = None) -> None:
+    """Raise ConfigError naming the failed required checks of the city's deployment
+    (reachability of every space from every entry and of every exit from every space,
+    visit cells on cycles; `courteous.controllers.deployment_checks`, kept on disk)."""
+    from courteous.controllers import refuse_failed_deployment
+
+    refuse_failed_deployment(city.pset, city.net_path, cache_dir,
+                             sources=(city.net_path, city.parking_path))
+
+
+def park_automata(city: City, entries: Mapping[str, str], cache_dir: str | Path
+                  ) -> dict[str, Any]:
+    """Return car id -> its parking automaton, for cars entering by ``entries`` (car id ->
+    entry edge id): one automaton per search area (`area_of_entry`), synthesized once and
+    cached in ``cache_dir`` (and kept on the `City` for the process)."""
+    from courteous.controllers import load_controller
+    from courteous.policy.deploy_road import with_search_area
+    from courteous.resources import spec
+
+    out = {}
+    for cid, entry in entries.items():
+        aid = area_of_entry(city, entry)
+        aut = city._automata.get(aid)
+        if aut is None:
+            ps = with_search_area(city.pset, city.areas[aid])
+            aut, _ = load_controller(spec("parking.spec"), city.net_path,
+                                     cache_dir=cache_dir, policy_set=ps)
+            city._automata[aid] = aut
+        out[cid] = aut
+    return out
+
+
+def sumo_roads(city: City) -> dict[str, Any]:
+    """Return what `courteous.sim.sumo.SumoPort` needs to show our cars to SUMO's: each
+    sensor lane's SUMO edges, and each space's SUMO lane and its [start, end] along it [m]
+    (as `courteous.article.sumo_roads` for the block)."""
+    road = city.road
+    lane_edges = {vid: tuple(dict.fromkeys(road.lanes[lid].edge for lid in chain))
+                  for vid, chain in city.chains.items()}
+    space_lanes = {sid: (sp.lane, float(sp.start_pos), float(sp.end_pos))
+                   for sid, sp in city.spaces.items()}
+    return {"lane_edges": lane_edges, "space_lanes": space_lanes}
+
+
+def fake_simulator(city: City, step_length: float) -> Any:
+    """Return the pure-Python world of ``city``: its fixed-time lights, no background
+    cars."""
+    from courteous.sim.fake import FakeSimulator, FixedTimeProgram, Link
+
+    lights = city.road.lights.values()
+    programs = {tl.id: FixedTimeProgram(tl.phases) for tl in lights}
+    links = tuple(Link(c.from_lane, c.to_lane, tl.id, i) for tl in lights for i, c in tl.links)
+    return FakeSimulator(step_length, programs, links)
+
+
+def is_block(net: str | Path, parking: str | Path | None = None) -> bool:
+    """Return whether the net is one block ring (`courteous.sim.net.read_block` reads it);
+    False when it is another road network; NetworkError naming the file when it cannot be
+    read at all (missing, malformed)."""
+    from courteous.road.read import read_network
+    from courteous.sim.net import read_block
+
+    try:
+        read_block(net, parking)
+        return True
+    except NetworkError:
+        read_network(net, parking)          # a file that cannot be read: its error
+        return False

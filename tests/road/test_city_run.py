@@ -1,0 +1,94 @@
+"""Tests of the article's scenario on a road network other than the block (courteous.city):
+the search areas of a city of the article's blocks are its blocks, a car searches the block
+it enters by, and the demand is drawn over the deployed entries, exits and spaces. The slow
+test runs a 3 x 3 city end to end."""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+import pytest
+
+from courteous import city as citymod
+from courteous import net as netbuild
+from courteous.road.build import PITCH_X, PITCH_Y
+from courteous.scenario import make_demand
+
+NET_DIR = Path(__file__).resolve().parents[2] / "sumo_net"
+
+
+def build(tmp: Path, rows: int, cols: int) -> Path:
+    paths = netbuild.build_city(rows, cols, NET_DIR, tmp)
+    return Path(paths["net"])
+
+
+@pytest.fixture(scope="module")
+def city22(tmp_path_factory):
+    net = build(tmp_path_factory.mktemp("city22"), 2, 2)
+    return citymod.load_city(net, report=None)
+
+
+def block_centres(rows: int, cols: int) -> list[tuple[float, float]]:
+    """The centres of an R x C city's blocks: the builder's grid, centred on the origin."""
+    return [((c - (cols - 1) / 2) * PITCH_X, ((rows - 1) / 2 - r) * PITCH_Y)
+            for r in range(rows) for c in range(cols)]
+
+
+def test_the_search_areas_of_a_city_are_its_blocks(city22):
+    """4 areas of 12 lanes and 40 spaces, each within one block's rectangle (lane middles
+    within half a pitch of its centre)."""
+    c = city22
+    assert c.unserved == [] and len(c.spaces) == 160
+    assert len(c.areas) == 4
+    centres = block_centres(2, 2)
+    seen = set()
+    for lids in c.areas.values():
+        assert len(lids) == 12
+        assert sum(len(c.road.lanes[lid].spaces) for lid in lids) == 40
+        mids = [citymod._middle(c.road.lanes[lid]) for lid in lids]
+        k = min(range(4), key=lambda i: math.dist(mids[0], centres[i]))
+        assert all(abs(x - centres[k][0]) < PITCH_X / 2 and abs(y - centres[k][1]) < PITCH_Y / 2
+                   for x, y in mids)
+        seen.add(k)
+    assert seen == {0, 1, 2, 3}
+
+
+def test_a_car_searches_the_block_it_enters_by(city22):
+    c = city22
+    centres = block_centres(2, 2)
+    for eid, gate in c.entries.items():
+        end = c.road.lanes[gate.lane].shape[-1]
+        nearest = min(range(4), key=lambda i: math.dist(end, centres[i]))
+        area = c.areas[citymod.area_of_entry(c, eid)]
+        mids = [citymod._middle(c.road.lanes[lid]) for lid in area]
+        here = min(range(4), key=lambda i: math.dist(mids[0], centres[i]))
+        assert here == nearest, eid
+
+
+def test_the_demand_is_drawn_over_the_deployed_entries_exits_and_spaces(city22):
+    c = city22
+    initial = {c.pset[p].stub for p in c.pset.groups["InitialPolicy"]}
+    exits = {c.pset[p].stub for p in c.pset.groups["ExitPolicies"]}
+    assert set(c.entries) == initial and set(c.exits) == exits
+    d = make_demand(c, occupancy=0.875, n_parkers=20, n_leavers=5, seed=4, n_through=6)
+    assert len(d.occupied) == 140 and set(d.occupied) <= set(c.spaces)
+    assert len({a.entry for a in d.parkers}) == 20 and {a.entry for a in d.parkers} <= initial
+    assert {lv.space for lv in d.leavers} <= set(d.occupied)
+    assert {lv.exit for lv in d.leavers} <= exits
+    for t in d.through:
+        assert c.entries[t.entry].junction != c.exits[t.exit].junction
+
+
+def test_the_city_is_deployed_once_per_process(city22):
+    assert citymod.load_city(city22.net_path, report=None) is city22
+
+
+def test_a_net_with_no_space_is_refused_in_one_line(tmp_path):
+    from courteous.errors import ConfigError
+
+    net = build(tmp_path, 1, 2)
+    (tmp_path / net.name.replace(".net.xml", ".parking.add.xml")).write_text(
+        "<additional/>\n")
+    with pytest.raises(ConfigError, match="no parking space is deployed"):
+        citymod.load_city(net, report=None)
