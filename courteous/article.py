@@ -11,10 +11,10 @@ A net that is not one block ring (a city of blocks, a net the project did not bu
 its road model (`courteous.city`): the policies deployed by
 `courteous.policy.deploy_road.deploy_road` (once per process; what cannot be deployed named
 on stderr, one line each), the sensors' views from `courteous.cosim.views_from_road`, one
-parking automaton per search area (the lanes with spaces of the block a car enters by;
-`courteous.city` says how the goal set is chosen), cached as the block's; the demand over
-the net's own entries, exits and spaces (`courteous.scenario.make_demand` on the
-`courteous.city.City`).
+parking automaton per search area (the lanes with spaces of the block a car enters by, or
+the next one with room; `courteous.city` says how the goal set is chosen), cached as the
+block's; the demand over the net's own entries, exits and spaces
+(`courteous.scenario.make_demand` on the `courteous.city.City`).
 
 Outputs in ``out_dir`` (see `courteous.runlog`): ``events.jsonl``, ``trajectories.npz``,
 ``summary.json`` (the loop's figures plus the per-car outcomes and per-run figures of
@@ -256,8 +256,7 @@ def run(net: str | Path, demand: Any, duration: float, out_dir: str | Path, *,
         citymod.check_city(city, cache)               # before any synthesis
         pset = city.pset
         park_aut = None
-        park_auts = citymod.park_automata(city, {a.car_id: a.entry for a in demand.parkers},
-                                          cache)
+        park_auts = citymod.park_automata(city, demand, cache)
         block = None
         place = city
         exits_used = sorted({lv.exit for lv in demand.leavers})

@@ -13,12 +13,15 @@ the car's search area". The search areas are the clusters of the lanes with depl
 two such lanes are in one area when the middles of their paths lie within `AREA_LINK` [m]
 of one another, and areas are closed under that (single linkage). On a city of the article's
 blocks this gives one area per block (a block's 12 lanes with spaces lie within 60 m of the
-next one round the block; neighbouring blocks are 96 m apart), on a net with spaces along
-every street fewer and larger areas. A searching car's area is the one with a lane middle
-nearest the end of its entry lane (the block it enters by). One parking automaton is
-synthesized per search area (`courteous.policy.deploy_road.with_search_area`: the goal set
-is the area's visit cells, one per lane with spaces; the groups are part of the synthesis
-cache key) and cached on disk; the parkers of an area share it.
+next one round the block; neighbouring blocks are 96 m apart); on a `netgenerate` grid, one
+per street (its two lanes). A searching car's area is, of the areas ordered by their
+distance from the end of its entry lane (to their nearest lane middle), the first with room
+for it: its spaces free at t = 0 and those its leavers free, less the parkers given it
+before (in arrival order); on a city, the block it enters by unless that block is full
+(`assign_areas`). One parking automaton is synthesized per search area
+(`courteous.policy.deploy_road.with_search_area`: the goal set is the area's visit cells,
+one per lane with spaces; the groups are part of the synthesis cache key) and cached on
+disk; the parkers of an area share it.
 
 Demand: `courteous.scenario.make_demand` draws on a `City` as on the block: occupied spaces
 among the deployed spaces, parkers from the deployed entries, leavers through the deployed
@@ -39,8 +42,9 @@ from typing import Any
 
 from courteous.errors import ConfigError, NetworkError
 
-__all__ = ["AREA_LINK", "City", "Gate", "area_of_entry", "load_city", "park_automata",
-           "search_areas"]
+__all__ = ["AREA_LINK", "City", "Gate", "area_automaton", "area_of_entry", "area_of_space",
+           "areas_by_distance", "assign_areas", "check_city", "fake_simulator", "is_block",
+           "load_city", "park_automata", "search_areas", "sumo_roads"]
 
 #: [m] two lanes with spaces whose middles lie this close are in one search area
 AREA_LINK = 60.0
@@ -131,19 +135,47 @@ def search_areas(road: Any, lanes: Mapping[str, Any] | None = None, link: float 
     return {f"area{k}": tuple(g) for k, g in enumerate(groups.values())}
 
 
+def areas_by_distance(city: City, entry: str) -> list[str]:
+    """Return the search areas by the distance [m] from the end of the lane of ``entry``
+    (an entry edge id) to their nearest lane middle, nearest first (ties: net order)."""
+    end = city.road.lanes[city.entries[entry].lane].shape[-1]
+    dist = {aid: min(math.dist(end, _middle(city.road.lanes[lid])) for lid in lids)
+            for aid, lids in city.areas.items()}
+    return sorted(city.areas, key=lambda aid: round(dist[aid], 6))
+
+
 def area_of_entry(city: City, entry: str) -> str:
-    """Return the search area of a car entering by ``entry`` (an entry edge id): the area
-    with a lane middle nearest the end of the entry lane (ties: the first area)."""
-    lane = city.road.lanes[city.entries[entry].lane]
-    end = lane.shape[-1]
-    best = None
-    for aid, lids in city.areas.items():
-        d = min(math.dist(end, _middle(city.road.lanes[lid])) for lid in lids)
-        if best is None or d < best[0] - 1e-9:
-            best = (d, aid)
-    if best is None:
+    """Return the search area nearest a car entering by ``entry`` (`areas_by_distance`)."""
+    order = areas_by_distance(city, entry)
+    if not order:
         raise ConfigError(f"{city.net_path}: no search area (no deployed parking space)")
-    return best[1]
+    return order[0]
+
+
+def assign_areas(city: City, demand: Any) -> dict[str, str]:
+    """Return parker id -> its search area (module docstring): in arrival order, the
+    nearest area (`areas_by_distance`) with room for it, an area's room being its spaces
+    free at t = 0 plus those of its leavers, less the parkers given it before; the
+    nearest area when no area has room."""
+    area_of_lane = {lid: aid for aid, lids in city.areas.items() for lid in lids}
+    room = dict.fromkeys(city.areas, 0)
+    occupied = set(demand.occupied)
+    for sid, sp in city.spaces.items():
+        if sid not in occupied and sp.lane in area_of_lane:
+            room[area_of_lane[sp.lane]] += 1
+    for lv in demand.leavers:
+        lane = city.spaces[lv.space].lane if lv.space in city.spaces else None
+        if lane in area_of_lane:
+            room[area_of_lane[lane]] += 1
+    out = {}
+    for a in sorted(demand.parkers, key=lambda a: (a.time, a.car_id)):
+        order = areas_by_distance(city, a.entry)
+        if not order:
+            raise ConfigError(f"{city.net_path}: no search area (no deployed parking space)")
+        aid = next((x for x in order if room[x] > 0), order[0])
+        room[aid] -= 1
+        out[a.car_id] = aid
+    return out
 
 
 def _digest(*paths: str | None) -> str:
@@ -213,26 +245,35 @@ def check_city(city: City, cache_dir: str | Path | None = None) -> None:
                              sources=(city.net_path, city.parking_path))
 
 
-def park_automata(city: City, entries: Mapping[str, str], cache_dir: str | Path
-                  ) -> dict[str, Any]:
-    """Return car id -> its parking automaton, for cars entering by ``entries`` (car id ->
-    entry edge id): one automaton per search area (`area_of_entry`), synthesized once and
+def area_of_space(city: City, space: str) -> str | None:
+    """Return the search area holding the lane of ``space`` (a deployed space id), None
+    when its lane is in none."""
+    lane = city.spaces[space].lane
+    return next((aid for aid, lids in city.areas.items() if lane in lids), None)
+
+
+def area_automaton(city: City, area: str, cache_dir: str | Path) -> Any:
+    """Return the parking automaton of search area ``area``: ``specs/parking.spec`` bound
+    with the area's visit cells as the goal set (`with_search_area`), synthesized once and
     cached in ``cache_dir`` (and kept on the `City` for the process)."""
     from courteous.controllers import load_controller
     from courteous.policy.deploy_road import with_search_area
     from courteous.resources import spec
 
-    out = {}
-    for cid, entry in entries.items():
-        aid = area_of_entry(city, entry)
-        aut = city._automata.get(aid)
-        if aut is None:
-            ps = with_search_area(city.pset, city.areas[aid])
-            aut, _ = load_controller(spec("parking.spec"), city.net_path,
-                                     cache_dir=cache_dir, policy_set=ps)
-            city._automata[aid] = aut
-        out[cid] = aut
-    return out
+    aut = city._automata.get(area)
+    if aut is None:
+        ps = with_search_area(city.pset, city.areas[area])
+        aut, _ = load_controller(spec("parking.spec"), city.net_path, cache_dir=cache_dir,
+                                 policy_set=ps)
+        city._automata[area] = aut
+    return aut
+
+
+def park_automata(city: City, demand: Any, cache_dir: str | Path) -> dict[str, Any]:
+    """Return parker id -> its parking automaton: that of its search area
+    (`assign_areas`, `area_automaton`: one per area)."""
+    return {cid: area_automaton(city, aid, cache_dir)
+            for cid, aid in assign_areas(city, demand).items()}
 
 
 def sumo_roads(city: City) -> dict[str, Any]:

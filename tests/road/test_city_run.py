@@ -80,6 +80,28 @@ def test_the_demand_is_drawn_over_the_deployed_entries_exits_and_spaces(city22):
         assert c.entries[t.entry].junction != c.exits[t.exit].junction
 
 
+def test_a_parker_searches_the_nearest_block_with_room(city22):
+    """The block it enters by while it has room (free spaces and leavers' spaces, less the
+    parkers given it before), else the next nearest."""
+    from courteous.scenario import Arrival, Demand, Leaver
+
+    c = city22
+    entry = sorted(c.entries)[0]
+    near, second = citymod.areas_by_distance(c, entry)[:2]
+    spaces_of = {aid: [s for lid in lids for s in c.road.lanes[lid].spaces]
+                 for aid, lids in c.areas.items()}
+    one_free = spaces_of[near][0]
+    occupied = tuple(s for s in c.spaces if s != one_free)
+    parkers = tuple(Arrival(f"p{k}", float(k), entry) for k in range(3))
+    got = citymod.assign_areas(c, Demand(0, occupied, parkers, ()))
+    assert got["p0"] == near            # the one free space
+    assert got["p1"] == got["p2"] == near  # no room anywhere: the nearest
+    leaving = Leaver("l0", spaces_of[second][3], 50.0, sorted(c.exits)[0])
+    got = citymod.assign_areas(c, Demand(0, occupied, parkers, (leaving,)))
+    assert (got["p0"], got["p1"]) == (near, second)    # the leaver's space is room
+    assert got["p2"] == near
+
+
 def test_the_city_is_deployed_once_per_process(city22):
     assert citymod.load_city(city22.net_path, report=None) is city22
 
@@ -92,3 +114,35 @@ def test_a_net_with_no_space_is_refused_in_one_line(tmp_path):
         "<additional/>\n")
     with pytest.raises(ConfigError, match="no parking space is deployed"):
         citymod.load_city(net, report=None)
+
+
+@pytest.mark.slow
+def test_a_three_by_three_city_runs_end_to_end(tmp_path):
+    """The article's scenario on a 3 x 3 city (360 spaces) in the pure-Python world: three
+    parkers entering by the fringe of one block (one search area, one synthesis), one leaver
+    through an exit on the far side: every parker parks, the leaver leaves, no collision."""
+    from courteous import article
+    from courteous.scenario import Arrival, Demand, Leaver
+
+    net = build(tmp_path / "net", 3, 3)
+    c = citymod.load_city(net, report=None)
+    assert len(c.spaces) == 360 and len(c.areas) == 9 and c.unserved == []
+    by_area: dict[str, list[str]] = {}
+    for eid in sorted(c.entries):
+        by_area.setdefault(citymod.area_of_entry(c, eid), []).append(eid)
+    aid, entries = max(by_area.items(), key=lambda kv: len(kv[1]))
+    area_spaces = [s for lid in c.areas[aid] for s in c.road.lanes[lid].spaces]
+    free = set(area_spaces[::4])                  # a quarter of the area's spaces free
+    occupied = tuple(sorted(s for s in c.spaces if s not in free))
+    far = max(c.exits, key=lambda x: math.dist(c.road.lanes[c.exits[x].lane].shape[0],
+                                               c.road.lanes[c.entries[entries[0]].lane].shape[-1]))
+    leaver_space = next(s for s in occupied if s not in area_spaces)
+    demand = Demand(seed=0, occupied=occupied,
+                    parkers=tuple(Arrival(f"p{k:02d}", 10.0 * k, e)
+                                  for k, e in enumerate(entries[:3])),
+                    leavers=(Leaver("l00", leaver_space, 5.0, far),))
+    s = article.run(net, demand, 600.0, tmp_path / "run", simulator="fake",
+                    cache_dir=tmp_path / "cache")
+    assert s["run"]["collisions"] == 0 and s["run"]["deadlocks"] == 0
+    assert s["figures"]["n_parked"] == 3
+    assert s["figures"]["leavers_not_out"] == 0
