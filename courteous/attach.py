@@ -15,7 +15,10 @@ sumocfg. ``--out DIR`` puts ours and every SUMO output the sumocfg names (by its
 into DIR.
 
 Exit codes: 0 done with no collision, 1 a collision or SUMO failed, 2 bad input (a missing
-or malformed file, a net that is not one block, an unknown vType), one line naming it.
+or malformed file, a net whose deployed policies fail their checks or that has no deployed
+space, an unknown vType), one line naming it. The net is the article's block or any other
+road network (`courteous.city`: its policies deployed from its road model, what cannot be
+deployed named in one warning line each).
 """
 
 from __future__ import annotations
@@ -110,8 +113,8 @@ def run(scenario: str | Path, vtype: str = "courteous", gui: bool = False,
     """Run `scenario` (a sumocfg) with the plugin attached; return our summary (module
     docstring). Errors: InputFileError / NetworkError / ConfigError for bad input (before
     SUMO starts), SimulationError when SUMO fails."""
+    from courteous.city import is_block
     from courteous.plugin import attach
-    from courteous.sim.net import read_block
     from courteous.sim.sumo import has_display, sumo_binary
 
     cfg = read_sumocfg(scenario)
@@ -120,7 +123,10 @@ def run(scenario: str | Path, vtype: str = "courteous", gui: bool = False,
         raise ConfigError(f"--vtype: no vType {vtype!r} in the route files of {scenario} "
                           f"(they define {', '.join(sorted(defined)) or 'none'})")
     parking = _parking_file(cfg["additional"])
-    read_block(cfg["net"], parking)          # one line when the net is not one block
+    if not is_block(cfg["net"], parking):   # any other net: deployed now, refused in one line
+        from courteous.city import check_city, load_city
+
+        check_city(load_city(cfg["net"], parking, report=None), cache_dir)
     if gui and not has_display():
         raise ConfigError("--gui needs a display, but DISPLAY is not set (run without --gui)")
     extra: list[str] = []

@@ -42,11 +42,14 @@ The cars are put in place and scheduled by `courteous.cosim.populate`, the same 
 by `courteous.sim.sumo.SumoPort` (its guard caps their speeds; it changes nothing of a SUMO
 car while no car of ours is near it).
 
-The runtime serves one article block: a net that `courteous.sim.net.read_block` cannot read
-as one block (the shipped ``sumo_net/block.net.xml`` is one) is refused with one line
-(NetworkError), as is a step length other than `STEP_LENGTH` (ConfigError). The policies
-are deployed on the net at attach time (about a second) and the automata come from the
-cache (``runs/cache`` by default; synthesized once per net).
+On the article's block (a net `courteous.sim.net.read_block` reads as one block, such as the
+shipped ``sumo_net/block.net.xml``) the policies are deployed at attach time (about a
+second). Any other net runs on its road model (`courteous.city`): the policies deployed by
+`courteous.policy.deploy_road` (what cannot be deployed is named in one warning line each,
+and the rest runs), and a parker's automaton is that of the search area holding the space
+its stop names (one per area). A step length other than `STEP_LENGTH` is refused
+(ConfigError). The automata come from the cache (``runs/cache`` by default; synthesized once
+per net and search area).
 
 Outputs (with `attach`'s ``out``): events.jsonl (the loop's events, see `courteous.runlog`,
 plus ``taken`` when a vehicle becomes ours, with its ``role`` and the parkingArea named, and
@@ -119,6 +122,7 @@ class Plugin:
                  cache_dir: str | Path | None = None,
                  warn: Callable[[str], None] | None = None) -> None:
         from courteous.article import sumo_roads
+        from courteous.city import is_block
         from courteous.controllers import (
             DEFAULT_CACHE,
             load_controller,
@@ -130,6 +134,7 @@ class Plugin:
             DeployedPolicies,
             policy_views,
             views_from_block,
+            views_from_road,
         )
         from courteous.policy.deploy import deploy
         from courteous.runlog import RunLog
@@ -147,17 +152,34 @@ class Plugin:
             raise ConfigError(f"vtype: no vType {vtype!r} in the simulation (its route "
                               f"files define {sorted(api.vehicletype.getIDList())})")
         self.warn = warn or _stderr
-        self.block = block = read_block(sim.net_path, parking)   # NetworkError: not a block
         cache = Path(cache_dir) if cache_dir is not None else DEFAULT_CACHE
         self._cache = cache
         self._net = sim.net_path
-        self.pset = deploy(block)
-        refuse_failed_deployment(self.pset, sim.net_path, cache)
-        self._park_aut, _ = load_controller(spec("parking.spec"), sim.net_path,
-                                            cache_dir=cache, policy_set=self.pset)
+        self.city: Any = None
+        self._place = "the block"           # the place named in a hand-back's reason
+        if is_block(sim.net_path, parking):
+            self.block = block = read_block(sim.net_path, parking)
+            self.pset = deploy(block)
+            refuse_failed_deployment(self.pset, sim.net_path, cache)
+            self._park_aut, _ = load_controller(spec("parking.spec"), sim.net_path,
+                                                cache_dir=cache, policy_set=self.pset)
+            roads = sumo_roads(block)
+            lanes, spaces, light_lanes = views_from_block(block)
+        else:                               # any other road network (`courteous.city`)
+            from courteous import city as citymod
+
+            self.city = city = citymod.load_city(sim.net_path, parking, report=None)
+            for line in city.unserved:
+                self.warn(f"courteous.plugin: not deployed: {line}")
+            citymod.check_city(city, cache)
+            self.block = block = city
+            self._place = "the net"
+            self.pset = city.pset
+            self._park_aut = None
+            roads = citymod.sumo_roads(city)
+            lanes, spaces, light_lanes = views_from_road(city.road, city.chains)
         self._leave_auts: dict[str, Any] = {}
-        self.port = SumoPort(sim, lots=_lots(api, block), **sumo_roads(block))
-        lanes, spaces, light_lanes = views_from_block(block)
+        self.port = SumoPort(sim, lots=_lots(api, block), **roads)
         self._infos, junction_lanes = policy_views(self.pset)
         lanes.update(junction_lanes)
         self.out = Path(out) if out is not None else None
@@ -262,7 +284,7 @@ class Plugin:
         areas = [s.stoppingPlaceID for s in stops if s.stoppingPlaceID]
         alien = [a for a in areas if a not in self._space_of]
         if alien:
-            return f"stop at {alien[0]!r}, which is no parking space of the block"
+            return f"stop at {alien[0]!r}, which is no parking space of {self._place}"
         if not areas:
             return ("no parking stop: driving through is SUMO's (the deployed automata "
                     "park and leave)")
@@ -280,12 +302,12 @@ class Plugin:
             exit_stub = self._exit_of.get(route[-1]) if route else None
             if exit_stub is None:
                 return (f"route ends on edge {route[-1] if route else '?'!r}, which is no "
-                        f"exit of the block")
+                        f"exit of {self._place}")
             return {"role": "leaver", "space": space, "time": max(until, t),
                     "exit": exit_stub, "area": first.stoppingPlaceID}
         entry = self._entry_of.get(edge)
         if entry is None:
-            return f"inserted on edge {edge!r}, which is no entry of the block"
+            return f"inserted on edge {edge!r}, which is no entry of {self._place}"
         stop = next(s for s in stops if s.stoppingPlaceID)
         stay = float(stop.duration) if float(stop.duration) >= 0 else None
         until = float(stop.until) if float(stop.until) >= 0 else None
@@ -314,6 +336,18 @@ class Plugin:
             self._leave_auts[exit_stub] = aut
         return aut
 
+    def _area_automaton(self, goal: dict[str, Any]) -> Any:
+        """Return the parking automaton of a parker on a road network: that of the search
+        area holding the space its stop names (`courteous.city.area_of_space`), else of
+        the area of its entry (`courteous.city.area_of_entry`)."""
+        from courteous import city as citymod
+
+        city = self.city
+        area = citymod.area_of_space(city, self._space_of[goal["area"]])
+        if area is None:
+            area = citymod.area_of_entry(city, goal["entry"])
+        return citymod.area_automaton(city, area, self._cache)
+
     def _take(self, vid: str, t: float, goal: dict[str, Any]) -> None:
         """Take SUMO's vehicle `vid` out of SUMO and schedule our car of that id on the
         loop (`courteous.cosim.populate`), from now on."""
@@ -338,8 +372,11 @@ class Plugin:
             record = Leaver(vid, goal["space"], goal["time"], goal["exit"])
             demand = Demand(0, (goal["space"],), (), (record,))
             auts = {goal["exit"]: self._leave_automaton(goal["exit"])}
+        park_auts = None
+        if role == "parker" and self.city is not None:
+            park_auts = {vid: self._area_automaton(goal)}
         populate(cs, demand, self.block, self.pset, self._park_aut, auts, self._infos,
-                 policies=self._policies)
+                 policies=self._policies, park_automata=park_auts)
         if role == "parker" and goal["exit"] is not None:
             self._then_leave[vid] = goal
         self._demand.append(record)
@@ -429,7 +466,7 @@ def attach(api: ModuleType, net: str | Path | None = None, *, vtype: str | None 
     vType; parking: the block's parking file (default: the ``*.parking.add.xml`` beside
     the net); out: the folder for our outputs (None: none written); cache_dir: the
     automaton cache (default ``runs/cache``); warn: called with each one-line warning
-    (default: printed on stderr). NetworkError when the net is not one block, ConfigError
+    (default: printed on stderr). NetworkError when the net cannot be read, ConfigError
     for a step length other than `STEP_LENGTH` or an unknown vType.
     """
     return Plugin(api, net, vtype=vtype, ids=ids, parking=parking, out=out,

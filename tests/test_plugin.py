@@ -124,7 +124,7 @@ def test_refusals_are_one_line_exit_2(tmp_path, capsys):
     cases = {
         "grid": ([str(_sumocfg(tmp_path / "grid.sumocfg", grid,
                                  '<routes><vType id="courteous"/></routes>'))],
-                 "grid.net.xml: not one block"),
+                 "grid.net.xml: no parking space is deployed"),
         "missing": ([str(tmp_path / "nothing.sumocfg")], "nothing.sumocfg: scenario not found"),
         "vtype": ([str(EXAMPLE / "scenario.sumocfg"), "--vtype", "bus"], "--vtype: no vType"),
     }
