@@ -146,3 +146,39 @@ def test_a_three_by_three_city_runs_end_to_end(tmp_path):
     assert s["run"]["collisions"] == 0 and s["run"]["deadlocks"] == 0
     assert s["figures"]["n_parked"] == 3
     assert s["figures"]["leavers_not_out"] == 0
+
+
+GRID = Path(__file__).resolve().parents[2] / "examples" / "grid_mix"
+
+
+@pytest.mark.slow
+@pytest.mark.sumo
+def test_the_grid_example_attached_and_scripted(tmp_path):
+    """examples/grid_mix (a netgenerate grid, spaces by `courteous.net parking`): the
+    command and the plain libsumo script give the same event log; the courteous cars park
+    and leave as their routes say, with no collision, and the car with no parking stop is
+    SUMO's."""
+    import json
+    import os
+    import subprocess
+    import sys
+
+    from courteous import attach
+
+    cmd_out, script_out = tmp_path / "attach", tmp_path / "script"
+    assert attach.main([str(GRID / "scenario.sumocfg"), "--out", str(cmd_out)]) == 0
+    env = {**os.environ, "PYTHONPATH": str(GRID.parents[1])}
+    subprocess.run([sys.executable, str(GRID / "run_libsumo.py"), str(script_out)],
+                   env=env, check=True, capture_output=True, timeout=900)
+    events = (cmd_out / "events.jsonl").read_bytes()
+    assert events.count(b"\n") > 100 and events == (script_out / "events.jsonl").read_bytes()
+    summary = json.loads((cmd_out / "summary.json").read_text())
+    assert summary["run"]["collisions"] == 0
+    assert summary["plugin"]["taken"] == {"leaver_N": "leaver", "leaver_E": "leaver",
+                                          "parker_S": "parker, leaver",
+                                          "parker_W": "parker"}
+    cars = summary["cars"]
+    assert "parked" in cars["parker_W"] and "exited" not in cars["parker_W"]
+    assert "parked" in cars["parker_S"] and "exited" in cars["parker_S"]
+    assert "exited" in cars["leaver_N"] and "exited" in cars["leaver_E"]
+    assert set(summary["plugin"]["handed_back"]) == {"courteous_through"}
