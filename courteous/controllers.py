@@ -789,9 +789,10 @@ def refuse_failed_deployment(policy_set: Any, net_path: str | Path,
     if not failed:
         return
     what = "; ".join(f"{n}: {d}" for n, d in failed)
+    command = "courteous.policy deploy" if sources is None else "courteous.policy.deploy_road"
     raise ConfigError(f"{net_path}: the policies deployed on this net fail {len(failed)} "
                       f"check{'s' if len(failed) != 1 else ''} ({what}); see python -m "
-                      f"courteous.policy deploy --net {net_path}")
+                      f"{command} --net {net_path}")
 
 
 def load_controller(spec_path: str | Path, net_path: str | Path,
