@@ -1,0 +1,184 @@
+"""Tests of the article's scenario on a road network other than the block (courteous.city):
+the search areas of a city of the article's blocks are its blocks, a car searches the block
+it enters by, and the demand is drawn over the deployed entries, exits and spaces. The slow
+test runs a 3 x 3 city end to end."""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+import pytest
+
+from courteous import city as citymod
+from courteous import net as netbuild
+from courteous.road.build import PITCH_X, PITCH_Y
+from courteous.scenario import make_demand
+
+NET_DIR = Path(__file__).resolve().parents[2] / "sumo_net"
+
+
+def build(tmp: Path, rows: int, cols: int) -> Path:
+    paths = netbuild.build_city(rows, cols, NET_DIR, tmp)
+    return Path(paths["net"])
+
+
+@pytest.fixture(scope="module")
+def city22(tmp_path_factory):
+    net = build(tmp_path_factory.mktemp("city22"), 2, 2)
+    return citymod.load_city(net, report=None)
+
+
+def block_centres(rows: int, cols: int) -> list[tuple[float, float]]:
+    """The centres of an R x C city's blocks: the builder's grid, centred on the origin."""
+    return [((c - (cols - 1) / 2) * PITCH_X, ((rows - 1) / 2 - r) * PITCH_Y)
+            for r in range(rows) for c in range(cols)]
+
+
+def test_the_search_areas_of_a_city_are_its_blocks(city22):
+    """4 areas of 12 lanes and 40 spaces, each within one block's rectangle (lane middles
+    within half a pitch of its centre)."""
+    c = city22
+    assert c.unserved == [] and len(c.spaces) == 160
+    assert len(c.areas) == 4
+    centres = block_centres(2, 2)
+    seen = set()
+    for lids in c.areas.values():
+        assert len(lids) == 12
+        assert sum(len(c.road.lanes[lid].spaces) for lid in lids) == 40
+        mids = [citymod._middle(c.road.lanes[lid]) for lid in lids]
+        k = min(range(4), key=lambda i: math.dist(mids[0], centres[i]))
+        assert all(abs(x - centres[k][0]) < PITCH_X / 2 and abs(y - centres[k][1]) < PITCH_Y / 2
+                   for x, y in mids)
+        seen.add(k)
+    assert seen == {0, 1, 2, 3}
+
+
+def test_a_car_searches_the_block_it_enters_by(city22):
+    c = city22
+    centres = block_centres(2, 2)
+    for eid, gate in c.entries.items():
+        end = c.road.lanes[gate.lane].shape[-1]
+        nearest = min(range(4), key=lambda i: math.dist(end, centres[i]))
+        area = c.areas[citymod.area_of_entry(c, eid)]
+        mids = [citymod._middle(c.road.lanes[lid]) for lid in area]
+        here = min(range(4), key=lambda i: math.dist(mids[0], centres[i]))
+        assert here == nearest, eid
+
+
+def test_the_demand_is_drawn_over_the_deployed_entries_exits_and_spaces(city22):
+    c = city22
+    initial = {c.pset[p].stub for p in c.pset.groups["InitialPolicy"]}
+    exits = {c.pset[p].stub for p in c.pset.groups["ExitPolicies"]}
+    assert set(c.entries) == initial and set(c.exits) == exits
+    d = make_demand(c, occupancy=0.875, n_parkers=20, n_leavers=5, seed=4, n_through=6)
+    assert len(d.occupied) == 140 and set(d.occupied) <= set(c.spaces)
+    assert len({a.entry for a in d.parkers}) == 20 and {a.entry for a in d.parkers} <= initial
+    assert {lv.space for lv in d.leavers} <= set(d.occupied)
+    assert {lv.exit for lv in d.leavers} <= exits
+    for t in d.through:
+        assert c.entries[t.entry].junction != c.exits[t.exit].junction
+
+
+def test_a_parker_searches_the_nearest_block_with_room(city22):
+    """The block it enters by while it has room (free spaces and leavers' spaces, less the
+    parkers given it before), else the next nearest."""
+    from courteous.scenario import Arrival, Demand, Leaver
+
+    c = city22
+    entry = sorted(c.entries)[0]
+    near, second = citymod.areas_by_distance(c, entry)[:2]
+    spaces_of = {aid: [s for lid in lids for s in c.road.lanes[lid].spaces]
+                 for aid, lids in c.areas.items()}
+    one_free = spaces_of[near][0]
+    occupied = tuple(s for s in c.spaces if s != one_free)
+    parkers = tuple(Arrival(f"p{k}", float(k), entry) for k in range(3))
+    got = citymod.assign_areas(c, Demand(0, occupied, parkers, ()))
+    assert got["p0"] == near            # the one free space
+    assert got["p1"] == got["p2"] == near  # no room anywhere: the nearest
+    leaving = Leaver("l0", spaces_of[second][3], 50.0, sorted(c.exits)[0])
+    got = citymod.assign_areas(c, Demand(0, occupied, parkers, (leaving,)))
+    assert (got["p0"], got["p1"]) == (near, second)    # the leaver's space is room
+    assert got["p2"] == near
+
+
+def test_the_city_is_deployed_once_per_process(city22):
+    assert citymod.load_city(city22.net_path, report=None) is city22
+
+
+def test_a_net_with_no_space_is_refused_in_one_line(tmp_path):
+    from courteous.errors import ConfigError
+
+    net = build(tmp_path, 1, 2)
+    (tmp_path / net.name.replace(".net.xml", ".parking.add.xml")).write_text(
+        "<additional/>\n")
+    with pytest.raises(ConfigError, match="no parking space is deployed"):
+        citymod.load_city(net, report=None)
+
+
+@pytest.mark.slow
+def test_a_three_by_three_city_runs_end_to_end(tmp_path):
+    """The article's scenario on a 3 x 3 city (360 spaces) in the pure-Python world: three
+    parkers entering by the fringe of one block (one search area, one synthesis), one leaver
+    through an exit on the far side: every parker parks, the leaver leaves, no collision."""
+    from courteous import article
+    from courteous.scenario import Arrival, Demand, Leaver
+
+    net = build(tmp_path / "net", 3, 3)
+    c = citymod.load_city(net, report=None)
+    assert len(c.spaces) == 360 and len(c.areas) == 9 and c.unserved == []
+    by_area: dict[str, list[str]] = {}
+    for eid in sorted(c.entries):
+        by_area.setdefault(citymod.area_of_entry(c, eid), []).append(eid)
+    aid, entries = max(by_area.items(), key=lambda kv: len(kv[1]))
+    area_spaces = [s for lid in c.areas[aid] for s in c.road.lanes[lid].spaces]
+    free = set(area_spaces[::4])                  # a quarter of the area's spaces free
+    occupied = tuple(sorted(s for s in c.spaces if s not in free))
+    far = max(c.exits, key=lambda x: math.dist(c.road.lanes[c.exits[x].lane].shape[0],
+                                               c.road.lanes[c.entries[entries[0]].lane].shape[-1]))
+    leaver_space = next(s for s in occupied if s not in area_spaces)
+    demand = Demand(seed=0, occupied=occupied,
+                    parkers=tuple(Arrival(f"p{k:02d}", 10.0 * k, e)
+                                  for k, e in enumerate(entries[:3])),
+                    leavers=(Leaver("l00", leaver_space, 5.0, far),))
+    s = article.run(net, demand, 600.0, tmp_path / "run", simulator="fake",
+                    cache_dir=tmp_path / "cache")
+    assert s["run"]["collisions"] == 0 and s["run"]["deadlocks"] == 0
+    assert s["figures"]["n_parked"] == 3
+    assert s["figures"]["leavers_not_out"] == 0
+
+
+GRID = Path(__file__).resolve().parents[2] / "examples" / "grid_mix"
+
+
+@pytest.mark.slow
+@pytest.mark.sumo
+def test_the_grid_example_attached_and_scripted(tmp_path):
+    """examples/grid_mix (a netgenerate grid, spaces by `courteous.net parking`): the
+    command and the plain libsumo script give the same event log; the courteous cars park
+    and leave as their routes say, with no collision, and the car with no parking stop is
+    SUMO's."""
+    import json
+    import os
+    import subprocess
+    import sys
+
+    from courteous import attach
+
+    cmd_out, script_out = tmp_path / "attach", tmp_path / "script"
+    assert attach.main([str(GRID / "scenario.sumocfg"), "--out", str(cmd_out)]) == 0
+    env = {**os.environ, "PYTHONPATH": str(GRID.parents[1])}
+    subprocess.run([sys.executable, str(GRID / "run_libsumo.py"), str(script_out)],
+                   env=env, check=True, capture_output=True, timeout=900)
+    events = (cmd_out / "events.jsonl").read_bytes()
+    assert events.count(b"\n") > 100 and events == (script_out / "events.jsonl").read_bytes()
+    summary = json.loads((cmd_out / "summary.json").read_text())
+    assert summary["run"]["collisions"] == 0
+    assert summary["plugin"]["taken"] == {"leaver_N": "leaver", "leaver_E": "leaver",
+                                          "parker_S": "parker, leaver",
+                                          "parker_W": "parker"}
+    cars = summary["cars"]
+    assert "parked" in cars["parker_W"] and "exited" not in cars["parker_W"]
+    assert "parked" in cars["parker_S"] and "exited" in cars["parker_S"]
+    assert "exited" in cars["leaver_N"] and "exited" in cars["leaver_E"]
+    assert set(summary["plugin"]["handed_back"]) == {"courteous_through"}
