@@ -245,6 +245,9 @@ def _ahead_all(px, py, ux, uy, ln, cum, hd, plen, soff, cumf, path, s_ref, s_fro
             # its outline samples on my path: in my corridor's next stretch?
             first = np.inf
             minlat = np.inf
+            # a car standing still: `standing_margin` from my corridor's edge (`ahead`)
+            hq_j = hq - (corridor_margin - min(standing_margin, corridor_margin)) \
+                if speed[j] <= moving else hq
             for i in range(16):
                 s_, d_, sure = _project(px, py, ux, uy, ln, cum, sa, sb, sx[j, i], sy[j, i])
                 if not sure:
@@ -253,7 +256,7 @@ def _ahead_all(px, py, ux, uy, ln, cum, hd, plen, soff, cumf, path, s_ref, s_fro
                 minlat = min(minlat, d_)
                 e1 = s_ - sf
                 e2 = sf + kp - s_
-                e3 = hq - d_
+                e3 = hq_j - d_
                 e4 = L - 1e-6 - s_
                 if min(e1, e2, e3, e4) > EPS:
                     first = min(first, s_)

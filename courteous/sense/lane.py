@@ -183,8 +183,13 @@ def ahead(me: CarView, world: WorldView, params: SensorParams = DEFAULT_PARAMS) 
     if not cand:
         return NO_HAZARD
     s_out, lat_out, s_ref, _ = ctx.project_some(cand)
+    # a car standing still keeps `standing_margin` from my corridor's edge, not
+    # `corridor_margin` (it does not come towards me), as on a bend
+    cut = params.corridor_margin - min(params.standing_margin, params.corridor_margin)
+    half_c = np.array([ctx.corridor_half - (cut if abs(ctx.vis[i].v) <= params.moving else 0.0)
+                       for i in cand])
     inside = ((s_out >= ctx.s_front) & (s_out <= ctx.s_front + keep)
-              & (np.abs(lat_out) <= ctx.corridor_half) & (s_out < ctx.path.length - 1e-6))
+              & (np.abs(lat_out) <= half_c[:, None]) & (s_out < ctx.path.length - 1e-6))
     first = np.where(inside, s_out, np.inf).min(axis=1)
     if bend:
         others = [ctx.vis[i] for i in cand]
@@ -230,7 +235,7 @@ def ahead(me: CarView, world: WorldView, params: SensorParams = DEFAULT_PARAMS) 
                 continue
             swept_c = _swept_of(c, params.predict, world)
             s, lat = ctx.path.project(swept_c)
-            hit = (s >= ctx.s_front) & (s <= reach) & (np.abs(lat) <= ctx.corridor_half)
+            hit = (s >= ctx.s_front) & (s <= reach) & (np.abs(lat) <= half_c[i])
             gap = max(0.0, float(s[hit].min()) - ctx.s_front) if hit.any() else math.inf
             if cross_bend:
                 m = (params.corridor_margin if abs(c.v) > params.moving
