@@ -14,11 +14,11 @@ collisions) beside SUMO's own: in the folder of the first output file the sumocf
 sumocfg. ``--out DIR`` puts ours and every SUMO output the sumocfg names (by its file name)
 into DIR.
 
-Exit codes: 0 done with no collision, 1 a collision or SUMO failed, 2 bad input (a missing
-or malformed file, a net whose deployed policies fail their checks or that has no deployed
-space, an unknown vType), one line naming it. The net is the article's block or any other
-road network (`courteous.city`: its policies deployed from its road model, what cannot be
-deployed named in one warning line each).
+Exit codes: 0 done with no collision and no deadlock, 1 a collision, a deadlock or SUMO
+failed, 2 bad input (a missing or malformed file, a net whose deployed policies fail their
+checks or that has no deployed space, an unknown vType), one line naming it. The net is the
+article's block or any other road network (`courteous.city`: its policies deployed from its
+road model, what cannot be deployed named in one warning line each).
 """
 
 from __future__ import annotations
@@ -176,7 +176,8 @@ def _report(summary: dict) -> str:
     r = summary["run"]
     lines.append(f"{PROG}: {len(summary['plugin']['taken'])} courteous cars, parked "
                  f"{r['parked']}, exited {r['exited']}, collisions {r['collisions']}, "
-                 f"{r['sim_time']:g} s simulated; wrote {summary['out']}")
+                 f"deadlocks {r.get('deadlocks', 0)}, {r['sim_time']:g} s simulated; wrote "
+                 f"{summary['out']}")
     return "\n".join(lines)
 
 
@@ -192,7 +193,8 @@ def main(argv: list[str] | None = None) -> int:
         print(f"{PROG}: {exc}", file=sys.stderr)
         return 2
     print(_report(summary))
-    return 1 if summary["run"]["collisions"] else 0
+    r = summary["run"]
+    return 1 if r["collisions"] or r.get("deadlocks", 0) else 0
 
 
 if __name__ == "__main__":

@@ -1,4 +1,4 @@
-"""Three encounters between our cars and SUMO's that the stress campaign at the sweep's
+"""Four encounters between our cars and SUMO's that the stress campaign at the sweep's
 defaults found (`python -m courteous.stress --preset sweep`), replayed from their demand.
 
 - Insertion behind a SUMO car (occupancy 0.9, seed 1): p05 enters at entry_SW_W at 78.4 s,
@@ -17,6 +17,11 @@ defaults found (`python -m courteous.stress --preset sweep`), replayed from thei
   NW, wait for t00 standing in the opposite lane, held back by p01's own corner. Any of
   these left the two cars waiting for each other, and the block jammed behind them (4 of
   20 parked in 1,500 s).
+- A right turn past a leaving car (occupancy 0.575, seed 0): p17 turns right at SW into
+  W_in while l02 leaves P_W_out_4 into the opposite lane and stands at the red light, its
+  corner 0.24 m from p17's swept body. p17 must yield to l02 where its path bends (its
+  swept body, not its straight corridor), and then pass l02 standing by `standing_margin`;
+  both waiting for the other's body jammed the block for the rest of the run.
 """
 
 from __future__ import annotations
@@ -62,4 +67,13 @@ def test_no_car_waits_for_a_sumo_car_held_back_for_it(tmp_path):
     s, events = _replay(tmp_path, 0.65, 3, 260.0)
     done = {e["car"] for e in events if e["type"] in ("parked", "exit")}
     assert {"p01", "p03", "l00"} <= done
+    assert s["run"]["collisions"] == 0 and s["run"]["deadlocks"] == 0
+
+
+@pytest.mark.slow
+def test_a_right_turn_passes_a_leaving_car_standing_beside_its_swept_body(tmp_path):
+    s, events = _replay(tmp_path, 0.575, 0, 310.0)
+    on = [e["t"] for e in events if e["type"] == "transition" and e["car"] == "p17"
+          and str(e.get("policy", "")).startswith("flow:W_in")]
+    assert on and min(on) < 305.0
     assert s["run"]["collisions"] == 0 and s["run"]["deadlocks"] == 0

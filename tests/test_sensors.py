@@ -184,6 +184,22 @@ def test_an_order_wait_that_would_close_a_cycle_through_my_body_is_given_up():
     assert cause({"t": {"x": False}, "x": {"y": True}}) == "crossing"
 
 
+def test_a_standing_car_keeps_only_the_standing_margin_from_my_corridor():
+    """An oncoming car 2 m past my front, its side 1.2 m from my path: within my corridor
+    (half-width 1.0 + corridor_margin 0.3 = 1.3 m), so moving it stops me; standing still it
+    is held to standing_margin (1.0 + 0.1 = 1.1 m), and I pass it (0.2 m clear of my side);
+    standing 1.05 m from my path it still stops me."""
+    p = SensorParams()
+    me = east("me", 10.0)                        # front at 14.0, half-width 1.0
+    for side, v, stops in ((1.2, 2.0, True), (1.2, 0.0, False), (1.05, 0.0, True)):
+        # oncoming (heading pi): its front bumper at x = 16, its right side at y = side
+        b = CarView("b", 16.0 + 4.0, side + 1.0, PI, v=v, mode="other")
+        h = ahead(me, world(me, b), p)
+        assert h.value is stops, (side, v)
+        if stops:
+            assert (h.cause, h.other) == ("safe_distance", "b")
+
+
 def test_a_simulator_car_held_for_me_still_stops_me_by_its_body():
     """Held back for me or not, a body in my next stretch stops me (no order lifts a
     physical wait)."""
