@@ -868,7 +868,7 @@ class Cosim:
             cars[cid] = c.view(t)
         for cid, o in self.sim.other_cars().items():
             cars[cid] = _other_view(cid, o)
-        held = getattr(self.sim, "held", None)
+        held = getattr(self.sim, "held_back", None)
         return WorldView(t, cars, self.lanes, self.spaces, RedLanes(self.sim, self.light_lanes),
                          standing=lay.standing_views, held=held() if held is not None else {},
                          waits=self._waits)

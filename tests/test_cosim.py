@@ -321,14 +321,14 @@ def test_watchdog_catches_the_articles_bad_sensor(tmp_path, policies):
 
 def test_watchdog_sees_a_simulator_car_held_back_for_ours(tmp_path, policies):
     """A simulator car that stands in my way, held back for me (the simulator names me in
-    `held`, as SumoPort's guard does), and I waiting for it: a cycle of two, reported once
+    `held_back`, as SumoPort's guard does), and I waiting for it: a cycle of two, reported once
     the timeout passed; the same standing car not held for me is only a car I wait
     behind."""
     def run(held: bool) -> list[dict]:
         bg = BackgroundCar("bg", 0.0, ((25.0, 0.0), (120.0, 0.0)), 0.0)   # stands at 25
         sim = fake(red_until=0.01, background=[bg])
         if held:
-            sim.held = lambda: {"bg": frozenset({"a"})}
+            sim.held_back = lambda: {"bg": frozenset({"a"})}
         out = tmp_path / f"run{int(held)}"
         cs = Cosim(sim, LANES, log=RunLog(out),
                    config=CosimConfig(horizon=12.0, deadlock_timeout=5.0))

@@ -1058,7 +1058,7 @@ class SumoPort:
                 out[vid] = mine
         return out
 
-    def held(self) -> dict[str, frozenset[str]]:
+    def held_back(self) -> dict[str, frozenset[str]]:
         """Return SUMO's cars held back for ours at the last step: car -> the cars of ours
         it waits for (the guard's caps, `guard_waits`, and its junction model's foes,
         `junction_waits`)."""
