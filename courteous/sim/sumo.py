@@ -404,10 +404,11 @@ GUARD_MARGIN = 0.3
 GUARD_SWEEP = 1.0
 GUARD_LOOK = 4.0
 #: the lateral margin [m] beyond half its width by which a SUMO car keeps clear of the
-#: body of one of ours that waits for it: it passes wherever it does not touch, for our car
-#: stands until it has passed (kept within `SensorParams.standing_margin`, so that a SUMO
-#: car held by this margin is one our car need not wait for)
-GUARD_YIELD_MARGIN = 0.05
+#: body of one of ours that waits for it, less than `GUARD_MARGIN`: our car stands until it
+#: has passed, so it may pass closer; not less than how far SUMO's body (a box on its front
+#: bumper's heading) strays from the disk this test sweeps along its lane's centre line on
+#: a junction's curves (0.13 m found at NE), so that it never touches
+GUARD_YIELD_MARGIN = 0.2
 #: a standing SUMO car this near one of ours moving [m] (either axis) is asked for the
 #: junction foes it waits for, over this much of its route [m] (`SumoPort._junction_waits`)
 JUNCTION_NEAR = 30.0
