@@ -408,7 +408,7 @@ GUARD_LOOK = 4.0
 #: has passed, so it may pass closer; not less than how far SUMO's body (a box on its front
 #: bumper's heading) strays from the disk this test sweeps along its lane's centre line on
 #: a junction's curves (0.13 m found at NE), so that it never touches
-GUARD_YIELD_MARGIN = 0.2
+GUARD_YIELD_MARGIN = 0.15
 #: a standing SUMO car this near one of ours moving [m] (either axis) is asked for the
 #: junction foes it waits for, over this much of its route [m] (`SumoPort._junction_waits`)
 JUNCTION_NEAR = 30.0
