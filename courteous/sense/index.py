@@ -191,6 +191,15 @@ def _visible_all(world: WorldView, reach: float) -> tuple[np.ndarray, np.ndarray
     return off, jj
 
 
+
+def _visible_step(world: WorldView, reach: float) -> tuple[np.ndarray, np.ndarray]:
+    """Return `_visible_all` of this step's world at range `reach` [m], memoised in the
+    world (the fleet kernel and the pre-filter share it)."""
+    vkey = ("_vis", reach)
+    if vkey not in world.cache:
+        world.cache[vkey] = (_visible_all(world, reach), {})
+    return world.cache[vkey][0]
+
 def _visible_idx(me: CarView, world: WorldView, params: SensorParams) -> np.ndarray:
     """Return the table rows of the cars within `range` (+ their length) of me, not me;
     for the moving cars of this step, from one query of the step's cell list per range

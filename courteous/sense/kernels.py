@@ -34,7 +34,7 @@ import math
 import numba
 import numpy as np
 
-from courteous.sense.index import _cars_table, _ctx, _junction_movers, _visible_all
+from courteous.sense.index import _cars_table, _ctx, _junction_movers, _visible_step
 from courteous.sense.order import _keeps_corridor
 from courteous.sense.prefilter import _project
 from courteous.sense.world import CarView, Hazard, SensorParams, WorldView
@@ -367,10 +367,7 @@ def ahead_all(world: WorldView, params: SensorParams
     ids, xy, _rows, movers = _cars_table(world)
     if not movers:
         return {}
-    vkey = ("_vis", params.range)
-    if vkey not in world.cache:
-        world.cache[vkey] = (_visible_all(world, params.range), {})
-    voff, vis = world.cache[vkey][0]
+    voff, vis = _visible_step(world, params.range)
     me_row = world.cache["_mv"][0]
     cars = world.cars
     views = [cars[i] for i in ids]

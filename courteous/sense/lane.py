@@ -9,7 +9,7 @@ import math
 import numpy as np
 
 from courteous.sense import kernels
-from courteous.sense.index import _cars_table, _Ctx, _ctx, _nonzero, _visible_all
+from courteous.sense.index import _cars_table, _Ctx, _ctx, _nonzero, _visible_step
 from courteous.sense.order import _in_next_stretch, _keeps_corridor, priority, waits_for_me
 from courteous.sense.prefilter import clear_ahead
 from courteous.sense.world import (
@@ -97,10 +97,7 @@ def _clear_all(world: WorldView, params: SensorParams) -> dict[str, tuple[CarVie
     ids, xy, _rows, movers = _cars_table(world)
     if not movers:
         return {}
-    vkey = ("_vis", params.range)
-    if vkey not in world.cache:
-        world.cache[vkey] = (_visible_all(world, params.range), {})
-    voff, vis = world.cache[vkey][0]
+    voff, vis = _visible_step(world, params.range)
     paths: list = []
     where: dict[int, int] = {}
     n = len(movers)
