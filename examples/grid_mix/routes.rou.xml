@@ -19,10 +19,12 @@
     <trip id="parker_W" type="courteous" depart="2.00" from="left1A1" to="A1B1">
         <stop parkingArea="P_A1B1_0_5" duration="10000"/>
     </trip>
+    <trip id="car_4" type="car" depart="4.00" from="left1A1" to="C1right1" departLane="best" departSpeed="max"/>
     <trip id="car_1" type="car" depart="5.00" from="bottom1B0" to="B2top1" departLane="best" departSpeed="max"/>
     <trip id="parker_S" type="courteous" depart="8.00" from="bottom1B0" to="B2top1">
         <stop parkingArea="P_B0B1_0_4" duration="20"/>
     </trip>
+    <trip id="car_5" type="car" depart="10.00" from="bottom1B0" to="B2top1" departLane="best" departSpeed="max"/>
     <trip id="car_2" type="car" depart="10.00" from="top0A2" to="A0bottom0" departLane="best" departSpeed="max"/>
     <trip id="courteous_through" type="courteous" depart="12.00" from="right0C0" to="A0left0"/>
     <trip id="car_3" type="car" depart="15.00" from="right2C2" to="A2left2" departLane="best" departSpeed="max"/>

@@ -1,6 +1,6 @@
 """Print the ordinary cars' time loss [s] from SUMO tripinfo files (SUMO's timeLoss).
 
-    python examples/block_mix/time_loss.py TRIPINFO.xml [TRIPINFO.xml ...]
+    python examples/time_loss.py TRIPINFO.xml [TRIPINFO.xml ...]
 
 One line per file: each car whose vType is not "courteous" and that arrived (SUMO's records
 of vehicles removed by TraCI, vaporized="traci", are left out: those are ours), and their
