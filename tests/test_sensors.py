@@ -184,6 +184,29 @@ def test_an_order_wait_that_would_close_a_cycle_through_my_body_is_given_up():
     assert cause({"t": {"x": False}, "x": {"y": True}}) == "crossing"
 
 
+def test_the_first_car_of_a_cycle_of_order_waits_gives_its_wait_up():
+    """I leave a space (rank 1, since 10 s) and wait for c passing in the lane (an
+    order-wait for a car after me in the order: a moving car never waits for a leaver not
+    yet in its lane). If at the last step c waited for y and y for me, all by order, and y
+    comes after me too, I am the first of that cycle and go; if y comes before me (a
+    manoeuvre since 5 s), y is the first and I still wait; so I do when the waits do not
+    come back to me (`_leads_back`)."""
+    me = _leaver(since=10.0)
+    c = east("c", 25.0, v=4.0)
+    late = CarView("y", 80.0, 3.0, PI, route=("W",), since=30.0)
+    early = CarView("y", 80.0, 3.0, PI, route=("W",), mode="leave", space="P_W_4", since=5.0)
+
+    def cause(y, waits):
+        cars = {k.id: k for k in (me, c, y)}
+        return hazard(me, WorldView(0.0, cars, LANES, SPACES, waits=waits)).cause
+
+    cycle = {"c": {"y": False}, "y": {"L": False}}
+    assert cause(late, {}) == "passing"
+    assert cause(late, cycle) is None
+    assert cause(early, cycle) == "passing"
+    assert cause(late, {"c": {"y": False}, "y": {"z": False}}) == "passing"
+
+
 def test_a_standing_car_keeps_only_the_standing_margin_from_my_corridor():
     """An oncoming car 2 m past my front, its side 1.2 m from my path: within my corridor
     (half-width 1.0 + corridor_margin 0.3 = 1.3 m), so moving it stops me; standing still it
@@ -212,8 +235,9 @@ def test_a_simulator_car_held_for_me_still_stops_me_by_its_body():
 
 def test_inside_a_junction_i_claim_my_path_out_of_it():
     """On a junction path my claim runs from my rear axle to the path's end (the last
-    claimed pose is the end point), longer than `safe_gap` + `release`; before the
-    junction it is that much only."""
+    claimed pose is the end point), longer than `safe_gap` + `release`; at the junction's
+    entry it runs through to the same end; further before the junction it is `safe_gap` +
+    `release` only."""
     from courteous.sense import claimed_poses
 
     lanes = dict(LANES, J2=LaneView("J2", ((50.0, -20.0), (80.0, -20.0)), junction=True),
@@ -226,6 +250,10 @@ def test_inside_a_junction_i_claim_my_path_out_of_it():
     before = CarView("me", 20.0, -20.0, 0.0, route=("A", "J"))
     got = claimed_poses(before, WorldView(0.0, {"me": before}, lanes, SPACES), p)
     assert got[-1, 0] == pytest.approx(20.0 + p.safe_gap + p.release)
+    # my front 2 m before J (within stop_window + release of it): on to J's end at x = 60
+    entry = CarView("me", 44.0, -20.0, 0.0, route=("A", "J"))
+    got = claimed_poses(entry, WorldView(0.0, {"me": entry}, lanes, SPACES), p)
+    assert 2.0 <= p.stop_window + p.release and got[-1, 0] == pytest.approx(60.0)
 
 
 def test_a_body_in_my_next_stretch_stops_me_whatever_its_priority():

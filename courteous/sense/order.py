@@ -34,11 +34,20 @@ others, for a car whose next stretch my body lies in. I am inside that car's con
 and go first, as in the rule above, which is the chain of one. Only order-waits are given
 up so; a physical wait never is, so no car drives into a body.
 
-**Why no cycle lasts.** Order-waits go strictly down the order, so a cycle of them alone
-is impossible. A cycle with both kinds has a physical wait followed by an order-wait
-(somewhere its kind changes); that order-wait's car is inside the conflict area of the
-physical waiter, and gives its wait up at the next step. So such a cycle lasts one step at
-most. What remains is a cycle of physical waits alone: a closed ring of bodies, each within
+**The first of a cycle of order-waits goes** (`_leads_back`). Some order-waits are for a
+car that is not ahead of me in the order but by construction never waits for me by that
+condition (a manoeuvre for the traffic behind it, a car inside an intersection for one
+outside it); through other cars it may wait for me all the same. So an order-wait of mine
+for c also does not count when c's waits lead back to me through cars that all come after
+me in the order: I am the first car of that cycle. Every cycle of waits has a first car,
+which finds such a path (the cycle itself) and gives its wait up; a physical wait is never
+given up, so no car drives into a body.
+
+**Why no cycle lasts.** A cycle with both kinds of wait has a physical wait followed by an
+order-wait (somewhere its kind changes); that order-wait's car is inside the conflict area
+of the physical waiter, and gives its wait up at the next step. A cycle of order-waits
+alone is opened at its first car in the order at the next step. So such a cycle lasts one
+step at most. What remains is a cycle of physical waits alone: a closed ring of bodies, each within
 `safe_gap` ahead of the one behind it, a gridlocked queue which only the amount of traffic
 can make, and which the deadlock watchdog (`courteous.safety`) reports; the stress
 campaign (`python -m courteous.stress`) measures how often that happens.
@@ -127,9 +136,11 @@ def claimed_poses(me: CarView, world: WorldView, params: SensorParams) -> np.nda
     """Return the rear-axle poses (k, 3) [m, m, rad] whose bodies make up what I claim for
     the simulator's own cars to keep out of: my next stretch, my body placed on my path
     every metre from where I am over `safe_gap` + `release`, while I keep my corridor
-    (`ahead` applies to me), and inside an intersection on to the end of my path through
-    it (I am inside the conflict area: right of way puts me first, so a car of the
-    simulator's must not stop on my way out of it); only my pose when I leave my path.
+    (`ahead` applies to me), and inside an intersection, or within `stop_window` +
+    `release` of its entry, on to the end of my path through it (inside, I am in the
+    conflict area: right of way puts me first, so a car of the simulator's must not stop
+    on my way out of it; at the entry, a car of the simulator's that cannot pass my body
+    must wait outside my way through, not stand in it); only my pose when I leave my path.
     The caller leaves out what
     I am not entitled to: my next stretch while a red light holds me, and any claim
     against a car I wait for (`courteous.sim.sumo.SumoPort.claim_path`), so that no wait
@@ -141,6 +152,12 @@ def claimed_poses(me: CarView, world: WorldView, params: SensorParams) -> np.nda
     want = params.safe_gap + params.release
     if in_junction(me, world) and ctx.spans:
         want = max(want, ctx.spans[0][2] - ctx.s_ref)     # to my junction path's end
+    else:
+        for lid, a, b in ctx.spans[1:]:
+            if world.lanes[lid].junction:       # at its entry: through to its end
+                if a - ctx.s_front <= params.stop_window + params.release:
+                    want = max(want, b - ctx.s_ref)
+                break
     d_max = max(0.0, min(want, ctx.path.length - 1e-6 - ctx.s_ref))
     d = ctx.s_ref + np.linspace(0.0, d_max, int(math.ceil(d_max)) + 1)
     return np.column_stack([ctx.path.point_at(d), ctx.path.headings_at(d)])
@@ -172,22 +189,37 @@ def waits_for_me(c: CarView, me: CarView, world: WorldView, params: SensorParams
     return held is not None and me.id in held and abs(c.v) <= params.moving
 
 
-def _leads_back(world: WorldView, start: str, me: str) -> bool:
-    """Return whether the last step's waits (`WorldView.waits`) lead from car `start` to
-    car `me` with a physical wait last: start waits, directly or through other cars, for
-    a car that waits for my body in its next stretch."""
+def _leads_back(world: WorldView, start: str, me: CarView) -> bool:
+    """Return whether the last step's waits (`WorldView.waits`) lead from car `start` back
+    to me so that my order-wait for it closes a cycle I must open: either with a physical
+    wait last (start waits, directly or through other cars, for a car that waits for my
+    body in its next stretch), or through cars all after me in the order (`priority`): I
+    am then the first of that cycle of waits, and the one to go."""
     waits = world.waits
     if not waits or start not in waits:
         return False
+    mine = priority(me, world)
+
+    def later(cid: str) -> bool:
+        car = world.cars.get(cid)
+        return car is not None and priority(car, world) > mine
+
     seen = {start}
     todo = [start]
+    ordered = {start} if later(start) else set()     # reached through later cars only
     while todo:
-        for nxt, physical in waits.get(todo.pop(), {}).items():
-            if nxt == me:
-                if physical:
+        cur = todo.pop()
+        for nxt, physical in waits.get(cur, {}).items():
+            if nxt == me.id:
+                if physical or cur in ordered:
                     return True
             elif nxt not in seen:
                 seen.add(nxt)
+                todo.append(nxt)
+                if cur in ordered and later(nxt):
+                    ordered.add(nxt)
+            elif cur in ordered and nxt not in ordered and later(nxt):
+                ordered.add(nxt)
                 todo.append(nxt)
     return False
 
@@ -221,7 +253,7 @@ def holds(cond, me: CarView, world: WorldView, params: SensorParams) -> Hazard:
     while h.value and not _physical(h):
         other = world.cars.get(h.other)
         if other is None or not (waits_for_me(other, me, world, params)
-                                 or _leads_back(world, h.other, me.id)
+                                 or _leads_back(world, h.other, me)
                                  or _in_next_stretch(me, other, world, params)):
             return h
         world = _without(world, h.other)
