@@ -22,7 +22,7 @@ if TYPE_CHECKING:
     from courteous.sim.net import Block
 
 __all__ = ["HAZARD_RED", "LIGHT_COLOURS", "PARKED_GREY", "car_colour", "draw_car", "draw_roads",
-           "draw_stop_lines", "lane_light_states", "snapshot"]
+           "draw_stop_lines", "figure_width", "lane_light_states", "snapshot", "world_extent"]
 
 #: stop-line colour per light state ('r' red, 'y' amber, 'g' green)
 LIGHT_COLOURS = {"r": "#d62728", "y": "#ffb000", "g": "#2ca02c"}
@@ -33,6 +33,9 @@ PARKED_GREY = "#8c8c8c"
 #: arrows along the lanes: spacing [m] and size [m]
 ARROW_SPACING = 24.0
 ARROW_SIZE = 2.2
+#: a snapshot's scale beyond the block's width [m per inch] and its largest width [in]
+METRES_PER_INCH = 20.0
+MAX_WIDTH = 30.0
 #: label sizes [pt]
 LABEL_SIZE = 8
 TITLE_SIZE = 12
@@ -224,6 +227,25 @@ def draw_car(ax, c: CarView, hazard: bool, label: bool = True,
     return out
 
 
+def world_extent(world: WorldView) -> tuple[float, float, float, float] | None:
+    """Return the (xmin, ymin, xmax, ymax) [m] of the world's lanes, spaces and cars (None
+    when it has none of them)."""
+    pts = [p for ln in world.lanes.values() for p in ln.shape]
+    pts += [p for sp in world.spaces.values() for p in sp.corners]
+    pts += [(c.x, c.y) for c in world.cars.values()]
+    if not pts:
+        return None
+    xs, ys = [p[0] for p in pts], [p[1] for p in pts]
+    return (min(xs), min(ys), max(xs), max(ys))
+
+
+def figure_width(metres: float) -> float:
+    """Return a snapshot's width [in] for an extent `metres` [m] wide: 10 in up to the
+    block's 200 m, then `METRES_PER_INCH` m an inch (a car's body stays about 20 px wide at
+    110 dpi on a city), at most `MAX_WIDTH` in."""
+    return max(10.0, min(MAX_WIDTH, metres / METRES_PER_INCH))
+
+
 def snapshot(path: str | Path, world: WorldView, hazard_cars: Iterable[str] = (),
              block: Block | None = None, light_states: Mapping[str, str] | None = None,
              title: str | None = None, extent: tuple[float, float, float, float] | None = None,
@@ -233,7 +255,9 @@ def snapshot(path: str | Path, world: WorldView, hazard_cars: Iterable[str] = ()
     world: the step's `WorldView`; hazard_cars: ids of cars whose hazard is true (drawn with
     a red ellipse); block: the network (roads, spaces, stop lines) when available, else the
     world's lanes and spaces are drawn; light_states: light id -> state string (with a block);
-    extent: (xmin, ymin, xmax, ymax) [m] to show (default: the block's bounds or the data);
+    extent: (xmin, ymin, xmax, ymax) [m] to show (default: the block's bounds, else those of
+    the world's lanes, spaces and cars); the figure is 10 in wide, wider for an extent
+    beyond 200 m (`figure_width`: a city's cars keep their size);
     label_size: the cars' id labels [pt].
     """
     import matplotlib
@@ -244,10 +268,13 @@ def snapshot(path: str | Path, world: WorldView, hazard_cars: Iterable[str] = ()
     hz = set(hazard_cars)
     if extent is None and block is not None:
         extent = block.bounds
+    if extent is None:
+        extent = world_extent(world)
     size = (10.0, 8.5)
     if extent is not None:              # the figure's shape follows the extent's
         w, h = extent[2] - extent[0] + 4, extent[3] - extent[1] + 4
-        size = (10.0, max(3.0, min(10.0, 10.0 * h / w + 1.2)))
+        width = figure_width(w)
+        size = (width, max(3.0, min(width, width * h / w + 1.2)))
     fig, ax = plt.subplots(figsize=size)
     draw_roads(ax, block, world)
     if block is not None:
