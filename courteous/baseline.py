@@ -1,4 +1,9 @@
-"""SUMO's own parking model on the same block and the same `Demand` (the baseline).
+"""SUMO's own parking model on the same network and the same `Demand` (the baseline).
+
+The network is the block (`courteous.sim.net.Block`) or any road network the courteous cars
+run on (`courteous.city.City`: a city of blocks, a net the project did not build; its
+deployed spaces, entries and exits, as the demand is drawn over them); `load_place` reads
+either. What is said of the block's ring lanes below holds on a `City` for its edges.
 
 What SUMO gets, per run (all files in the run's directory, then ``sumo -c run.sumocfg`` from
 the eclipse-sumo wheel in a subprocess — one simulation per process, no libsumo needed):
@@ -20,8 +25,9 @@ the eclipse-sumo wheel in a subprocess — one simulation per process, no libsum
     the shortest route to it;
   - through cars: the shortest route from entry to exit.
 - ``rerouters.add.xml``: one rerouter per approach edge (every ring edge and every entry
-  stub) whose ``parkingAreaReroute`` alternatives are all 40 spaces, with the visibility of
-  the model (`MODELS`). This is an equivalent of SUMO's `tools/generateParkingAreaRerouters.py`,
+  stub; on a `City`, every edge of a car lane but the exits) whose ``parkingAreaReroute``
+  alternatives are all the spaces (40 on the block), with the visibility of the model
+  (`MODELS`). This is an equivalent of SUMO's `tools/generateParkingAreaRerouters.py`,
   written here because that tool places rerouters only on the parking areas' own edges (none
   on the entry stubs, so a car would learn that its target is full only on arriving at its
   edge), caps alternatives by number and distance and sets visibility by capacity and
@@ -48,7 +54,8 @@ is not offered there; SUMO re-evaluates a target only when it is full.
 
 - ``sumo``: the driver heads for a space drawn uniformly over all 40 (its destination, not
   known to be free; seeded from the demand's seed and the car id). It sees the occupancy of
-  the spaces along the ring lane it is on (``visible="true"``) and nowhere else: it learns
+  the spaces along the ring lane it is on (``visible="true"``; on a `City`, along the edge
+  it is on) and nowhere else: it learns
   that an unseen target is full only on reaching it, and, choosing a new one, takes an
   unseen space's occupancy for a random number in [0, 1) (SUMO: unseen areas always look
   possible).
@@ -93,7 +100,10 @@ from courteous.metrics import (
 from courteous.scenario import Demand, parked_car_id
 
 if TYPE_CHECKING:
+    from courteous.city import City
     from courteous.sim.net import Block
+
+    Place = Block | City
 
 #: Minivan as a SUMO vType: 5.1 m x 2.0 m, <= 5 m/s in lanes. speedFactor 1 with
 #: speedDev 0 and sigma 0 (no speed spread, no dawdling) so that SUMO's cars drive at the
@@ -154,14 +164,39 @@ class _Router:
         return [e.getID() for e in path]
 
 
-def _space_edge(block: Block, space: str) -> str:
-    """Return the SUMO edge id of a space's lane (its ring lane's edge of that lane)."""
+def load_place(net: str | Path, parking: str | Path | None = None) -> Place:
+    """Return the network of a baseline run: the block (`courteous.sim.net.read_block`) when
+    `net` is one block ring, else its `courteous.city.City` (`courteous.city.load_city`:
+    any road network, deployed; what could not be deployed is left out, the demand is drawn
+    over the rest)."""
+    from courteous.city import is_block, load_city
+    from courteous.sim.net import read_block
+
+    if is_block(net, parking):
+        return read_block(net, parking)
+    return load_city(net, parking, report=None)
+
+
+def _is_city(place: Place) -> bool:
+    return hasattr(place, "road")
+
+
+def _space_edge(block: Place, space: str) -> str:
+    """Return the SUMO edge id of a space's lane (on the block, its ring lane's edge of that
+    lane; on a `City`, its lane's edge)."""
     sp = block.spaces[space]
+    if _is_city(block):
+        return block.road.lanes[sp.lane].edge
     ring = block.ring_lanes[sp.ring_lane]
     return ring.edges[ring.lanes.index(sp.lane)]
 
 
-def informed_destination(block: Block, demand: Demand, entry: str, router: _Router) -> str:
+def _area(block: Place, space: str) -> str:
+    """Return the SUMO parkingArea of a space."""
+    return block.spaces[space].parking_area
+
+
+def informed_destination(block: Place, demand: Demand, entry: str, router: _Router) -> str:
     """Return the route target of an informed parker entering at stub `entry`: the space
     nearest the entry by road (route length to the space's end [m]; ties by id) among those
     whose car stays parked the whole run, so that the rerouter on the entry stub finds it
@@ -183,7 +218,7 @@ def informed_destination(block: Block, demand: Demand, entry: str, router: _Rout
     return best[1]
 
 
-def write_routes(block: Block, demand: Demand, path: Path, duration: float,
+def write_routes(block: Place, demand: Demand, path: Path, duration: float,
                  informed: bool = False, net_path: str | Path | None = None) -> Path:
     """Write the route file of `demand` on `block` (see the module docstring); `informed`:
     each parker's route target is `informed_destination`. Routes are shortest on
@@ -204,14 +239,14 @@ def write_routes(block: Block, demand: Demand, path: Path, duration: float,
             xml = (f'    <vehicle id="{v.car_id}" type="{PARKED_TYPE}" depart="0.00" '
                    f'departPos="stop">\n'
                    f'        <route edges="{" ".join(edges)}"/>\n'
-                   f'        <stop parkingArea="{space}" parking="true" '
+                   f'        <stop parkingArea="{_area(block, space)}" parking="true" '
                    f'until="{v.time:.2f}"/>\n    </vehicle>\n')
         else:
             xml = (f'    <vehicle id="{parked_car_id(space)}" type="{PARKED_TYPE}" '
                    f'depart="0.00" '
                    f'departPos="stop">\n'
                    f'        <route edges="{edge}"/>\n'
-                   f'        <stop parkingArea="{space}" parking="true" '
+                   f'        <stop parkingArea="{_area(block, space)}" parking="true" '
                    f'duration="{forever}"/>\n    </vehicle>\n')
         items.append((0.0, n, xml))
     for n, a in enumerate(demand.parkers):
@@ -221,7 +256,7 @@ def write_routes(block: Block, demand: Demand, path: Path, duration: float,
         xml = (f'    <vehicle id="{a.car_id}" type="minivan" depart="{a.time:.2f}" '
                f'departLane="best" departSpeed="max">\n'
                f'        <route edges="{" ".join(edges)}"/>\n'
-               f'        <stop parkingArea="{target}" parking="true" '
+               f'        <stop parkingArea="{_area(block, target)}" parking="true" '
                f'duration="{forever}"/>\n    </vehicle>\n')
         items.append((a.time, 10_000 + n, xml))
     for n, t in enumerate(demand.through):
@@ -242,17 +277,26 @@ def write_routes(block: Block, demand: Demand, path: Path, duration: float,
     return path
 
 
-def approach_edges(block: Block) -> list[str]:
-    """Return the edges that carry a rerouter: every ring edge and every entry stub."""
+def approach_edges(block: Place) -> list[str]:
+    """Return the edges that carry a rerouter: every ring edge and every entry stub (on a
+    `City`: every edge of a lane open to cars, but the exits of the fringe)."""
+    if _is_city(block):
+        road = block.road
+        return sorted({ln.edge for ln in road.lanes.values()
+                       if ln.cars and ln.edge not in road.exits})
     edges = [e for r in block.ring_lanes.values() for e in r.edges]
     edges += [s.edge for s in block.entries.values()]
     return sorted(set(edges))
 
 
-def write_rerouters(block: Block, path: Path, duration: float, informed: bool = False) -> Path:
+def write_rerouters(block: Place, path: Path, duration: float, informed: bool = False) -> Path:
     """Write one parkingAreaReroute rerouter per approach edge (see the module docstring):
-    visible are the spaces of the edge's own ring lane, or every space when `informed`."""
-    ring_of_edge = {e: r.id for r in block.ring_lanes.values() for e in r.edges}
+    visible are the spaces of the edge's own ring lane (on a `City`: of the edge itself), or
+    every space when `informed`."""
+    city = _is_city(block)
+    ring_of_edge = ({} if city else
+                    {e: r.id for r in block.ring_lanes.values() for e in r.edges})
+    edge_of_space = {s: _space_edge(block, s) for s in block.spaces}
     spaces = sorted(block.spaces)
     with path.open("w") as f:
         f.write('<?xml version="1.0" encoding="UTF-8"?>\n<additional>\n')
@@ -260,23 +304,33 @@ def write_rerouters(block: Block, path: Path, duration: float, informed: bool = 
             ring = ring_of_edge.get(edge)
             f.write(f'    <rerouter id="rr_{edge}" edges="{edge}" vTypes="{VTYPE["id"]}">\n'
                     f'        <interval begin="0" end="{duration + 1.0:.1f}">\n')
+            seen: set[str] = set()
             for s in spaces:
-                visible = ("true" if informed or block.spaces[s].ring_lane == ring
-                           else "false")
-                f.write(f'            <parkingAreaReroute id="{s}" visible="{visible}"/>\n')
+                area = _area(block, s)
+                if area in seen:
+                    continue            # an area of several spaces: one alternative
+                seen.add(area)
+                mine = (edge_of_space[s] == edge if city
+                        else block.spaces[s].ring_lane == ring)
+                visible = "true" if informed or mine else "false"
+                f.write(f'            <parkingAreaReroute id="{area}" visible="{visible}"/>\n')
             f.write("        </interval>\n    </rerouter>\n")
         f.write("</additional>\n")
     return path
 
 
-def uturn_connections(block: Block) -> list[tuple[str, str]]:
+def uturn_connections(block: Place) -> list[tuple[str, str]]:
     """Return the U-turns (from edge, to edge) of the courteous cars missing from a block net:
     at every signalised junction, from each ring edge arriving there to the ring edge running
-    back to where it came from (not from or to an entry or exit stub)."""
+    back to where it came from (not from or to an entry or exit stub; on a `City`, not from
+    or to an edge of the net's fringe)."""
     import sumolib
 
     net = sumolib.net.readNet(str(block.net_path))
-    stubs = {s.edge for s in (*block.entries.values(), *block.exits.values())}
+    if _is_city(block):
+        stubs = set(block.road.entries) | set(block.road.exits)
+    else:
+        stubs = {s.edge for s in (*block.entries.values(), *block.exits.values())}
     out = []
     for e in net.getEdges():
         to = e.getToNode()
@@ -310,7 +364,7 @@ def _tls_options(net_path: Path) -> list[str]:
             "--tls.left-green.time", "0"]
 
 
-def write_uturn_net(block: Block, out: Path) -> Path:
+def write_uturn_net(block: Place, out: Path) -> Path:
     """Write ``net.xml`` into `out`: the block's net plus `uturn_connections` (netconvert of
     the eclipse-sumo wheel; the light programs rebuilt with the block's times, the U-turns on
     a permissive green). Returns its path (the block's own net when nothing is missing)."""
@@ -333,7 +387,7 @@ def write_uturn_net(block: Block, out: Path) -> Path:
     return path
 
 
-def write_config(block: Block, out: Path, demand: Demand, duration: float,
+def write_config(block: Place, out: Path, demand: Demand, duration: float,
                  maneuver: bool, net_path: str | Path | None = None) -> Path:
     """Write run.sumocfg (inputs, horizon, parking options, outputs) into `out`; the net is
     `net_path` (default: the block's)."""
@@ -393,7 +447,7 @@ def _model(model: str | None, maneuver: bool) -> str:
     return name
 
 
-def prepare_run(block: Block, demand: Demand, out_dir: str | Path, duration: float,
+def prepare_run(block: Place, demand: Demand, out_dir: str | Path, duration: float,
                 maneuver: bool = False, model: str | None = None) -> Path:
     """Write every input file of a baseline run of `model` (one of `MODELS`; default
     ``sumo``, or ``sumo+maneuver`` when `maneuver`) into `out_dir`; return the config path."""
@@ -415,7 +469,7 @@ def prepare_run(block: Block, demand: Demand, out_dir: str | Path, duration: flo
     return write_config(block, out, demand, duration, maneuver, net_path=net)
 
 
-def run_baseline(block: Block, demand: Demand, out_dir: str | Path, duration: float = 1500.0,
+def run_baseline(block: Place, demand: Demand, out_dir: str | Path, duration: float = 1500.0,
                  maneuver: bool = False, model: str | None = None) -> list[CarOutcome]:
     """Run SUMO's parking model `model` (see `prepare_run`) on `demand` for `duration` [s];
     return the per-car records."""
@@ -446,10 +500,8 @@ def count_parking_reroutes(vehroutes: str | Path) -> dict[str, int]:
 
 def _run(net: str, parking: str, demand: Demand, duration: float, out_dir: Path,
          model: str) -> list[CarOutcome]:
-    """Read the block and run the baseline (the sweep's entry point)."""
-    from courteous.sim.net import read_block
-
-    block = read_block(net, parking or None)
+    """Read the network (`load_place`) and run the baseline (the sweep's entry point)."""
+    block = load_place(net, parking or None)
     return run_baseline(block, demand, out_dir, duration=duration, model=model)
 
 

@@ -77,7 +77,8 @@ SETTINGS = "settings.json"
 MAX_RUNS = 100_000
 
 #: model name -> "module:function" run entry (resolved in the worker, so a model whose module
-#: does not exist yet fails its own runs only) and whether it needs the block network.
+#: does not exist yet fails its own runs only) and whether it needs the network (the block or
+#: any road network: `courteous.baseline.load_place`).
 MODELS: dict[str, tuple[str, bool]] = {
     "courteous": ("courteous.sweep:run_courteous", True),
     "sumo": ("courteous.baseline:run_sumo", True),
@@ -252,11 +253,11 @@ def execute(spec: RunSpec, sweep_dir: str) -> dict[str, Any]:
         run_dir.mkdir(parents=True, exist_ok=True)
         fn, needs_net = resolve_model(spec.model)
         if needs_net:
+            from courteous.baseline import load_place
             from courteous.scenario import make_demand
-            from courteous.sim.net import read_block
 
-            block = read_block(spec.net, spec.parking or None)
-            demand = make_demand(block, occupancy=spec.occupancy, n_parkers=spec.parkers,
+            place = load_place(spec.net, spec.parking or None)
+            demand = make_demand(place, occupancy=spec.occupancy, n_parkers=spec.parkers,
                                  n_leavers=spec.leavers, seed=spec.seed,
                                  arrival_window=(0.0, spec.window), n_through=spec.through)
             demand.to_json(run_dir / "demand.json")
@@ -686,11 +687,15 @@ def check_run_count(n_models: int, n_occupancies: int, n_seeds: int) -> int:
 
 
 def check_block(net: str, parking: str, spec: RunSpec) -> None:
-    """Read the block network and parking file of a sweep, and draw `spec`'s demand on them.
+    """Read the network and parking file of a sweep, and draw `spec`'s demand on them.
 
-    ConfigError naming the argument (and, from the reader, the file and line) when the files
-    are not the block's, so that a wrong --net or --parking fails before any run, in one line.
+    The network is the block, or any road network the cars are deployed on (a city of
+    blocks, a net with parking areas: `courteous.city.load_city`, its parking file by default
+    the ``X.parking.add.xml`` beside it). ConfigError naming the argument (and, from the
+    reader, the file and line) when the files cannot be read or nothing of them can be
+    served, so that a wrong --net or --parking fails before any run, in one line.
     """
+    from courteous.city import is_block, load_city
     from courteous.scenario import make_demand
     from courteous.sim.net import default_parking_path, read_block
 
@@ -702,12 +707,15 @@ def check_block(net: str, parking: str, spec: RunSpec) -> None:
     if park_p.is_dir():
         raise ConfigError(f"argument --parking: a directory, not a parking file: {park_p}")
     try:
-        block = read_block(net_p, park_p)
+        if is_block(net_p, parking or None):
+            block = read_block(net_p, park_p)
+        else:
+            block = load_city(net_p, parking or None, report=None)
     except CourteousError as exc:
         arg = "--parking" if getattr(exc, "path", None) == str(park_p) else "--net"
         raise ConfigError(f"argument {arg}: {exc}") from None
     except Exception as exc:  # sumolib raises assorted errors on XML that is not a network
-        raise ConfigError(f"argument --net: {net}: not the block network "
+        raise ConfigError(f"argument --net: {net}: not a SUMO network "
                           f"({type(exc).__name__}: {exc})") from None
     if not block.spaces:
         raise ConfigError(f"argument --parking: {park_p}: no parkingArea (not the block's "
@@ -896,7 +904,9 @@ def build_parser() -> argparse.ArgumentParser:
         "sweep); 130 / 143 after SIGINT / SIGTERM (the rows recorded stay: continue with "
         "--resume)."))
     p.add_argument("--net", default=str(block_net()),
-                   help="SUMO block network (default: the shipped block, %(default)s)")
+                   help="SUMO network: the block, a city (python -m courteous.net build "
+                        "--blocks RxC) or any net with parking areas (default: the shipped "
+                        "block, %(default)s)")
     p.add_argument("--parking", default="",
                    help="parking additional file (default: the reader's default beside --net)")
     p.add_argument("--occupancy", type=_floats, default=[0.0, 0.25, 0.5, 0.75, 0.9],

@@ -189,7 +189,7 @@ def test_a_file_that_is_not_a_results_file_is_one_line_naming_it(tmp_path, capsy
 REPO = Path(__file__).resolve().parents[1]
 BLOCK = REPO / "sumo_net"
 
-#: a valid SUMO network of one edge: not the block (no ring lanes)
+#: a valid SUMO network of one edge: not the block (no ring lanes), and no parking space
 ONE_EDGE_NET = """<?xml version="1.0" encoding="UTF-8"?>
 <net version="1.20">
     <location netOffset="0.00,0.00" convBoundary="0.00,0.00,100.00,0.00"
@@ -233,7 +233,8 @@ def one_error_line(capsys) -> str:
     ("--net", lambda d: BLOCK / "block.png", ["block.png:1:0: malformed network XML"]),
     ("--net", lambda d: BLOCK / "block.edg.xml", ["block.edg.xml: "]),
     ("--net", lambda d: d / "one.net.xml",
-     ["one.net.xml: not one block ring: no junction but dead ends"]),
+     ["one.net.xml: no parking space is deployed on this net (python -m courteous.net "
+      "parking"]),
     ("--parking", lambda d: d / "empty.xml", ["empty.xml:1:1: malformed parking XML"]),
     ("--parking", lambda d: REPO / "README.md", ["README.md:1:2: malformed parking XML"]),
     ("--parking", lambda d: d, ["a directory, not a parking file"]),
