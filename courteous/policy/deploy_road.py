@@ -53,7 +53,7 @@ from pathlib import Path
 
 import networkx as nx
 
-from courteous.errors import CourteousError, PolicyError, check_picture_file
+from courteous.errors import ConfigError, CourteousError, PolicyError, check_picture_file
 from courteous.geometry import Arc, Line
 from courteous.policy import cells
 from courteous.policy.cache import PolicyCache, build_cache, exit_junction
@@ -382,7 +382,10 @@ def format_report(dep: RoadDeployment, checks, t_read: float, t_total: float) ->
 
 def main(argv: list[str] | None = None) -> int:
     """Deploy the cache over any SUMO net; print counts, what could not be deployed and the
-    prepares graph's checks (`prepares.run_checks`, without the block's collision check).
+    prepares graph's checks (`prepares.run_checks`), and whether every cell is clear of the
+    road model's obstacles (`prepares.check_road_collisions`: each failure named by its
+    lane, junction or space; ``--no-collisions`` skips it, ``--curb-strip`` sets the road
+    beyond the right edge of a lane without spaces).
 
     Exit 0 when everything was deployed and the required checks pass, 1 when something was
     left out (the report names it) or a check failed, 2 on a bad argument or file.
@@ -400,10 +403,19 @@ def main(argv: list[str] | None = None) -> int:
                              "X.net.xml when there is one)")
     parser.add_argument("--picture", type=Path, default=None,
                         help="write a picture of the net and its policies (png, pdf, svg)")
+    parser.add_argument("--no-collisions", action="store_true",
+                        help="skip the check that every cell's swept footprint is clear of "
+                             "the curbs and the parked cars")
+    parser.add_argument("--curb-strip", type=float, default=None, metavar="M",
+                        help="road [m] beyond the right edge of a lane without spaces "
+                             "(default: the net's space width, the article's cross-section; "
+                             "0: the curb at the lane's edge)")
     try:
         args = parser.parse_args(argv)
         if args.picture is not None:
             check_picture_file("--picture", args.picture)      # before the work
+        if args.curb_strip is not None and not args.curb_strip >= 0:
+            raise ConfigError(f"argument --curb-strip: must be >= 0 m, got {args.curb_strip}")
         t0 = time.perf_counter()
         road = read_network(args.net, args.parking)
         t_read = time.perf_counter() - t0
@@ -411,6 +423,8 @@ def main(argv: list[str] | None = None) -> int:
         t1 = time.perf_counter()
         if dep.pset.groups["VisitPolicy"]:
             checks = prep.run_checks(dep.pset, collisions=False)
+            if not args.no_collisions:
+                checks.append(prep.check_road_collisions(dep.pset, road, args.curb_strip))
         else:
             checks = [prep.Check("a lane with spaces is deployed", False,
                                  "no visit goal: no space was deployed (`python -m "

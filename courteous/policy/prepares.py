@@ -19,6 +19,12 @@ Checks of the graph (`run_checks`), each a `Check` with a pass / fail and a deta
   the block (everything outside the drivable surface) and from the cars parked in the spaces
   (the parked body of the parking composite in each space; a composite is checked against the
   cars in all other spaces).
+
+On a road network (`courteous.road.model.RoadNetwork`, deployed by
+`courteous.policy.deploy_road`) the obstacles come from the road model (`road_obstacles`:
+everything outside its lanes, curbside strips and junctions, and the cars parked in its
+spaces), and the collision check names the lane, junction or space of each failing cell
+(``by_place``).
 """
 
 from __future__ import annotations
@@ -48,10 +54,14 @@ __all__ = [
     "check_parking_reachable",
     "check_visit_component",
     "check_visit_cycles",
+    "check_road_collisions",
     "contains_tol",
     "edge_holds",
     "obstacles",
+    "place_of",
     "prepares_graph",
+    "road_obstacles",
+    "road_surface",
     "run_checks",
 ]
 
@@ -409,7 +419,8 @@ def penetration(cell: TubePolicy, obstacle: shapely.Geometry, n_t: int = 24,
 
 
 def check_collisions(pset, obs: Obstacles | None = None, n_t: int = 12, station: float = 0.5,
-                     composites: bool = True, only: Sequence[str] | None = None) -> Check:
+                     composites: bool = True, only: Sequence[str] | None = None,
+                     by_place: bool = False) -> Check:
     """Return whether every cell's swept footprint is clear of the curbs and parked cars.
 
     Uses `verify.domain_clearance` (bodies on three nested ellipses of the tube every
@@ -417,9 +428,14 @@ def check_collisions(pset, obs: Obstacles | None = None, n_t: int = 12, station:
     leaving composite's cells (placed for the check, not kept) are checked against the cars
     in the other spaces; set composites=False to skip them; ``only`` restricts the check to
     some policy ids (e.g. a policy not in the set's dict). The detail names the failing
-    cells by kind with the deepest reach of a body corner into an obstacle [m].
+    cells by kind with the deepest reach of a body corner into an obstacle [m]; with
+    ``by_place``, by the lane, junction or space they serve (`place_of`), one line each.
     """
-    obs = obs or obstacles(pset.block)
+    if obs is None:
+        if pset.block is None:
+            raise ValueError("check_collisions on a road network needs its obstacles "
+                             "(road_obstacles)")
+        obs = obstacles(pset.block)
     ids = list(obs.parked)
     cars = [obs.parked[i] for i in ids]
     tree = shapely.STRtree(cars)
@@ -444,18 +460,164 @@ def check_collisions(pset, obs: Obstacles | None = None, n_t: int = 12, station:
                 worst = (c, cell.name)
             if not c > 0:
                 depth = penetration(cell, shapely.union_all([*local, *near]))
-                key = f"{dp.kind}/{dp.template}"
+                key = place_of(dp) if by_place else f"{dp.kind}/{dp.template}"
                 bad.setdefault(key, []).append((cell.name, depth))
     if bad:
         total = sum(len(v) for v in bad.values())
         parts = []
         for key, items in bad.items():
             name, depth = max(items, key=lambda t: t[1])
-            parts.append(f"{key} x{len(items)} (deepest {depth:.2f} m: {name})")
-        detail = f"{total} of {n} cells touch an obstacle: " + "; ".join(parts)
+            cells_ = f"{len(items)} cell{'s' if len(items) > 1 else ''}"
+            parts.append(f"{key}: {cells_}, deepest {depth:.2f} m ({name})"
+                         if by_place else f"{key} x{len(items)} (deepest {depth:.2f} m: {name})")
+        if by_place:
+            where = f"{len(bad)} place{'s' if len(bad) > 1 else ''}"
+            detail = (f"{total} of {n} cells touch an obstacle, at {where}:\n    "
+                      + "\n    ".join(parts))
+        else:
+            detail = f"{total} of {n} cells touch an obstacle: " + "; ".join(parts)
     else:
         detail = f"{n} cells clear, smallest clearance {worst[0]:.2f} m ({worst[1]})"
     return Check("cells are collision-free", not bad, detail)
+
+
+# --- collisions on a road network -----------------------------------------------------
+def place_of(dp) -> str:
+    """Return the place a deployed policy serves: ``junction <id>`` (its paths through, its
+    U-turns), ``space <id>`` (parking, leaving) or ``lane <id>`` (flow, entry, exit)."""
+    if dp.junction is not None:
+        return f"junction {dp.junction}"
+    if dp.space is not None:
+        return f"space {dp.space}"
+    return f"lane {dp.lanes[0]}" if dp.lanes else f"policy {dp.id}"
+
+
+def _lane_frame(shape) -> tuple[float, float, float, float]:
+    """Return (x0, y0, heading [rad], length [m]) of a lane's chord."""
+    (x0, y0), (x1, y1) = shape[0], shape[-1]
+    return float(x0), float(y0), math.atan2(y1 - y0, x1 - x0), math.dist(shape[0], shape[-1])
+
+
+def _placed(g: shapely.Geometry, x: float, y: float, th: float) -> shapely.Geometry:
+    c, s = math.cos(th), math.sin(th)
+    return shapely.affinity.affine_transform(g, [c, -s, s, c, x, y])
+
+
+def road_surface(road, strip: float | None = None, run_out: float = 10.0
+                 ) -> shapely.Geometry:
+    """Return the drivable surface [m] of a road network, taken from its lanes.
+
+    - every lane open to cars: a band of its width along its chord, and beyond its right
+      edge a curbside strip: as wide as its spaces (a lane with spaces), else ``strip`` [m]
+      (default: the net's most common space width, the article's cross-section, in which
+      every street has its parking strip; 0 for curbs at the lane edges); a lane of the
+      net's fringe runs on ``run_out`` [m] past the net's boundary, where cars enter and
+      leave;
+    - the spaces' rectangles and the paths through the junctions (bands of their width);
+    - every junction: SUMO's outline, and each arm's cross-section (lane band and strip)
+      carried on to the junction's centre, its inner corners rounded by a morphological
+      closing of radius r = (the shortest distance along an arm from its border to the
+      centre) - (the farthest curb from the centre line of the arm across it): the curb
+      turns by a quarter circle tangent to both curbs at the junction border, as the
+      block's corners do (`junction_surface`); a corner where two strips with spaces
+      meet (the corner of a block ringed by spaces) stays square, as the block's does.
+
+    Coordinates are snapped to 1e-6 m so that adjacent bands union without slivers.
+    """
+    if strip is None:
+        widths = [round(sp.width, 6) for sp in road.spaces.values()]
+        strip = max(set(widths), key=widths.count) if widths else 0.0
+    parts: list[shapely.Geometry] = []
+    bands: dict[str, tuple[shapely.Geometry, float]] = {}
+    for lid, ln in road.lanes.items():
+        if not ln.cars:
+            continue
+        hw = 0.5 * ln.width
+        x0, y0, th, length = _lane_frame(ln.shape)
+        w = max((road.spaces[sid].width for sid in ln.spaces
+                 if not road.spaces[sid].left), default=strip)
+        a0 = -run_out if ln.edge in road.entries else 0.0
+        a1 = length + (run_out if ln.edge in road.exits else 0.0)
+        band = _placed(shapely.box(a0, -hw - w, a1, hw), x0, y0, th)
+        bands[lid] = (band, w)
+        parts.append(band)
+    parts += [shapely.Polygon(sp.corners) for sp in road.spaces.values()]
+    for ln in road.internal_lanes.values():
+        if ln.cars and len(ln.shape) >= 2:
+            parts.append(shapely.LineString(ln.shape).buffer(0.5 * ln.width, cap_style="flat"))
+    for j in road.junctions.values():
+        local: list[shapely.Geometry] = []
+        if len(j.shape) >= 3:
+            local.append(shapely.Polygon(j.shape).buffer(0))
+        cx, cy = j.centre
+        reach, curb = [], []
+        spaced: list[shapely.Geometry] = []    # the arms of lanes with spaces
+        for lid in (*j.incoming, *j.outgoing):
+            if lid not in bands:
+                continue
+            ln = road.lanes[lid]
+            _, w = bands[lid]
+            inc = lid in j.incoming
+            end, nxt = (ln.shape[-1], ln.shape[-2]) if inc else (ln.shape[0], ln.shape[1])
+            th = math.atan2(end[1] - nxt[1], end[0] - nxt[0])   # towards the junction
+            c, s = math.cos(th), math.sin(th)
+            along = (cx - end[0]) * c + (cy - end[1]) * s
+            lat = -(cx - end[0]) * s + (cy - end[1]) * c
+            hw = 0.5 * ln.width
+            # the lane's right is on the right of "towards the junction" when it comes in
+            y0, y1 = (-hw - w, hw) if inc else (-hw, hw + w)
+            arm = _placed(shapely.box(0.0, y0, max(0.0, along), y1), end[0], end[1], th)
+            local.append(arm)
+            if ln.spaces:
+                spaced.append(arm)
+            reach.append(max(0.0, along))
+            curb.append(max(abs(lat - y0), abs(lat - y1)))
+        if not local:
+            continue
+        u = shapely.union_all([shapely.set_precision(g, 1e-6) for g in local])
+        if reach:
+            r = min(reach) - max(curb)
+            if r > 1e-6:
+                closed = u.buffer(r, quad_segs=16).buffer(-r, quad_segs=16)
+                # the closing fills the corners only, within the junction's borders; where
+                # two strips with spaces meet (a block's corner) the corner stays square
+                fill = shapely.difference(shapely.intersection(
+                    closed, shapely.Point(cx, cy).buffer(math.hypot(min(reach), max(curb)))), u)
+                keep = [g for g in getattr(fill, "geoms", [fill]) if not g.is_empty
+                        and sum(shapely.distance(g, b) < 1e-3 for b in spaced) < 2]
+                u = shapely.union_all([u, *keep])
+        parts.append(u)
+    parts = [shapely.set_precision(g, 1e-6) for g in parts]
+    return shapely.union_all(parts).buffer(1e-6)
+
+
+def road_obstacles(road, strip: float | None = None, park_goal_pose=None) -> Obstacles:
+    """Return the static obstacles of a road network (see `Obstacles`): ``offroad``
+    everything outside `road_surface` (``strip`` as there), ``parked`` the body of a car
+    parked in each space (at the parking composite's goal, or ``park_goal_pose`` in the space
+    frame [m, m, rad])."""
+    from courteous.policy import cells
+    from courteous.policy.deploy import place_pose
+    from courteous.vehicle import body_polygon
+
+    surface = road_surface(road, strip)
+    x0, y0, x1, y1 = road.bounds
+    world = shapely.box(x0 - 20, y0 - 20, x1 + 20, y1 + 20)
+    pose = park_goal_pose or cells.PARK_EXIT
+    parked = {}
+    for sp in road.spaces.values():
+        (cx, cy), _ = sp.curb
+        parked[sp.id] = body_polygon(*place_pose((float(cx), float(cy), float(sp.heading)),
+                                                 pose))
+    return Obstacles(shapely.difference(world, surface), parked)
+
+
+def check_road_collisions(pset, road, strip: float | None = None,
+                          only: Sequence[str] | None = None) -> Check:
+    """Return whether every cell deployed on a road network is clear of its obstacles
+    (`road_obstacles`, ``strip`` as in `road_surface`), the failures named by lane,
+    junction or space (`check_collisions` with ``by_place``)."""
+    return check_collisions(pset, road_obstacles(road, strip), only=only, by_place=True)
 
 
 def run_checks(pset, collisions: bool = True) -> list[Check]:

@@ -55,7 +55,7 @@ def test_on_the_block_it_is_todays_deployment(block_pair):
 
 
 def test_the_cli_reports_counts_and_exits_0_when_all_is_deployed(capsys):
-    assert main(["--net", str(NET)]) == 0
+    assert main(["--net", str(NET), "--no-collisions"]) == 0
     out = capsys.readouterr().out
     assert "  total      390" in out and "prepares edges: 498" in out
     assert "not deployed: 0" in out
@@ -88,7 +88,7 @@ def test_a_narrow_lane_and_a_short_space_are_reported(tmp_path, capsys):
     ]
     c = dep.pset.counts()
     assert (c["park"], c["leave"], c["exit"]) == (39, 39, 45)
-    assert main(["--net", str(net), "--parking", str(parking)]) == 1   # the CLI: exit 1
+    assert main(["--net", str(net), "--parking", str(parking), "--no-collisions"]) == 1  # exit 1
     out = capsys.readouterr().out
     assert "not deployed: 2\n  space P_E_in_4: 5.00 m long" in out
 
