@@ -40,7 +40,8 @@ import numpy as np
 
 from courteous.errors import CourteousError
 from courteous.executive import Decision, Executive
-from courteous.policy.tube import CompositePolicy
+from courteous.loop import fleet
+from courteous.policy.tube import CompositePolicy, TubePolicy
 from courteous.runlog import RunLog, format_summary
 from courteous.safety import DeadlockWatchdog, SafetyMonitor
 from courteous.sense import (
@@ -57,6 +58,7 @@ from courteous.sense import (
     park,
 )
 from courteous.sim.port import SIGNAL_LEFT, SIGNAL_RIGHT, CarState, Simulator
+from courteous.vehicle import _FEW as _FEW_STATES
 from courteous.vehicle import MINIVAN, VehicleParams
 from courteous.vehicle import step as vehicle_step
 
@@ -698,6 +700,13 @@ class Cosim:
         #: a step begun and not yet ended (`begin_step`): (its wall time so far [s], acting
         #: cars, its world view)
         self._begun: tuple[float, int, WorldView] | None = None
+        #: control laws and kinematics of every car in one kernel call
+        #: (`courteous.loop.fleet`); off: each policy's own law and `courteous.vehicle.step`
+        #: (the reference path)
+        self.fleet_kernels = True
+        # the kernel's parameter rows: id(cell) -> (cell, its row or None), vehicle -> row
+        self._cell_rows: dict[int, tuple[Policy, np.ndarray | None]] = {}
+        self._vehicle_rows: dict[VehicleParams, np.ndarray] = {}
 
     @property
     def safety(self) -> SafetyMonitor:
@@ -1127,6 +1136,10 @@ class Cosim:
         ph["decide"] += (t1 - t0) - sensed
         if not batch:
             return cmds
+        if self.fleet_kernels:
+            self._drive_fleet(batch, cmds, dt)
+            ph["control"] += time.perf_counter() - t1
+            return cmds
         n = len(batch)
         by_policy: dict[int, list[int]] = {}
         pols: dict[int, Policy] = {}
@@ -1165,6 +1178,66 @@ class Cosim:
                 c.advance(cmds[cid], new[j], ul[i][0], ul[i][1])
         ph["control"] += time.perf_counter() - t1
         return cmds
+
+    def _drive_fleet(self, batch: Sequence[tuple[str, AutomatonController, Policy | None]],
+                     cmds: Mapping[str, Command], dt: float) -> None:
+        """Control and integrate the cars of `batch` (id, controller, policy) over dt [s] in
+        one kernel call (`courteous.loop.fleet.drive_all`), on the per-car code's arithmetic
+        paths: a car alone in a single tube cell on a line or an arc by the kernel's control
+        law from its cell's row (built once per cell), the cars sharing a policy and those
+        on any other policy by the policy's own law as in `_act_all`; the kinematics of more
+        than `courteous.vehicle._FEW` cars of one vehicle type by numpy's formulas; then each
+        car's `advance`."""
+        n = len(batch)
+        every = np.array([c.state for _cid, c, _pol in batch], dtype=float).reshape(n, 4)
+        rows = np.zeros((n, fleet.ROW))
+        vehicles = np.empty((n, 5))
+        flags = np.zeros(n, dtype=np.int8)
+        u = np.zeros((n, 2))
+        cells, vrows = self._cell_rows, self._vehicle_rows
+        by_policy: dict[int, list[int]] = {}
+        by_vehicle: dict[int, int] = {}            # id(vehicle) -> cars, as `_act_all`
+        for i, (_cid, c, pol) in enumerate(batch):
+            veh = c.vehicle
+            vr = vrows.get(veh)
+            if vr is None:
+                vr = vrows[veh] = fleet.vehicle_row(veh)
+            vehicles[i] = vr
+            by_vehicle[id(veh)] = by_vehicle.get(id(veh), 0) + 1
+            if pol is not None:
+                by_policy.setdefault(id(pol), []).append(i)
+        for group in by_policy.values():
+            i = group[0]
+            pol = batch[i][2]
+            if len(group) == 1:         # one car: the policy's plain-float path
+                if type(pol) is TubePolicy:
+                    hit = cells.get(id(pol))
+                    if hit is None or hit[0] is not pol:
+                        hit = cells[id(pol)] = (pol, fleet.cell_row(pol))
+                    if hit[1] is not None:
+                        rows[i] = hit[1]
+                        flags[i] = fleet.CONTROL
+                        continue
+                states = every[i:i + 1]
+                if isinstance(pol, CompositePolicy):
+                    vv, ww = _composite_control_1(pol, states)
+                else:
+                    vv, ww = pol.control(states)
+                u[i] = (float(vv[0]), float(ww[0]))
+            else:
+                vv, ww = pol.control(every[group])
+                u[group, 0] = np.asarray(vv, dtype=float)
+                u[group, 1] = np.asarray(ww, dtype=float)
+        many = {key for key, k in by_vehicle.items() if k > _FEW_STATES}
+        if many:
+            for i, (_cid, c, _pol) in enumerate(batch):
+                if id(c.vehicle) in many:
+                    flags[i] |= fleet.MANY
+        new = np.empty((n, 4))
+        fleet.drive_all(every, rows, flags, u, vehicles, dt, new)
+        for i, (vi, wi) in enumerate(u.tolist()):
+            cid, c, _pol = batch[i]
+            c.advance(cmds[cid], new[i], vi, wi)
 
     def run(self, until: float | None = None, summary: bool = True,
             stop: Callable[[], None] | None = None) -> dict | None:
@@ -1510,11 +1583,13 @@ def print_summary(summary: Mapping) -> None:
 def _warm_kernels() -> None:
     """Load every compiled kernel now (from numba's cache on disk; the first time on a
     machine, compile it), so that no step of a run pays it: the cell list
-    (`courteous.core.cells`), the sensors' pre-filter (`courteous.sense.prefilter`) and
-    their kernel over every car (`courteous.sense.kernels`)."""
+    (`courteous.core.cells`), the sensors' pre-filter (`courteous.sense.prefilter`),
+    their kernel over every car (`courteous.sense.kernels`) and the control laws' and
+    kinematics' (`courteous.loop.fleet`)."""
     from courteous.core import cells
     from courteous.sense import kernels, prefilter
 
+    fleet.warm()
     cells.warm()
     prefilter.warm()
     kernels.warm()

@@ -1,0 +1,1 @@
+"""The loop's fleet kernels: every car of a step at once (`courteous.loop.fleet`)."""
