@@ -30,7 +30,7 @@ from __future__ import annotations
 
 import math
 import time
-from collections.abc import Callable, Mapping, Sequence
+from collections.abc import Callable, Iterable, Mapping, Sequence
 from collections.abc import Set as AbstractSet
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -131,6 +131,7 @@ def domain_test(policies: Mapping[str, Policy]) -> Callable[[str, tuple], bool]:
             return any(_contains_1(c, x, y, th) for c in p.cells)
         return _contains_1(p, x, y, th)
 
+    in_domain.policies = policies   # type: ignore[attr-defined]  # the fleet kernel's table
     return in_domain
 
 
@@ -238,6 +239,10 @@ class AutomatonController:
         self._plan_at = -math.inf
         self._beyond: str | None = None
         self.recovering = False
+        #: the step's answers of `in_domain` at one pose, given by the loop's fleet kernel
+        #: (`Cosim._fill_domains`): (pose (x, y, theta), policy name -> in its domain), or
+        #: None; a policy it does not name is asked of `in_domain`
+        self.domains: tuple[tuple, dict[str, bool]] | None = None
 
     # -- what others see ---------------------------------------------------------------------
     def _info(self) -> PolicyInfo:
@@ -328,6 +333,7 @@ class AutomatonController:
         it was lost in: a pose pushed next to another space must not start a manoeuvre into
         it (the park input says nothing of that space)."""
         ex = self.executive
+        self._in_domain = in_domain
 
         def guarded(name: str, pose: tuple) -> bool:
             if ex.error:
@@ -336,6 +342,11 @@ class AutomatonController:
                     st = ex.state
                     if st is None or ex.policy_of(ex.automaton.states[st]) != name:
                         return False
+            memo = self.domains
+            if memo is not None and memo[0] == pose:
+                hit = memo[1].get(name)
+                if hit is not None:
+                    return hit
             return in_domain(name, pose)
 
         return guarded
@@ -700,13 +711,19 @@ class Cosim:
         #: a step begun and not yet ended (`begin_step`): (its wall time so far [s], acting
         #: cars, its world view)
         self._begun: tuple[float, int, WorldView] | None = None
-        #: control laws and kinematics of every car in one kernel call
-        #: (`courteous.loop.fleet`); off: each policy's own law and `courteous.vehicle.step`
-        #: (the reference path)
+        #: the executives' domain tests, the control laws and the kinematics of every car
+        #: in one kernel call each (`courteous.loop.fleet`); off: each policy's own test and
+        #: law and `courteous.vehicle.step` (the reference path, the same answers)
         self.fleet_kernels = True
         # the kernel's parameter rows: id(cell) -> (cell, its row or None), vehicle -> row
         self._cell_rows: dict[int, tuple[Policy, np.ndarray | None]] = {}
         self._vehicle_rows: dict[VehicleParams, np.ndarray] = {}
+        # the domain kernel's tables: (id(automaton), state, id(policies)) -> (automaton,
+        # policies, its candidate (name, cell row) pairs); the cells' rows and id(cell) ->
+        # (cell, its row)
+        self._candidates: dict[tuple, tuple] = {}
+        self._domain_rows = np.zeros((0, fleet.ROW))
+        self._domain_at: dict[int, tuple[Policy, int]] = {}
 
     @property
     def safety(self) -> SafetyMonitor:
@@ -1120,7 +1137,10 @@ class Cosim:
         cmds: dict[str, Command] = {}
         batch: list[tuple[str, AutomatonController, Policy | None]] = []
         lay = self._layout
-        for cid, c in (lay.active if lay is not None else self.controllers.items()):
+        active = lay.active if lay is not None else self.controllers.items()
+        if self.fleet_kernels:
+            self._fill_domains(active)
+        for cid, c in active:
             if isinstance(c, AutomatonController):
                 if c.finished is not None:
                     cmds[cid] = Command()
@@ -1178,6 +1198,81 @@ class Cosim:
                 c.advance(cmds[cid], new[j], ul[i][0], ul[i][1])
         ph["control"] += time.perf_counter() - t1
         return cmds
+
+    def _fill_domains(self, active: Iterable[tuple[str, Controller]]) -> None:
+        """Give each acting car the answers its executive's step asks of `in_domain` at its
+        pose (`AutomatonController.domains`), from one kernel call over every car
+        (`courteous.loop.fleet.contains_all`): whether its pose lies in the cell of each
+        successor of its state and of the state itself, for the single tube cells on a line
+        or an arc of a `domain_test` mapping (the candidate cells per automaton, state and
+        mapping kept in a table, their rows in another, built once each)."""
+        table = self._candidates
+        poses: list[tuple[float, float, float]] = []
+        cars: list[tuple[AutomatonController, tuple]] = []
+        pair_car: list[int] = []
+        pair_cell: list[int] = []
+        for _cid, c in active:
+            if type(c) is not AutomatonController or c.finished is not None:
+                continue
+            ex = c.executive
+            st = ex.state
+            if st is None or ex.error:
+                continue
+            pols = getattr(c._in_domain, "policies", None)
+            if pols is None:
+                continue
+            aut = ex.automaton
+            key = (id(aut), st, id(pols))
+            hit = table.get(key)
+            if hit is None or hit[0] is not aut or hit[1] is not pols:
+                hit = table[key] = (aut, pols, self._candidate_cells(ex, st, pols))
+            entries = hit[2]
+            if not entries:
+                continue
+            pair_car.extend([len(cars)] * len(entries))
+            pair_cell.extend(row for _name, row in entries)
+            cars.append((c, entries))
+            poses.append(tuple(c.state.tolist()[:3]))
+        if not pair_car:
+            return
+        out = np.empty(len(pair_car), dtype=np.bool_)
+        fleet.contains_all(np.array(poses, dtype=float), np.array(pair_car),
+                           np.array(pair_cell), self._domain_rows, out)
+        got = out.tolist()
+        j = 0
+        for (c, entries), pose in zip(cars, poses, strict=True):
+            n = len(entries)
+            c.domains = (pose, {name: v for (name, _row), v in
+                                zip(entries, got[j:j + n], strict=True)})
+            j += n
+
+    def _candidate_cells(self, ex: Executive, st: int, pols: Mapping[str, Policy]
+                         ) -> tuple[tuple[str, int], ...]:
+        """Return (policy name, row in the kernel's cell table) of the policies of state
+        `st`'s successors and of `st` itself, each once, that the kernel tests (single tube
+        cells on a line or an arc of `pols`), adding their rows to the table."""
+        states = ex.automaton.states
+        names = dict.fromkeys([ex.policy_of(states[j]) for j in states[st].successors]
+                              + [ex.policy_of(states[st])])
+        out = []
+        for name in names:
+            pol = pols.get(name)
+            if type(pol) is not TubePolicy:
+                continue
+            hit = self._domain_at.get(id(pol))
+            if hit is None or hit[0] is not pol:
+                row = fleet.cell_row(pol)
+                if row is None:
+                    continue
+                k = len(self._domain_at)
+                if k == len(self._domain_rows):
+                    grown = np.zeros((max(64, 2 * k), fleet.ROW))
+                    grown[:k] = self._domain_rows[:k]
+                    self._domain_rows = grown
+                self._domain_rows[k] = row
+                hit = self._domain_at[id(pol)] = (pol, k)
+            out.append((name, hit[1]))
+        return tuple(out)
 
     def _drive_fleet(self, batch: Sequence[tuple[str, AutomatonController, Policy | None]],
                      cmds: Mapping[str, Command], dt: float) -> None:

@@ -2,7 +2,8 @@
 states about line and arc cells (forward and reverse, both blends, steering far from the
 desired one so that the car halts and steers), the kernel's inputs and next states are the
 per-car code's (`TubePolicy.control`; `courteous.vehicle.step` of one state and of many)
-to the last bit, its `hypot` is Python's; and loops of 3 and 30 cars on the benchmark's
+to the last bit, and so are its domain tests (`TubePolicy.contains_1`, tapered cells among
+them) and its `hypot` (Python's); and loops of 3 and 30 cars on the benchmark's
 lanes drive the same trajectories and log the same events with the kernel as on the
 per-car path (`Cosim.fleet_kernels` off)."""
 
@@ -72,6 +73,23 @@ def test_kernel_is_the_per_car_law_and_kinematics() -> None:
         _u, many = _kernel(states, pol, fleet.CONTROL | fleet.MANY)
         assert np.array_equal(many, vehicle_step(states, u, DT, MINIVAN))
     assert halted > 100                     # the halt-and-steer branch is exercised
+
+
+def test_domain_kernel_is_contains_1() -> None:
+    rng = np.random.default_rng(11)
+    taper = TubeParams.from_degrees(0.5, 8.0, 10.0, 0.6, 8.0, end_scale=0.5, taper_rate=0.8,
+                                    goal_length=1.5)
+    cells = _cells() + [TubePolicy(Line(1.0, 2.0, -0.3, 9.0), k, taper, check=False)
+                        for k in (1, -1)]
+    rows = np.stack([fleet.cell_row(c) for c in cells])
+    poses = np.concatenate([_states(c, 300, rng)[:, :3] for c in cells])
+    car = np.repeat(np.arange(len(poses)), len(cells))
+    cell = np.tile(np.arange(len(cells)), len(poses))
+    out = np.empty(len(car), dtype=np.bool_)
+    fleet.contains_all(poses, car, cell, rows, out)
+    ref = [cells[j].contains_1(*poses[i].tolist()) for i, j in zip(car, cell, strict=True)]
+    assert out.tolist() == ref
+    assert 300 < sum(ref) < len(ref) - 300          # inside and outside both tested
 
 
 def test_hypot_is_pythons() -> None:

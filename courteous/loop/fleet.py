@@ -1,4 +1,9 @@
-"""The control law and the kinematics of every car of a step at once, compiled with numba.
+"""The domain tests, control law and kinematics of every car of a step at once, in numba.
+
+`contains_all` answers, for every acting car, whether its pose lies in each cell its
+executive's step may ask about (the cells of its state's successors and of the state), on
+the per-car `TubePolicy.contains_1`'s arithmetic (`courteous.cosim.Cosim._fill_domains`
+hands the answers to the executives).
 
 `drive_all` controls and integrates a step's cars in one call. A car alone in a single tube
 cell (`TubePolicy` on a `Line` or an `Arc`) gathers its cell's row of a parameter table
@@ -25,14 +30,16 @@ from courteous.geometry import Arc, Line
 from courteous.policy.tube import TubePolicy
 from courteous.vehicle import MINIVAN, VehicleParams
 
-__all__ = ["CONTROL", "MANY", "ROW", "cell_row", "drive_all", "hypot", "vehicle_row", "warm"]
+__all__ = ["CONTROL", "MANY", "ROW", "cell_row", "contains_all", "drive_all", "hypot",
+           "vehicle_row", "warm"]
 
 #: columns of a cell's row: segment kind (0 line, 1 arc), x0 [m], y0 [m], psi0 [rad],
 #: curvature [1/m], length [m], the arc's centre cx, cy [m], direction (+1/-1), then the
 #: cell's d_s [m], theta_s [rad], phi_L [rad], e_b [rad], blend (0 smoothstep, 1
 #: quadratic), k_phi [1/s], v_max, v_min [m/s], steering margin [rad], then the cell's
-#: vehicle's L [m], omega_max [rad/s], v_max, v_reverse_max [m/s]
-ROW = 22
+#: vehicle's L [m], omega_max [rad/s], v_max, v_reverse_max [m/s], then the cell's D [m],
+#: Theta [rad], end_scale, taper_rate [1/m], goal_length [m]
+ROW = 27
 
 
 def cell_row(pol: TubePolicy) -> np.ndarray | None:
@@ -50,8 +57,8 @@ def cell_row(pol: TubePolicy) -> np.ndarray | None:
     return np.array([kind, seg.x0, seg.y0, seg.psi0, kappa, seg.seg_length, cx, cy,
                      float(pol.direction), p.d_s, p.theta_s, p.phi_L, p.e_b,
                      0.0 if p.blend == "smoothstep" else 1.0, p.k_phi, p.v_max, p.v_min,
-                     pol.margin, veh.L, veh.omega_max, veh.v_max, veh.v_reverse_max],
-                    dtype=float)
+                     pol.margin, veh.L, veh.omega_max, veh.v_max, veh.v_reverse_max,
+                     p.D, p.Theta, p.end_scale, p.taper_rate, p.goal_length], dtype=float)
 
 
 def vehicle_row(veh: VehicleParams) -> np.ndarray:
@@ -235,6 +242,47 @@ def _step(veh, x, y, th, phi0, v, w, dt, sinc):
     return x + chord * math.cos(mid), y + chord * math.sin(mid), th + dth, phi1
 
 
+@numba.njit(cache=True)
+def _contains(row, x, y, th):
+    """`TubePolicy.contains_1` of one pose (x [m], y [m], theta [rad]) in the cell of
+    `row`: 0 <= s <= S and E <= 1."""
+    kappa, S = row[4], row[5]
+    if row[0] == 0.0:                                   # Line.local_coordinates_1
+        dx, dy = x - row[1], y - row[2]
+        c, sn = math.cos(row[3]), math.sin(row[3])
+        s, d, e = c * dx + sn * dy, -sn * dx + c * dy, _wrap(th - row[3])
+    else:                                               # Arc.local_coordinates_1
+        rx, ry = x - row[6], y - row[7]
+        rho = 1.0 / kappa
+        sg = 1.0 if rho > 0 else -1.0
+        d = rho - sg * hypot(rx, ry)
+        psi = math.atan2(sg * rx, -sg * ry)
+        psi_mid = row[3] + 0.5 * kappa * S
+        s = 0.5 * S + _wrap(psi - psi_mid) / kappa
+        e = _wrap(th - (row[3] + kappa * s))
+    if not (0.0 <= s and s <= S):
+        return False
+    direction = int(row[8])
+    h = -direction * row[10] * math.tanh(d / row[9])    # TubePolicy._E_1
+    end_scale = row[24]
+    if end_scale < 1:
+        u = S - s if direction > 0 else s
+        lam = _min(_max(end_scale * math.exp(row[25] * (u - row[26])), end_scale), 1.0)
+    else:
+        lam = 1.0
+    return ((d / row[22]) ** 2 + ((e - h) / row[23]) ** 2) / lam ** 2 <= 1.0
+
+
+@numba.njit(cache=True)
+def contains_all(poses, car, cell, rows, out):
+    """Test many (pose, cell) pairs at once: pair k is pose ``poses[car[k]]`` (x [m], y
+    [m], theta [rad]) in the cell of row ``rows[cell[k]]``; out (K,) its answer, the
+    per-car `TubePolicy.contains_1`'s to the last bit."""
+    for k in range(car.shape[0]):
+        i = car[k]
+        out[k] = _contains(rows[cell[k]], poses[i, 0], poses[i, 1], poses[i, 2])
+
+
 #: `drive_all`'s per-car flags: the kernel's control law gives the car's input (else the
 #: per-car code gave it); its kinematics are those `courteous.vehicle.step` runs on many
 #: states at once (numpy's formulas) rather than on a few (plain floats)
@@ -268,6 +316,8 @@ def warm() -> None:
     rows = np.stack([cell_row(TubePolicy(Line(0.0, 0.0, 0.0, 13.4), 1, p)),
                      cell_row(TubePolicy(Arc(0.0, 0.0, 0.0, 0.1, 5.0), 1, p, check=False))])
     states = np.zeros((2, 4))
+    contains_all(states[:, :3], np.array([0, 1]), np.array([0, 1]), rows,
+                 np.empty(2, dtype=np.bool_))
     veh = np.stack([vehicle_row(MINIVAN)] * 2)
     drive_all(states, rows, np.array([CONTROL, CONTROL | MANY], dtype=np.int8),
               np.zeros((2, 2)), veh, 0.05, np.empty((2, 4)))
