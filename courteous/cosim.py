@@ -654,6 +654,11 @@ class Cosim:
     child's monitor, taken when asked.
     """
 
+    #: the executives' domain tests, the control laws and the kinematics of every car in
+    #: one kernel call each (`courteous.loop.fleet`); off: each policy's own test and law
+    #: and `courteous.vehicle.step` (the reference path, the same answers)
+    fleet_kernels: bool = True
+
     def __init__(self, sim: Simulator, lanes: Mapping[str, LaneView],
                  spaces: Mapping[str, SpaceView] | None = None, log: RunLog | None = None,
                  config: CosimConfig = CosimConfig(),
@@ -711,10 +716,6 @@ class Cosim:
         #: a step begun and not yet ended (`begin_step`): (its wall time so far [s], acting
         #: cars, its world view)
         self._begun: tuple[float, int, WorldView] | None = None
-        #: the executives' domain tests, the control laws and the kinematics of every car
-        #: in one kernel call each (`courteous.loop.fleet`); off: each policy's own test and
-        #: law and `courteous.vehicle.step` (the reference path, the same answers)
-        self.fleet_kernels = True
         # the kernel's parameter rows: id(cell) -> (cell, its row or None), vehicle -> row
         self._cell_rows: dict[int, tuple[Policy, np.ndarray | None]] = {}
         self._vehicle_rows: dict[VehicleParams, np.ndarray] = {}

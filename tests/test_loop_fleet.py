@@ -5,7 +5,8 @@ per-car code's (`TubePolicy.control`; `courteous.vehicle.step` of one state and 
 to the last bit, and so are its domain tests (`TubePolicy.contains_1`, tapered cells among
 them) and its `hypot` (Python's); and loops of 3 and 30 cars on the benchmark's
 lanes drive the same trajectories and log the same events with the kernel as on the
-per-car path (`Cosim.fleet_kernels` off)."""
+per-car path (`Cosim.fleet_kernels` off), and so does the article's default scenario
+(slow)."""
 
 from __future__ import annotations
 
@@ -136,3 +137,28 @@ def test_loop_drives_the_per_car_trajectories(cars: int, tmp_path) -> None:
     assert np.ptp(ref[:, 2]) > 10.0                        # the cars drove
     assert np.array_equal(ref, new)
     assert ref_ev == new_ev and ref_ev.count(b"transition") >= cars
+
+
+@pytest.mark.slow
+def test_default_scenario_is_the_reference_paths(tmp_path, monkeypatch) -> None:
+    """The article's default scenario (seed 0, fake simulator, 200 s) writes the same
+    events and trajectories, to the last bit, with the fleet kernels as on the per-car
+    path."""
+    from pathlib import Path
+
+    from courteous import cosim, run
+
+    net = Path(__file__).resolve().parents[1] / "sumo_net" / "block.net.xml"
+    outs = {}
+    for kernels in (True, False):
+        monkeypatch.setattr(cosim.Cosim, "fleet_kernels", kernels)
+        out = tmp_path / str(kernels)
+        assert run.main(["--net", str(net), "--seed", "0", "--simulator", "fake",
+                         "--duration", "200", "--no-snapshot-end", "--out", str(out)]) == 0
+        (d,) = list(out.iterdir())
+        (seed,) = list(d.glob("seed-*")) or [d]
+        outs[kernels] = ((seed / "events.jsonl").read_bytes(),
+                         dict(np.load(seed / "trajectories.npz")))
+    assert outs[True][0] == outs[False][0] and outs[True][0].count(b"parked") >= 3
+    assert outs[True][1].keys() == outs[False][1].keys()
+    assert all(np.array_equal(outs[True][1][k], outs[False][1][k]) for k in outs[True][1])
