@@ -30,7 +30,7 @@ from __future__ import annotations
 
 import math
 import time
-from collections.abc import Callable, Mapping, Sequence
+from collections.abc import Callable, Iterable, Mapping, Sequence
 from collections.abc import Set as AbstractSet
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -40,7 +40,8 @@ import numpy as np
 
 from courteous.errors import CourteousError
 from courteous.executive import Decision, Executive
-from courteous.policy.tube import CompositePolicy
+from courteous.loop import fleet
+from courteous.policy.tube import CompositePolicy, TubePolicy
 from courteous.runlog import RunLog, format_summary
 from courteous.safety import DeadlockWatchdog, SafetyMonitor
 from courteous.sense import (
@@ -57,6 +58,7 @@ from courteous.sense import (
     park,
 )
 from courteous.sim.port import SIGNAL_LEFT, SIGNAL_RIGHT, CarState, Simulator
+from courteous.vehicle import _FEW as _FEW_STATES
 from courteous.vehicle import MINIVAN, VehicleParams
 from courteous.vehicle import step as vehicle_step
 
@@ -129,6 +131,7 @@ def domain_test(policies: Mapping[str, Policy]) -> Callable[[str, tuple], bool]:
             return any(_contains_1(c, x, y, th) for c in p.cells)
         return _contains_1(p, x, y, th)
 
+    in_domain.policies = policies   # type: ignore[attr-defined]  # the fleet kernel's table
     return in_domain
 
 
@@ -236,6 +239,10 @@ class AutomatonController:
         self._plan_at = -math.inf
         self._beyond: str | None = None
         self.recovering = False
+        #: the step's answers of `in_domain` at one pose, given by the loop's fleet kernel
+        #: (`Cosim._fill_domains`): (pose (x, y, theta), policy name -> in its domain), or
+        #: None; a policy it does not name is asked of `in_domain`
+        self.domains: tuple[tuple, dict[str, bool]] | None = None
 
     # -- what others see ---------------------------------------------------------------------
     def _info(self) -> PolicyInfo:
@@ -326,6 +333,7 @@ class AutomatonController:
         it was lost in: a pose pushed next to another space must not start a manoeuvre into
         it (the park input says nothing of that space)."""
         ex = self.executive
+        self._in_domain = in_domain
 
         def guarded(name: str, pose: tuple) -> bool:
             if ex.error:
@@ -334,6 +342,11 @@ class AutomatonController:
                     st = ex.state
                     if st is None or ex.policy_of(ex.automaton.states[st]) != name:
                         return False
+            memo = self.domains
+            if memo is not None and memo[0] == pose:
+                hit = memo[1].get(name)
+                if hit is not None:
+                    return hit
             return in_domain(name, pose)
 
         return guarded
@@ -641,6 +654,11 @@ class Cosim:
     child's monitor, taken when asked.
     """
 
+    #: the executives' domain tests, the control laws and the kinematics of every car in
+    #: one kernel call each (`courteous.loop.fleet`); off: each policy's own test and law
+    #: and `courteous.vehicle.step` (the reference path, the same answers)
+    fleet_kernels: bool = True
+
     def __init__(self, sim: Simulator, lanes: Mapping[str, LaneView],
                  spaces: Mapping[str, SpaceView] | None = None, log: RunLog | None = None,
                  config: CosimConfig = CosimConfig(),
@@ -698,6 +716,15 @@ class Cosim:
         #: a step begun and not yet ended (`begin_step`): (its wall time so far [s], acting
         #: cars, its world view)
         self._begun: tuple[float, int, WorldView] | None = None
+        # the kernel's parameter rows: id(cell) -> (cell, its row or None), vehicle -> row
+        self._cell_rows: dict[int, tuple[Policy, np.ndarray | None]] = {}
+        self._vehicle_rows: dict[VehicleParams, np.ndarray] = {}
+        # the domain kernel's tables: (id(automaton), state, id(policies)) -> (automaton,
+        # policies, its candidate (name, cell row) pairs); the cells' rows and id(cell) ->
+        # (cell, its row)
+        self._candidates: dict[tuple, tuple] = {}
+        self._domain_rows = np.zeros((0, fleet.ROW))
+        self._domain_at: dict[int, tuple[Policy, int]] = {}
 
     @property
     def safety(self) -> SafetyMonitor:
@@ -1111,7 +1138,10 @@ class Cosim:
         cmds: dict[str, Command] = {}
         batch: list[tuple[str, AutomatonController, Policy | None]] = []
         lay = self._layout
-        for cid, c in (lay.active if lay is not None else self.controllers.items()):
+        active = lay.active if lay is not None else self.controllers.items()
+        if self.fleet_kernels:
+            self._fill_domains(active)
+        for cid, c in active:
             if isinstance(c, AutomatonController):
                 if c.finished is not None:
                     cmds[cid] = Command()
@@ -1126,6 +1156,10 @@ class Cosim:
         ph["sense"] += sensed
         ph["decide"] += (t1 - t0) - sensed
         if not batch:
+            return cmds
+        if self.fleet_kernels:
+            self._drive_fleet(batch, cmds, dt)
+            ph["control"] += time.perf_counter() - t1
             return cmds
         n = len(batch)
         by_policy: dict[int, list[int]] = {}
@@ -1165,6 +1199,141 @@ class Cosim:
                 c.advance(cmds[cid], new[j], ul[i][0], ul[i][1])
         ph["control"] += time.perf_counter() - t1
         return cmds
+
+    def _fill_domains(self, active: Iterable[tuple[str, Controller]]) -> None:
+        """Give each acting car the answers its executive's step asks of `in_domain` at its
+        pose (`AutomatonController.domains`), from one kernel call over every car
+        (`courteous.loop.fleet.contains_all`): whether its pose lies in the cell of each
+        successor of its state and of the state itself, for the single tube cells on a line
+        or an arc of a `domain_test` mapping (the candidate cells per automaton, state and
+        mapping kept in a table, their rows in another, built once each)."""
+        table = self._candidates
+        poses: list[tuple[float, float, float]] = []
+        cars: list[tuple[AutomatonController, tuple]] = []
+        pair_car: list[int] = []
+        pair_cell: list[int] = []
+        for _cid, c in active:
+            if type(c) is not AutomatonController or c.finished is not None:
+                continue
+            ex = c.executive
+            st = ex.state
+            if st is None or ex.error:
+                continue
+            pols = getattr(c._in_domain, "policies", None)
+            if pols is None:
+                continue
+            aut = ex.automaton
+            key = (id(aut), st, id(pols))
+            hit = table.get(key)
+            if hit is None or hit[0] is not aut or hit[1] is not pols:
+                hit = table[key] = (aut, pols, self._candidate_cells(ex, st, pols))
+            entries = hit[2]
+            if not entries:
+                continue
+            pair_car.extend([len(cars)] * len(entries))
+            pair_cell.extend(row for _name, row in entries)
+            cars.append((c, entries))
+            poses.append(tuple(c.state.tolist()[:3]))
+        if not pair_car:
+            return
+        out = np.empty(len(pair_car), dtype=np.bool_)
+        fleet.contains_all(np.array(poses, dtype=float), np.array(pair_car),
+                           np.array(pair_cell), self._domain_rows, out)
+        got = out.tolist()
+        j = 0
+        for (c, entries), pose in zip(cars, poses, strict=True):
+            n = len(entries)
+            c.domains = (pose, {name: v for (name, _row), v in
+                                zip(entries, got[j:j + n], strict=True)})
+            j += n
+
+    def _candidate_cells(self, ex: Executive, st: int, pols: Mapping[str, Policy]
+                         ) -> tuple[tuple[str, int], ...]:
+        """Return (policy name, row in the kernel's cell table) of the policies of state
+        `st`'s successors and of `st` itself, each once, that the kernel tests (single tube
+        cells on a line or an arc of `pols`), adding their rows to the table."""
+        states = ex.automaton.states
+        names = dict.fromkeys([ex.policy_of(states[j]) for j in states[st].successors]
+                              + [ex.policy_of(states[st])])
+        out = []
+        for name in names:
+            pol = pols.get(name)
+            if type(pol) is not TubePolicy:
+                continue
+            hit = self._domain_at.get(id(pol))
+            if hit is None or hit[0] is not pol:
+                row = fleet.cell_row(pol)
+                if row is None:
+                    continue
+                k = len(self._domain_at)
+                if k == len(self._domain_rows):
+                    grown = np.zeros((max(64, 2 * k), fleet.ROW))
+                    grown[:k] = self._domain_rows[:k]
+                    self._domain_rows = grown
+                self._domain_rows[k] = row
+                hit = self._domain_at[id(pol)] = (pol, k)
+            out.append((name, hit[1]))
+        return tuple(out)
+
+    def _drive_fleet(self, batch: Sequence[tuple[str, AutomatonController, Policy | None]],
+                     cmds: Mapping[str, Command], dt: float) -> None:
+        """Control and integrate the cars of `batch` (id, controller, policy) over dt [s] in
+        one kernel call (`courteous.loop.fleet.drive_all`), on the per-car code's arithmetic
+        paths: a car alone in a single tube cell on a line or an arc by the kernel's control
+        law from its cell's row (built once per cell), the cars sharing a policy and those
+        on any other policy by the policy's own law as in `_act_all`; the kinematics of more
+        than `courteous.vehicle._FEW` cars of one vehicle type by numpy's formulas; then each
+        car's `advance`."""
+        n = len(batch)
+        every = np.array([c.state for _cid, c, _pol in batch], dtype=float).reshape(n, 4)
+        rows = np.zeros((n, fleet.ROW))
+        vehicles = np.empty((n, 5))
+        flags = np.zeros(n, dtype=np.int8)
+        u = np.zeros((n, 2))
+        cells, vrows = self._cell_rows, self._vehicle_rows
+        by_policy: dict[int, list[int]] = {}
+        by_vehicle: dict[int, int] = {}            # id(vehicle) -> cars, as `_act_all`
+        for i, (_cid, c, pol) in enumerate(batch):
+            veh = c.vehicle
+            vr = vrows.get(veh)
+            if vr is None:
+                vr = vrows[veh] = fleet.vehicle_row(veh)
+            vehicles[i] = vr
+            by_vehicle[id(veh)] = by_vehicle.get(id(veh), 0) + 1
+            if pol is not None:
+                by_policy.setdefault(id(pol), []).append(i)
+        for group in by_policy.values():
+            i = group[0]
+            pol = batch[i][2]
+            if len(group) == 1:         # one car: the policy's plain-float path
+                if type(pol) is TubePolicy:
+                    hit = cells.get(id(pol))
+                    if hit is None or hit[0] is not pol:
+                        hit = cells[id(pol)] = (pol, fleet.cell_row(pol))
+                    if hit[1] is not None:
+                        rows[i] = hit[1]
+                        flags[i] = fleet.CONTROL
+                        continue
+                states = every[i:i + 1]
+                if isinstance(pol, CompositePolicy):
+                    vv, ww = _composite_control_1(pol, states)
+                else:
+                    vv, ww = pol.control(states)
+                u[i] = (float(vv[0]), float(ww[0]))
+            else:
+                vv, ww = pol.control(every[group])
+                u[group, 0] = np.asarray(vv, dtype=float)
+                u[group, 1] = np.asarray(ww, dtype=float)
+        many = {key for key, k in by_vehicle.items() if k > _FEW_STATES}
+        if many:
+            for i, (_cid, c, _pol) in enumerate(batch):
+                if id(c.vehicle) in many:
+                    flags[i] |= fleet.MANY
+        new = np.empty((n, 4))
+        fleet.drive_all(every, rows, flags, u, vehicles, dt, new)
+        for i, (vi, wi) in enumerate(u.tolist()):
+            cid, c, _pol = batch[i]
+            c.advance(cmds[cid], new[i], vi, wi)
 
     def run(self, until: float | None = None, summary: bool = True,
             stop: Callable[[], None] | None = None) -> dict | None:
@@ -1510,11 +1679,13 @@ def print_summary(summary: Mapping) -> None:
 def _warm_kernels() -> None:
     """Load every compiled kernel now (from numba's cache on disk; the first time on a
     machine, compile it), so that no step of a run pays it: the cell list
-    (`courteous.core.cells`), the sensors' pre-filter (`courteous.sense.prefilter`) and
-    their kernel over every car (`courteous.sense.kernels`)."""
+    (`courteous.core.cells`), the sensors' pre-filter (`courteous.sense.prefilter`),
+    their kernel over every car (`courteous.sense.kernels`) and the control laws' and
+    kinematics' (`courteous.loop.fleet`)."""
     from courteous.core import cells
     from courteous.sense import kernels, prefilter
 
+    fleet.warm()
     cells.warm()
     prefilter.warm()
     kernels.warm()
