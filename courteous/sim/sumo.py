@@ -575,7 +575,7 @@ class SumoPort:
         self._rogues: set[str] = set()                   # SUMO cars that ignore ours
         self._guarded: set[str] = set()                  # SUMO cars speed-capped now
         self._lane_geom: dict[str, tuple[Any, Any]] = {}  # lane -> (points, arc lengths)
-        self._succ_lane: dict[str, str | None] = {}      # internal lane -> its successor
+        self._succ_lane: dict[str, str | None] = {}      # internal lane -> the next lane
         self._decel: dict[str, float] = {}               # SUMO car -> its decel [m/s^2]
 
     # -- time ---------------------------------------------------------------------------------
@@ -1179,11 +1179,13 @@ class SumoPort:
             return None
         seq = [lane]
         cur = lane
-        while cur.startswith(":"):          # an internal lane leads on to one lane
+        while cur.startswith(":"):
+            # an internal lane leads on to one lane, through the internal lane of its
+            # link when it has one (a left turn's second half, past its waiting point)
             nxt = self._succ_lane.get(cur, "")
             if nxt == "":
                 got = api.lane.getLinks(cur)
-                nxt = self._succ_lane[cur] = str(got[0][0]) if got else None
+                nxt = self._succ_lane[cur] = (str(got[0][4]) or str(got[0][0])) if got else None
             if not nxt:
                 break
             seq.append(nxt)

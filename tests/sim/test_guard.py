@@ -5,12 +5,15 @@ when that car's body is on its path too."""
 from __future__ import annotations
 
 import math
+from pathlib import Path
 
 import numpy as np
+import pytest
 
 from courteous.sim.port import CarState
 from courteous.sim.sumo import GUARD_YIELD_MARGIN, SumoPort
 
+NET = Path(__file__).resolve().parents[2] / "sumo_net" / "block.net.xml"
 L, W, RO = 5.1, 2.0, 1.1          # SUMO car's body [m]; its reference point RO from the back
 
 
@@ -81,3 +84,40 @@ def test_a_claim_against_the_sumo_car_holds_it_only_when_the_claimer_blocks_its_
     both = port._guard_cap("t", o, [claim, across])
     assert alone is not None and both is not None and both[1] == "c"
     assert both[0] < alone[0]
+
+
+@pytest.mark.sumo
+def test_the_path_ahead_of_a_car_in_a_left_turn_runs_through_the_turns_second_half():
+    """A left turn's internal lane ends at its waiting point and leads on through a second
+    internal lane; the guard's path of a SUMO car on the first one runs through the second
+    (its shape's points within 0.3 m, no step longer than 0.55 m), not straight across."""
+    from courteous.sim.net import read_block
+    from courteous.sim.sumo import SumoSimulation
+
+    block = read_block(NET)
+    port = SumoPort(SumoSimulation(block.net_path, [block.parking_path], step_length=0.05))
+    try:
+        api = port._api
+        turn = next((ln, link[4], api.lane.getLinks(link[4])[0][4], link[0])
+                    for ln in api.lane.getIDList() if not ln.startswith(":")
+                    for link in api.lane.getLinks(ln)
+                    if link[4] and api.lane.getLinks(link[4])[0][4])
+        src, first, second, dst = turn
+        api.route.add("r", [api.lane.getEdgeID(src), api.lane.getEdgeID(dst)])
+        for tls in api.trafficlight.getIDList():
+            n = len(api.trafficlight.getRedYellowGreenState(tls))
+            api.trafficlight.setRedYellowGreenState(tls, "G" * n)
+        api.vehicle.add("t", "r", departPos=str(api.lane.getLength(src) - 10.0))
+        for _ in range(400):
+            port.step()
+            if "t" in api.vehicle.getIDList() and api.vehicle.getLaneID("t") == first:
+                break
+        assert api.vehicle.getLaneID("t") == first
+        pts = port._path_ahead("t", first, 15.0)
+        steps = np.hypot(*np.diff(pts[:, :2], axis=0).T)
+        assert steps.max() < 0.55
+        shape = np.asarray(api.lane.getShape(second))
+        gaps = [np.hypot(*(pts[:, :2] - p).T).min() for p in shape[1:-1]]
+        assert max(gaps) < 0.3
+    finally:
+        port.close()
