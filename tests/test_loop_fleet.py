@@ -1,8 +1,8 @@
 """The control laws and kinematics of every car at once (`courteous.loop.fleet`): on random
 states about line and arc cells (forward and reverse, both blends, steering far from the
 desired one so that the car halts and steers), the kernel's inputs and next states are the
-per-car code's (`TubePolicy.control`; `courteous.vehicle.step` of one state and of many)
-to the last bit, and so are its domain tests (`TubePolicy.contains_1`, tapered cells among
+per-car code's (`TubePolicy.control`; `courteous.vehicle.step` of one state) to the last
+bit, and within 1e-12 of `courteous.vehicle.step` of many states, and so are its domain tests (`TubePolicy.contains_1`, tapered cells among
 them) and its `hypot` (Python's); and loops of 3 and 30 cars on the benchmark's
 lanes drive the same trajectories and log the same events with the kernel as on the
 per-car path (`Cosim.fleet_kernels` off), and so does the article's default scenario
@@ -70,9 +70,10 @@ def test_kernel_is_the_per_car_law_and_kinematics() -> None:
             assert tuple(out[k].tolist()) == step_1(*st.tolist(), float(v[0]), float(w[0]),
                                                     DT, MINIVAN)
             halted += u[k, 0] == 0.0
-        # the kinematics of many states at once: numpy's formulas, to the last bit
+        # the kinematics of many states at once: numpy's formulas; numpy's vectorised sin
+        # and cos may differ from the kernel's (libm's) by an ulp on CPUs with SIMD ones
         _u, many = _kernel(states, pol, fleet.CONTROL | fleet.MANY)
-        assert np.array_equal(many, vehicle_step(states, u, DT, MINIVAN))
+        assert np.abs(many - vehicle_step(states, u, DT, MINIVAN)).max() <= 1e-12
     assert halted > 100                     # the halt-and-steer branch is exercised
 
 

@@ -15,8 +15,10 @@ tube's `_control_1` (the scalar twin of `control_law`), with Python's comparison
 `courteous.vehicle.step`'s, on the path that function takes for the car's vehicle group
 (plain floats for a few states, numpy's formulas, its ``sinc``, for many: `MANY`). The
 inputs of the other cars (sharing a cell, on a composite manoeuvre, a polyline cell) come
-from their policies' own laws. The answers are the per-car code's to the last bit, so the
-per-car code stays the reference (`courteous.cosim.Cosim.fleet_kernels` off).
+from their policies' own laws. The answers are the per-car code's to the last bit, but
+for the kinematics of many states, where numpy's vectorised sin and cos (SIMD ones on some
+CPUs) may differ from the kernel's by an ulp (1e-16 m); the per-car code stays the
+reference (`courteous.cosim.Cosim.fleet_kernels` off).
 """
 
 from __future__ import annotations

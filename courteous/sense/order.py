@@ -69,7 +69,7 @@ import math
 
 import numpy as np
 
-from courteous.sense.index import _Ctx, _ctx, in_junction
+from courteous.sense.index import _Ctx, _ctx, _swept_area, in_junction
 from courteous.sense.world import CarView, Hazard, SensorParams, WorldView, _wrap
 
 
@@ -182,11 +182,30 @@ def _committed(me: CarView, world: WorldView) -> bool:
 
 def waits_for_me(c: CarView, me: CarView, world: WorldView, params: SensorParams) -> bool:
     """Return whether car c stands waiting for me by the simulator's own account
-    (`WorldView.held`: SUMO's guard or its junction model holds c back for me): then c is
-    not ahead of me in the order, whatever its rank, and no order-wait of mine for it
-    counts (I am the one it lets go first)."""
+    (`WorldView.held`: SUMO's guard or its junction model holds c back for me), outside my
+    way through the intersection I am in or come to next (`_in_my_way`): then c is not
+    ahead of me in the order, whatever its rank, and no order-wait of mine for it counts
+    (I am the one it lets go first). A car held back while its body already lies in my
+    way does not clear it by waiting: I wait for it, and my claim lets it pass."""
     held = world.held.get(c.id)
-    return held is not None and me.id in held and abs(c.v) <= params.moving
+    return (held is not None and me.id in held and abs(c.v) <= params.moving
+            and not _in_my_way(me, c, world))
+
+
+def _in_my_way(me: CarView, c: CarView, world: WorldView) -> bool:
+    """Return whether car c's body lies in the area my body sweeps along the paths of the
+    intersection I am in, or of the next one on my route (`_swept_area`)."""
+    paths = []
+    for lid in me.route:
+        ln = world.lanes.get(lid)
+        if ln is None:
+            break
+        if ln.junction:
+            paths.append(ln)
+        elif paths:
+            break
+    return any(_swept_area(ln, me.length, me.width, me.rear_overhang).intersects(c.body)
+               for ln in paths)
 
 
 def _leads_back(world: WorldView, start: str, me: CarView) -> bool:

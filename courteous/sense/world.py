@@ -191,6 +191,10 @@ class SensorParams:
     (below `moving`) instead of `corridor_margin` (it does not come towards me: what is
     left is my own tracking; a SUMO car held back at the end of its lane beside a turn I
     sweep stands closer than `corridor_margin` to my sweep, and would hold me there);
+    entry_margin: the margin [m] around the area my body sweeps along the paths of an
+    intersection within which a car outside it keeps me from entering (`_box_blocked`):
+    `corridor_margin` plus as much again for my tracking within the tube, which on a U-turn's
+    reversals takes my body further out than its path's sweep;
     standing_wait: how long [s] into its manoeuvre a parking or leaving car still waits for
     a standing car alongside in the opposite lane (`oncoming`); recheck: how often [s] a car
     standing still for a hazard senses again (in between it keeps its inputs: standing is the
@@ -214,6 +218,7 @@ class SensorParams:
     recheck: float = 0.2
     moving: float = 0.1
     standing_margin: float = 0.1
+    entry_margin: float = 0.6
     aligned: float = math.radians(45.0)
 
 

@@ -408,6 +408,11 @@ GUARD_LOOK = 4.0
 #: has passed, so it may pass closer (the guard sweeps SUMO's body as SUMO draws it, so the
 #: margin is for the step's motion only)
 GUARD_YIELD_MARGIN = 0.05
+#: how far beyond its look-ahead [m] a SUMO car's path is searched for the body of one of
+#: ours that waits for it while claiming its way (its way through a junction, a U-turn's
+#: loop included): a claim holds the SUMO car back when that body, `GUARD_MARGIN` wider,
+#: blocks its way further on
+GUARD_THROUGH = 25.0
 #: a standing SUMO car this near one of ours moving [m] (either axis) is asked for the
 #: junction foes it waits for, over this much of its route [m] (`SumoPort._junction_waits`)
 JUNCTION_NEAR = 30.0
@@ -1094,7 +1099,7 @@ class SumoPort:
         look = GUARD_LOOK + GUARD_GAP + o.v * o.v / (2.0 * decel)
         near = [b for b in boxes if math.hypot(fx - b[0], fy - b[1])
                 < look + max(abs(b[4]), abs(b[5])) + b[6] + o.width]
-        if not near or all(vid in b[8] for b in near):
+        if not near:
             return None
         pts = self._path_ahead(vid, o.lane, look)
         if pts is None:
@@ -1102,47 +1107,22 @@ class SumoPort:
         nb = np.array([b[:7] for b in near], dtype=float)           # (m, 7)
         margin = np.array([GUARD_YIELD_MARGIN if vid in b[9] else GUARD_MARGIN
                            for b in near])
-        bx, by, bc, bs, lo, hi, hw = nb.T
-        # the front disk (n points x m boxes)
-        dx = pts[:, 0, None] - bx
-        dy = pts[:, 1, None] - by
-        u, w = dx * bc + dy * bs, -dx * bs + dy * bc
-        du = np.maximum(np.maximum(lo - u, u - hi), 0.0)
-        dw = np.maximum(np.abs(w) - hw, 0.0)
-        hit = np.hypot(du, dw) < 0.5 * o.width + margin
-        # the body box on the chord from its back to its front (separating axes against
-        # our box grown by the margin)
-        hc, hs = math.cos(o.theta), math.sin(o.theta)
-        es = np.concatenate([[-o.length], pts[:, 2]])
-        ex = np.concatenate([[pts[0, 0] - o.length * hc], pts[:, 0]])
-        ey = np.concatenate([[pts[0, 1] - o.length * hs], pts[:, 1]])
-        rx = np.interp(pts[:, 2] - o.length, es, ex)
-        ry = np.interp(pts[:, 2] - o.length, es, ey)
-        ax, ay = pts[:, 0] - rx, pts[:, 1] - ry
-        norm = np.hypot(ax, ay)
-        ok = norm > 1e-6
-        ax = np.where(ok, ax / np.where(ok, norm, 1.0), hc)
-        ay = np.where(ok, ay / np.where(ok, norm, 1.0), hs)
-        half_l, half_w = 0.5 * o.length, 0.5 * o.width
-        tx = (pts[:, 0] - half_l * ax)[:, None] - (bx + 0.5 * (lo + hi) * bc)
-        ty = (pts[:, 1] - half_l * ay)[:, None] - (by + 0.5 * (lo + hi) * bs)
-        ea, eb = 0.5 * (hi - lo) + margin, hw + margin               # ours, grown
-        cu = ax[:, None] * bc + ay[:, None] * bs                     # cos between axes
-        su = ay[:, None] * bc - ax[:, None] * bs
-        acu, asu = np.abs(cu), np.abs(su)
-        apart = ((np.abs(tx * bc + ty * bs) > ea + half_l * acu + half_w * asu)
-                 | (np.abs(-tx * bs + ty * bc) > eb + half_l * asu + half_w * acu)
-                 | (np.abs(tx * ax[:, None] + ty * ay[:, None])
-                    > half_l + ea * acu + eb * asu)
-                 | (np.abs(-tx * ay[:, None] + ty * ax[:, None])
-                    > half_w + ea * asu + eb * acu))
-        body = ~apart
-        hit |= body & ~body[0]
+        hit = _sweep_hits(pts, o, nb, margin)
         # a claim of a car that waits for this one holds it back only when that car's body
-        # is on its path too: it cannot pass, so it waits outside the claim
+        # is on its path too, as far on as its way through a junction (`GUARD_THROUGH`),
+        # within `GUARD_MARGIN`: it cannot pass that car with room, so it waits outside the
+        # claim, not in it; once let go it is held only `GUARD_YIELD_MARGIN` short of that
+        # body (SUMO's placement of a body on a curve differs from the chord's by some cm)
         yielded = np.array([vid in b[8] for b in near])
         if yielded.any():
-            blocks = {near[j][7] for j in np.nonzero(~yielded & hit.any(axis=0))[0].tolist()}
+            claimers = {b[7] for b, y in zip(near, yielded, strict=True) if y}
+            own = [b for b in boxes if b[7] in claimers and vid not in b[8]]
+            far = self._path_ahead(vid, o.lane, look + GUARD_THROUGH) if own else None
+            blocks = set()
+            if far is not None:
+                far_hit = _sweep_hits(far, o, np.array([b[:7] for b in own], dtype=float),
+                                      np.full(len(own), GUARD_MARGIN))
+                blocks = {own[j][7] for j in np.nonzero(far_hit.any(axis=0))[0].tolist()}
             keep = np.array([not y or b[7] in blocks for y, b in zip(yielded, near, strict=True)])
             hit &= keep
         rows = np.nonzero(hit.any(axis=1))[0]
@@ -1387,3 +1367,48 @@ class CarStateLike:
         state = object.__new__(cls)
         state.__dict__.update(id=id, x=x, y=y, theta=theta, v=v, lane=lane, signals=signals)
         return state
+
+
+def _sweep_hits(pts: Any, o: CarState, nb: Any, margin: Any) -> Any:
+    """Return whether SUMO car `o`'s body, swept along its path points `pts` (n, 3)
+    [x, y, s], touches each of our boxes `nb` (m, 7) [x, y, cos, sin, rear, front, half
+    width] grown by `margin` (m,) [m]: an (n, m) bool array (`SumoPort._guard_cap`). Its
+    body is the disk of half its width around its front bumper at each point, and the box
+    of its length behind the front bumper on the chord to its back on the path; a box the
+    body is already within at the first point counts by the front disk only."""
+    import numpy as np
+
+    bx, by, bc, bs, lo, hi, hw = nb.T
+    # the front disk (n points x m boxes)
+    dx = pts[:, 0, None] - bx
+    dy = pts[:, 1, None] - by
+    u, w = dx * bc + dy * bs, -dx * bs + dy * bc
+    du = np.maximum(np.maximum(lo - u, u - hi), 0.0)
+    dw = np.maximum(np.abs(w) - hw, 0.0)
+    hit = np.hypot(du, dw) < 0.5 * o.width + margin
+    # the body box on the chord from its back to its front (separating axes against our
+    # box grown by the margin)
+    hc, hs = math.cos(o.theta), math.sin(o.theta)
+    es = np.concatenate([[-o.length], pts[:, 2]])
+    ex = np.concatenate([[pts[0, 0] - o.length * hc], pts[:, 0]])
+    ey = np.concatenate([[pts[0, 1] - o.length * hs], pts[:, 1]])
+    rx = np.interp(pts[:, 2] - o.length, es, ex)
+    ry = np.interp(pts[:, 2] - o.length, es, ey)
+    ax, ay = pts[:, 0] - rx, pts[:, 1] - ry
+    norm = np.hypot(ax, ay)
+    ok = norm > 1e-6
+    ax = np.where(ok, ax / np.where(ok, norm, 1.0), hc)
+    ay = np.where(ok, ay / np.where(ok, norm, 1.0), hs)
+    half_l, half_w = 0.5 * o.length, 0.5 * o.width
+    tx = (pts[:, 0] - half_l * ax)[:, None] - (bx + 0.5 * (lo + hi) * bc)
+    ty = (pts[:, 1] - half_l * ay)[:, None] - (by + 0.5 * (lo + hi) * bs)
+    ea, eb = 0.5 * (hi - lo) + margin, hw + margin               # ours, grown
+    cu = ax[:, None] * bc + ay[:, None] * bs                     # cos between axes
+    su = ay[:, None] * bc - ax[:, None] * bs
+    acu, asu = np.abs(cu), np.abs(su)
+    apart = ((np.abs(tx * bc + ty * bs) > ea + half_l * acu + half_w * asu)
+             | (np.abs(-tx * bs + ty * bc) > eb + half_l * asu + half_w * acu)
+             | (np.abs(tx * ax[:, None] + ty * ay[:, None]) > half_l + ea * acu + eb * asu)
+             | (np.abs(-tx * ay[:, None] + ty * ax[:, None]) > half_w + ea * asu + eb * acu))
+    body = ~apart
+    return hit | (body & ~body[0])

@@ -71,6 +71,9 @@ def test_a_claim_against_the_sumo_car_holds_it_only_when_the_claimer_blocks_its_
     claim does not hold it (it may pass). With c's body across its path further on (y = 7..9),
     it cannot pass, and it is held back before the claim: a lower cap than for the body
     alone (its look-ahead: 5 + 5^2 / 9 = 7.8 m)."""
+    from courteous.sim.sumo import GUARD_THROUGH
+
+    assert 7.8 + GUARD_THROUGH > 21.0 and 7.8 + GUARD_THROUGH < 39.0
     port = _port(lambda look: np.column_stack([np.zeros(int(look / 0.5)),
                                                np.arange(int(look / 0.5)) * 0.5,
                                                np.arange(int(look / 0.5)) * 0.5]))
@@ -84,6 +87,14 @@ def test_a_claim_against_the_sumo_car_holds_it_only_when_the_claimer_blocks_its_
     both = port._guard_cap("t", o, [claim, across])
     assert alone is not None and both is not None and both[1] == "c"
     assert both[0] < alone[0]
+    # c's body across its path beyond the look-ahead, within its way through a junction
+    # (`GUARD_THROUGH`: y = 20 < 7.8 + 25): the body alone does not hold it yet, the claim
+    # does; further on (y = 40) neither does
+    far = _box(-2.0, 20.0, 0.0, "c", -1.1, 4.0, 1.0, waiting={"t"})
+    assert port._guard_cap("t", o, [far]) is None
+    assert port._guard_cap("t", o, [claim, far]) == both
+    beyond = _box(-2.0, 40.0, 0.0, "c", -1.1, 4.0, 1.0, waiting={"t"})
+    assert port._guard_cap("t", o, [claim, beyond]) is None
 
 
 @pytest.mark.sumo
