@@ -1145,6 +1145,21 @@ class SumoPort:
             hit = self._lane_geom[lane] = (xy, np.concatenate([[0.0], np.cumsum(seg)]))
         return hit
 
+    def _through(self, lane: str, seq: list[str]) -> None:
+        """Append to `seq` the lanes an internal lane leads on to, up to the first lane of
+        an edge: each leads to one lane, through the internal lane of its link when it has
+        one (a left turn's second half, past its waiting point)."""
+        cur = lane
+        while cur.startswith(":"):
+            nxt = self._succ_lane.get(cur, "")
+            if nxt == "":
+                got = self._api.lane.getLinks(cur)
+                nxt = self._succ_lane[cur] = (str(got[0][4]) or str(got[0][0])) if got else None
+            if not nxt:
+                break
+            seq.append(nxt)
+            cur = nxt
+
     def _path_ahead(self, vid: str, lane: str, look: float) -> Any:
         """Return points (x, y, s) every 0.5 m along SUMO car `vid`'s path from its front
         bumper on `lane` over `look` [m] (its lane, then the lanes of its next links), or
@@ -1158,22 +1173,13 @@ class SumoPort:
         except Exception:
             return None
         seq = [lane]
-        cur = lane
-        while cur.startswith(":"):
-            # an internal lane leads on to one lane, through the internal lane of its
-            # link when it has one (a left turn's second half, past its waiting point)
-            nxt = self._succ_lane.get(cur, "")
-            if nxt == "":
-                got = api.lane.getLinks(cur)
-                nxt = self._succ_lane[cur] = (str(got[0][4]) or str(got[0][0])) if got else None
-            if not nxt:
-                break
-            seq.append(nxt)
-            cur = nxt
+        self._through(lane, seq)
         for link in links:
             if link[4]:
                 seq.append(str(link[4]))
-            seq.append(str(link[0]))
+                self._through(str(link[4]), seq)
+            else:
+                seq.append(str(link[0]))
         out = []
         done = 0.0
         start = pos

@@ -100,8 +100,9 @@ def test_a_claim_against_the_sumo_car_holds_it_only_when_the_claimer_blocks_its_
 @pytest.mark.sumo
 def test_the_path_ahead_of_a_car_in_a_left_turn_runs_through_the_turns_second_half():
     """A left turn's internal lane ends at its waiting point and leads on through a second
-    internal lane; the guard's path of a SUMO car on the first one runs through the second
-    (its shape's points within 0.3 m, no step longer than 0.55 m), not straight across."""
+    internal lane; the guard's path of a SUMO car before the turn and on its first half runs
+    through the second (its shape's points within 0.3 m, no step longer than 0.55 m), not
+    straight across."""
     from courteous.sim.net import read_block
     from courteous.sim.sumo import SumoSimulation
 
@@ -119,16 +120,20 @@ def test_the_path_ahead_of_a_car_in_a_left_turn_runs_through_the_turns_second_ha
             n = len(api.trafficlight.getRedYellowGreenState(tls))
             api.trafficlight.setRedYellowGreenState(tls, "G" * n)
         api.vehicle.add("t", "r", departPos=str(api.lane.getLength(src) - 10.0))
+        shape = np.asarray(api.lane.getShape(second))
+        seen = set()
         for _ in range(400):
             port.step()
-            if "t" in api.vehicle.getIDList() and api.vehicle.getLaneID("t") == first:
+            lane = api.vehicle.getLaneID("t") if "t" in api.vehicle.getIDList() else ""
+            if lane in (src, first) and lane not in seen:     # before the turn, and in it
+                seen.add(lane)
+                pts = port._path_ahead("t", lane, 25.0)
+                steps = np.hypot(*np.diff(pts[:, :2], axis=0).T)
+                assert steps.max() < 0.55, lane
+                gaps = [np.hypot(*(pts[:, :2] - p).T).min() for p in shape[1:-1]]
+                assert max(gaps) < 0.3, lane
+            if lane == first:
                 break
-        assert api.vehicle.getLaneID("t") == first
-        pts = port._path_ahead("t", first, 15.0)
-        steps = np.hypot(*np.diff(pts[:, :2], axis=0).T)
-        assert steps.max() < 0.55
-        shape = np.asarray(api.lane.getShape(second))
-        gaps = [np.hypot(*(pts[:, :2] - p).T).min() for p in shape[1:-1]]
-        assert max(gaps) < 0.3
+        assert seen == {src, first}
     finally:
         port.close()
