@@ -195,6 +195,8 @@ class SensorParams:
     intersection within which a car outside it keeps me from entering (`_box_blocked`):
     `corridor_margin` plus as much again for my tracking within the tube, which on a U-turn's
     reversals takes my body further out than its path's sweep;
+    brake: the deceleration [m/s^2] by which a simulator-driven car arriving at an
+    intersection is taken to stop (`_box_blocked`; SUMO's minivans brake at 3 m/s^2);
     standing_wait: how long [s] into its manoeuvre a parking or leaving car still waits for
     a standing car alongside in the opposite lane (`oncoming`); recheck: how often [s] a car
     standing still for a hazard senses again (in between it keeps its inputs: standing is the
@@ -219,6 +221,7 @@ class SensorParams:
     moving: float = 0.1
     standing_margin: float = 0.1
     entry_margin: float = 0.6
+    brake: float = 3.0
     aligned: float = math.radians(45.0)
 
 
