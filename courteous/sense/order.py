@@ -189,12 +189,13 @@ def waits_for_me(c: CarView, me: CarView, world: WorldView, params: SensorParams
     way does not clear it by waiting: I wait for it, and my claim lets it pass."""
     held = world.held.get(c.id)
     return (held is not None and me.id in held and abs(c.v) <= params.moving
-            and not _in_my_way(me, c, world))
+            and not _in_my_way(me, c, world, params.standing_margin))
 
 
-def _in_my_way(me: CarView, c: CarView, world: WorldView) -> bool:
-    """Return whether car c's body lies in the area my body sweeps along the paths of the
-    intersection I am in, or of the next one on my route (`_swept_area`)."""
+def _in_my_way(me: CarView, c: CarView, world: WorldView, margin: float) -> bool:
+    """Return whether car c's body lies within `margin` [m] of the area my body sweeps
+    along the paths of the intersection I am in, or of the next one on my route
+    (`_swept_area`; the margin a standing car keeps from my swept body)."""
     paths = []
     for lid in me.route:
         ln = world.lanes.get(lid)
@@ -204,8 +205,8 @@ def _in_my_way(me: CarView, c: CarView, world: WorldView) -> bool:
             paths.append(ln)
         elif paths:
             break
-    return any(_swept_area(ln, me.length, me.width, me.rear_overhang).intersects(c.body)
-               for ln in paths)
+    return any(_swept_area(ln, me.length, me.width, me.rear_overhang, margin
+                           ).intersects(c.body) for ln in paths)
 
 
 def _leads_back(world: WorldView, start: str, me: CarView) -> bool:

@@ -410,9 +410,14 @@ GUARD_LOOK = 4.0
 GUARD_YIELD_MARGIN = 0.05
 #: how far beyond its look-ahead [m] a SUMO car's path is searched for the body of one of
 #: ours that waits for it while claiming its way (its way through a junction, a U-turn's
-#: loop included): a claim holds the SUMO car back when that body, `GUARD_MARGIN` wider,
-#: blocks its way further on
+#: loop included): a claim holds the SUMO car back when that body, `GUARD_PASS_MARGIN`
+#: wider, blocks its way further on
 GUARD_THROUGH = 25.0
+#: the clearance [m] beyond half its width a SUMO car's way must keep from the body of one
+#: of ours that waits for it for that car's claim to let it pass: `GUARD_YIELD_MARGIN`
+#: plus 0.1 m, as SUMO places a body on a curve up to 0.08 m from where the chord along its
+#: path puts it (measured at NE: a way clear by 0.11 m stopped at 0.03 m)
+GUARD_PASS_MARGIN = 0.15
 #: a standing SUMO car this near one of ours moving [m] (either axis) is asked for the
 #: junction foes it waits for, over this much of its route [m] (`SumoPort._junction_waits`)
 JUNCTION_NEAR = 30.0
@@ -1110,9 +1115,9 @@ class SumoPort:
         hit = _sweep_hits(pts, o, nb, margin)
         # a claim of a car that waits for this one holds it back only when that car's body
         # is on its path too, as far on as its way through a junction (`GUARD_THROUGH`),
-        # within `GUARD_MARGIN`: it cannot pass that car with room, so it waits outside the
-        # claim, not in it; once let go it is held only `GUARD_YIELD_MARGIN` short of that
-        # body (SUMO's placement of a body on a curve differs from the chord's by some cm)
+        # within `GUARD_PASS_MARGIN`: it cannot pass that car with room, so it waits
+        # outside the claim, not in it; once let go it is held only `GUARD_YIELD_MARGIN`
+        # short of that body
         yielded = np.array([vid in b[8] for b in near])
         if yielded.any():
             claimers = {b[7] for b, y in zip(near, yielded, strict=True) if y}
@@ -1121,7 +1126,7 @@ class SumoPort:
             blocks = set()
             if far is not None:
                 far_hit = _sweep_hits(far, o, np.array([b[:7] for b in own], dtype=float),
-                                      np.full(len(own), GUARD_MARGIN))
+                                      np.full(len(own), GUARD_PASS_MARGIN))
                 blocks = {own[j][7] for j in np.nonzero(far_hit.any(axis=0))[0].tolist()}
             keep = np.array([not y or b[7] in blocks for y, b in zip(yielded, near, strict=True)])
             hit &= keep
