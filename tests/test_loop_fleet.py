@@ -2,11 +2,11 @@
 states about line and arc cells (forward and reverse, both blends, steering far from the
 desired one so that the car halts and steers), the kernel's inputs and next states are the
 per-car code's (`TubePolicy.control`; `courteous.vehicle.step` of one state) to the last
-bit, and within 1e-12 of `courteous.vehicle.step` of many states, and so are its domain tests (`TubePolicy.contains_1`, tapered cells among
-them) and its `hypot` (Python's); and loops of 3 and 30 cars on the benchmark's
-lanes drive the same trajectories and log the same events with the kernel as on the
-per-car path (`Cosim.fleet_kernels` off), and so does the article's default scenario
-(slow)."""
+bit, and within 1e-12 of `courteous.vehicle.step` of many states, and so are its domain
+tests (`TubePolicy.contains_1`, tapered cells among them) and its `hypot` (Python's); and
+loops of 3 and 30 cars on the benchmark's lanes drive the same trajectories and log the
+same events with the kernel as on the per-car path (`Cosim.fleet_kernels` off), and so does
+the article's default scenario (slow)."""
 
 from __future__ import annotations
 

@@ -251,9 +251,9 @@ def test_a_simulator_car_held_for_me_still_stops_me_by_its_body():
 
 def test_inside_a_junction_i_claim_my_path_out_of_it():
     """On a junction path my claim runs from my rear axle to the path's end (the last
-    claimed pose is the end point), longer than `safe_gap` + `release`; at the junction's
-    entry it runs through to the same end; further before the junction it is `safe_gap` +
-    `release` only."""
+    claimed pose is the end point), longer than `safe_gap` + `release`; before the
+    junction, even at its entry, it is `safe_gap` + `release` only (the simulator's cars
+    have the right of way there)."""
     from courteous.sense import claimed_poses
 
     lanes = dict(LANES, J2=LaneView("J2", ((50.0, -20.0), (80.0, -20.0)), junction=True),
@@ -266,10 +266,11 @@ def test_inside_a_junction_i_claim_my_path_out_of_it():
     before = CarView("me", 20.0, -20.0, 0.0, route=("A", "J"))
     got = claimed_poses(before, WorldView(0.0, {"me": before}, lanes, SPACES), p)
     assert got[-1, 0] == pytest.approx(20.0 + p.safe_gap + p.release)
-    # my front 2 m before J (within stop_window + release of it): on to J's end at x = 60
+    # my front 2 m before J: safe_gap + release, not on to J's end at x = 60
     entry = CarView("me", 44.0, -20.0, 0.0, route=("A", "J"))
     got = claimed_poses(entry, WorldView(0.0, {"me": entry}, lanes, SPACES), p)
-    assert 2.0 <= p.stop_window + p.release and got[-1, 0] == pytest.approx(60.0)
+    assert got[-1, 0] == pytest.approx(44.0 + p.safe_gap + p.release)
+    assert got[-1, 0] < 60.0
 
 
 def test_a_body_in_my_next_stretch_stops_me_whatever_its_priority():

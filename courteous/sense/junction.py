@@ -167,10 +167,9 @@ def _exit_band(lane: LaneView, start: tuple[float, float], reach: float
 
 
 def _box_blocked(ctx: _Ctx, params: SensorParams) -> str | None:
-    """Return the id of a car outside every intersection whose body (a simulator-driven
-    one's swept along its heading over its stopping distance at `brake`: arriving at the
-    intersection as I enter it, too near to stop short of my way) lies in the area I will
-    sweep through the
+    """Return the id of a car outside every intersection whose body, swept along its
+    heading over `react` at its speed (arriving at the intersection as I enter it, it sees
+    me inside only at the next step), lies in the area I will sweep through the
     next intersection on my route (grown by `entry_margin`), or that stands on my lane beyond
     it within my length and `safe_gap` of where I leave it (I could not clear it:
     I do not enter it, so that no queue blocks it), once my front is within `stop_window`
@@ -200,9 +199,7 @@ def _box_blocked(ctx: _Ctx, params: SensorParams) -> str | None:
     for c in ctx.movers:
         if c.id in jn:
             continue
-        # where a simulator-driven car stops if it must (ours stop at once: they sense
-        # every step and halt)
-        d = c.v * abs(c.v) / (2.0 * params.brake) if c.mode == "other" else 0.0
+        d = c.v * params.react           # where it is by the time it has seen me in
         r = _radius(c) + abs(d)
         body = None
         for area, (x0, y0, x1, y1) in zip(areas, boxes, strict=True):

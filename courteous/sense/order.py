@@ -136,12 +136,11 @@ def claimed_poses(me: CarView, world: WorldView, params: SensorParams) -> np.nda
     """Return the rear-axle poses (k, 3) [m, m, rad] whose bodies make up what I claim for
     the simulator's own cars to keep out of: my next stretch, my body placed on my path
     every metre from where I am over `safe_gap` + `release`, while I keep my corridor
-    (`ahead` applies to me), and inside an intersection, or within `stop_window` +
-    `release` of its entry, on to the end of my path through it (inside, I am in the
-    conflict area: right of way puts me first, so a car of the simulator's must not stop
-    on my way out of it; at the entry, a car of the simulator's that cannot pass my body
-    must wait outside my way through, not stand in it); only my pose when I leave my path.
-    The caller leaves out what
+    (`ahead` applies to me), and inside an intersection on to the end of my path through
+    it (I am inside the conflict area: right of way puts me first, so a car of the
+    simulator's must not stop on my way out of it; before it, the simulator's cars have
+    the right of way and my claim is my next stretch only); only my pose when I leave my
+    path. The caller leaves out what
     I am not entitled to: my next stretch while a red light holds me, and any claim
     against a car I wait for (`courteous.sim.sumo.SumoPort.claim_path`), so that no wait
     of mine holds the car I wait for: it passes, kept only from my body."""
@@ -152,12 +151,6 @@ def claimed_poses(me: CarView, world: WorldView, params: SensorParams) -> np.nda
     want = params.safe_gap + params.release
     if in_junction(me, world) and ctx.spans:
         want = max(want, ctx.spans[0][2] - ctx.s_ref)     # to my junction path's end
-    else:
-        for lid, a, b in ctx.spans[1:]:
-            if world.lanes[lid].junction:       # at its entry: through to its end
-                if a - ctx.s_front <= params.stop_window + params.release:
-                    want = max(want, b - ctx.s_ref)
-                break
     d_max = max(0.0, min(want, ctx.path.length - 1e-6 - ctx.s_ref))
     d = ctx.s_ref + np.linspace(0.0, d_max, int(math.ceil(d_max)) + 1)
     return np.column_stack([ctx.path.point_at(d), ctx.path.headings_at(d)])
