@@ -165,22 +165,6 @@ def test_a_simulator_car_held_back_for_me_is_no_car_i_yield_to():
                                held={"bg": frozenset({"me"})})).cause == "crossing"
 
 
-def test_a_simulator_car_held_for_me_inside_my_way_through_a_junction_is_still_yielded_to():
-    """A simulator-driven car stands across the path I take through the next intersection
-    (junction path K, x 60..75; my front at its entry), its body in the area my body sweeps
-    along K: I do not enter (``yield_turn``). Held back for me, it still stands in my way
-    (waiting does not clear it), so I still yield to it; held clear of my way, as in
-    `test_a_simulator_car_held_back_for_me_is_no_car_i_yield_to`, I would not."""
-    lanes = dict(LANES, E2=LaneView("E2", ((0.0, 0.0), (60.0, 0.0))),
-                 K=LaneView("K", ((60.0, 0.0), (75.0, 0.0)), junction=True),
-                 T=LaneView("T", ((66.0, -10.0), (66.0, 10.0)), junction=True))
-    me = CarView("me", 56.0, 0.0, 0.0, route=("E2", "K"), since=5.0)    # front at 60
-    bg = CarView("bg", 66.0, -1.0, PI / 2, mode="other")
-    for held in ({}, {"bg": frozenset({"me"})}):
-        h = hazard(me, WorldView(0.0, {"me": me, "bg": bg}, lanes, SPACES, held=held))
-        assert (h.value, h.cause, h.other) == (True, "yield_turn", "bg")
-
-
 def test_an_order_wait_that_would_close_a_cycle_through_my_body_is_given_up():
     """I yield to t crossing ahead (it is in the junction, I am not). If at the last step t
     waited for x, and x for my body in its next stretch (a physical wait), my yield would
@@ -198,29 +182,6 @@ def test_an_order_wait_that_would_close_a_cycle_through_my_body_is_given_up():
     assert cause({"t": {"x": False}, "x": {"me": True}}) is None
     assert cause({"t": {"x": True}, "x": {"me": False}}) == "crossing"
     assert cause({"t": {"x": False}, "x": {"y": True}}) == "crossing"
-
-
-def test_the_first_car_of_a_cycle_of_order_waits_gives_its_wait_up():
-    """I leave a space (rank 1, since 10 s) and wait for c passing in the lane (an
-    order-wait for a car after me in the order: a moving car never waits for a leaver not
-    yet in its lane). If at the last step c waited for y and y for me, all by order, and y
-    comes after me too, I am the first of that cycle and go; if y comes before me (a
-    manoeuvre since 5 s), y is the first and I still wait; so I do when the waits do not
-    come back to me (`_leads_back`)."""
-    me = _leaver(since=10.0)
-    c = east("c", 25.0, v=4.0)
-    late = CarView("y", 80.0, 3.0, PI, route=("W",), since=30.0)
-    early = CarView("y", 80.0, 3.0, PI, route=("W",), mode="leave", space="P_W_4", since=5.0)
-
-    def cause(y, waits):
-        cars = {k.id: k for k in (me, c, y)}
-        return hazard(me, WorldView(0.0, cars, LANES, SPACES, waits=waits)).cause
-
-    cycle = {"c": {"y": False}, "y": {"L": False}}
-    assert cause(late, {}) == "passing"
-    assert cause(late, cycle) is None
-    assert cause(early, cycle) == "passing"
-    assert cause(late, {"c": {"y": False}, "y": {"z": False}}) == "passing"
 
 
 def test_a_standing_car_keeps_only_the_standing_margin_from_my_corridor():
@@ -252,8 +213,7 @@ def test_a_simulator_car_held_for_me_still_stops_me_by_its_body():
 def test_inside_a_junction_i_claim_my_path_out_of_it():
     """On a junction path my claim runs from my rear axle to the path's end (the last
     claimed pose is the end point), longer than `safe_gap` + `release`; before the
-    junction, even at its entry, it is `safe_gap` + `release` only (the simulator's cars
-    have the right of way there)."""
+    junction it is that much only."""
     from courteous.sense import claimed_poses
 
     lanes = dict(LANES, J2=LaneView("J2", ((50.0, -20.0), (80.0, -20.0)), junction=True),
@@ -266,11 +226,6 @@ def test_inside_a_junction_i_claim_my_path_out_of_it():
     before = CarView("me", 20.0, -20.0, 0.0, route=("A", "J"))
     got = claimed_poses(before, WorldView(0.0, {"me": before}, lanes, SPACES), p)
     assert got[-1, 0] == pytest.approx(20.0 + p.safe_gap + p.release)
-    # my front 2 m before J: safe_gap + release, not on to J's end at x = 60
-    entry = CarView("me", 44.0, -20.0, 0.0, route=("A", "J"))
-    got = claimed_poses(entry, WorldView(0.0, {"me": entry}, lanes, SPACES), p)
-    assert got[-1, 0] == pytest.approx(44.0 + p.safe_gap + p.release)
-    assert got[-1, 0] < 60.0
 
 
 def test_a_body_in_my_next_stretch_stops_me_whatever_its_priority():
@@ -539,22 +494,6 @@ def test_stop_short_of_the_sweep_of_a_car_in_an_intersection():
     crossing = CarView("q", 46.0, -6.7, math.atan2(10.0, 6.0), route=("Q", "W"), v=2.0)
     w = WorldView(0.0, {"me": me, "q": crossing}, lanes, SPACES)
     assert yield_turn(me, w).other == "q"      # its path sweeps my strip, and not my lane next
-
-
-def test_stop_short_of_the_sweep_of_the_paths_still_ahead_of_a_car_in_an_intersection():
-    """A car on the first of two junction paths (T1 north along x = 70 up to y = -20, then
-    T2 on across lane E, like a U-turn's segments): its sweep along T2, not yet begun,
-    keeps me out as its sweep along T would (`_junction_paths`); a car whose route leaves
-    the intersection after T1 does not."""
-    lanes = dict(LANES, T1=LaneView("T1", ((70.0, -30.0), (70.0, -20.0)), junction=True),
-                 T2=LaneView("T2", ((70.0, -20.0), (70.0, 10.0)), junction=True),
-                 X=LaneView("X", ((70.0, -20.0), (90.0, -20.0))))
-    me = east("me", 63.0)                    # front 67: the 3 m strip ahead reaches 70
-    on = CarView("t", 70.0, -28.0, PI / 2, route=("T1", "T2"), v=2.0)
-    h = yield_turn(me, WorldView(0.0, {"me": me, "t": on}, lanes, SPACES))
-    assert (h.value, h.cause, h.other) == (True, "yield_turn", "t")
-    off = CarView("t", 70.0, -28.0, PI / 2, route=("T1", "X"), v=2.0)
-    assert not yield_turn(me, WorldView(0.0, {"me": me, "t": off}, lanes, SPACES)).value
 
 
 def test_on_a_bend_my_next_stretch_is_my_swept_body():

@@ -14,7 +14,6 @@ import math
 from collections.abc import Iterable, Sequence
 
 import numpy as np
-import shapely
 
 from courteous.core.cells import CellList
 from courteous.sense.world import (
@@ -41,42 +40,6 @@ def _junction_movers(world: WorldView) -> frozenset[str]:
     if hit is None:
         hit = world.cache["_jn"] = frozenset(c.id for c in _cars_table(world)[3]
                                              if in_junction(c, world))
-    return hit
-
-
-def _swept_area(lane: LaneView, length: float, width: float, rear_overhang: float,
-                margin: float = 0.3):
-    """Return the area [m] a body of this size sweeps driving along a junction path: body
-    rectangles at its rear-axle points every 0.5 m (heading of the path there), their
-    union grown by `margin` [m] (the car tracks the path within its tube); memoised on the
-    lane (a prepared shapely geometry)."""
-    key = ("_swept_area", length, width, rear_overhang, margin)
-    hit = lane.routes.get(key)
-    if hit is None:
-        poly = lane.poly
-        s = np.linspace(0.0, poly.length, max(2, int(math.ceil(poly.length / 0.5)) + 1))
-        pts, th = poly.point_at(s), poly.headings_at(np.minimum(s, poly.length - 1e-9))
-        c, sn = np.cos(th)[:, None], np.sin(th)[:, None]
-        lx = np.array([-rear_overhang, length - rear_overhang, length - rear_overhang,
-                       -rear_overhang])
-        ly = np.array([-width / 2, -width / 2, width / 2, width / 2])
-        xs = pts[:, 0:1] + c * lx - sn * ly
-        ys = pts[:, 1:2] + sn * lx + c * ly
-        boxes = shapely.polygons(np.stack([xs, ys], axis=-1))
-        hit = shapely.union_all(boxes).buffer(margin)
-        shapely.prepare(hit)
-        lane.routes[key] = hit
-    return hit
-
-
-def _swept_box(lane: LaneView, length: float, width: float, rear_overhang: float,
-               margin: float = 0.3) -> tuple[float, float, float, float]:
-    """Return the bounding box (xmin, ymin, xmax, ymax) [m] of `_swept_area`, memoised."""
-    key = ("_swept_box", length, width, rear_overhang, margin)
-    hit = lane.routes.get(key)
-    if hit is None:
-        b = _swept_area(lane, length, width, rear_overhang, margin).bounds
-        hit = lane.routes[key] = tuple(float(v) for v in b)
     return hit
 
 

@@ -10,19 +10,9 @@ import math
 
 import numpy as np
 import shapely
-import shapely.affinity
 from shapely.geometry import LineString, Polygon
 
-from courteous.sense.index import (
-    _Ctx,
-    _ctx,
-    _join,
-    _junction_movers,
-    _s_of,
-    _swept_area,
-    _swept_box,
-    in_junction,
-)
+from courteous.sense.index import _Ctx, _ctx, _join, _junction_movers, _s_of, in_junction
 from courteous.sense.order import priority
 from courteous.sense.world import (
     DEFAULT_PARAMS,
@@ -147,6 +137,42 @@ def _in_claim(me: CarView, c: CarView, claim: tuple[Polyline, float],
                  & (np.abs(lat) <= c.width / 2 + params.corridor_margin)).any())
 
 
+def _swept_area(lane: LaneView, length: float, width: float, rear_overhang: float,
+                margin: float = 0.3):
+    """Return the area [m] a body of this size sweeps driving along a junction path: body
+    rectangles at its rear-axle points every 0.5 m (heading of the path there), their
+    union grown by `margin` [m] (the car tracks the path within its tube); memoised on the
+    lane (a prepared shapely geometry)."""
+    key = ("_swept_area", length, width, rear_overhang, margin)
+    hit = lane.routes.get(key)
+    if hit is None:
+        poly = lane.poly
+        s = np.linspace(0.0, poly.length, max(2, int(math.ceil(poly.length / 0.5)) + 1))
+        pts, th = poly.point_at(s), poly.headings_at(np.minimum(s, poly.length - 1e-9))
+        c, sn = np.cos(th)[:, None], np.sin(th)[:, None]
+        lx = np.array([-rear_overhang, length - rear_overhang, length - rear_overhang,
+                       -rear_overhang])
+        ly = np.array([-width / 2, -width / 2, width / 2, width / 2])
+        xs = pts[:, 0:1] + c * lx - sn * ly
+        ys = pts[:, 1:2] + sn * lx + c * ly
+        boxes = shapely.polygons(np.stack([xs, ys], axis=-1))
+        hit = shapely.union_all(boxes).buffer(margin)
+        shapely.prepare(hit)
+        lane.routes[key] = hit
+    return hit
+
+
+def _swept_box(lane: LaneView, length: float, width: float, rear_overhang: float
+               ) -> tuple[float, float, float, float]:
+    """Return the bounding box (xmin, ymin, xmax, ymax) [m] of `_swept_area`, memoised."""
+    key = ("_swept_box", length, width, rear_overhang)
+    hit = lane.routes.get(key)
+    if hit is None:
+        b = _swept_area(lane, length, width, rear_overhang).bounds
+        hit = lane.routes[key] = tuple(float(v) for v in b)
+    return hit
+
+
 def _exit_band(lane: LaneView, start: tuple[float, float], reach: float
                ) -> tuple[Polygon, tuple[float, ...]]:
     """Return the band of `lane` from the point nearest `start` (x, y) [m] (where a path
@@ -167,10 +193,8 @@ def _exit_band(lane: LaneView, start: tuple[float, float], reach: float
 
 
 def _box_blocked(ctx: _Ctx, params: SensorParams) -> str | None:
-    """Return the id of a car outside every intersection whose body, swept along its
-    heading over `react` at its speed (arriving at the intersection as I enter it, it sees
-    me inside only at the next step), lies in the area I will sweep through the
-    next intersection on my route (grown by `entry_margin`), or that stands on my lane beyond
+    """Return the id of a car outside every intersection whose body lies in the area I
+    will sweep through the next intersection on my route, or that stands on my lane beyond
     it within my length and `safe_gap` of where I leave it (I could not clear it:
     I do not enter it, so that no queue blocks it), once my front is within `stop_window`
     of its first path (None otherwise; parked cars never are, the cells are verified clear
@@ -192,24 +216,17 @@ def _box_blocked(ctx: _Ctx, params: SensorParams) -> str | None:
     window = params.stop_window + (params.release if me.stop else 0.0)   # hysteresis
     if not paths or _s_of(ctx, paths[0].shape[0]) - ctx.s_front > window:
         return None
-    m = params.entry_margin
-    areas = [_swept_area(ln, me.length, me.width, me.rear_overhang, m) for ln in paths]
-    boxes = [_swept_box(ln, me.length, me.width, me.rear_overhang, m) for ln in paths]
+    areas = [_swept_area(ln, me.length, me.width, me.rear_overhang) for ln in paths]
+    boxes = [_swept_box(ln, me.length, me.width, me.rear_overhang) for ln in paths]
     jn = _junction_movers(world)
     for c in ctx.movers:
         if c.id in jn:
             continue
-        d = c.v * params.react           # where it is by the time it has seen me in
-        r = _radius(c) + abs(d)
-        body = None
+        r = _radius(c)
         for area, (x0, y0, x1, y1) in zip(areas, boxes, strict=True):
             if c.x + r < x0 or c.x - r > x1 or c.y + r < y0 or c.y - r > y1:
                 continue             # the body lies outside the area's bounding box
-            if body is None:
-                body = c.body if abs(d) <= 1e-9 else shapely.convex_hull(shapely.union(
-                    c.body, shapely.affinity.translate(c.body, d * math.cos(c.theta),
-                                                       d * math.sin(c.theta))))
-            if area.intersects(body):
+            if area.intersects(c.body):
                 return c.id
     if beyond is None:
         return None
@@ -228,9 +245,8 @@ def _box_blocked(ctx: _Ctx, params: SensorParams) -> str | None:
 
 def _into_sweep(ctx: _Ctx, params: SensorParams) -> str | None:
     """Return the id of a car in an intersection (on another path than mine) whose body
-    sweep along its paths through it (the current one and those after it,
-    `_junction_paths`) I would enter within `stop_window` ahead of my front: the strip of
-    my width from my front bumper that far ahead (None otherwise). A car already in an
+    sweep along its path I would enter within `stop_window` ahead of my front: the strip
+    of my width from my front bumper that far ahead (None otherwise). A car already in an
     intersection has priority over me (I am outside one), and it never waits for me on
     this rule; a car behind me that drives my way or turns onto my lane is a follower, not
     one to wait for."""
@@ -254,31 +270,18 @@ def _into_sweep(ctx: _Ctx, params: SensorParams) -> str | None:
     band = None
     for i in idx:
         o = ctx.vis[i]
-        lanes = _junction_paths(o, world)
-        boxes = [_swept_box(ln, o.length, o.width, o.rear_overhang) for ln in lanes]
-        if all(x0 > bx1 or x1 < bx0 or y0 > by1 or y1 < by0 for x0, y0, x1, y1 in boxes):
+        lane = world.lanes[o.route[0]]
+        x0, y0, x1, y1 = _swept_box(lane, o.length, o.width, o.rear_overhang)
+        if x0 > bx1 or x1 < bx0 or y0 > by1 or y1 < by0:
             continue                # bounding boxes apart: the areas are too
         if ctx.axle(i)[0] <= ctx.s_ref and (abs(_wrap(o.theta - me.theta)) < params.aligned
                                             or me.route[0] in o.route[1:]):
             continue                # a car behind me, my way or turning onto my lane: a
             # follower (its own sensors keep it behind me)
         band = Polygon(corners) if band is None else band
-        if any(_swept_area(ln, o.length, o.width, o.rear_overhang).intersects(band)
-               for ln in lanes):
+        if _swept_area(lane, o.length, o.width, o.rear_overhang).intersects(band):
             return o.id
     return None
-
-
-def _junction_paths(c: CarView, world: WorldView) -> list[LaneView]:
-    """Return the junction paths of car c's route from its current one on, up to the lane
-    it leaves the intersection by (a U-turn's or a turn's every segment still ahead)."""
-    out = []
-    for lid in c.route:
-        ln = world.lanes.get(lid)
-        if ln is None or not ln.junction:
-            break
-        out.append(ln)
-    return out
 
 
 #: id of a route tuple -> (the route, the lanes, the intersection (`LaneView.node`) of the

@@ -34,20 +34,11 @@ others, for a car whose next stretch my body lies in. I am inside that car's con
 and go first, as in the rule above, which is the chain of one. Only order-waits are given
 up so; a physical wait never is, so no car drives into a body.
 
-**The first of a cycle of order-waits goes** (`_leads_back`). Some order-waits are for a
-car that is not ahead of me in the order but by construction never waits for me by that
-condition (a manoeuvre for the traffic behind it, a car inside an intersection for one
-outside it); through other cars it may wait for me all the same. So an order-wait of mine
-for c also does not count when c's waits lead back to me through cars that all come after
-me in the order: I am the first car of that cycle. Every cycle of waits has a first car,
-which finds such a path (the cycle itself) and gives its wait up; a physical wait is never
-given up, so no car drives into a body.
-
-**Why no cycle lasts.** A cycle with both kinds of wait has a physical wait followed by an
-order-wait (somewhere its kind changes); that order-wait's car is inside the conflict area
-of the physical waiter, and gives its wait up at the next step. A cycle of order-waits
-alone is opened at its first car in the order at the next step. So such a cycle lasts one
-step at most. What remains is a cycle of physical waits alone: a closed ring of bodies, each within
+**Why no cycle lasts.** Order-waits go strictly down the order, so a cycle of them alone
+is impossible. A cycle with both kinds has a physical wait followed by an order-wait
+(somewhere its kind changes); that order-wait's car is inside the conflict area of the
+physical waiter, and gives its wait up at the next step. So such a cycle lasts one step at
+most. What remains is a cycle of physical waits alone: a closed ring of bodies, each within
 `safe_gap` ahead of the one behind it, a gridlocked queue which only the amount of traffic
 can make, and which the deadlock watchdog (`courteous.safety`) reports; the stress
 campaign (`python -m courteous.stress`) measures how often that happens.
@@ -69,7 +60,7 @@ import math
 
 import numpy as np
 
-from courteous.sense.index import _Ctx, _ctx, _swept_area, in_junction
+from courteous.sense.index import _Ctx, _ctx, in_junction
 from courteous.sense.world import CarView, Hazard, SensorParams, WorldView, _wrap
 
 
@@ -138,9 +129,8 @@ def claimed_poses(me: CarView, world: WorldView, params: SensorParams) -> np.nda
     every metre from where I am over `safe_gap` + `release`, while I keep my corridor
     (`ahead` applies to me), and inside an intersection on to the end of my path through
     it (I am inside the conflict area: right of way puts me first, so a car of the
-    simulator's must not stop on my way out of it; before it, the simulator's cars have
-    the right of way and my claim is my next stretch only); only my pose when I leave my
-    path. The caller leaves out what
+    simulator's must not stop on my way out of it); only my pose when I leave my path.
+    The caller leaves out what
     I am not entitled to: my next stretch while a red light holds me, and any claim
     against a car I wait for (`courteous.sim.sumo.SumoPort.claim_path`), so that no wait
     of mine holds the car I wait for: it passes, kept only from my body."""
@@ -175,64 +165,29 @@ def _committed(me: CarView, world: WorldView) -> bool:
 
 def waits_for_me(c: CarView, me: CarView, world: WorldView, params: SensorParams) -> bool:
     """Return whether car c stands waiting for me by the simulator's own account
-    (`WorldView.held`: SUMO's guard or its junction model holds c back for me), outside my
-    way through the intersection I am in or come to next (`_in_my_way`): then c is not
-    ahead of me in the order, whatever its rank, and no order-wait of mine for it counts
-    (I am the one it lets go first). A car held back while its body already lies in my
-    way does not clear it by waiting: I wait for it, and my claim lets it pass."""
+    (`WorldView.held`: SUMO's guard or its junction model holds c back for me): then c is
+    not ahead of me in the order, whatever its rank, and no order-wait of mine for it
+    counts (I am the one it lets go first)."""
     held = world.held.get(c.id)
-    return (held is not None and me.id in held and abs(c.v) <= params.moving
-            and not _in_my_way(me, c, world, params.standing_margin))
+    return held is not None and me.id in held and abs(c.v) <= params.moving
 
 
-def _in_my_way(me: CarView, c: CarView, world: WorldView, margin: float) -> bool:
-    """Return whether car c's body lies within `margin` [m] of the area my body sweeps
-    along the paths of the intersection I am in, or of the next one on my route
-    (`_swept_area`; the margin a standing car keeps from my swept body)."""
-    paths = []
-    for lid in me.route:
-        ln = world.lanes.get(lid)
-        if ln is None:
-            break
-        if ln.junction:
-            paths.append(ln)
-        elif paths:
-            break
-    return any(_swept_area(ln, me.length, me.width, me.rear_overhang, margin
-                           ).intersects(c.body) for ln in paths)
-
-
-def _leads_back(world: WorldView, start: str, me: CarView) -> bool:
-    """Return whether the last step's waits (`WorldView.waits`) lead from car `start` back
-    to me so that my order-wait for it closes a cycle I must open: either with a physical
-    wait last (start waits, directly or through other cars, for a car that waits for my
-    body in its next stretch), or through cars all after me in the order (`priority`): I
-    am then the first of that cycle of waits, and the one to go."""
+def _leads_back(world: WorldView, start: str, me: str) -> bool:
+    """Return whether the last step's waits (`WorldView.waits`) lead from car `start` to
+    car `me` with a physical wait last: start waits, directly or through other cars, for
+    a car that waits for my body in its next stretch."""
     waits = world.waits
     if not waits or start not in waits:
         return False
-    mine = priority(me, world)
-
-    def later(cid: str) -> bool:
-        car = world.cars.get(cid)
-        return car is not None and priority(car, world) > mine
-
     seen = {start}
     todo = [start]
-    ordered = {start} if later(start) else set()     # reached through later cars only
     while todo:
-        cur = todo.pop()
-        for nxt, physical in waits.get(cur, {}).items():
-            if nxt == me.id:
-                if physical or cur in ordered:
+        for nxt, physical in waits.get(todo.pop(), {}).items():
+            if nxt == me:
+                if physical:
                     return True
             elif nxt not in seen:
                 seen.add(nxt)
-                todo.append(nxt)
-                if cur in ordered and later(nxt):
-                    ordered.add(nxt)
-            elif cur in ordered and nxt not in ordered and later(nxt):
-                ordered.add(nxt)
                 todo.append(nxt)
     return False
 
@@ -266,7 +221,7 @@ def holds(cond, me: CarView, world: WorldView, params: SensorParams) -> Hazard:
     while h.value and not _physical(h):
         other = world.cars.get(h.other)
         if other is None or not (waits_for_me(other, me, world, params)
-                                 or _leads_back(world, h.other, me)
+                                 or _leads_back(world, h.other, me.id)
                                  or _in_next_stretch(me, other, world, params)):
             return h
         world = _without(world, h.other)

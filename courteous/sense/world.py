@@ -191,11 +191,6 @@ class SensorParams:
     (below `moving`) instead of `corridor_margin` (it does not come towards me: what is
     left is my own tracking; a SUMO car held back at the end of its lane beside a turn I
     sweep stands closer than `corridor_margin` to my sweep, and would hold me there);
-    entry_margin: the margin [m] around the area my body sweeps along the paths of an
-    intersection within which a car outside it keeps me from entering (`_box_blocked`);
-    react: the time [s] a car arriving at an intersection drives on before it stops for
-    a car that has just entered it (`_box_blocked`: it sees that car inside at the next
-    step, two steps of 0.05 s);
     standing_wait: how long [s] into its manoeuvre a parking or leaving car still waits for
     a standing car alongside in the opposite lane (`oncoming`); recheck: how often [s] a car
     standing still for a hazard senses again (in between it keeps its inputs: standing is the
@@ -219,8 +214,6 @@ class SensorParams:
     recheck: float = 0.2
     moving: float = 0.1
     standing_margin: float = 0.1
-    entry_margin: float = 0.3
-    react: float = 0.1
     aligned: float = math.radians(45.0)
 
 

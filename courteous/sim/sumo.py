@@ -405,19 +405,10 @@ GUARD_SWEEP = 1.0
 GUARD_LOOK = 4.0
 #: the lateral margin [m] beyond half its width by which a SUMO car keeps clear of the
 #: body of one of ours that waits for it, less than `GUARD_MARGIN`: our car stands until it
-#: has passed, so it may pass closer (the guard sweeps SUMO's body as SUMO draws it, so the
-#: margin is for the step's motion only)
-GUARD_YIELD_MARGIN = 0.05
-#: how far beyond its look-ahead [m] a SUMO car's path is searched for the body of one of
-#: ours that waits for it while claiming its way (its way through a junction, a U-turn's
-#: loop included): a claim holds the SUMO car back when that body, `GUARD_PASS_MARGIN`
-#: wider, blocks its way further on
-GUARD_THROUGH = 25.0
-#: the clearance [m] beyond half its width a SUMO car's way must keep from the body of one
-#: of ours that waits for it for that car's claim to let it pass: `GUARD_YIELD_MARGIN`
-#: plus 0.1 m, as SUMO places a body on a curve up to 0.08 m from where the chord along its
-#: path puts it (measured at NE: a way clear by 0.11 m stopped at 0.03 m)
-GUARD_PASS_MARGIN = 0.15
+#: has passed, so it may pass closer; not less than how far SUMO's body (a box on its front
+#: bumper's heading) strays from the disk this test sweeps along its lane's centre line on
+#: a junction's curves (0.13 m found at NE), so that it never touches
+GUARD_YIELD_MARGIN = 0.15
 #: a standing SUMO car this near one of ours moving [m] (either axis) is asked for the
 #: junction foes it waits for, over this much of its route [m] (`SumoPort._junction_waits`)
 JUNCTION_NEAR = 30.0
@@ -585,7 +576,7 @@ class SumoPort:
         self._rogues: set[str] = set()                   # SUMO cars that ignore ours
         self._guarded: set[str] = set()                  # SUMO cars speed-capped now
         self._lane_geom: dict[str, tuple[Any, Any]] = {}  # lane -> (points, arc lengths)
-        self._succ_lane: dict[str, str | None] = {}      # internal lane -> the next lane
+        self._succ_lane: dict[str, str | None] = {}      # internal lane -> its successor
         self._decel: dict[str, float] = {}               # SUMO car -> its decel [m/s^2]
 
     # -- time ---------------------------------------------------------------------------------
@@ -810,9 +801,7 @@ class SumoPort:
         margin its own sensors add to its swept body), SUMO's cars are kept out of by the
         guard (`_guard`) from the next step on, as they are kept out of its body; but not
         the cars in `yields` (ids of the cars it waits for: a claim against one would hold
-        us both), unless its body is on that car's path too (it cannot pass then, and
-        waits outside the claim, so that the car can go once it lets it). A single pose
-        claims nothing beyond the body."""
+        us both). A single pose claims nothing beyond the body."""
         if car_id in self._cars:
             self._paths[car_id] = (poses, yields, margin)
 
@@ -994,8 +983,7 @@ class SumoPort:
         distance plus `GUARD_LOOK` [m]) for the first point where its body, `GUARD_MARGIN`
         [m] wider, would touch one of our bodies swept `GUARD_SWEEP` [s] along its motion, or
         the bodies of what that car claims ahead on its path (`claim_path`: its next
-        stretch, unless a red light holds it, or it waits for this SUMO car while its body
-        is not on this car's path);
+        stretch, unless a red light holds it or it waits for this SUMO car);
         its speed is then capped (``vehicle.setSpeed``) so that it can stop `GUARD_GAP` [m]
         short of it at its deceleration, and released (``setSpeed(-1)``) once its path is
         clear. This is SUMO's own rule of a body in the way, applied to our cars: a SUMO car
@@ -1086,14 +1074,7 @@ class SumoPort:
         (x, y, cos, sin, rear, front, half width: our body boxes in their frames [m]; our
         car's id; the cars that box does not hold back; the cars that car waits for, which
         the box holds back by `GUARD_YIELD_MARGIN` only), with the car of the first box on
-        its path, or None when its path ahead is clear (`_guard`).
-
-        SUMO's body is swept along its path as SUMO draws and checks it: the disk of half
-        its width around its front bumper, and the box of its length behind the front
-        bumper on the chord to its back on the path (SUMO's angle of a car runs from its
-        back to its front), which on a junction's curve lies inside the front's track. A
-        box the car's body is already within the margin of now counts by the front disk
-        only: going on does not bring the rest of the body nearer to it."""
+        its path, or None when its path ahead is clear (`_guard`)."""
         import numpy as np
 
         decel = self._decel.get(vid)
@@ -1102,40 +1083,25 @@ class SumoPort:
         front = o.length - o.rear_overhang
         fx, fy = o.x + front * math.cos(o.theta), o.y + front * math.sin(o.theta)
         look = GUARD_LOOK + GUARD_GAP + o.v * o.v / (2.0 * decel)
-        near = [b for b in boxes if math.hypot(fx - b[0], fy - b[1])
+        near = [b for b in boxes if vid not in b[8] and math.hypot(fx - b[0], fy - b[1])
                 < look + max(abs(b[4]), abs(b[5])) + b[6] + o.width]
         if not near:
             return None
         pts = self._path_ahead(vid, o.lane, look)
         if pts is None:
             return None
-        nb = np.array([b[:7] for b in near], dtype=float)           # (m, 7)
-        margin = np.array([GUARD_YIELD_MARGIN if vid in b[9] else GUARD_MARGIN
-                           for b in near])
-        hit = _sweep_hits(pts, o, nb, margin)
-        # a claim of a car that waits for this one holds it back only when that car's body
-        # is on its path too, as far on as its way through a junction (`GUARD_THROUGH`),
-        # within `GUARD_PASS_MARGIN`: it cannot pass that car with room, so it waits
-        # outside the claim, not in it; once let go it is held only `GUARD_YIELD_MARGIN`
-        # short of that body
-        yielded = np.array([vid in b[8] for b in near])
-        if yielded.any():
-            claimers = {b[7] for b, y in zip(near, yielded, strict=True) if y}
-            own = [b for b in boxes if b[7] in claimers and vid not in b[8]]
-            far = self._path_ahead(vid, o.lane, look + GUARD_THROUGH) if own else None
-            blocks = set()
-            if far is not None:
-                far_hit = _sweep_hits(far, o, np.array([b[:7] for b in own], dtype=float),
-                                      np.full(len(own), GUARD_PASS_MARGIN))
-                blocks = {own[j][7] for j in np.nonzero(far_hit.any(axis=0))[0].tolist()}
-            keep = np.array([not y or b[7] in blocks for y, b in zip(yielded, near, strict=True)])
-            hit &= keep
-        rows = np.nonzero(hit.any(axis=1))[0]
-        if not len(rows):
+        first, whose = math.inf, ""
+        for bx, by, c, s, lo, hi, hw, cid, _, waiting in near:
+            reach = 0.5 * o.width + (GUARD_YIELD_MARGIN if vid in waiting else GUARD_MARGIN)
+            dx, dy = pts[:, 0] - bx, pts[:, 1] - by
+            u, w = dx * c + dy * s, -dx * s + dy * c
+            du = np.maximum(np.maximum(lo - u, u - hi), 0.0)
+            dw = np.maximum(np.abs(w) - hw, 0.0)
+            hit = np.nonzero(np.hypot(du, dw) < reach)[0]
+            if len(hit) and float(pts[hit[0], 2]) < first:
+                first, whose = float(pts[hit[0], 2]), cid
+        if not math.isfinite(first):
             return None
-        i = int(rows[0])
-        first = float(pts[i, 2])
-        whose = near[int(np.nonzero(hit[i])[0][0])][7]
         room = first - GUARD_GAP
         return (0.0 if room < 0.5 else math.sqrt(2.0 * decel * room)), whose
 
@@ -1378,48 +1344,3 @@ class CarStateLike:
         state = object.__new__(cls)
         state.__dict__.update(id=id, x=x, y=y, theta=theta, v=v, lane=lane, signals=signals)
         return state
-
-
-def _sweep_hits(pts: Any, o: CarState, nb: Any, margin: Any) -> Any:
-    """Return whether SUMO car `o`'s body, swept along its path points `pts` (n, 3)
-    [x, y, s], touches each of our boxes `nb` (m, 7) [x, y, cos, sin, rear, front, half
-    width] grown by `margin` (m,) [m]: an (n, m) bool array (`SumoPort._guard_cap`). Its
-    body is the disk of half its width around its front bumper at each point, and the box
-    of its length behind the front bumper on the chord to its back on the path; a box the
-    body is already within at the first point counts by the front disk only."""
-    import numpy as np
-
-    bx, by, bc, bs, lo, hi, hw = nb.T
-    # the front disk (n points x m boxes)
-    dx = pts[:, 0, None] - bx
-    dy = pts[:, 1, None] - by
-    u, w = dx * bc + dy * bs, -dx * bs + dy * bc
-    du = np.maximum(np.maximum(lo - u, u - hi), 0.0)
-    dw = np.maximum(np.abs(w) - hw, 0.0)
-    hit = np.hypot(du, dw) < 0.5 * o.width + margin
-    # the body box on the chord from its back to its front (separating axes against our
-    # box grown by the margin)
-    hc, hs = math.cos(o.theta), math.sin(o.theta)
-    es = np.concatenate([[-o.length], pts[:, 2]])
-    ex = np.concatenate([[pts[0, 0] - o.length * hc], pts[:, 0]])
-    ey = np.concatenate([[pts[0, 1] - o.length * hs], pts[:, 1]])
-    rx = np.interp(pts[:, 2] - o.length, es, ex)
-    ry = np.interp(pts[:, 2] - o.length, es, ey)
-    ax, ay = pts[:, 0] - rx, pts[:, 1] - ry
-    norm = np.hypot(ax, ay)
-    ok = norm > 1e-6
-    ax = np.where(ok, ax / np.where(ok, norm, 1.0), hc)
-    ay = np.where(ok, ay / np.where(ok, norm, 1.0), hs)
-    half_l, half_w = 0.5 * o.length, 0.5 * o.width
-    tx = (pts[:, 0] - half_l * ax)[:, None] - (bx + 0.5 * (lo + hi) * bc)
-    ty = (pts[:, 1] - half_l * ay)[:, None] - (by + 0.5 * (lo + hi) * bs)
-    ea, eb = 0.5 * (hi - lo) + margin, hw + margin               # ours, grown
-    cu = ax[:, None] * bc + ay[:, None] * bs                     # cos between axes
-    su = ay[:, None] * bc - ax[:, None] * bs
-    acu, asu = np.abs(cu), np.abs(su)
-    apart = ((np.abs(tx * bc + ty * bs) > ea + half_l * acu + half_w * asu)
-             | (np.abs(-tx * bs + ty * bc) > eb + half_l * asu + half_w * acu)
-             | (np.abs(tx * ax[:, None] + ty * ay[:, None]) > half_l + ea * acu + eb * asu)
-             | (np.abs(-tx * ay[:, None] + ty * ax[:, None]) > half_w + ea * asu + eb * acu))
-    body = ~apart
-    return hit | (body & ~body[0])
