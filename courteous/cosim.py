@@ -725,6 +725,7 @@ class Cosim:
         self._candidates: dict[tuple, tuple] = {}
         self._domain_rows = np.zeros((0, fleet.ROW))
         self._domain_at: dict[int, tuple[Policy, int]] = {}
+        self._domain_n = 0                                  # rows of the table in use
 
     @property
     def safety(self) -> SafetyMonitor:
@@ -1265,7 +1266,8 @@ class Cosim:
                 row = fleet.cell_row(pol)
                 if row is None:
                     continue
-                k = len(self._domain_at)
+                k = self._domain_n          # a new row, never one in use (an id may recur)
+                self._domain_n += 1
                 if k == len(self._domain_rows):
                     grown = np.zeros((max(64, 2 * k), fleet.ROW))
                     grown[:k] = self._domain_rows[:k]

@@ -146,23 +146,29 @@ def hypot(a, b):
 
 
 @numba.njit(cache=True)
-def _control(row, x, y, th, phi):
-    """`TubePolicy.control` of one state on the cell of `row`: (v [m/s], omega [rad/s])."""
-    kappa = row[4]
+def _local(row, x, y, th):
+    """The segment's `local_coordinates_1` of one pose (x [m], y [m], theta [rad]) on the
+    cell of `row`: (s [m] along it, d [m] left of it, heading error [rad])."""
     if row[0] == 0.0:                                   # Line.local_coordinates_1
         dx, dy = x - row[1], y - row[2]
         c, sn = math.cos(row[3]), math.sin(row[3])
-        d = -sn * dx + c * dy
-        e = _wrap(th - row[3])
-    else:                                               # Arc.local_coordinates_1
-        rx, ry = x - row[6], y - row[7]
-        rho = 1.0 / kappa
-        sg = 1.0 if rho > 0 else -1.0
-        d = rho - sg * hypot(rx, ry)
-        psi = math.atan2(sg * rx, -sg * ry)
-        psi_mid = row[3] + 0.5 * kappa * row[5]
-        s = 0.5 * row[5] + _wrap(psi - psi_mid) / kappa
-        e = _wrap(th - (row[3] + kappa * s))
+        return c * dx + sn * dy, -sn * dx + c * dy, _wrap(th - row[3])
+    kappa = row[4]                                      # Arc.local_coordinates_1
+    rx, ry = x - row[6], y - row[7]
+    rho = 1.0 / kappa
+    sg = 1.0 if rho > 0 else -1.0
+    d = rho - sg * hypot(rx, ry)
+    psi = math.atan2(sg * rx, -sg * ry)
+    psi_mid = row[3] + 0.5 * kappa * row[5]
+    s = 0.5 * row[5] + _wrap(psi - psi_mid) / kappa
+    return s, d, _wrap(th - (row[3] + kappa * s))
+
+
+@numba.njit(cache=True)
+def _control(row, x, y, th, phi):
+    """`TubePolicy.control` of one state on the cell of `row`: (v [m/s], omega [rad/s])."""
+    kappa = row[4]
+    _s, d, e = _local(row, x, y, th)
     direction = int(row[8])                       # an integer, as in the per-car code
     d_s, theta_s, phi_L, e_b = row[9], row[10], row[11], row[12]
     k_phi, pv_max, pv_min, margin = row[14], row[15], row[16], row[17]
@@ -248,20 +254,8 @@ def _step(veh, x, y, th, phi0, v, w, dt, sinc):
 def _contains(row, x, y, th):
     """`TubePolicy.contains_1` of one pose (x [m], y [m], theta [rad]) in the cell of
     `row`: 0 <= s <= S and E <= 1."""
-    kappa, S = row[4], row[5]
-    if row[0] == 0.0:                                   # Line.local_coordinates_1
-        dx, dy = x - row[1], y - row[2]
-        c, sn = math.cos(row[3]), math.sin(row[3])
-        s, d, e = c * dx + sn * dy, -sn * dx + c * dy, _wrap(th - row[3])
-    else:                                               # Arc.local_coordinates_1
-        rx, ry = x - row[6], y - row[7]
-        rho = 1.0 / kappa
-        sg = 1.0 if rho > 0 else -1.0
-        d = rho - sg * hypot(rx, ry)
-        psi = math.atan2(sg * rx, -sg * ry)
-        psi_mid = row[3] + 0.5 * kappa * S
-        s = 0.5 * S + _wrap(psi - psi_mid) / kappa
-        e = _wrap(th - (row[3] + kappa * s))
+    S = row[5]
+    s, d, e = _local(row, x, y, th)
     if not (0.0 <= s and s <= S):
         return False
     direction = int(row[8])

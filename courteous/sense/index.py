@@ -191,7 +191,6 @@ def _visible_all(world: WorldView, reach: float) -> tuple[np.ndarray, np.ndarray
     return off, jj
 
 
-
 def _visible_step(world: WorldView, reach: float) -> tuple[np.ndarray, np.ndarray]:
     """Return `_visible_all` of this step's world at range `reach` [m], memoised in the
     world (the fleet kernel and the pre-filter share it)."""
@@ -199,6 +198,7 @@ def _visible_step(world: WorldView, reach: float) -> tuple[np.ndarray, np.ndarra
     if vkey not in world.cache:
         world.cache[vkey] = (_visible_all(world, reach), {})
     return world.cache[vkey][0]
+
 
 def _visible_idx(me: CarView, world: WorldView, params: SensorParams) -> np.ndarray:
     """Return the table rows of the cars within `range` (+ their length) of me, not me;

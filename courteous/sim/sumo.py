@@ -1133,8 +1133,9 @@ class SumoPort:
 
     def _path_ahead(self, vid: str, lane: str, look: float) -> Any:
         """Return points (x, y, s) every 0.5 m along SUMO car `vid`'s path from its front
-        bumper on `lane` over `look` [m] (its lane, then the lanes of its next links), or
-        None when SUMO cannot tell."""
+        bumper on `lane` over `look` [m] (its lane, then the lanes of its next links, each
+        internal lane they run through included: `_through`), or None when SUMO cannot
+        tell."""
         import numpy as np
 
         api = self._api
