@@ -350,6 +350,8 @@ def _worker(spec: RunSpec, sweep_dir: str, conn: Any, parent: int) -> None:
     """
     os.setpgrp()
     signal.signal(signal.SIGINT, signal.SIG_IGN)
+    # started while the parent held the signals back: the mask is inherited
+    signal.pthread_sigmask(signal.SIG_UNBLOCK, {signal.SIGINT, signal.SIGTERM})
     _watch_parent(parent)
     row = execute(spec, sweep_dir)
     conn.send(row)
@@ -411,11 +413,14 @@ def run_local(specs: Sequence[RunSpec], out: str, workers: int, timeout: float |
                 recv, send = ctx.Pipe(duplex=False)
                 proc = ctx.Process(target=_worker, args=(spec, out, send, os.getpid()),
                                    name=f"sweep-{spec.name()}", daemon=True)
-                proc.start()
-                send.close()
-                now = time.monotonic()
-                limit = default_timeout(spec.duration) if timeout is None else timeout
-                running.append(_Job(spec, attempt, proc, recv, now, now + limit))
+                # a signal during the start would leave a half-started worker that no one
+                # kills (it prints its own traceback): it waits until the job is listed
+                with _signals_held():
+                    proc.start()
+                    send.close()
+                    now = time.monotonic()
+                    limit = default_timeout(spec.duration) if timeout is None else timeout
+                    running.append(_Job(spec, attempt, proc, recv, now, now + limit))
             wait = max(0.0, min(j.deadline for j in running) - time.monotonic())
             ready = set(mpc.wait([j.conn for j in running]
                                  + [j.process.sentinel for j in running], timeout=wait))
