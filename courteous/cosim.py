@@ -1455,9 +1455,10 @@ def views_from_road(road: RoadNetwork, chains: Mapping[str, Sequence[str]] | Non
     chains: sensor lane id -> the driving lanes (`RoadNetwork.lanes` ids) it runs along, in
     travel order (default `sensor_lanes`: one sensor lane per car lane). Lanes: one
     `LaneView` per chain, its centre line the lanes' centre lines joined, with its stop line
-    (the arc length [m] along it of the end of its last lane) when a traffic light governs
-    that last lane. Spaces: one `SpaceView` per space on a chained lane (lane = the chain's
-    id, start / end = its curb segment's ends, travel order). light_lanes: sensor lane id ->
+    (the arc length [m] along it of its last lane's stop line: its end less its
+    `stop_offset`) when a traffic light governs that last lane. Spaces: one `SpaceView` per
+    space on a chained lane (lane = the chain's id, start / end = its curb segment's ends,
+    travel order). light_lanes: sensor lane id ->
     the SUMO lane whose light to ask. Paths through junctions come from the policy
     deployment (`policy_views`).
     """
@@ -1474,7 +1475,8 @@ def views_from_road(road: RoadNetwork, chains: Mapping[str, Sequence[str]] | Non
         stop = None
         if last in governed:
             end = road.lanes[last].shape[-1]
-            stop = float(LineString(shape).project(Point(end)))
+            stop = max(0.0, float(LineString(shape).project(Point(end)))
+                       - road.lanes[last].stop_offset)
             light_lanes[cid] = last
         lanes[cid] = LaneView(cid, shape, lane_width, False, stop)
         chain_of.update({lid: cid for lid in chain})

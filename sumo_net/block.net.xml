@@ -245,69 +245,91 @@
     </edge>
 
     <edge id="E_in" from="NE" to="SE" priority="2" type="ring">
+        <stopOffset vClasses="all" value="2.00"/>
         <lane id="E_in_0" index="0" speed="5.00" length="46.00" width="3.00" shape="48.50,23.00 48.50,-23.00"/>
     </edge>
     <edge id="E_out" from="SE" to="NE" priority="2" type="ring">
+        <stopOffset vClasses="all" value="2.00"/>
         <lane id="E_out_0" index="0" speed="5.00" length="46.00" width="3.00" shape="51.50,-23.00 51.50,23.00"/>
     </edge>
     <edge id="N_in_0" from="NW" to="NT" priority="2" type="ring">
+        <stopOffset vClasses="all" value="2.00"/>
         <lane id="N_in_0_0" index="0" speed="5.00" length="32.00" width="3.00" shape="-41.00,30.50 -9.00,30.50"/>
     </edge>
     <edge id="N_in_1" from="NT" to="NE" priority="2" type="ring">
+        <stopOffset vClasses="all" value="2.00"/>
         <lane id="N_in_1_0" index="0" speed="5.00" length="32.00" width="3.00" shape="9.00,30.50 41.00,30.50"/>
     </edge>
     <edge id="N_out_0" from="NE" to="NT" priority="2" type="ring">
+        <stopOffset vClasses="all" value="2.00"/>
         <lane id="N_out_0_0" index="0" speed="5.00" length="32.00" width="3.00" shape="41.00,33.50 9.00,33.50"/>
     </edge>
     <edge id="N_out_1" from="NT" to="NW" priority="2" type="ring">
+        <stopOffset vClasses="all" value="2.00"/>
         <lane id="N_out_1_0" index="0" speed="5.00" length="32.00" width="3.00" shape="-9.00,33.50 -41.00,33.50"/>
     </edge>
     <edge id="S_in_0" from="SE" to="ST" priority="2" type="ring">
+        <stopOffset vClasses="all" value="2.00"/>
         <lane id="S_in_0_0" index="0" speed="5.00" length="32.00" width="3.00" shape="41.00,-30.50 9.00,-30.50"/>
     </edge>
     <edge id="S_in_1" from="ST" to="SW" priority="2" type="ring">
+        <stopOffset vClasses="all" value="2.00"/>
         <lane id="S_in_1_0" index="0" speed="5.00" length="32.00" width="3.00" shape="-9.00,-30.50 -41.00,-30.50"/>
     </edge>
     <edge id="S_out_0" from="SW" to="ST" priority="2" type="ring">
+        <stopOffset vClasses="all" value="2.00"/>
         <lane id="S_out_0_0" index="0" speed="5.00" length="32.00" width="3.00" shape="-41.00,-33.50 -9.00,-33.50"/>
     </edge>
     <edge id="S_out_1" from="ST" to="SE" priority="2" type="ring">
+        <stopOffset vClasses="all" value="2.00"/>
         <lane id="S_out_1_0" index="0" speed="5.00" length="32.00" width="3.00" shape="9.00,-33.50 41.00,-33.50"/>
     </edge>
     <edge id="W_in" from="SW" to="NW" priority="2" type="ring">
+        <stopOffset vClasses="all" value="2.00"/>
         <lane id="W_in_0" index="0" speed="5.00" length="46.00" width="3.00" shape="-48.50,-23.00 -48.50,23.00"/>
     </edge>
     <edge id="W_out" from="NW" to="SW" priority="2" type="ring">
+        <stopOffset vClasses="all" value="2.00"/>
         <lane id="W_out_0" index="0" speed="5.00" length="46.00" width="3.00" shape="-51.50,23.00 -51.50,-23.00"/>
     </edge>
     <edge id="entry_NE_E" from="NE_E_end" to="NE" priority="1" type="stub">
+        <stopOffset vClasses="all" value="2.00"/>
         <lane id="entry_NE_E_0" index="0" speed="5.00" length="41.00" width="3.00" shape="100.00,33.50 59.00,33.50"/>
     </edge>
     <edge id="entry_NE_N" from="NE_N_end" to="NE" priority="1" type="stub">
+        <stopOffset vClasses="all" value="2.00"/>
         <lane id="entry_NE_N_0" index="0" speed="5.00" length="41.00" width="3.00" shape="48.50,82.00 48.50,41.00"/>
     </edge>
     <edge id="entry_NT_N" from="NT_N_end" to="NT" priority="1" type="stub">
+        <stopOffset vClasses="all" value="2.00"/>
         <lane id="entry_NT_N_0" index="0" speed="5.00" length="41.00" width="3.00" shape="-1.50,82.00 -1.50,41.00"/>
     </edge>
     <edge id="entry_NW_N" from="NW_N_end" to="NW" priority="1" type="stub">
+        <stopOffset vClasses="all" value="2.00"/>
         <lane id="entry_NW_N_0" index="0" speed="5.00" length="41.00" width="3.00" shape="-51.50,82.00 -51.50,41.00"/>
     </edge>
     <edge id="entry_NW_W" from="NW_W_end" to="NW" priority="1" type="stub">
+        <stopOffset vClasses="all" value="2.00"/>
         <lane id="entry_NW_W_0" index="0" speed="5.00" length="41.00" width="3.00" shape="-100.00,30.50 -59.00,30.50"/>
     </edge>
     <edge id="entry_SE_E" from="SE_E_end" to="SE" priority="1" type="stub">
+        <stopOffset vClasses="all" value="2.00"/>
         <lane id="entry_SE_E_0" index="0" speed="5.00" length="41.00" width="3.00" shape="100.00,-30.50 59.00,-30.50"/>
     </edge>
     <edge id="entry_SE_S" from="SE_S_end" to="SE" priority="1" type="stub">
+        <stopOffset vClasses="all" value="2.00"/>
         <lane id="entry_SE_S_0" index="0" speed="5.00" length="41.00" width="3.00" shape="51.50,-82.00 51.50,-41.00"/>
     </edge>
     <edge id="entry_ST_S" from="ST_S_end" to="ST" priority="1" type="stub">
+        <stopOffset vClasses="all" value="2.00"/>
         <lane id="entry_ST_S_0" index="0" speed="5.00" length="41.00" width="3.00" shape="1.50,-82.00 1.50,-41.00"/>
     </edge>
     <edge id="entry_SW_S" from="SW_S_end" to="SW" priority="1" type="stub">
+        <stopOffset vClasses="all" value="2.00"/>
         <lane id="entry_SW_S_0" index="0" speed="5.00" length="41.00" width="3.00" shape="-48.50,-82.00 -48.50,-41.00"/>
     </edge>
     <edge id="entry_SW_W" from="SW_W_end" to="SW" priority="1" type="stub">
+        <stopOffset vClasses="all" value="2.00"/>
         <lane id="entry_SW_W_0" index="0" speed="5.00" length="41.00" width="3.00" shape="-100.00,-33.50 -59.00,-33.50"/>
     </edge>
     <edge id="exit_NE_E" from="NE" to="NE_E_end" priority="1" type="stub">

@@ -19,6 +19,7 @@ from pathlib import Path
 import pytest
 
 from courteous import article
+from courteous.road.read import stop_offsets
 from courteous.scenario import Arrival, Demand, Through
 from courteous.scenes import NET
 from courteous.sim.net import read_block
@@ -159,6 +160,7 @@ def test_thirty_sumo_cars_cross_the_block_among_the_courteous_ones(tmp_path):
     for lv in demand.leavers:
         on_road[lv.car_id] = (_event(events, lv.car_id, "leave_start"), math.inf)
     net = sumolib.net.readNet(str(NET), withInternal=True)
+    offsets = stop_offsets(NET)     # the stop lines, 2.0 m before the junctions
     steps: dict[float, list] = {}
     for ts in ET.parse(out / "fcd.xml").getroot().iter("timestep"):
         steps[float(ts.get("time"))] = [(v.get("id"), v.get("lane", ""), float(v.get("pos")),
@@ -177,7 +179,8 @@ def test_thirty_sumo_cars_cross_the_block_among_the_courteous_ones(tmp_path):
                 if lead is not None and lead in on_road:
                     behind_ours += 1
                 elif lead is None and not lane.startswith(":") and \
-                        net.getLane(lane).getLength() - pos < 1.6 and \
+                        net.getLane(lane).getLength() - offsets.get(lane, 0.0) - pos < 1.6 \
+                        and \
                         net.getLane(lane).getEdge().getToNode().getType() == "traffic_light":
                     at_light += 1
             elif speed > 0.5:

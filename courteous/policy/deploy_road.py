@@ -385,13 +385,15 @@ def main(argv: list[str] | None = None) -> int:
     prepares graph's checks (`prepares.run_checks`), and whether every cell is clear of the
     road model's obstacles (`prepares.check_road_collisions`: each failure named by its
     lane, junction or space; ``--no-collisions`` skips it, ``--curb-strip`` sets the road
-    beyond the right edge of a lane without spaces).
+    beyond the right edge of a lane without spaces), and a note naming each stop line a
+    junction cell sweeps over (`courteous.policy.stoplines`).
 
     Exit 0 when everything was deployed and the required checks pass, 1 when something was
     left out (the report names it) or a check failed, 2 on a bad argument or file.
     """
     from courteous.errors import ArgumentParser
     from courteous.policy import prepares as prep
+    from courteous.policy.stoplines import check_stop_lines
     from courteous.road.read import read_network
 
     parser = ArgumentParser(
@@ -425,6 +427,7 @@ def main(argv: list[str] | None = None) -> int:
             checks = prep.run_checks(dep.pset, collisions=False)
             if not args.no_collisions:
                 checks.append(prep.check_road_collisions(dep.pset, road, args.curb_strip))
+            checks.append(check_stop_lines(dep.pset, road))
         else:
             checks = [prep.Check("a lane with spaces is deployed", False,
                                  "no visit goal: no space was deployed (`python -m "

@@ -19,6 +19,13 @@ column j = 0 at the west) prefixes every id of the block with ``r<i>c<j>_`` (``r
 ``link_<a>_<b>``. The ids are names for people: `courteous.road.read` takes the city's
 structure from the compiled net, not from them.
 
+Stop lines: every edge that ends at a junction (ring edges, entries, link streets) has a
+``stopOffset`` of `STOP_OFFSET` = 2.0 m, so that cars wait 2.0 m before the junction's border.
+A right turn's verified tube sweeps the minivan's body 1.49 m back into the end of the lane to
+the left of the one it turns into (a car waiting there would stand in its way); 2.0 m keeps a
+waiting car 0.1 m or more clear of every junction cell's swept domain
+(`courteous.policy.stoplines`, ``python -m courteous.policy.deploy_road``).
+
 World frame [m]: x east, y north; the city is centred at (0, 0) (block (i, j) at
 ((j - (C-1)/2) PITCH_X, ((R-1)/2 - i) PITCH_Y)).
 
@@ -30,14 +37,15 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-__all__ = ["City", "PITCH_X", "PITCH_Y", "city", "curb_spaces", "edges_xml", "nodes_xml",
-           "parse_blocks"]
+__all__ = ["City", "PITCH_X", "PITCH_Y", "STOP_OFFSET", "city", "curb_spaces", "edges_xml",
+           "nodes_xml", "parse_blocks"]
 
 HALF_X = 50.0  # [m] block centre -> west / east street centre line
 HALF_Y = 32.0  # [m] block centre -> north / south street centre line
 STUB = 50.0  # [m] junction centre -> stub end
 PITCH_X = 2 * (HALF_X + STUB)  # [m] 200: block centre to block centre, west to east
 PITCH_Y = 2 * (HALF_Y + STUB)  # [m] 164: block centre to block centre, north to south
+STOP_OFFSET = 2.0  # [m] stop line -> junction border on every edge that ends at a junction
 
 # junction -> (x, y) offset from the block centre [m], SUMO node type
 JUNCTIONS: dict[str, tuple[float, float, str]] = {
@@ -83,12 +91,14 @@ class Node:
 
 @dataclass(frozen=True)
 class EdgeSpec:
-    """One edge of the plain-XML sources: id, from and to node, edge type."""
+    """One edge of the plain-XML sources: id, from and to node, edge type, and how far
+    before its end its stop line lies [m] (0: at its end)."""
 
     id: str
     src: str
     dst: str
     type: str
+    stop_offset: float = 0.0
 
 
 @dataclass(frozen=True)
@@ -145,20 +155,22 @@ def city(rows: int, cols: int) -> City:
             for jid, (dx, dy, kind) in JUNCTIONS.items():
                 tl = p + jid if kind == "traffic_light" else None
                 nodes.append(Node(p + jid, cx + dx, cy + dy, kind, tl))
-            ring += [EdgeSpec(p + eid, p + a, p + b, "ring") for eid, a, b in RING_EDGES]
+            ring += [EdgeSpec(p + eid, p + a, p + b, "ring", STOP_OFFSET)
+                     for eid, a, b in RING_EDGES]
             for jid, d in STUBS:
                 di, dj, meets = _NEIGHBOUR[d]
                 ni, nj = i + di, j + dj
                 here = p + jid
                 if 0 <= ni < rows and 0 <= nj < cols:
                     there = prefix(rows, cols, ni, nj) + meets[jid]
-                    links.append(EdgeSpec(f"link_{here}_{there}", here, there, "stub"))
+                    links.append(EdgeSpec(f"link_{here}_{there}", here, there, "stub",
+                                          STOP_OFFSET))
                     continue
                 x, y, _ = JUNCTIONS[jid]
                 end = Node(f"{here}_{d}_end", cx + x + _STEP[d][0], cy + y + _STEP[d][1],
                            "dead_end")
                 ends.append(end)
-                entries.append(EdgeSpec(f"entry_{here}_{d}", end.id, here, "stub"))
+                entries.append(EdgeSpec(f"entry_{here}_{d}", end.id, here, "stub", STOP_OFFSET))
                 exits.append(EdgeSpec(f"exit_{here}_{d}", here, end.id, "stub"))
     return City(rows, cols, tuple(nodes + ends), tuple(ring + entries + exits + links),
                 tuple(prefixes))
@@ -193,7 +205,9 @@ def edges_xml(c: City) -> str:
         'xsi:noNamespaceSchemaLocation="http://sumo.dlr.de/xsd/edges_file.xsd">',
     ]
     for e in c.edges:
-        lines.append(f'    <edge id="{e.id}" from="{e.src}" to="{e.dst}" type="{e.type}"/>')
+        head = f'    <edge id="{e.id}" from="{e.src}" to="{e.dst}" type="{e.type}"'
+        lines.append(f'{head}><stopOffset value="{e.stop_offset:.2f}"/></edge>'
+                     if e.stop_offset > 0.0 else f"{head}/>")
     lines.append("</edges>")
     return "\n".join(lines) + "\n"
 

@@ -149,7 +149,9 @@ class Lane:
     (SUMO's length, measured along the shape); speed [m/s]; from_junction / to_junction: the
     junctions at its start and end; junction: the junction an internal lane lies in (None for
     a driving lane); spaces: the ids of the spaces along its curb, travel order; vclasses:
-    SUMO's vehicle classes allowed on it (``cars``: passenger cars among them).
+    SUMO's vehicle classes allowed on it (``cars``: passenger cars among them); stop_offset:
+    how far before its end cars wait for its junction [m] (SUMO's ``stopOffset``; the stop
+    line is at ``length - stop_offset``).
     """
 
     id: str
@@ -165,6 +167,7 @@ class Lane:
     junction: str | None = None
     spaces: tuple[str, ...] = ()
     vclasses: tuple[str, ...] = ("passenger",)
+    stop_offset: float = 0.0
 
     @property
     def cars(self) -> bool:
@@ -178,8 +181,16 @@ class Lane:
 
     @property
     def end_pose(self) -> Pose:
-        """Return the pose (x [m], y [m], heading [rad]) at the lane's end (the stop line)."""
+        """Return the pose (x [m], y [m], heading [rad]) at the lane's end."""
         return self.path.end_pose
+
+    @property
+    def stop_pose(self) -> Pose:
+        """Return the pose (x [m], y [m], heading [rad]) at the lane's stop line."""
+        if self.stop_offset <= 0.0:
+            return self.path.end_pose
+        p = self.path.pose_at(max(0.0, self.path.length - self.stop_offset))
+        return (float(p[0]), float(p[1]), float(p[2]))
 
 
 @dataclass(frozen=True)
@@ -259,9 +270,9 @@ class TrafficLight:
         return self.programs.get(self.program, ())
 
     def stop_lines(self, lanes: dict[str, Lane]) -> dict[str, Pose]:
-        """Return in-lane id -> its end pose (the stop line) for every lane this light
-        governs."""
-        return {c.from_lane: lanes[c.from_lane].end_pose for _, c in self.links}
+        """Return in-lane id -> its stop line's pose (`Lane.stop_pose`) for every lane this
+        light governs."""
+        return {c.from_lane: lanes[c.from_lane].stop_pose for _, c in self.links}
 
 
 @dataclass(frozen=True)

@@ -12,6 +12,11 @@ of the lane (left with ``lefthand="true"``), ``width`` [m] wide (SUMO's default 
 Angled areas (``angle`` not 0) and explicit ``<space>`` elements are not parallel spaces
 along a curb: they are refused with the area named.
 
+Stop lines: a lane's ``stopOffset`` (its own, else its edge's) that applies to passenger cars
+(``vClasses`` names ``passenger`` or is ``all``, and ``exceptions`` does not name it) sets
+`Lane.stop_offset`: cars wait that far before the lane's end. sumolib does not read it, so
+the net is parsed for it once more with the standard XML parser (`stop_offsets`).
+
 Every bad input is a `NetworkError` whose message names the file (and line when the parser
 gives one).
 """
@@ -38,7 +43,7 @@ from courteous.road.model import (
     space_geometry,
 )
 
-__all__ = ["default_parking_path", "read_network"]
+__all__ = ["default_parking_path", "read_network", "stop_offsets"]
 
 DEFAULT_PARKING_WIDTH = 3.2  # [m] SUMO's parkingArea width when the file gives none
 
@@ -76,6 +81,44 @@ def _load(path: Path):
 
 def _shape(lane) -> tuple[tuple[float, float], ...]:
     return tuple((float(p[0]), float(p[1])) for p in lane.getShape())
+
+
+def _applies_to_cars(el: ET.Element) -> bool:
+    """Return whether a ``stopOffset`` element applies to passenger cars."""
+    classes = (el.get("vClasses") or "all").split()
+    exceptions = (el.get("exceptions") or "").split()
+    return ("all" in classes or "passenger" in classes) and "passenger" not in exceptions
+
+
+def stop_offsets(path: str | Path) -> dict[str, float]:
+    """Return lane id -> its stop offset for passenger cars [m] of a SUMO net (lanes with one
+    only; module docstring); NetworkError naming the file on a malformed one."""
+    path = Path(path)
+    out: dict[str, float] = {}
+    try:
+        for _, el in ET.iterparse(path):
+            if el.tag != "edge":
+                continue
+            if el.get("function") != "internal":
+                edge_off = 0.0
+                for so in el.findall("stopOffset"):
+                    if _applies_to_cars(so):
+                        edge_off = float(so.get("value", "0"))
+                for ln in el.findall("lane"):
+                    off = edge_off
+                    for so in ln.findall("stopOffset"):
+                        if _applies_to_cars(so):
+                            off = float(so.get("value", "0"))
+                    if off != 0.0:
+                        out[str(ln.get("id"))] = off
+            el.clear()
+    except (ET.ParseError, ValueError) as exc:
+        raise NetworkError(f"bad stopOffset: {exc}", str(path)) from None
+    bad = [lid for lid, off in out.items() if not (math.isfinite(off) and off >= 0.0)]
+    if bad:
+        raise NetworkError(f"lane {bad[0]}: stopOffset {out[bad[0]]} is not a length >= 0",
+                           str(path))
+    return out
 
 
 def _lane(lane, path: Path, junction: str | None = None) -> Lane:
@@ -207,9 +250,16 @@ def read_network(net_path: str | Path, parking_path: str | Path | None = None, *
     net = _load(npath)
     lanes: dict[str, Lane] = {}
     edges: dict[str, Edge] = {}
+    offsets = stop_offsets(npath)
     for e in net.getEdges(withInternal=False):
         for ln in e.getLanes():
             lanes[ln.getID()] = _lane(ln, npath)
+            if ln.getID() in offsets:
+                from dataclasses import replace
+
+                lanes[ln.getID()] = replace(lanes[ln.getID()],
+                                            stop_offset=min(offsets[ln.getID()],
+                                                            lanes[ln.getID()].length))
         edges[e.getID()] = Edge(e.getID(), e.getFromNode().getID(), e.getToNode().getID(),
                                 tuple(ln.getID() for ln in e.getLanes()))
     internal: dict[str, Lane] = {}

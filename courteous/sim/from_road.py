@@ -30,7 +30,7 @@ import math
 
 from courteous.errors import NetworkError
 from courteous.road.model import RoadNetwork
-from courteous.sim.net import Block, RingLane, Space, Stub, TrafficLight, heading_of
+from courteous.sim.net import Block, RingLane, Space, Stub, TrafficLight
 
 __all__ = ["block_of", "ring_chains"]
 
@@ -162,9 +162,7 @@ def block_of(road: RoadNetwork, parking_path: str | None = None) -> Block:
     for tid, tl in road.lights.items():
         stop_lines = {}
         for c in (c for c in road.connections if c.tl == tid):  # the net's order
-            shape = road.lanes[c.from_lane].shape
-            stop_lines[c.from_lane] = (shape[-1][0], shape[-1][1],
-                                       heading_of(shape[-2], shape[-1]))
+            stop_lines[c.from_lane] = road.lanes[c.from_lane].stop_pose
         lights[tid] = TrafficLight(
             id=tid, junction=tid if tid in tl.junctions else min(tl.junctions, default=""),
             links=tuple((c.from_lane, c.to_lane, k) for k, c in tl.links),

@@ -578,6 +578,8 @@ class SumoPort:
         self._lane_geom: dict[str, tuple[Any, Any]] = {}  # lane -> (points, arc lengths)
         self._succ_lane: dict[str, str | None] = {}      # internal lane -> its successor
         self._decel: dict[str, float] = {}               # SUMO car -> its decel [m/s^2]
+        self._stop_offsets: dict[str, float] | None = None  # lane -> its stop offset [m]
+        self._foes_of: dict[str, frozenset[str]] = {}    # internal lane -> `_internal_foes`
 
     # -- time ---------------------------------------------------------------------------------
     @property
@@ -985,9 +987,12 @@ class SumoPort:
         the bodies of what that car claims ahead on its path (`claim_path`: its next
         stretch, unless a red light holds it or it waits for this SUMO car);
         its speed is then capped (``vehicle.setSpeed``) so that it can stop `GUARD_GAP` [m]
-        short of it at its deceleration, and released (``setSpeed(-1)``) once its path is
-        clear. This is SUMO's own rule of a body in the way, applied to our cars: a SUMO car
-        never drives into the body of one of ours, whatever the right of way.
+        short of it at its deceleration (at its lane's stop line, the net's ``stopOffset``
+        before the lane's end, when that point lies past the line and the car is not more
+        than `GUARD_GAP` past it: it waits for our car at the junction's stop line, not
+        against the body of a car turning through it), and released (``setSpeed(-1)``) once
+        its path is clear. This is SUMO's own rule of a body in the way, applied to our cars:
+        a SUMO car never drives into the body of one of ours, whatever the right of way.
         """
         api = self._api
         caps: dict[str, float] = {}
@@ -1034,30 +1039,67 @@ class SumoPort:
                         others: dict[str, CarState]) -> dict[str, frozenset[str]]:
         """Return, for each SUMO car standing within `JUNCTION_NEAR` [m] of a moving car
         of ours, the cars of ours SUMO's junction model lists as its foes ahead
-        (``vehicle.getJunctionFoes`` over `JUNCTION_LOOK` [m] of its route): the cars it
-        stands for at a junction. SUMO sees our cars on the lanes it maps them to, so a SUMO
-        car inside a junction waits for one of ours on a foe lane there, which the guard
-        alone does not tell."""
+        (``vehicle.getJunctionFoes`` over `JUNCTION_LOOK` [m] of its route), and, for one
+        standing inside a junction at a left turn's waiting point, the cars of ours SUMO
+        maps onto the foe lanes of the turn's second half (`_internal_foes`;
+        ``getJunctionFoes`` does not list the foes of such an internal junction): the cars
+        it stands for at a junction. SUMO sees our cars on the lanes it maps them to, so a
+        SUMO car inside a junction waits for one of ours on a foe lane there, which the
+        guard alone does not tell."""
         out: dict[str, frozenset[str]] = {}
         if not moving:
             return out
         get = getattr(self._api.vehicle, "getJunctionFoes", None)
-        if get is None:                 # a SUMO older than 1.17
-            return out
         ours = {cid for cid, _ in moving}
+        mapped: dict[str, str] | None = None      # our cars near -> the lane SUMO maps them to
         for vid, o in others.items():
-            if abs(o.v) > 0.1 or vid in self._rogues or not any(
-                    abs(c.x - o.x) < JUNCTION_NEAR and abs(c.y - o.y) < JUNCTION_NEAR
-                    for _, c in moving):
+            if abs(o.v) > 0.1 or vid in self._rogues:
                 continue
-            try:
-                foes = get(vid, JUNCTION_LOOK)
-            except Exception:           # gone from SUMO meanwhile
+            near = [cid for cid, c in moving
+                    if abs(c.x - o.x) < JUNCTION_NEAR and abs(c.y - o.y) < JUNCTION_NEAR]
+            if not near:
                 continue
-            mine = frozenset(str(f[0]) for f in foes if str(f[0]) in ours)
+            mine: set[str] = set()
+            if get is not None:         # SUMO 1.17 and later
+                try:
+                    foes = get(vid, JUNCTION_LOOK)
+                except Exception:       # gone from SUMO meanwhile
+                    continue
+                mine.update(str(f[0]) for f in foes if str(f[0]) in ours)
+            if o.lane.startswith(":"):
+                foe_lanes = self._internal_foes(o.lane)
+                if foe_lanes:
+                    if mapped is None:
+                        mapped = {}
+                    for cid in near:
+                        if cid not in mapped:
+                            try:
+                                mapped[cid] = str(self._api.vehicle.getLaneID(cid))
+                            except Exception:   # not in SUMO (parked there, or gone)
+                                mapped[cid] = ""
+                        if mapped[cid] in foe_lanes:
+                            mine.add(cid)
             if mine:
-                out[vid] = mine
+                out[vid] = frozenset(mine)
         return out
+
+    def _internal_foes(self, lane: str) -> frozenset[str]:
+        """Return the internal lanes whose cars a car waiting at the end of internal lane
+        `lane` yields to: the foes (``lane.getInternalFoes``) of the internal lane its link
+        leads through next (a left turn's second half, past its waiting point inside the
+        junction), or none when its link leads out of the junction."""
+        hit = self._foes_of.get(lane)
+        if hit is None:
+            api = self._api
+            try:
+                links = api.lane.getLinks(lane)
+                via = str(links[0][4]) if links else ""
+                hit = frozenset(str(x) for x in api.lane.getInternalFoes(via)) if via \
+                    else frozenset()
+            except Exception:           # a SUMO without getInternalFoes
+                hit = frozenset()
+            self._foes_of[lane] = hit
+        return hit
 
     def held_back(self) -> dict[str, frozenset[str]]:
         """Return SUMO's cars held back for ours at the last step: car -> the cars of ours
@@ -1087,9 +1129,10 @@ class SumoPort:
                 < look + max(abs(b[4]), abs(b[5])) + b[6] + o.width]
         if not near:
             return None
-        pts = self._path_ahead(vid, o.lane, look)
-        if pts is None:
+        got = self._path_ahead(vid, o.lane, look)
+        if got is None:
             return None
+        pts, to_end = got
         first, whose = math.inf, ""
         for bx, by, c, s, lo, hi, hw, cid, _, waiting in near:
             reach = 0.5 * o.width + (GUARD_YIELD_MARGIN if vid in waiting else GUARD_MARGIN)
@@ -1103,7 +1146,24 @@ class SumoPort:
         if not math.isfinite(first):
             return None
         room = first - GUARD_GAP
+        if not o.lane.startswith(":"):
+            to_stop = to_end - self._stop_offset(o.lane)
+            if -GUARD_GAP <= to_stop < first:    # the body lies past its stop line
+                room = min(room, max(0.0, to_stop))     # it waits there (or halts just past)
         return (0.0 if room < 0.5 else math.sqrt(2.0 * decel * room)), whose
+
+    def _stop_offset(self, lane: str) -> float:
+        """Return a lane's stop offset for cars [m] (the net's ``stopOffset``; 0 when the
+        net cannot be read for it)."""
+        if self._stop_offsets is None:
+            from courteous.errors import NetworkError
+            from courteous.road.read import stop_offsets
+
+            try:
+                self._stop_offsets = stop_offsets(self.simulation.net_path)
+            except (NetworkError, OSError):
+                self._stop_offsets = {}
+        return self._stop_offsets.get(lane, 0.0)
 
     def _geom(self, lane: str) -> tuple[Any, Any]:
         """Return a SUMO lane's shape points (n, 2) [m] and their arc lengths (n,) [m]."""
@@ -1131,11 +1191,11 @@ class SumoPort:
             seq.append(nxt)
             cur = nxt
 
-    def _path_ahead(self, vid: str, lane: str, look: float) -> Any:
+    def _path_ahead(self, vid: str, lane: str, look: float) -> tuple[Any, float] | None:
         """Return points (x, y, s) every 0.5 m along SUMO car `vid`'s path from its front
         bumper on `lane` over `look` [m] (its lane, then the lanes of its next links, each
-        internal lane they run through included: `_through`), or None when SUMO cannot
-        tell."""
+        internal lane they run through included: `_through`) and the distance s [m] to the
+        end of `lane`, or None when SUMO cannot tell."""
         import numpy as np
 
         api = self._api
@@ -1155,7 +1215,8 @@ class SumoPort:
         out = []
         done = 0.0
         start = pos
-        for ln in seq:
+        to_end = math.inf
+        for k, ln in enumerate(seq):
             xy, arc = self._geom(ln)
             if len(xy) < 2:
                 continue
@@ -1166,13 +1227,15 @@ class SumoPort:
                                             np.interp(ss, arc, xy[:, 1]),
                                             done + ss - start]))
             done += total - min(start, total)
+            if k == 0:
+                to_end = done
             start = 0.0
             if done >= look:
                 break
         if not out:
             return None
         pts = np.concatenate(out)
-        return pts[pts[:, 2] <= look]
+        return pts[pts[:, 2] <= look], to_end
 
     def claims(self) -> dict[str, str]:
         """Return car id -> the SUMO lane whose stretch it claims now (see `intend`)."""

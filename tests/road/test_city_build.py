@@ -32,6 +32,13 @@ def test_the_one_block_city_is_the_committed_block_sources():
         (NET_DIR / "block.nod.xml").read_text(), "node")
     assert elements(edges_xml(c), "edge") == elements(
         (NET_DIR / "block.edg.xml").read_text(), "edge")
+    # the stop lines 2.0 m before the junction on every edge that ends at one
+    offsets = [(e.get("id"), [so.attrib for so in e.iter("stopOffset")])
+               for e in ET.fromstring(edges_xml(c)).iter("edge")]
+    assert offsets == [(e.get("id"), [so.attrib for so in e.iter("stopOffset")]) for e in
+                       ET.fromstring((NET_DIR / "block.edg.xml").read_text()).iter("edge")]
+    assert {e: o[0]["value"] if o else None for e, o in offsets if not e.startswith("exit_")} \
+        == {e: "2.00" for e, _ in offsets if not e.startswith("exit_")}
 
 
 @pytest.mark.parametrize("rows,cols", [(1, 1), (2, 2), (2, 3), (3, 3)])

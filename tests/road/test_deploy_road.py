@@ -59,7 +59,9 @@ def test_the_cli_reports_counts_and_exits_0_when_all_is_deployed(capsys):
     out = capsys.readouterr().out
     assert "  total      390" in out and "prepares edges: 498" in out
     assert "not deployed: 0" in out
-    assert out.count("  PASS  ") == 4 and "FAIL" not in out    # the prepares graph's checks
+    # the prepares graph's 4 checks and the stop lines' note
+    assert out.count("  PASS  ") == 5 and "FAIL" not in out and "NOTE" not in out
+    assert "PASS  stop lines clear of the junction cells: every stop line clears" in out
     assert "visit policies in one strong component: all 12 in one component" in out
 
 

@@ -1,5 +1,6 @@
 """The port's guard (`SumoPort._guard`): the path ahead of a SUMO car, along which it is
-checked against our bodies and claims, runs through every internal lane of a junction."""
+checked against our bodies and claims, runs through every internal lane of a junction; a
+SUMO car held for one of ours past its stop line waits at the line."""
 
 from __future__ import annotations
 
@@ -43,7 +44,7 @@ def test_the_path_ahead_of_a_car_in_a_left_turn_runs_through_the_turns_second_ha
             lane = api.vehicle.getLaneID("t") if "t" in api.vehicle.getIDList() else ""
             if lane in (src, first) and lane not in seen:     # before the turn, and in it
                 seen.add(lane)
-                pts = port._path_ahead("t", lane, 25.0)
+                pts, to_end = port._path_ahead("t", lane, 25.0)
                 steps = np.hypot(*np.diff(pts[:, :2], axis=0).T)
                 assert steps.max() < 0.55, lane
                 gaps = [np.hypot(*(pts[:, :2] - p).T).min() for p in shape[1:-1]]
@@ -51,5 +52,73 @@ def test_the_path_ahead_of_a_car_in_a_left_turn_runs_through_the_turns_second_ha
             if lane == first:
                 break
         assert seen == {src, first}
+    finally:
+        port.close()
+
+
+@pytest.mark.sumo
+def test_a_sumo_car_waits_at_its_stop_line_for_a_turn_that_sweeps_past_it():
+    """One of ours stands half-way through the right turn from N_in onto E_in at NE (the
+    pose of the campaign's standoff at occupancy 0.5, seed 4), its front corner swung out over
+    the end of E_out. A SUMO car coming up E_out on green is held by the guard at E_out's stop
+    line (2.0 m before its end: the net's stopOffset; it halts within 0.25 m past it), clear
+    of the turn; the guard used to let it drive on to 1 m short of our car's body, in the
+    turn's way."""
+    from courteous.sim.sumo import SumoSimulation
+
+    port = SumoPort(SumoSimulation(NET, step_length=0.05))
+    try:
+        api = port._api
+        for tls in api.trafficlight.getIDList():
+            api.trafficlight.setProgram(tls, "off")
+        pose = (47.8128, 26.1498, np.radians(-65.256))
+        port.add_car("p10", *pose)
+        api.route.add("r", ["E_out", "exit_NE_N"])
+        api.vehicle.add("t07", "r", departPos="20", departSpeed="5")
+        length = api.lane.getLength("E_out_0")
+        last = None
+        for _ in range(400):
+            port.set_pose("p10", *pose, 0.0)
+            port.step()
+            if "t07" not in api.vehicle.getIDList():
+                break
+            last = (api.vehicle.getLaneID("t07"), api.vehicle.getLanePosition("t07"),
+                    api.vehicle.getSpeed("t07"))
+        assert last is not None and last[0] == "E_out_0" and last[2] < 0.01
+        assert length - 2.0 - 0.6 <= last[1] <= length - 2.0 + 0.25   # at the line
+        assert port.guard_waits.get("t07") == "p10"
+    finally:
+        port.close()
+
+
+@pytest.mark.sumo
+def test_a_sumo_car_at_a_left_turns_waiting_point_is_held_for_ours_on_a_foe_lane():
+    """A SUMO car turning left from the north stub at NW waits inside the junction, at its
+    turn's internal waiting point, for oncoming traffic; one of ours standing with its front
+    1.9 m into the junction from W_in (the campaign's stall at occupancy 0.65, seed 2) is
+    mapped by SUMO onto the straight path north, a foe of the turn's second half. The port
+    lists that SUMO car as held back for ours (`junction_waits`), which SUMO's
+    ``getJunctionFoes`` does not tell for an internal junction, so our car does not yield
+    to the car that waits for it."""
+    from courteous.sim.sumo import SumoSimulation
+
+    port = SumoPort(SumoSimulation(NET, step_length=0.05))
+    try:
+        api = port._api
+        for tls in api.trafficlight.getIDList():
+            api.trafficlight.setProgram(tls, "off")
+        pose = (-48.5, 20.924, np.pi / 2)
+        port.add_car("p07", *pose)
+        api.route.add("r", ["entry_NW_N", "N_in_0"])
+        api.vehicle.add("t08", "r", departPos="20", departSpeed="5")
+        for _ in range(200):
+            port.set_pose("p07", *pose, 0.0)
+            port.step()
+        lane = api.vehicle.getLaneID("t08")
+        assert lane.startswith(":NW_") and api.vehicle.getSpeed("t08") < 0.01
+        assert api.lane.getLinks(lane)[0][4]            # a turn's first half: it waits inside
+        assert api.vehicle.getLaneID("p07") in port._internal_foes(lane)
+        assert port.junction_waits == {"t08": frozenset({"p07"})}
+        assert port.held_back() == {"t08": frozenset({"p07"})}
     finally:
         port.close()
