@@ -55,6 +55,7 @@ from courteous.sense import (
     WorldView,
     claimed_poses,
     first_hazard,
+    is_physical,
     park,
 )
 from courteous.sim.port import SIGNAL_LEFT, SIGNAL_RIGHT, CarState, Simulator
@@ -947,8 +948,7 @@ class Cosim:
             if cmd.hazards:
                 st["hazard_time"] += dt
                 waits[cid] = {h.other for h in cmd.hazards if h.other}
-                shown[cid] = {h.other: h.cause == "safe_distance" for h in cmd.hazards
-                              if h.other}
+                shown[cid] = {h.other: is_physical(h) for h in cmd.hazards if h.other}
             if abs(cmd.v) <= 0.1:
                 stopped.add(cid)
                 st["stop_time"] += dt
@@ -1455,8 +1455,12 @@ def views_from_road(road: RoadNetwork, chains: Mapping[str, Sequence[str]] | Non
     chains: sensor lane id -> the driving lanes (`RoadNetwork.lanes` ids) it runs along, in
     travel order (default `sensor_lanes`: one sensor lane per car lane). Lanes: one
     `LaneView` per chain, its centre line the lanes' centre lines joined, with its stop line
-    (the arc length [m] along it of its last lane's stop line: its end less its
-    `stop_offset`) when a traffic light governs that last lane. Spaces: one `SpaceView` per
+    (the arc length [m] along it of the end of its last lane: the junction's border, where
+    its cells end) when a traffic light governs that last lane. Our cars wait for a red
+    light at the border, not at the net's stop line (`Lane.stop_offset`, which keeps SUMO's
+    cars out of our turns' sweeps: `courteous.policy.stoplines`): their own junction rules
+    keep them out of each other's way, and the 2.0 m more that every queue would need cost
+    more at high occupancy (the README's campaign) than it gave. Spaces: one `SpaceView` per
     space on a chained lane (lane = the chain's id, start / end = its curb segment's ends,
     travel order). light_lanes: sensor lane id ->
     the SUMO lane whose light to ask. Paths through junctions come from the policy
@@ -1475,8 +1479,7 @@ def views_from_road(road: RoadNetwork, chains: Mapping[str, Sequence[str]] | Non
         stop = None
         if last in governed:
             end = road.lanes[last].shape[-1]
-            stop = max(0.0, float(LineString(shape).project(Point(end)))
-                       - road.lanes[last].stop_offset)
+            stop = float(LineString(shape).project(Point(end)))
             light_lanes[cid] = last
         lanes[cid] = LaneView(cid, shape, lane_width, False, stop)
         chain_of.update({lid: cid for lid in chain})

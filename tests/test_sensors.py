@@ -23,6 +23,7 @@ from courteous.sense import (
     ahead,
     hazard,
     hazards,
+    is_physical,
     next_space,
     park,
     parking_ahead,
@@ -332,7 +333,13 @@ def test_leaving_car_waits_for_a_moving_car_passing():
 def test_leaving_car_waits_for_a_blocked_merge_zone_and_not_once_committed():
     me = _leaver()
     blocker = east("c", 43.0, v=0.0)             # standing in the lane ahead of my space
-    assert passing(me, world(me, blocker)).value
+    h = passing(me, world(me, blocker))
+    # its body lies in the stretch I merge into: a physical wait, which no order lifts
+    # (`holds` never gives it up, and a chain of waits ending in it is physical), while a
+    # car about to pass me is a wait by order
+    assert h.value and h.body and is_physical(h)
+    h = passing(me, world(me, east("c", 25.0, v=4.0)))
+    assert h.value and not h.body and not is_physical(h)
     committed = CarView("L", 40.0, -1.0, math.radians(25), mode="leave", space="P_E_2",
                         route=("E",))
     assert not passing(committed, world(committed, east("c", 25.0, v=4.0))).value

@@ -1,12 +1,14 @@
 """Stop lines clear of the junction cells: where a waiting car stands in a turning car's way.
 
-A car waiting for a junction stands with its front at its lane's stop line (SUMO's cars
-``jmStoplineGap``, 1 m by default, further back). A junction cell of another approach sweeps
+A SUMO car waiting for a junction stands with its front at its lane's stop line (SUMO's
+``jmStoplineGap``, 1 m by default, further back; `courteous.sim.sumo.SumoPort` holds it there
+too when one of ours is in its way past the line). A junction cell of another approach sweeps
 the minivan's body through the junction, and a right turn's front corner swings back out over
 the end of the lane to the left of the lane it turns into. Where that sweep reaches a car
 waiting at a stop line, the turning car can neither pass it nor wait for it to go: the waiting
 car may itself wait for the turning one (its light, its junction's right of way, the SUMO
-guard), and neither moves.
+guard), and neither moves. (Our own cars wait at the junction's border, where their cells
+end; their junction rules keep them out of each other's sweeps.)
 
 `stop_line_setbacks(pset, road)` measures this for every junction cell deployed over a road
 network (`courteous.policy.deploy_road`). The sweep is the cell's whole domain, not its

@@ -20,11 +20,12 @@ column j = 0 at the west) prefixes every id of the block with ``r<i>c<j>_`` (``r
 structure from the compiled net, not from them.
 
 Stop lines: every edge that ends at a junction (ring edges, entries, link streets) has a
-``stopOffset`` of `STOP_OFFSET` = 2.0 m, so that cars wait 2.0 m before the junction's border.
-A right turn's verified tube sweeps the minivan's body 1.49 m back into the end of the lane to
-the left of the one it turns into (a car waiting there would stand in its way); 2.0 m keeps a
-waiting car 0.1 m or more clear of every junction cell's swept domain
-(`courteous.policy.stoplines`, ``python -m courteous.policy.deploy_road``).
+``stopOffset`` of `STOP_OFFSET` = 2.0 m, so that SUMO's cars wait 2.0 m before the junction's
+border (ours wait at the border, where their cells end). A right turn's verified tube sweeps
+the minivan's body 1.49 m back into the end of the lane to the left of the one it turns into
+(a car waiting there would stand in its way); 2.0 m keeps a waiting car 0.1 m or more clear
+of every junction cell's swept domain (`courteous.policy.stoplines`, ``python -m
+courteous.policy.deploy_road``).
 
 World frame [m]: x east, y north; the city is centred at (0, 0) (block (i, j) at
 ((j - (C-1)/2) PITCH_X, ((R-1)/2 - i) PITCH_Y)).

@@ -181,12 +181,14 @@ class Lane:
 
     @property
     def end_pose(self) -> Pose:
-        """Return the pose (x [m], y [m], heading [rad]) at the lane's end."""
+        """Return the pose (x [m], y [m], heading [rad]) at the lane's end (the junction's
+        border, where our cars stop for a red light)."""
         return self.path.end_pose
 
     @property
     def stop_pose(self) -> Pose:
-        """Return the pose (x [m], y [m], heading [rad]) at the lane's stop line."""
+        """Return the pose (x [m], y [m], heading [rad]) at the net's stop line for cars
+        (`stop_offset` before the lane's end)."""
         if self.stop_offset <= 0.0:
             return self.path.end_pose
         p = self.path.pose_at(max(0.0, self.path.length - self.stop_offset))
@@ -270,9 +272,10 @@ class TrafficLight:
         return self.programs.get(self.program, ())
 
     def stop_lines(self, lanes: dict[str, Lane]) -> dict[str, Pose]:
-        """Return in-lane id -> its stop line's pose (`Lane.stop_pose`) for every lane this
-        light governs."""
-        return {c.from_lane: lanes[c.from_lane].stop_pose for _, c in self.links}
+        """Return in-lane id -> its end pose for every lane this light governs: where our
+        cars stop for it (the junction's border; SUMO's cars stop `Lane.stop_offset` before
+        it, at `Lane.stop_pose`)."""
+        return {c.from_lane: lanes[c.from_lane].end_pose for _, c in self.links}
 
 
 @dataclass(frozen=True)

@@ -122,7 +122,8 @@ def passing(me: CarView, world: WorldView, params: SensorParams = DEFAULT_PARAMS
 
     Busy: a moving car in the lane within `pass_range` behind my space's end (it would pass
     me), or any car in the lane over the stretch I merge into (from my space's start to
-    `merge_zone` beyond its end). Stopped cars behind me do not hold me.
+    `merge_zone` beyond its end: a body in my next stretch, so a physical wait,
+    ``Hazard.body``). Stopped cars behind me do not hold me.
     """
     if me.mode != "leave" or not me.route or me.route[0] not in world.lanes:
         return NO_HAZARD
@@ -148,7 +149,7 @@ def passing(me: CarView, world: WorldView, params: SensorParams = DEFAULT_PARAMS
         s, lat = s[:-1], lat[:-1]
         inlane = np.abs(lat) <= half - 0.1
         if (inlane & (s >= s0) & (s <= s1 + params.merge_zone)).any():
-            return Hazard(True, "passing", c.id)
+            return Hazard(True, "passing", c.id, body=True)   # in the stretch I merge into
         if abs(c.v) > params.moving and (
                 inlane & (s >= s1 - params.pass_range) & (s <= s1)).any():
             return Hazard(True, "passing", c.id)

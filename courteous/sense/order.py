@@ -10,8 +10,9 @@ cars of a step.
 
 - *physically*: another body lies in my next stretch, my corridor from my front bumper
   over `safe_gap`, or on a bend my body swept along my path over that distance (`ahead`'s
-  ``safe_distance``, whatever the other's heading or priority); no order may let me drive
-  into a body;
+  ``safe_distance``, whatever the other's heading or priority), or, leaving a space, in
+  the stretch of lane I merge into (`passing` with ``Hazard.body``); no order may let me
+  drive into a body;
 - *by order*: every other condition that names a car (``crossing``, ``yield_turn``,
   ``parking_conflict``, ``passing``, ``parking_ahead``, ``space_leaving``) makes me wait
   only for a car ahead of me in the order, or for a car that by construction never waits
@@ -192,10 +193,11 @@ def _leads_back(world: WorldView, start: str, me: str) -> bool:
     return False
 
 
-def _physical(h: Hazard) -> bool:
+def is_physical(h: Hazard) -> bool:
     """Return whether a hazard is for a body in my next stretch (`ahead`'s
-    ``safe_distance``) or for no car (a red light): waits that right of way never lifts."""
-    return h.other is None or h.cause == "safe_distance"
+    ``safe_distance``; ``Hazard.body``: a leaving car's merge stretch, `passing`) or for no
+    car (a red light): waits that right of way never lifts."""
+    return h.other is None or h.cause == "safe_distance" or h.body
 
 
 def _without(world: WorldView, cid: str) -> WorldView:
@@ -218,7 +220,7 @@ def holds(cond, me: CarView, world: WorldView, params: SensorParams) -> Hazard:
     last step led back to me, the last for my body (`_leads_back`): waiting for it would
     close a cycle."""
     h = cond(me, world, params)
-    while h.value and not _physical(h):
+    while h.value and not is_physical(h):
         other = world.cars.get(h.other)
         if other is None or not (waits_for_me(other, me, world, params)
                                  or _leads_back(world, h.other, me.id)

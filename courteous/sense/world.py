@@ -396,11 +396,14 @@ class WorldView:
 
 @dataclass(frozen=True)
 class Hazard:
-    """A hazard value with its cause (None when false) and the car it is for (if any)."""
+    """A hazard value with its cause (None when false), the car it is for (if any), and
+    whether that car's body lies in the stretch I move into next (body: a wait that right
+    of way never lifts; ``safe_distance`` always is one, `courteous.sense.order.is_physical`)."""
 
     value: bool
     cause: str | None = None
     other: str | None = None
+    body: bool = False
 
 
 NO_HAZARD = Hazard(False)

@@ -162,7 +162,7 @@ def block_of(road: RoadNetwork, parking_path: str | None = None) -> Block:
     for tid, tl in road.lights.items():
         stop_lines = {}
         for c in (c for c in road.connections if c.tl == tid):  # the net's order
-            stop_lines[c.from_lane] = road.lanes[c.from_lane].stop_pose
+            stop_lines[c.from_lane] = road.lanes[c.from_lane].end_pose   # ours: the border
         lights[tid] = TrafficLight(
             id=tid, junction=tid if tid in tl.junctions else min(tl.junctions, default=""),
             links=tuple((c.from_lane, c.to_lane, k) for k, c in tl.links),

@@ -72,14 +72,10 @@ def test_lane_grid_points_are_aligned_with_the_space_markers(block, pset) -> Non
         assert pset.policies[flows[0]].spaces == (space.id,)
 
 
-def test_junction_cells_start_at_the_border_and_end_at_the_next_lane(block, pset) -> None:
-    # W_in arrives at NW from the south; its stop line lies 2.0 m (stopOffset) before the
-    # junction's border, where the junction cells start
-    x, y, h = block.lights["NW"].stop_lines["W_in_0"]
-    border = (x + 2.0 * math.cos(h), y + 2.0 * math.sin(h), h)
-    assert border == pytest.approx((-48.5, 23.0, math.pi / 2))
+def test_junction_cells_start_at_the_stop_line_and_end_at_the_next_lane(block, pset) -> None:
+    stop = block.lights["NW"].stop_lines["W_in_0"]  # W_in arrives at NW from the south
     for pid in ("turnR:NW:from_S:1", "turnL:NW:from_S:1", "straight:NW:from_S"):
-        assert pset.policies[pid].frame == pytest.approx(border)
+        assert pset.policies[pid].frame == pytest.approx(stop)
     # the right turn from W_in ends where N_in starts (quarter circle, R = 7.5 m)
     assert pset.policies["turnR:NW:from_S:2"].exit_pose() == pytest.approx(
         (-41.0, 30.5, 0.0), abs=1e-9)

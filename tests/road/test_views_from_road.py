@@ -62,8 +62,7 @@ def test_default_views_have_one_lane_per_car_lane_and_every_space(tmp_path):
         assert chains[sv.lane] == (road.spaces[sid].lane,)
     governed = {c.from_lane for tl in road.lights.values() for _, c in tl.links}
     assert {chains[v][0] for v in light_lanes} == governed
-    for vid, sumo_lane in light_lanes.items():     # the net's stopOffset before the end
+    for vid, sumo_lane in light_lanes.items():     # at the border, not the net's stop line
         assert road.lanes[sumo_lane].stop_offset == 2.0
-        assert lanes[vid].stop_line == pytest.approx(road.lanes[sumo_lane].length - 2.0,
-                                                     abs=0.05)
+        assert lanes[vid].stop_line == pytest.approx(road.lanes[sumo_lane].length, abs=0.05)
     assert all(lv.stop_line is None for k, lv in lanes.items() if k not in light_lanes)

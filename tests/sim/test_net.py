@@ -176,13 +176,11 @@ def test_four_signalised_corners_with_a_sensible_program(block, net):
                 for b in green:
                     turn = abs(math.remainder(heading[a] - heading[b], math.pi))
                     assert turn < 1e-6, (light.id, a, b, state)
-        # stop lines lie 11 m before the junction centre (2 m of stopOffset before its 9 m
-        # border), pointing into the junction
+        # stop lines lie 9 m before the junction centre, pointing into the junction
         jx, jy = block.junctions[light.junction]
         for lane, (x, y, h) in light.stop_lines.items():
-            assert math.isclose(math.hypot(jx - x, jy - y), math.hypot(11.0, 1.5),
-                                abs_tol=1e-6)
-            assert (jx - x) * math.cos(h) + (jy - y) * math.sin(h) == pytest.approx(11.0)
+            assert math.isclose(math.hypot(jx - x, jy - y), math.hypot(9.0, 1.5), abs_tol=1e-6)
+            assert (jx - x) * math.cos(h) + (jy - y) * math.sin(h) == pytest.approx(9.0)
             assert net.getLane(lane).getEdge().getToNode().getID() == light.junction
 
 
