@@ -943,3 +943,27 @@ def test_space_holders_kept_for_standing_cars_equal_those_of_every_car():
     assert not _held_by_other(sids[0], held, "p0")
     assert _held_by_other(sids[3], held, "p0") and not _held_by_other(sids[3], held, "a")
     assert not _held_by_other(sids[4], held, None)       # c drives, it does not hold it
+
+
+# -- a path joined from two lanes whose ends miss each other by a few cm --------------------------
+def test_a_hop_of_a_few_cm_where_two_paths_join_has_no_heading_of_its_own():
+    """Two junction cells' paths meet 5.4 cm apart sideways (the NW U-turn's bulb halves in
+    the campaign at occupancy 0.875, seed 3): the joined path dropped no point, and my body
+    placed on the hop stood across the path, so a car standing 1.3 m clear of my swept body
+    was in my next stretch and held my U-turn for good. The hop is no segment now: the path
+    keeps its heading, and the car is clear."""
+    from courteous.sense.index import _ctx
+    from courteous.sense.world import DEFAULT_PARAMS, MIN_SEGMENT, Polyline
+
+    hop = Polyline(np.array([(0.0, 0.0), (1.6, 0.0), (3.2, 0.0), (3.2, 0.054), (4.8, 0.054)]))
+    assert hop.seg_len.min() > MIN_SEGMENT
+    assert np.abs(np.degrees(hop.headings)).max() < 2.0
+    assert tuple(hop.points[-1]) == (4.8, 0.054)                 # the end stays
+    lanes = {"a": LaneView("a", ((0.0, 0.0), (1.6, 0.0), (3.2, 0.0)), junction=True),
+             "b": LaneView("b", ((3.2, 0.054), (4.8, 0.054), (12.0, 0.054)), junction=True)}
+    me = CarView("me", -2.0, 0.0, 0.0, route=("a", "b"))
+    other = CarView("o", 3.0, 3.4, 0.0)                      # 2.4 m left of my path, standing
+    w = WorldView(0.0, {"me": me, "o": other}, lanes, {}, frozenset())
+    ctx = _ctx(me, w, DEFAULT_PARAMS)
+    assert np.isinf(ctx.swept_first(other.samples[None], 6.0, [0.1])[0])
+    assert not ahead(me, w).value

@@ -55,16 +55,31 @@ def _outline(length: float, width: float, rear_overhang: float) -> np.ndarray:
     return out
 
 
+MIN_SEGMENT = 0.1  # [m] the shortest segment a `Polyline` keeps
+
+
 class Polyline:
     """A polyline with arc length, projection and sampling in numpy (no shapely per call).
 
-    points: (n, 2) [m], n >= 2 (repeated points are dropped).
+    points: (n, 2) [m], n >= 2. A point within `MIN_SEGMENT` of the last one kept is
+    dropped (the last point is kept, in place of the one before it): a hop of a few cm where
+    two paths are joined has no meaningful heading, and a body placed along it (`_Ctx`'s
+    swept body) would stand across the path.
     """
 
     def __init__(self, points: np.ndarray) -> None:
         p = np.asarray(points, dtype=float).reshape(-1, 2)
-        keep = np.concatenate([[True], np.hypot(*np.diff(p, axis=0).T) > 1e-9])
-        p = p[keep]
+        if len(p) > 1 and not (np.hypot(*np.diff(p, axis=0).T) > MIN_SEGMENT).all():
+            keep = [0]
+            for i in range(1, len(p)):
+                if math.dist(p[i], p[keep[-1]]) > MIN_SEGMENT:
+                    keep.append(i)
+            if keep[-1] != len(p) - 1 and math.dist(p[-1], p[keep[-1]]) > 1e-9:
+                if len(keep) > 1:
+                    keep[-1] = len(p) - 1        # the end stays where it is
+                else:
+                    keep.append(len(p) - 1)
+            p = p[keep]
         if len(p) < 2:
             raise ValueError("a polyline needs two distinct points")
         seg = np.diff(p, axis=0)
