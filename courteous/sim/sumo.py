@@ -1066,7 +1066,7 @@ class SumoPort:
                 except Exception:       # gone from SUMO meanwhile
                     continue
                 mine.update(str(f[0]) for f in foes if str(f[0]) in ours)
-            if o.lane.startswith(":"):
+            if o.lane and o.lane.startswith(":"):     # (a car parked by SUMO has none)
                 foe_lanes = self._internal_foes(o.lane)
                 if foe_lanes:
                     if mapped is None:
