@@ -531,6 +531,29 @@ def test_on_a_bend_my_next_stretch_is_my_swept_body():
         assert (h.value, h.other) == ((True, "s") if hit else (False, None)), rho
 
 
+# -- two neighbours leaving at once on the same curb ---------------------------------------------
+def test_of_two_neighbours_leaving_at_once_the_later_one_pauses():
+    """The fake-world campaign's collision (stress seeds 46 and 77, 0.085 m deep): l05 and
+    l06 left neighbouring spaces 0.8 s apart; l05 stood half out, waiting for l06 in the
+    lane it merges into, and l06, in its lane and so committed, drove into l05's corner.
+    The later of two manoeuvres on the same curb within `conflict_dist` pauses, as on
+    opposite curbs."""
+    def leaving(cid, k, since):
+        sp = SPACES[f"P_E_{k}"]
+        return CarView(cid, sp.centre[0] - 1.45, sp.centre[1], 0.0, mode="leave",
+                       space=sp.id, since=since, route=("E",))     # still in its space
+
+    early, late = leaving("l05", 2, 53.9), leaving("l06", 1, 54.7)
+    w = world(early, late)
+    h = parking_conflict(late, w)
+    assert (h.value, h.cause, h.other) == (True, "parking_conflict", "l05")
+    assert not parking_conflict(early, w).value
+    far = leaving("l06", 0, 54.7)                           # 14 m on: still within 16 m
+    assert parking_conflict(far, world(early, far)).value
+    assert not parking_conflict(leaving("l07", 4, 54.7),
+                                world(leaving("l05", 0, 53.9), leaving("l07", 4, 54.7))).value
+
+
 # -- two parkers in opposite lanes ----------------------------------------------------------
 def test_later_parker_pauses_for_the_earlier_one():
     a = CarView("a", 43.0, 0.0, 0.0, mode="park", space="P_E_2", since=10.0, route=("E",))

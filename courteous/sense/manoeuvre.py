@@ -160,9 +160,11 @@ def parking_conflict(me: CarView, world: WorldView,
                      params: SensorParams = DEFAULT_PARAMS) -> Hazard:
     """Return a hazard when I park near another car in a manoeuvre that started earlier.
 
-    Two manoeuvres at spaces on opposite curbs within `conflict_dist` sweep towards the
-    same lane divider (article Fig. 6e-f: two cars parking at once; the same holds for a
-    car parking and one leaving a space): the one that started later (`priority`) pauses.
+    Two manoeuvres at spaces within `conflict_dist` of each other sweep the same stretch of
+    lane: on opposite curbs towards the same lane divider (article Fig. 6e-f: two cars
+    parking at once; the same holds for a car parking and one leaving a space), on the same
+    curb beside each other's space (two neighbours leaving at once): the one that started
+    later (`priority`) pauses.
     A leaving car whose body is already in its lane (`_committed`) pauses no more, and no
     car pauses for one that waits for it (`_waits_for`).
     """
@@ -178,8 +180,9 @@ def parking_conflict(me: CarView, world: WorldView,
                 or c.space == me.space:
             continue
         other = world.spaces[c.space]
-        if other.lane == mine.lane:
-            continue                  # same curb: the follower rules keep them apart
+        # opposite curbs: both sweep towards the lane divider; the same curb: each sweeps
+        # the lane beside the other's space (a leaver pulling out past a neighbour that
+        # has begun to pull out itself drives into its protruding corner)
         if math.dist(other.centre, mine.centre) < params.conflict_dist and \
                 priority(c, world) < key and not _waits_for(c, me, world, params):
             return Hazard(True, "parking_conflict", c.id)
