@@ -162,9 +162,10 @@ def parking_conflict(me: CarView, world: WorldView,
 
     Two manoeuvres at spaces within `conflict_dist` of each other sweep the same stretch of
     lane: on opposite curbs towards the same lane divider (article Fig. 6e-f: two cars
-    parking at once; the same holds for a car parking and one leaving a space), on the same
-    curb beside each other's space (two neighbours leaving at once): the one that started
-    later (`priority`) pauses.
+    parking at once; the same holds for a car parking and one leaving a space), and two
+    leavers on the same curb into the lane beside each other's space: the one that started
+    later (`priority`) pauses. (A parker and another manoeuvre on the same curb are kept
+    apart by the follower rules.)
     A leaving car whose body is already in its lane (`_committed`) pauses no more, and no
     car pauses for one that waits for it (`_waits_for`).
     """
@@ -180,9 +181,11 @@ def parking_conflict(me: CarView, world: WorldView,
                 or c.space == me.space:
             continue
         other = world.spaces[c.space]
-        # opposite curbs: both sweep towards the lane divider; the same curb: each sweeps
-        # the lane beside the other's space (a leaver pulling out past a neighbour that
-        # has begun to pull out itself drives into its protruding corner)
+        if other.lane == mine.lane and not (me.mode == c.mode == "leave"):
+            continue                  # same curb: the follower rules keep them apart
+        # opposite curbs: both sweep towards the lane divider; two leavers on the same curb
+        # each pull out into the lane beside the other's space (the later one, pulling out
+        # past a neighbour that has begun to pull out itself, drives into its corner)
         if math.dist(other.centre, mine.centre) < params.conflict_dist and \
                 priority(c, world) < key and not _waits_for(c, me, world, params):
             return Hazard(True, "parking_conflict", c.id)
