@@ -402,16 +402,10 @@ def penetration(cell: TubePolicy, obstacle: shapely.Geometry, n_t: int = 24,
     Bodies at poses on the boundary ellipse every ``station`` [m]; a corner inside the
     obstacle counts its distance to the obstacle's boundary (0 if none is inside).
     """
-    from courteous.policy.verify import _ellipse_points  # the sampler of domain_clearance
+    from courteous.policy.verify import rim_poses  # the sampler of domain_clearance
     from courteous.vehicle import body_corners
 
-    S = cell.segment.length
-    s = np.linspace(0.0, S, max(2, int(math.ceil(S / station)) + 1))
-    t = np.linspace(0.0, 2 * np.pi, n_t, endpoint=False)
-    ss, tt = np.meshgrid(s, t, indexing="ij")
-    poses = _ellipse_points(cell, ss.ravel(), np.ones(ss.size), tt.ravel(), cell.params.D,
-                            cell.params.Theta)
-    pts = shapely.points(body_corners(poses).reshape(-1, 2))
+    pts = shapely.points(body_corners(rim_poses(cell, station, n_t)).reshape(-1, 2))
     inside = shapely.contains(obstacle, pts)
     if not inside.any():
         return 0.0

@@ -65,15 +65,9 @@ class Setback:
 
 def _rim_bodies(cell) -> np.ndarray:
     """Return the body polygons (shapely array) at poses on the rim of a cell's tube."""
-    from courteous.policy.verify import _ellipse_points
+    from courteous.policy.verify import rim_poses
 
-    S = cell.segment.length
-    s = np.linspace(0.0, S, max(2, int(math.ceil(S / _STATION)) + 1))
-    t = np.linspace(0.0, 2.0 * np.pi, _ANGLES, endpoint=False)
-    ss, tt = np.meshgrid(s, t, indexing="ij")
-    poses = _ellipse_points(cell, ss.ravel(), np.ones(ss.size), tt.ravel(), cell.params.D,
-                            cell.params.Theta)
-    return shapely.polygons(body_corners(poses, cell.vehicle))
+    return shapely.polygons(body_corners(rim_poses(cell, _STATION, _ANGLES), cell.vehicle))
 
 
 def _band(lane, half_width: float) -> shapely.Geometry:

@@ -58,6 +58,17 @@ def _ellipse_points(cell: TubePolicy, s: np.ndarray, r: np.ndarray, t: np.ndarra
     return np.column_stack([xy, cell.segment.heading_at(s) + e])
 
 
+def rim_poses(cell: TubePolicy, station: float, n_t: int) -> np.ndarray:
+    """Return poses (k, 3) on the rim of a cell's tube: its boundary ellipse every
+    ``station`` [m] along the cell (both ends included), ``n_t`` angles each."""
+    S = cell.segment.length
+    s = np.linspace(0.0, S, max(2, int(math.ceil(S / station)) + 1))
+    t = np.linspace(0.0, 2 * np.pi, n_t, endpoint=False)
+    ss, tt = np.meshgrid(s, t, indexing="ij")
+    return _ellipse_points(cell, ss.ravel(), np.ones(ss.size), tt.ravel(), cell.params.D,
+                           cell.params.Theta)
+
+
 def sample_domain(cell: TubePolicy, n: int, rng: np.random.Generator) -> np.ndarray:
     """Return n poses (n, 3) uniform in the cell's local coordinates (s, d, err)."""
     s = rng.uniform(0.0, cell.segment.length, n)
