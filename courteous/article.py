@@ -209,6 +209,7 @@ def run(net: str | Path, demand: Any, duration: float, out_dir: str | Path, *,
         CosimConfig,
         policy_views,
         populate,
+        search_capacity,
         views_from_block,
         views_from_road,
     )
@@ -316,7 +317,9 @@ def run(net: str | Path, demand: Any, duration: float, out_dir: str | Path, *,
         sim = fake_simulator(block) if city is None else citymod.fake_simulator(city,
                                                                                  STEP_LENGTH)
     demand.to_json(out / "demand.json")
-    cs = Cosim(sim, lanes, spaces, RunLog(out), CosimConfig(horizon=duration), light_lanes)
+    cs = Cosim(sim, lanes, spaces, RunLog(out),
+               CosimConfig(horizon=duration, search_cap=search_capacity(lanes, spaces)),
+               light_lanes)
     populate(cs, demand, place, pset, park_aut, leave_auts, infos, park_automata=park_auts)
     if disturbances:
         from courteous.disturbances import Disturber

@@ -188,7 +188,9 @@ class AutomatonController:
     hazards that hold, or the first of them, each with its cause and the car it waits
     for); route_depth: how many planned policies ahead the sensed route extends
     (`planned_route`).
-    `since` (priority) is the time the car entered its current mode or intersection.
+    `since` (priority) is the time the car began its current spell of one rank
+    (`courteous.sense.order.priority`): a leaving car that drives on from its space straight
+    into an intersection keeps the time it began to leave.
     """
 
     def __init__(self, car_id: str, executive: Executive, policies: Mapping[str, Policy],
@@ -220,7 +222,7 @@ class AutomatonController:
         self.v = 0.0
         self.since = 0.0
         self._mode_prev: str | None = None
-        self._junction_prev = False
+        self._rank_prev: int | None = None
         self.finished: str | None = None
         self.route_depth = route_depth
         self._routes: dict[tuple[int, int], tuple[str, ...]] = {}
@@ -418,11 +420,11 @@ class AutomatonController:
         mode = self.mode()
         route = self._info().route
         in_jn = bool(route) and route[0] in world.lanes and world.lanes[route[0]].junction
-        if in_jn and not self._junction_prev:
-            self.since = t
-        self._junction_prev = in_jn
+        rank = 0 if mode == "parked" else 1 if mode in ("park", "leave") or in_jn else 2
+        if rank != self._rank_prev:
+            self.since = t      # a new spell of my rank (`courteous.sense.order.priority`)
+        self._rank_prev = rank
         if mode != self._mode_prev:
-            self.since = t
             inf = self._info()
             if mode == "park":
                 cmd.events.append(("manoeuvre_start", {"space": inf.space}))
@@ -566,7 +568,11 @@ class CosimConfig:
     insert_clearance: the body clearance [m] a new car needs at its start pose to be
     inserted (it waits at its entry until then): a small margin against overlap, not a
     following gap, since from any gap its own sensors keep it behind a car ahead, and a
-    car standing in a space beside its start may be as close as cars passing it are."""
+    car standing in a space beside its start may be as close as cars passing it are;
+    search_cap: how many searching cars the lanes may hold beyond the free spaces (None: no
+    cap). A new searcher waits at its entry while as many search with no space left for
+    them (`Cosim._admits`): more than the lanes hold would fill a cycle of lanes from
+    junction to junction, a gridlock that no right of way resolves (`search_capacity`)."""
 
     horizon: float = 600.0
     sensors: SensorParams = SensorParams()
@@ -575,6 +581,21 @@ class CosimConfig:
     chunk_rows: int = 50000
     log_parked: bool = True
     insert_clearance: float = 0.1
+    search_cap: int | None = None
+
+
+def search_capacity(lanes: Mapping[str, LaneView], spaces: Mapping[str, SpaceView],
+                    vehicle: VehicleParams = MINIVAN,
+                    sensors: SensorParams = DEFAULT_PARAMS) -> int:
+    """Return the `CosimConfig.search_cap` of a road: a quarter of the cars that fit queued
+    (a car's length plus `safe_gap` each) on the lanes with spaces beside them, the lanes
+    the searchers circle. A quarter: the searchers share one direction of travel around a
+    block (half the lanes), and a queue at each light and intersection with no car in its
+    box holds about half of its lane (the fake-world stress campaign's stalls at the block,
+    `python -m courteous.stress`, all had more than that many searchers with no space)."""
+    search = {sp.lane for sp in spaces.values()}
+    total = sum(lanes[lid].poly.length for lid in search if lid in lanes)
+    return max(1, int(total / (vehicle.length + sensors.safe_gap) / 4))
 
 
 @dataclass
@@ -794,7 +815,7 @@ class Cosim:
         for p in due:
             c = p.controller
             if c.car_id not in self.controllers:
-                if not self._entry_clear(c, t):
+                if not self._entry_clear(c, t) or not self._admits(c):
                     blocked.append(p)
                     continue
                 x, y, th = (float(a) for a in c.state[:3])
@@ -811,6 +832,27 @@ class Cosim:
                 fields = {**p.fields, "waited": waited} if waited > 1e-9 else p.fields
                 self._event(t, c.car_id, p.event, **fields)
         self.pending[:0] = blocked              # due still: tried again next step
+
+    def _admits(self, c: Controller) -> bool:
+        """Return whether a new car may enter under `CosimConfig.search_cap`: any car but a
+        searcher, and a searcher while fewer than the cap search with no free space left
+        for them (the searchers in, less the spaces that no car is parked in, parking into
+        or leaving)."""
+        cap = self.config.search_cap
+        if cap is None or not isinstance(c, AutomatonController) or c.base_mode != "search":
+            return True
+        searching, held = 0, set()
+        for o in self.controllers.values():
+            if isinstance(o, ParkedController):
+                held.add(o.space)
+                continue
+            mode = o.mode()
+            if mode == "search":
+                searching += 1
+            elif mode in ("parked", "park", "leave"):
+                held.add(o._info().space)
+        free = len(self.spaces) - len(held & self.spaces.keys())
+        return searching - free < cap
 
     def _entry_clear(self, c: Controller, t: float) -> bool:
         """Return whether car `c`'s body at its start pose is at least the insertion
