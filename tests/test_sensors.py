@@ -990,3 +990,119 @@ def test_a_hop_of_a_few_cm_where_two_paths_join_has_no_heading_of_its_own():
     ctx = _ctx(me, w, DEFAULT_PARAMS)
     assert np.isinf(ctx.swept_first(other.samples[None], 6.0, [0.1])[0])
     assert not ahead(me, w).value
+
+
+def test_a_space_behind_where_my_path_joins_its_lane_is_not_ahead():
+    """The fake-world campaign's stall at a T-intersection (stress seed 68): p03 turning
+    left from a side road onto ring lane R stopped in the intersection for a car parking
+    into a space of R 35 m behind the point where its turn joins R. The space's start,
+    projected on p03's path, fell on the turn's end; a space counts from its own lane's
+    position on my path (`courteous.sense.index._space_s`), so one behind the join is
+    not ahead of me."""
+    ring = LaneView("R", ((41.0, 0.0), (-41.0, 0.0)))                  # westbound
+    turn = LaneView("L", ((0.0, -10.0), (0.0, -1.0), (-2.0, 0.0)), junction=True)
+    def space(sid, x0, x1):
+        return SpaceView(sid, "R", ((x1, 1.5), (x0, 1.5), (x0, 3.9), (x1, 3.9)),
+                         (x1, 1.5), (x0, 1.5))
+    behind, ahead_sp = space("P_b", 20.0, 26.0), space("P_a", -12.0, -6.0)
+    lanes, spaces = {"R": ring, "L": turn}, {"P_b": behind, "P_a": ahead_sp}
+    me = CarView("me", 0.0, -6.5, PI / 2, v=3.0, mode="search", route=("L", "R"))
+    def at(cid, sp):
+        return CarView(cid, sp.centre[0] + 1.45, 0.0, PI, mode="park", space=sp.id,
+                       route=("R",))
+    w = WorldView(0.0, {"me": me, "c": at("c", behind)}, lanes, spaces)
+    assert not parking_ahead(me, w).value
+    assert next_space(me, WorldView(0.0, {"me": me}, lanes, {"P_b": behind})) is None
+    # a car parking into a space past the join does stop me, once I am close
+    near = CarView("me", -4.0, 0.0, PI, v=3.0, mode="search", route=("R",))   # front -7.9
+    w = WorldView(0.0, {"me": near, "c": at("c", ahead_sp)}, lanes, spaces)
+    assert (parking_ahead(near, w).value, parking_ahead(near, w).other) == (True, "c")
+    assert next_space(me, WorldView(0.0, {"me": me}, lanes, spaces)) == "P_a"
+
+
+def test_i_keep_clear_of_what_a_car_across_my_corridor_claims():
+    """The fake-world campaign's standoff at a T-intersection (stress seed 94): p12,
+    turning left from the north side road, stood with its nose in lane N_out; l05 drove on
+    along N_out up to 3 m short of p12's body, into the area p12's turn sweeps next, and
+    each stood in the other's way for good. A body of ours across my corridor further on
+    is one I shall wait for anyway, so I keep its claim (its path on through the
+    intersection) out of my next stretch too, and it has the room to drive out of my
+    way."""
+    lanes, spaces = _block_views()
+    me = CarView("l05", 10.0, 33.5, PI, mode="leave", space="P_N_out_2", since=0.0,
+                 route=("N_out", "straight:NT:from_E", "N_out"))     # in its lane now
+    turner = CarView("p12", -0.81, 37.29, math.radians(-69.3), mode="search", since=15.25,
+                     route=("turnL:NT:from_N:1", "turnL:NT:from_N:2", "N_in"))
+    assert priority(me, WorldView(0.0, {}, lanes)) < priority(turner, WorldView(0.0, {}, lanes))
+    # (its order-wait for me is given up, as I wait for it: `order._leads_back`)
+    h = ahead(me, WorldView(0.0, {"l05": me, "p12": turner}, lanes, spaces))
+    assert (h.value, h.cause, h.other) == (True, "safe_distance", "p12")
+    # its body alone is beyond my next stretch: without a path on, it claims no more
+    bare = CarView("p12", turner.x, turner.y, turner.theta, mode="search", since=15.25)
+    assert not ahead(me, WorldView(0.0, {"l05": me, "p12": bare}, lanes, spaces)).value
+
+
+def test_a_leaver_pauses_for_a_neighbours_earlier_parking_on_its_curb():
+    """The fake-world campaign's collision (stress seed 97, 7 mm deep): l06 began to leave
+    its space 5 s after p07 began to park into the next one on the same curb; backing up to
+    pull out, l06 put its rear into p07's sweep. A leaver pauses for an earlier manoeuvre
+    next to it on its curb; a parker pauses for none on its own curb (paused mid-manoeuvre,
+    it would stand in its neighbour's way)."""
+    def leaving(since):
+        sp = SPACES["P_E_1"]
+        return CarView("l06", sp.centre[0] - 1.45, sp.centre[1], 0.0, mode="leave",
+                       space=sp.id, since=since, route=("E",))
+    parker = CarView("p07", 39.0, 0.0, 0.0, v=-1.0, mode="park", space="P_E_2",
+                     since=101.1, route=("E",))
+    late = leaving(106.3)
+    h = parking_conflict(late, world(parker, late))
+    assert (h.value, h.cause, h.other) == (True, "parking_conflict", "p07")
+    assert not parking_conflict(parker, world(parker, late)).value
+    early = leaving(95.0)
+    assert not parking_conflict(parker, world(parker, early)).value
+    assert not parking_conflict(early, world(parker, early)).value
+
+
+def _block_views():
+    from courteous.controllers import deploy_block
+    from courteous.cosim import policy_views, views_from_block
+    from courteous.resources import block_net
+
+    pset, block = deploy_block(block_net())
+    lanes, spaces, _ = views_from_block(block)
+    lanes.update(policy_views(pset)[1])                 # the paths through intersections
+    return lanes, spaces
+
+
+def test_a_car_waiting_at_an_intersection_goes_before_a_stream_from_another_approach():
+    """The SUMO campaign's stall at SW (occupancy 0.8, seed 2): l01, waiting on W_out to
+    turn left, yielded to each searcher of the stream from S_in that turned right into
+    W_in in front of it, and stood through every green for 240 s. A car about to enter an
+    intersection yields to a car of ours standing about to enter it across its way, ahead
+    of it in the order and waiting only for cars inside (`WorldView.waits`)."""
+    lanes, spaces = _block_views()
+    waiting = CarView("l01", -51.5, -17.0, -PI / 2, mode="drive", since=250.0,
+                      route=("W_out", "turnL:SW:from_N:1", "turnL:SW:from_N:2", "S_out"))
+    stream = CarView("p11", -35.0, -30.5, PI, v=3.0, mode="search", since=400.0,
+                     route=("S_in", "turnR:SW:from_E:1", "turnR:SW:from_E:2", "W_in"))
+    inside = CarView("p17", -48.5, -18.0, PI / 2, v=3.0, mode="search", since=440.0,
+                     route=("turnR:SW:from_E:2", "W_in"))     # the last of the stream, out
+
+    def at(cars, waits, red=()):
+        return WorldView(0.0, {c.id: c for c in cars}, lanes, spaces, frozenset(red),
+                         waits=waits)
+
+    w = at((waiting, stream, inside), {"l01": {"p17": False}})
+    h = yield_turn(stream, w)
+    assert (h.value, h.cause, h.other) == (True, "yield_turn", "l01")
+    assert yield_turn(waiting, w).other == "p17"        # it waits for the one inside only
+    # a red light holds it; it waits for a car outside the intersection (or for none):
+    # it is not next to go
+    assert not yield_turn(stream, at((waiting, stream, inside), {"l01": {"p17": False}},
+                                     {"W_out"})).value
+    assert not yield_turn(stream, at((waiting, stream, inside), {"l01": {"p11": False}})).value
+    assert not yield_turn(stream, at((waiting, stream, inside), {})).value
+    later = CarView("l01", waiting.x, waiting.y, waiting.theta, mode="drive", since=500.0,
+                    route=waiting.route)
+    assert not yield_turn(stream, at((later, stream, inside),
+                                     {"l01": {"p17": False}})).value   # behind me in order

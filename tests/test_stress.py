@@ -125,3 +125,22 @@ def test_a_slice_of_the_campaign_has_no_collision(tmp_path, capsys):
     tot = json.loads((tmp_path / "sumo" / "totals.json").read_text())
     assert tot["collisions"] == 0 and tot["failed"] == 0
     assert rc == (1 if tot["deadlocks"] else 0), capsys.readouterr()
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("seed", [68, 78, 90, 94, 97])
+def test_campaign_runs_that_stood_off_or_touched_now_run_clean(seed, tmp_path, capsys):
+    """Runs of the fake-world campaign (`--seed-base 44 --horizon 300,600`) that ended in a
+    standoff or a touch, replayed: 68, a searcher stopped in a T-intersection for a space
+    behind it (`courteous.sense.index._space_s`); 90 and 94, a leaver and a car turning in
+    from a side road each in the other's way (the order stays stable from a manoeuvre into
+    an intersection, and a car keeps clear of what a body across its corridor claims,
+    `courteous.sense.lane.ahead`); 97, a leaver backing into a neighbour's parking sweep
+    (`courteous.sense.manoeuvre.parking_conflict`); 78, 38 searchers at once for 8 free
+    spaces filling the block's ring from light to light (`CosimConfig.search_cap`)."""
+    out = tmp_path / "s"
+    rc = stress.main(["--runs", "1", "--seed-base", str(seed), "--horizon", "300,600",
+                      "--out", str(out), "--no-progress", "--workers", "1"])
+    tot = json.loads((out / "totals.json").read_text())
+    assert (tot["collisions"], tot["deadlocks"], tot["failed"], rc) == (0, 0, 0, 0), \
+        capsys.readouterr()

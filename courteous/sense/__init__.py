@@ -21,7 +21,9 @@ Conditions (each returns a `Hazard` with its cause and the car it is for):
   ahead of my front bumper (a car already over the line goes on).
 - ``safe_distance``: a body in my forward corridor (my route buffered to my width plus a
   margin, starting at my front bumper) closer than `safe_gap` (plus `release` while I am
-  already stopped): a car heading along my path, or any car already in my next stretch.
+  already stopped): a car heading along my path, or any car already in my next stretch;
+  and when one of ours stands across my corridor within `cross_range`, what it claims
+  (its path on from there) in my next stretch.
 - ``crossing``: a car crossing my corridor that has priority over me (see `priority`),
   its body swept `predict` seconds ahead within `cross_range` of my front.
 - ``parking_ahead``: a car ahead is parking into a space beside my route: I stay
@@ -35,10 +37,12 @@ Conditions (each returns a `Hazard` with its cause and the car it is for):
   path crosses my corridor while I am not in it; a U-turn in progress in my next
   intersection; a car standing in the area my body will sweep through my next
   intersection; a car inside an intersection whose sweep I would enter within
-  `stop_window`; inside an intersection, a car that entered it before me and whose path
-  crosses mine ahead.
+  `stop_window`; a car of ours standing about to enter my next intersection across my
+  way, ahead of me in the order, with no red light before it; inside an intersection, a
+  car that entered it before me and whose path crosses mine ahead.
 - ``parking_conflict``: two cars parking (or one parking, one leaving) close to each other
-  at opposite curbs (article Fig. 6e-f): the one that started later pauses.
+  at opposite curbs (article Fig. 6e-f), or a leaver next to another manoeuvre on its own
+  curb: the one that started later pauses.
 """
 
 from courteous.sense.index import in_junction, visible

@@ -22,6 +22,7 @@ from courteous.sense.world import (
     LaneView,
     Polyline,
     SensorParams,
+    SpaceView,
     WorldView,
     cached_property,
 )
@@ -562,6 +563,28 @@ def _s_of(ctx: _Ctx, p: tuple[float, float]) -> float:
     if hit is None:
         hit = memo[p] = ctx.path.project_1(float(p[0]), float(p[1]))[0]
     return hit
+
+
+def _space_s(ctx: _Ctx, sp: SpaceView) -> float | None:
+    """Return the arc length [m] on my path of a space's start, from its own lane's
+    position (the lane's span offset plus the start's arc length on the lane), or None when
+    my path does not pass it: its lane is not on my path, or the start lies on a stretch of
+    its lane my path leaves out (a ring lane my path joins or leaves at a T-intersection, the
+    space behind the joining point or beyond the leaving one)."""
+    lane = ctx.world.lanes.get(sp.lane)
+    if lane is None:
+        return None
+    memo = lane.poly.memo
+    s_lane = memo.get(sp.start)
+    if s_lane is None:
+        s_lane = memo[sp.start] = lane.poly.project_1(float(sp.start[0]), float(sp.start[1]))[0]
+    lo = 0.0
+    for lid, offset, end in ctx.spans:
+        s = offset + s_lane
+        if lid == sp.lane and lo - 1e-6 <= s <= end + 1e-6:
+            return s
+        lo = end
+    return None
 
 
 def _holders(cars: Iterable[CarView]) -> dict[str, list[str]]:

@@ -35,7 +35,8 @@ def yield_turn(me: CarView, world: WorldView, params: SensorParams = DEFAULT_PAR
     whose remaining path crosses my path ahead, I keep out of an intersection with a U-turn
     in progress (`_uturn_ahead`), and I do not enter one while a car outside it stands (or
     drives) in the area my body sweeps through it, or stands on my lane just beyond it so
-    that I could not clear it (`_box_blocked`). Inside an intersection I
+    that I could not clear it (`_box_blocked`), nor ahead of a car with priority about to
+    enter it across my way (`_waiting_first`). Inside an intersection I
     yield only to a car also inside with priority over me (`priority`: it entered earlier)
     whose remaining path crosses mine ahead of my front (two cars that entered on the same
     green from opposite approaches). The wait-for relation goes one way in each case. A car
@@ -52,7 +53,8 @@ def yield_turn(me: CarView, world: WorldView, params: SensorParams = DEFAULT_PAR
         uturner = _uturn_ahead(me, world, ctx, params)
         if uturner is not None:
             return Hazard(True, "yield_turn", uturner)
-        blocker = _box_blocked(ctx, params) or _into_sweep(ctx, params)
+        blocker = (_box_blocked(ctx, params) or _into_sweep(ctx, params)
+                   or _waiting_first(ctx, params))
         if blocker is not None:
             return Hazard(True, "yield_turn", blocker)
     a, b = ctx.s_front, min(ctx.path.length - 1e-6, ctx.s_front + params.yield_range)
@@ -241,6 +243,78 @@ def _box_blocked(ctx: _Ctx, params: SensorParams) -> str | None:
         if band.intersects(c.body):
             return c.id
     return None
+
+
+def _next_paths(car: CarView, world: WorldView) -> list[LaneView]:
+    """Return the paths through the next intersection on a car's route (after its lane)."""
+    paths = []
+    for lid in car.route[1:]:
+        ln = world.lanes.get(lid)
+        if ln is None or (paths and not ln.junction):
+            break
+        if ln.junction:
+            paths.append(ln)
+        else:
+            break
+    return paths
+
+
+def _about_to_enter(ctx: _Ctx, paths: list[LaneView], params: SensorParams) -> bool:
+    """Return whether my front is within `stop_window` (plus `release` while I stand) of
+    the first of the paths through the next intersection."""
+    window = params.stop_window + (params.release if ctx.me.stop else 0.0)
+    return _s_of(ctx, paths[0].shape[0]) - ctx.s_front <= window
+
+
+def _waiting_first(ctx: _Ctx, params: SensorParams) -> str | None:
+    """Return the id of a car of ours outside every intersection, standing about to enter
+    the one I am about to enter (its front within `stop_window` of it) and waiting, at the
+    last step, only for cars inside it (`WorldView.waits`), ahead of me in the order
+    (`priority`), with no red light before it, on a path through it whose swept area
+    overlaps mine (None otherwise). The cars at an intersection's borders enter it in the
+    order, so that a stream on one approach does not keep a car on another out for good
+    (once one of the stream is inside, the others yield to it). A car held by anything
+    else (a queue beyond the intersection, a car outside it, me) is not next to go, and
+    no car waits for it so. Nor for a car whose sweep through the intersection my body
+    lies in: that car waits for me (`_box_blocked`), so I go first."""
+    me, world = ctx.me, ctx.world
+    mine_paths = _next_paths(me, world)
+    if not mine_paths or not _about_to_enter(ctx, mine_paths, params):
+        return None
+    node = mine_paths[0].node
+    jn = _junction_movers(world)
+    mine = None
+    for c in ctx.movers:
+        if c.id in jn or c.mode not in ("search", "drive") or not c.route \
+                or abs(c.v) > params.moving or c.route[0] in world.red_lanes:
+            continue
+        held = world.waits.get(c.id) if world.waits else None
+        if not held or not all(w in jn for w in held):
+            continue                # not held by cars inside alone: not next to go
+        theirs = _next_paths(c, world)
+        if not theirs or theirs[0].node != node or theirs[0].id == mine_paths[0].id:
+            continue                # another intersection, or my own way: a leader
+        mine = priority(me, world) if mine is None else mine
+        if not priority(c, world) < mine:
+            continue
+        cc = _ctx(c, world, params)
+        if cc.path is None or not _about_to_enter(cc, theirs, params):
+            continue
+        if any(_swept_area(ln, c.length, c.width, c.rear_overhang).intersects(me.body)
+               for ln in theirs):
+            continue                # I stand in its way: it waits for me (`_box_blocked`)
+        if not _paths_cross(mine_paths, theirs, me, c):
+            continue
+        return c.id
+    return None
+
+
+def _paths_cross(mine: list[LaneView], theirs: list[LaneView], me: CarView, c: CarView
+                 ) -> bool:
+    """Return whether the swept areas of two cars' paths through an intersection overlap."""
+    a = [_swept_area(ln, me.length, me.width, me.rear_overhang) for ln in mine]
+    b = [_swept_area(ln, c.length, c.width, c.rear_overhang) for ln in theirs]
+    return any(x.intersects(y) for x in a for y in b)
 
 
 def _into_sweep(ctx: _Ctx, params: SensorParams) -> str | None:

@@ -15,10 +15,11 @@ route window, `courteous.sense.index._Ctx`) as segment arrays, the cars each one
 - leaders (a car heading along the path within `aligned`, ahead of my rear axle or
   parked) and any body already in the next stretch: ``safe_distance`` for the nearest
   (the first of equal gaps, in id order);
-- a car crossing the path further on: with no priority over me (`priority`: rank, since,
-  id; ids in table order) it cannot stop me, and one that cannot reach my corridor (the
-  per-car code's circle and lateral bounds) neither; one that may (``crossing``) is left
-  to the per-car code, which asks the rule of right of way for it.
+- a car crossing the path further on: one that cannot reach my corridor (the per-car
+  code's circle and lateral bounds) cannot stop me, and with no priority over me
+  (`priority`: rank, since, id; ids in table order) neither, unless it is one of ours
+  with its body across my corridor (`ahead` keeps clear of its claim); one that may
+  (``crossing``, or its claim) is left to the per-car code, which decides it.
 
 The outline samples and projections are the per-car code's arithmetic up to rounding, so
 every comparison whose two sides lie within `EPS` [m, rad] of each other (a sample on the
@@ -217,13 +218,8 @@ def _ahead_all(px, py, ux, uy, ln, cum, hd, plen, soff, cumf, path, s_ref, s_fro
             # no body point of it can be in my next stretch ([a, s_front + keep] within
             # hb of my path: arc length bounds the chord)
             far = _beyond(x[j] - nx_, y[j] - ny_, small + rad[j] + EPS)
-            if far:
-                r = me_row[q]
-                prio = rank[j] < rank[r] or (rank[j] == rank[r] and (
-                    since[j] < since[r] or (since[j] == since[r] and j < r)))
-                if not prio or _beyond(x[j] - bx, y[j] - by,
-                                       br + speed[j] * predict + rad[j] + EPS):
-                    continue            # nor can it stop me crossing: no priority, too far
+            if far and _beyond(x[j] - bx, y[j] - by, br + speed[j] * predict + rad[j] + EPS):
+                continue                # nor can it stop me crossing: too far
             s_ax, _, sure = _project(px, py, ux, uy, ln, cum, sa, sb, x[j], y[j])
             if not sure:
                 unsure = True
@@ -310,8 +306,10 @@ def _ahead_all(px, py, ux, uy, ln, cum, hd, plen, soff, cumf, path, s_ref, s_fro
                     continue
                 r = me_row[q]
                 if not (rank[j] < rank[r] or (rank[j] == rank[r] and (
-                        since[j] < since[r] or (since[j] == since[r] and j < r)))):
-                    continue            # no priority over me: it cannot stop me
+                        since[j] < since[r] or (since[j] == since[r] and j < r)))) \
+                        and (rank[j] == 0 or minlat > hq_j + EPS):
+                    continue            # no priority over me, nor a body of ours across my
+                    # corridor (whose claim `ahead` keeps clear of): it cannot stop me
                 unsure = True           # it may: the rule of right of way decides
                 break
             raw = first - sf

@@ -10,7 +10,14 @@ import numpy as np
 
 from courteous.sense import kernels
 from courteous.sense.index import _cars_table, _Ctx, _ctx, _nonzero, _visible_step
-from courteous.sense.order import _in_next_stretch, _keeps_corridor, priority, waits_for_me
+from courteous.sense.order import (
+    _in_next_stretch,
+    _keeps_corridor,
+    _leads_back,
+    claimed_poses,
+    priority,
+    waits_for_me,
+)
 from courteous.sense.prefilter import clear_ahead
 from courteous.sense.world import (
     DEFAULT_PARAMS,
@@ -19,6 +26,7 @@ from courteous.sense.world import (
     Hazard,
     SensorParams,
     WorldView,
+    _outline,
     _radius,
 )
 
@@ -51,6 +59,38 @@ def _swept_of(c: CarView, horizon: float, world: WorldView) -> np.ndarray:
     if hit is None or hit[0] is not c:
         hit = world.cache[key] = (c, _swept(c, horizon))
     return hit[1]
+
+
+def _claim_samples(c: CarView, world: WorldView, params: SensorParams) -> np.ndarray:
+    """Return outline samples (16 k, 2) [m] of car c's body at each of the k poses it
+    claims (`courteous.sense.order.claimed_poses`: its next stretch along its own path,
+    inside an intersection on to its path's end there), memoised for this step's world."""
+    key = ("_claim_samples", c.id, id(params))
+    hit = world.cache.get(key)
+    if hit is None or hit[0] is not c:
+        poses = claimed_poses(c, world, params)
+        local = _outline(c.length, c.width, c.rear_overhang)
+        cs, sn = np.cos(poses[:, 2]), np.sin(poses[:, 2])
+        x = poses[:, 0, None] + local[None, :, 0] * cs[:, None] - local[None, :, 1] * sn[:, None]
+        y = poses[:, 1, None] + local[None, :, 0] * sn[:, None] + local[None, :, 1] * cs[:, None]
+        hit = world.cache[key] = (c, np.stack([x.ravel(), y.ravel()], axis=1))
+    return hit[1]
+
+
+def _claim_gap(ctx: _Ctx, c: CarView, keep: float, half: float, bend: bool, margin: float
+               ) -> float:
+    """Return the gap [m] from my front to the first point of car c's claim
+    (`_claim_samples`) in my next stretch: my corridor (half-width `half`) within `keep`
+    of my front, and on a bend my body swept along my path over that distance (with
+    `margin`); inf when none is."""
+    pts = _claim_samples(c, ctx.world, ctx.params)
+    s, lat = ctx.path.project(pts)
+    hit = (s >= ctx.s_front) & (s <= ctx.s_front + keep) & (np.abs(lat) <= half) \
+        & (s < ctx.path.length - 1e-6)
+    gap = float(s[hit].min()) - ctx.s_front if hit.any() else math.inf
+    if bend:
+        gap = min(gap, float(ctx.swept_first(pts[None], keep, [margin])[0]))
+    return max(0.0, gap)
 
 
 def _swept_reach(me: CarView, params: SensorParams) -> float:
@@ -137,7 +177,12 @@ def ahead(me: CarView, world: WorldView, params: SensorParams = DEFAULT_PARAMS) 
     too, whatever its priority: it is inside the area I would sweep next, and no order lets
     me drive into a body. My next stretch is my corridor within `safe_gap` of my front, and
     where my path bends (`_Ctx.bends`) also my body swept along it over that distance
-    (`_Ctx.swept_first`: on a tight turn my front corners swing out of the corridor). A
+    (`_Ctx.swept_first`: on a tight turn my front corners swing out of the corridor). When
+    the body of one of ours lies across my corridor further on (within `cross_range`), I
+    shall wait for it anyway, and I keep what it claims (`claimed_poses`: its path on from
+    there) out of my next stretch too, so that it has the room to drive out of my way
+    (a turn from a side road swings towards me); the car that comes first in the order
+    drops this wait for a car that waits for its body (`_leads_back`). A
     car crossing my path further on stops me only when it has priority over me
     (`priority`), and then as soon as its body, swept straight ahead over `predict` seconds
     at its speed, comes within `cross_range` of my front (so that I stop before its path,
@@ -214,6 +259,23 @@ def ahead(me: CarView, world: WorldView, params: SensorParams = DEFAULT_PARAMS) 
             gap = max(0.0, float(first[i]) - ctx.s_front)
             h = Hazard(True, "safe_distance", c.id)
         else:
+            if c.mode not in ("parked", "other") and bool((
+                    (s_out[i] >= ctx.s_front) & (s_out[i] <= reach)
+                    & (np.abs(lat_out[i]) <= half_c[i])).any()):
+                # one of ours across my corridor further on: I shall wait for its body in
+                # any case, so I stop short of what it claims too (its path on from there),
+                # which leaves it the room to drive out of my way; a car that waits for my
+                # body and comes after me is left to the rule below
+                mine = priority(me, world) if mine is None else mine
+                if not (mine < priority(c, world) and _leads_back(world, c.id, me.id)):
+                    m = (params.corridor_margin if abs(c.v) > params.moving
+                         else min(params.standing_margin, params.corridor_margin))
+                    gap = _claim_gap(ctx, c, keep, float(half_c[i]), bend, m)
+                    if math.isfinite(gap):
+                        h = Hazard(True, "safe_distance", c.id)
+                        if best is None or gap < best[0]:
+                            best = (gap, h)
+                        continue
             if near_band is None:
                 near_band = _band_circle(ctx, reach)
             bx, by, br = near_band

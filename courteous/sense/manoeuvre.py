@@ -11,7 +11,7 @@ import math
 
 import numpy as np
 
-from courteous.sense.index import _ctx, _s_of
+from courteous.sense.index import _ctx, _space_s
 from courteous.sense.order import _committed, priority
 from courteous.sense.world import (
     DEFAULT_PARAMS,
@@ -46,7 +46,9 @@ def parking_ahead(me: CarView, world: WorldView,
         sp = world.spaces[c.space]
         if sp.lane not in lanes_ahead:
             continue
-        s_start = _s_of(ctx, sp.start)
+        s_start = _space_s(ctx, sp)
+        if s_start is None:
+            continue                # on a stretch of its lane my path leaves out
         if s_start > rear + 1e-6 and s_start - ctx.s_front < params.park_clear:
             return Hazard(True, "parking_ahead", c.id)
     return NO_HAZARD
@@ -93,8 +95,8 @@ def next_space(me: CarView, world: WorldView,
         for sp in by_lane.get(lid, ()):
             if sp.id in parked:
                 continue
-            s_start = _s_of(ctx, sp.start)
-            if ctx.s_front - 1e-6 <= s_start < limit - 1e-6 and (
+            s_start = _space_s(ctx, sp)
+            if s_start is not None and ctx.s_front - 1e-6 <= s_start < limit - 1e-6 and (
                     best is None or s_start < best[0]):
                 best = (s_start, sp.id)
     return best[1] if best else None
@@ -162,10 +164,11 @@ def parking_conflict(me: CarView, world: WorldView,
 
     Two manoeuvres at spaces within `conflict_dist` of each other sweep the same stretch of
     lane: on opposite curbs towards the same lane divider (article Fig. 6e-f: two cars
-    parking at once; the same holds for a car parking and one leaving a space), and two
-    leavers on the same curb into the lane beside each other's space: the one that started
-    later (`priority`) pauses. (A parker and another manoeuvre on the same curb are kept
-    apart by the follower rules.)
+    parking at once; the same holds for a car parking and one leaving a space), and a
+    leaver and a neighbour's manoeuvre on the same curb (it backs up towards the
+    neighbour's space and pulls out into the lane beside it): the one that started later
+    (`priority`) pauses. A parker pauses for no manoeuvre on its own curb (one paused
+    mid-manoeuvre stands in its neighbour's way; the follower rules keep it apart).
     A leaving car whose body is already in its lane (`_committed`) pauses no more, and no
     car pauses for one that waits for it (`_waits_for`).
     """
@@ -181,11 +184,12 @@ def parking_conflict(me: CarView, world: WorldView,
                 or c.space == me.space:
             continue
         other = world.spaces[c.space]
-        if other.lane == mine.lane and not (me.mode == c.mode == "leave"):
-            continue                  # same curb: the follower rules keep them apart
-        # opposite curbs: both sweep towards the lane divider; two leavers on the same curb
-        # each pull out into the lane beside the other's space (the later one, pulling out
-        # past a neighbour that has begun to pull out itself, drives into its corner)
+        if other.lane == mine.lane and me.mode != "leave":
+            continue                  # a parker: the follower rules keep it apart
+        # opposite curbs: both sweep towards the lane divider; on the same curb a leaver
+        # backs up and pulls out into the lane beside a neighbour's space (past a neighbour
+        # that has begun to pull out itself it drives into its corner, and backing up it
+        # puts its rear into a neighbour's parking sweep)
         if math.dist(other.centre, mine.centre) < params.conflict_dist and \
                 priority(c, world) < key and not _waits_for(c, me, world, params):
             return Hazard(True, "parking_conflict", c.id)

@@ -2,9 +2,12 @@
 
 **The order.** `priority(car)` = (rank, since, id), smaller first: rank 0 for parked and
 simulator-driven cars (they never yield to ours), 1 for a car in a manoeuvre (parking,
-leaving) or inside an intersection, 2 for the others; ties by the time the car entered its
-current mode or intersection (`since`), then by id. The key is a total strict order on the
-cars of a step.
+leaving) or inside an intersection, 2 for the others; ties by the time the car began its
+current spell of that rank (`since`), then by id. The key is a total strict order on the
+cars of a step, and it is stable: while two cars each stay in their spell of rank 1 their
+order does not change (a car leaving a space straight into an intersection keeps its
+place; were its place reset on entry, a car that had been yielding to it would go first
+now, with its body already in the other's way, and each would stand in the other's).
 
 **The waits.** A car waits (its `hazard` holds for another car) in two ways:
 
@@ -12,7 +15,10 @@ cars of a step.
   over `safe_gap`, or on a bend my body swept along my path over that distance (`ahead`'s
   ``safe_distance``, whatever the other's heading or priority), or, leaving a space, in
   the stretch of lane I merge into (`passing` with ``Hazard.body``); no order may let me
-  drive into a body;
+  drive into a body. A body of ours across my corridor further on is one such wait to
+  come, and I keep its claim (`claimed_poses`) out of my next stretch as well (`ahead`),
+  so that it can drive out of my way: a physical wait too, given up only by the car first
+  in the order when the other waits for its body (two cars each in the other's claim);
 - *by order*: every other condition that names a car (``crossing``, ``yield_turn``,
   ``parking_conflict``, ``passing``, ``parking_ahead``, ``space_leaving``) makes me wait
   only for a car ahead of me in the order, or for a car that by construction never waits

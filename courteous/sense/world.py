@@ -312,7 +312,8 @@ class CarView:
     s: arc length of the rear axle along route[0] [m] (None: projected); space: the space
     the car is parked in, parking into or leaving; target_space: the space it will park in
     next (searching cars; None: the next free-or-vacating space along its route); since: time
-    the current mode (or intersection entry) began [s], earlier has priority.
+    the car's current spell of one rank began [s] (`courteous.sense.order.priority`),
+    earlier has priority.
     """
 
     id: str
