@@ -58,6 +58,7 @@ from courteous.sense import (
     is_physical,
     park,
 )
+from courteous.sense.order import rank as priority_rank
 from courteous.sim.port import SIGNAL_LEFT, SIGNAL_RIGHT, CarState, Simulator
 from courteous.vehicle import _FEW as _FEW_STATES
 from courteous.vehicle import MINIVAN, VehicleParams
@@ -420,10 +421,10 @@ class AutomatonController:
         mode = self.mode()
         route = self._info().route
         in_jn = bool(route) and route[0] in world.lanes and world.lanes[route[0]].junction
-        rank = 0 if mode == "parked" else 1 if mode in ("park", "leave") or in_jn else 2
-        if rank != self._rank_prev:
+        r = priority_rank(mode, in_jn)
+        if r != self._rank_prev:
             self.since = t      # a new spell of my rank (`courteous.sense.order.priority`)
-        self._rank_prev = rank
+        self._rank_prev = r
         if mode != self._mode_prev:
             inf = self._info()
             if mode == "park":

@@ -204,19 +204,8 @@ def _box_blocked(ctx: _Ctx, params: SensorParams) -> str | None:
     me, world = ctx.me, ctx.world
     if not ctx.mover_idx:
         return None                 # only moving cars can block it
-    paths = []
-    beyond = None
-    for lid in me.route[1:]:
-        ln = world.lanes.get(lid)
-        if ln is None:
-            break
-        if ln.junction:
-            paths.append(ln)
-        elif paths:
-            beyond = ln
-            break
-    window = params.stop_window + (params.release if me.stop else 0.0)   # hysteresis
-    if not paths or _s_of(ctx, paths[0].shape[0]) - ctx.s_front > window:
+    paths, beyond = _next_paths(me, world)
+    if not paths or not _about_to_enter(ctx, paths, params):
         return None
     areas = [_swept_area(ln, me.length, me.width, me.rear_overhang) for ln in paths]
     boxes = [_swept_box(ln, me.length, me.width, me.rear_overhang) for ln in paths]
@@ -245,23 +234,24 @@ def _box_blocked(ctx: _Ctx, params: SensorParams) -> str | None:
     return None
 
 
-def _next_paths(car: CarView, world: WorldView) -> list[LaneView]:
-    """Return the paths through the next intersection on a car's route (after its lane)."""
-    paths = []
+def _next_paths(car: CarView, world: WorldView) -> tuple[list[LaneView], LaneView | None]:
+    """Return the paths through the next intersection on a car's route (the junction lanes
+    after its first lane) and the lane it leaves that intersection by (None: not on its
+    route)."""
+    paths: list[LaneView] = []
     for lid in car.route[1:]:
         ln = world.lanes.get(lid)
-        if ln is None or (paths and not ln.junction):
+        if ln is None:
             break
-        if ln.junction:
-            paths.append(ln)
-        else:
-            break
-    return paths
+        if not ln.junction:
+            return paths, (ln if paths else None)
+        paths.append(ln)
+    return paths, None
 
 
 def _about_to_enter(ctx: _Ctx, paths: list[LaneView], params: SensorParams) -> bool:
-    """Return whether my front is within `stop_window` (plus `release` while I stand) of
-    the first of the paths through the next intersection."""
+    """Return whether my front is within `stop_window` (plus `release` while I stand: a
+    hysteresis) of the first of the paths through the next intersection."""
     window = params.stop_window + (params.release if ctx.me.stop else 0.0)
     return _s_of(ctx, paths[0].shape[0]) - ctx.s_front <= window
 
@@ -278,7 +268,7 @@ def _waiting_first(ctx: _Ctx, params: SensorParams) -> str | None:
     no car waits for it so. Nor for a car whose sweep through the intersection my body
     lies in: that car waits for me (`_box_blocked`), so I go first."""
     me, world = ctx.me, ctx.world
-    mine_paths = _next_paths(me, world)
+    mine_paths = _next_paths(me, world)[0]
     if not mine_paths or not _about_to_enter(ctx, mine_paths, params):
         return None
     node = mine_paths[0].node
@@ -291,7 +281,7 @@ def _waiting_first(ctx: _Ctx, params: SensorParams) -> str | None:
         held = world.waits.get(c.id) if world.waits else None
         if not held or not all(w in jn for w in held):
             continue                # not held by cars inside alone: not next to go
-        theirs = _next_paths(c, world)
+        theirs = _next_paths(c, world)[0]
         if not theirs or theirs[0].node != node or theirs[0].id == mine_paths[0].id:
             continue                # another intersection, or my own way: a leader
         mine = priority(me, world) if mine is None else mine
@@ -311,10 +301,16 @@ def _waiting_first(ctx: _Ctx, params: SensorParams) -> str | None:
 
 def _paths_cross(mine: list[LaneView], theirs: list[LaneView], me: CarView, c: CarView
                  ) -> bool:
-    """Return whether the swept areas of two cars' paths through an intersection overlap."""
-    a = [_swept_area(ln, me.length, me.width, me.rear_overhang) for ln in mine]
-    b = [_swept_area(ln, c.length, c.width, c.rear_overhang) for ln in theirs]
-    return any(x.intersects(y) for x in a for y in b)
+    """Return whether the swept areas of two cars' paths through an intersection overlap
+    (memoised per pair of paths and bodies on my first path: the geometry is fixed)."""
+    key = ("_paths_cross", tuple(ln.id for ln in mine), tuple(ln.id for ln in theirs),
+           me.length, me.width, me.rear_overhang, c.length, c.width, c.rear_overhang)
+    hit = mine[0].routes.get(key)
+    if hit is None:
+        a = [_swept_area(ln, me.length, me.width, me.rear_overhang) for ln in mine]
+        b = [_swept_area(ln, c.length, c.width, c.rear_overhang) for ln in theirs]
+        hit = mine[0].routes[key] = any(x.intersects(y) for x in a for y in b)
+    return hit
 
 
 def _into_sweep(ctx: _Ctx, params: SensorParams) -> str | None:

@@ -36,7 +36,7 @@ import numba
 import numpy as np
 
 from courteous.sense.index import _cars_table, _ctx, _junction_movers, _visible_step
-from courteous.sense.order import _keeps_corridor
+from courteous.sense.order import _keeps_corridor, rank
 from courteous.sense.prefilter import _project
 from courteous.sense.world import CarView, Hazard, SensorParams, WorldView
 
@@ -332,15 +332,6 @@ def _ahead_all(px, py, ux, uy, ln, cum, hd, plen, soff, cumf, path, s_ref, s_fro
 ENABLED = True
 
 
-def _rank(c: CarView, movers_in_junction: frozenset[str]) -> int:
-    """Return the rank of a car's priority (`courteous.sense.order.priority`)."""
-    if c.mode in ("parked", "other"):
-        return 0
-    if c.mode in ("park", "leave") or c.id in movers_in_junction:
-        return 1
-    return 2
-
-
 def fleet_ahead(me: CarView, world: WorldView, params: SensorParams) -> Hazard | None:
     """Return my `ahead` hazard from the step's one run of the kernel over every moving car
     (memoised in the world per params), or None where the kernel is not sure or I am not
@@ -370,7 +361,7 @@ def ahead_all(world: WorldView, params: SensorParams
     cars = world.cars
     views = [cars[i] for i in ids]
     jn = _junction_movers(world)
-    per = np.array([(c.theta, c.width, c.rear_overhang, c.since, _rank(c, jn),
+    per = np.array([(c.theta, c.width, c.rear_overhang, c.since, rank(c.mode, c.id in jn),
                      c.mode == "parked") for c in views], dtype=float).reshape(len(ids), 6)
     paths: list = []
     where: dict[int, int] = {}

@@ -71,15 +71,17 @@ from courteous.sense.index import _Ctx, _ctx, in_junction
 from courteous.sense.world import CarView, Hazard, SensorParams, WorldView, _wrap
 
 
+def rank(mode: str, inside: bool) -> int:
+    """Return the rank of a car's priority from its mode and whether it is inside an
+    intersection: 0 parked or simulator-driven, 1 in a manoeuvre or inside, 2 the others."""
+    if mode in ("parked", "other"):
+        return 0
+    return 1 if mode in ("park", "leave") or inside else 2
+
+
 def priority(car: CarView, world: WorldView) -> tuple[int, float, str]:
     """Return the priority key of a car: smaller goes first (a total order; module doc)."""
-    if car.mode in ("parked", "other"):
-        rank = 0
-    elif car.mode in ("park", "leave") or in_junction(car, world):
-        rank = 1
-    else:
-        rank = 2
-    return (rank, car.since, car.id)
+    return (rank(car.mode, in_junction(car, world)), car.since, car.id)
 
 
 def _on_lane(ctx: _Ctx) -> bool:
