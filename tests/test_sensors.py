@@ -1106,3 +1106,108 @@ def test_a_car_waiting_at_an_intersection_goes_before_a_stream_from_another_appr
                     route=waiting.route)
     assert not yield_turn(stream, at((later, stream, inside),
                                      {"l01": {"p17": False}})).value   # behind me in order
+
+
+def test_i_keep_out_of_the_sweep_of_a_car_whose_front_is_already_in_the_intersection():
+    """The SUMO campaign's standoff at SW (occupancy 0.8, seed 2): p15 had driven its front
+    1.9 m into SW to turn right into W_in, then stood for room there; l01 drove down W_out
+    to its border, into p15's sweep (a right turn's corner swings over the end of the lane
+    beside the one it turns into), and p15's front lay in l01's U-turn: each stood in the
+    other's way. A car whose front is past its border (`entering`) is in the conflict area:
+    I do not drive into its sweep; it does not wait for me on that rule."""
+    from courteous.sense.index import _ctx, entering
+    from courteous.sense.junction import _into_sweep
+    from courteous.sense.world import DEFAULT_PARAMS
+
+    lanes, spaces = _block_views()
+    turn = ("S_in", "turnR:SW:from_E:1", "turnR:SW:from_E:2", "W_in")
+    uturn = ("W_out", "uturn:SW:from_N:1", "uturn:SW:from_N:2", "uturn:SW:from_N:3",
+             "uturn:SW:from_N:4", "W_in")
+    p15 = CarView("p15", -38.92, -30.5, PI, mode="search", since=516.95, route=turn)
+    l01 = CarView("l01", -51.5, -15.0, -PI / 2, v=3.0, mode="drive", since=290.9,
+                  route=uturn)                 # front 4.1 m short of W_out's end
+
+    def world(*cars):
+        return WorldView(0.0, {c.id: c for c in cars}, lanes, spaces, frozenset())
+
+    w = world(p15, l01)
+    assert entering(p15, w) and not entering(l01, w)     # S_in ends at x = -41 m
+    h = yield_turn(l01, w)
+    assert (h.value, h.cause, h.other) == (True, "yield_turn", "p15")
+    # at its border (front 0.2 m short of S_in's end) it has not begun to cross
+    at_border = CarView("p15", -36.8, -30.5, PI, mode="search", since=516.95, route=turn)
+    assert not entering(at_border, world(at_border, l01))
+    assert not yield_turn(l01, world(at_border, l01)).value
+    # once my body lies in its sweep it waits for me (`_box_blocked`), not I for it by
+    # this rule (here its front lies in my U-turn's sweep too: each is in the other's way,
+    # which this rule keeps from happening)
+    in_sweep = CarView("l01", -51.5, -17.54, -PI / 2, mode="drive", since=290.9, route=uturn)
+    assert _into_sweep(_ctx(in_sweep, world(p15, in_sweep), DEFAULT_PARAMS),
+                       DEFAULT_PARAMS) is None
+    # two cars entering: the one first in the order goes
+    l01_in = CarView("l01", -51.5, -20.0, -PI / 2, v=1.0, mode="drive", since=290.9,
+                     route=uturn)
+    w2 = world(p15, l01_in)
+    assert entering(l01_in, w2)
+    assert _into_sweep(_ctx(l01_in, w2, DEFAULT_PARAMS), DEFAULT_PARAMS) is None
+    assert yield_turn(p15, w2).other == "l01"
+
+
+def test_the_car_first_in_the_order_takes_the_room_on_a_lane_two_approaches_merge_into():
+    """The SUMO campaign's stalls at SW (occupancy 0.8 seed 2, 0.9 seed 3): W_in stood full
+    from NW back to SW; each time it moved on, a car of the stream from S_in turning right
+    into it took the room (on its own green, while l01, waiting longer on W_out to U-turn
+    into W_in, stood at red), and l01 stood for 240 s. A car about to enter an intersection
+    yields to a car of ours first in the order standing at another border for the same
+    lane beyond: one held only by cars inside or on that lane, or, at a red light, once I
+    waited for room on that lane (or for it) at the last step."""
+    lanes, spaces = _block_views()
+    uturn = ("W_out", "uturn:SW:from_N:1", "uturn:SW:from_N:2", "uturn:SW:from_N:3",
+             "uturn:SW:from_N:4", "W_in")
+    l01 = CarView("l01", -51.5, -16.04, -PI / 2, mode="drive", since=290.9, route=uturn)
+    p14 = CarView("p14", -37.0, -30.5, PI, mode="search", since=436.35, stop=True,
+                  route=("S_in", "turnR:SW:from_E:1", "turnR:SW:from_E:2", "W_in"))
+    p11 = CarView("p11", -48.5, -2.0, PI / 2, v=2.0, mode="search", since=445.0,
+                  route=("W_in",))                    # the queue on W_in, moving off
+    p09 = CarView("p09", -37.0, -30.5, PI, mode="search", since=436.35, stop=True,
+                  route=("S_in", "straight:SW:from_E", "W_out"))   # another way on
+
+    def at(cars, waits, red=()):
+        return WorldView(0.0, {c.id: c for c in cars}, lanes, spaces, frozenset(red),
+                         waits=waits)
+
+    # l01 at red; I waited for room on W_in at the last step: l01 comes first
+    h = yield_turn(p14, at((l01, p14, p11), {"p14": {"p11": False}}, {"W_out"}))
+    assert (h.value, h.cause, h.other) == (True, "yield_turn", "l01")
+    # it keeps that place while I wait for it
+    assert yield_turn(p14, at((l01, p14, p11), {"p14": {"l01": False}}, {"W_out"})).other \
+        == "l01"
+    # I did not wait for W_in: the room is mine while its light is red
+    assert not yield_turn(p14, at((l01, p14, p11), {}, {"W_out"})).value
+    # on green, l01 held only by the queue on W_in: it comes first
+    assert yield_turn(p14, at((l01, p14, p11), {"l01": {"p11": False}})).other == "l01"
+    # a car not taking W_in does not wait for a car waiting for room on W_in
+    assert yield_turn(p09, at((l01, p09, p11), {"l01": {"p11": False}})).other != "l01"
+
+
+def test_standing_at_the_border_i_wait_for_room_beyond_not_for_the_queue_to_move():
+    """p15 (occupancy 0.8, seed 2) started into SW each time the queue on W_in beyond it
+    moved off, and stopped again when the queue did: five starts put its front 1.9 m into
+    the intersection, in the U-turn of a car on W_out. Once I stand at the border, a car
+    on my lane within my length and `safe_gap` beyond the intersection holds me while it
+    drives too; driving, only one standing there does."""
+    lanes, spaces = _block_views()
+    route = ("S_in", "turnR:SW:from_E:1", "turnR:SW:from_E:2", "W_in")
+    queue = CarView("p12", -48.5, -16.0, PI / 2, v=0.5, mode="search", since=534.3,
+                    route=("W_in",))
+
+    def world(me):
+        return WorldView(0.0, {c.id: c for c in (me, queue)}, lanes, spaces, frozenset())
+
+    standing = CarView("p15", -37.0, -30.5, PI, mode="search", since=516.95, stop=True,
+                       route=route)
+    h = yield_turn(standing, world(standing))
+    assert (h.value, h.other) == (True, "p12")
+    driving = CarView("p15", -37.0, -30.5, PI, v=2.0, mode="search", since=516.95,
+                      route=route)
+    assert not yield_turn(driving, world(driving)).value

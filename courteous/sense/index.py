@@ -33,6 +33,41 @@ def in_junction(car: CarView, world: WorldView) -> bool:
     return bool(car.route) and car.route[0] in world.lanes and world.lanes[car.route[0]].junction
 
 
+#: how far [m] a car's front bumper must be past the end of its lane, into the
+#: intersection its route enters next, for it to count as entering it (`entering`): a car
+#: standing at the border stands within its tracking of it, a car driving in is further
+ENTER_DEPTH = 0.5
+
+
+def entering(car: CarView, world: WorldView) -> bool:
+    """Return whether a car outside every intersection has driven its front bumper more
+    than `ENTER_DEPTH` past the end of its lane into the intersection its route enters
+    next: its body is in the conflict area, though its rear axle (which `in_junction`
+    follows) is not; memoised for this step's world."""
+    key = ("_entering", car.id)
+    hit = world.cache.get(key)
+    if hit is not None and hit[0] is car:
+        return hit[1]
+    out = False
+    lanes = world.lanes
+    if (len(car.route) > 1 and car.mode not in ("parked", "other")
+            and car.route[0] in lanes and car.route[1] in lanes
+            and not lanes[car.route[0]].junction and lanes[car.route[1]].junction):
+        ln = lanes[car.route[0]]
+        end = ln.routes.get("_end_pose")
+        if end is None:
+            poly = ln.poly
+            (ex, ey), = poly.point_at(np.array([poly.length]))
+            end = ln.routes["_end_pose"] = (float(ex), float(ey),
+                                            float(poly.heading_at(poly.length - 1e-6)))
+        ex, ey, eh = end
+        r = car.length - car.rear_overhang
+        fx, fy = car.x + r * math.cos(car.theta), car.y + r * math.sin(car.theta)
+        out = (fx - ex) * math.cos(eh) + (fy - ey) * math.sin(eh) > ENTER_DEPTH
+    world.cache[key] = (car, out)
+    return out
+
+
 def _junction_movers(world: WorldView) -> frozenset[str]:
     """Return the ids of this step's moving (not parked) cars in an intersection
     (`in_junction`), memoised in the world: the conditions that look for such cars skip

@@ -12,7 +12,15 @@ import numpy as np
 import shapely
 from shapely.geometry import LineString, Polygon
 
-from courteous.sense.index import _Ctx, _ctx, _join, _junction_movers, _s_of, in_junction
+from courteous.sense.index import (
+    _Ctx,
+    _ctx,
+    _join,
+    _junction_movers,
+    _s_of,
+    entering,
+    in_junction,
+)
 from courteous.sense.order import priority
 from courteous.sense.world import (
     DEFAULT_PARAMS,
@@ -35,8 +43,9 @@ def yield_turn(me: CarView, world: WorldView, params: SensorParams = DEFAULT_PAR
     whose remaining path crosses my path ahead, I keep out of an intersection with a U-turn
     in progress (`_uturn_ahead`), and I do not enter one while a car outside it stands (or
     drives) in the area my body sweeps through it, or stands on my lane just beyond it so
-    that I could not clear it (`_box_blocked`), nor ahead of a car with priority about to
-    enter it across my way (`_waiting_first`). Inside an intersection I
+    that I could not clear it (`_box_blocked`), nor into the sweep of a car entering it
+    (`_into_sweep`), nor ahead of a car first in the order that is next to go there
+    (`_waiting_first`). Inside an intersection I
     yield only to a car also inside with priority over me (`priority`: it entered earlier)
     whose remaining path crosses mine ahead of my front (two cars that entered on the same
     green from opposite approaches). The wait-for relation goes one way in each case. A car
@@ -198,9 +207,10 @@ def _box_blocked(ctx: _Ctx, params: SensorParams) -> str | None:
     """Return the id of a car outside every intersection whose body lies in the area I
     will sweep through the next intersection on my route, or that stands on my lane beyond
     it within my length and `safe_gap` of where I leave it (I could not clear it:
-    I do not enter it, so that no queue blocks it), once my front is within `stop_window`
-    of its first path (None otherwise; parked cars never are, the cells are verified clear
-    of them)."""
+    I do not enter it, so that no queue blocks it; once I stand, one driving there holds
+    me too: I wait for the room, not for the queue to move), once my front is within
+    `stop_window` of its first path (None otherwise; parked cars never are, the cells
+    are verified clear of them)."""
     me, world = ctx.me, ctx.world
     if not ctx.mover_idx:
         return None                 # only moving cars can block it
@@ -224,8 +234,10 @@ def _box_blocked(ctx: _Ctx, params: SensorParams) -> str | None:
     band, (x0, y0, x1, y1) = _exit_band(beyond, paths[-1].shape[-1],
                                         me.length + params.safe_gap)
     for c in ctx.movers:
-        if c.id in jn or abs(c.v) > params.moving:
-            continue                 # a car driving on will clear the way
+        if c.id in jn or (abs(c.v) > params.moving and not me.stop):
+            continue                 # a car driving on will clear the way (once I stand,
+            # I wait for the room itself: starting behind a queue that stops and goes,
+            # I would creep into the intersection a little at each of its starts)
         r = _radius(c)
         if c.x + r < x0 or c.x - r > x1 or c.y + r < y0 or c.y - r > y1:
             continue
@@ -258,32 +270,57 @@ def _about_to_enter(ctx: _Ctx, paths: list[LaneView], params: SensorParams) -> b
 
 def _waiting_first(ctx: _Ctx, params: SensorParams) -> str | None:
     """Return the id of a car of ours outside every intersection, standing about to enter
-    the one I am about to enter (its front within `stop_window` of it) and waiting, at the
-    last step, only for cars inside it (`WorldView.waits`), ahead of me in the order
-    (`priority`), with no red light before it, on a path through it whose swept area
-    overlaps mine (None otherwise). The cars at an intersection's borders enter it in the
-    order, so that a stream on one approach does not keep a car on another out for good
-    (once one of the stream is inside, the others yield to it). A car held by anything
-    else (a queue beyond the intersection, a car outside it, me) is not next to go, and
-    no car waits for it so. Nor for a car whose sweep through the intersection my body
-    lies in: that car waits for me (`_box_blocked`), so I go first."""
+    the one I am about to enter (its front within `stop_window` of it) on another path,
+    ahead of me in the order (`priority`), that is next to go there (None otherwise):
+
+    - held at the last step (`WorldView.waits`) only by cars inside the intersection, its
+      path's swept area overlapping mine;
+    - held only by cars inside it and on the lane it leaves it by, when I leave it by the
+      same lane: it waits for room there, and the room goes to it first;
+    - held by a red light, when I leave by the same lane and at the last step I waited
+      for room on that lane (or for this car): on its green the room is still its.
+
+    So the cars at an intersection's borders enter it, and take the room on a lane they
+    merge into, in the order: a stream on one approach does not keep a car on another out
+    for good. A car held by anything else (a car outside, a queue on a lane I do not take,
+    me) is not next to go, and no car waits for it so. Nor for a car whose sweep through
+    the intersection my body lies in: that car waits for me (`_box_blocked`), so I go
+    first. Nor, once I am entering (`entering`): stopped there, my front would stand in
+    its way, and it keeps out of my sweep (`_into_sweep`)."""
     me, world = ctx.me, ctx.world
-    mine_paths = _next_paths(me, world)[0]
-    if not mine_paths or not _about_to_enter(ctx, mine_paths, params):
-        return None
+    mine_paths, my_exit = _next_paths(me, world)
+    if not mine_paths or not _about_to_enter(ctx, mine_paths, params) \
+            or entering(me, world):
+        return None                 # entering, I am in the conflict area: I go on
     node = mine_paths[0].node
     jn = _junction_movers(world)
     mine = None
+    waits = world.waits or {}
     for c in ctx.movers:
         if c.id in jn or c.mode not in ("search", "drive") or not c.route \
-                or abs(c.v) > params.moving or c.route[0] in world.red_lanes:
+                or abs(c.v) > params.moving:
             continue
-        held = world.waits.get(c.id) if world.waits else None
-        if not held or not all(w in jn for w in held):
-            continue                # not held by cars inside alone: not next to go
-        theirs = _next_paths(c, world)[0]
+        theirs, exit_c = _next_paths(c, world)
         if not theirs or theirs[0].node != node or theirs[0].id == mine_paths[0].id:
             continue                # another intersection, or my own way: a leader
+        same_exit = exit_c is not None and my_exit is not None and exit_c.id == my_exit.id
+        if c.route[0] in world.red_lanes:
+            # a red light holds it: it comes first to the room on the lane we both take
+            # once I waited for that room (or for it) at the last step
+            if not same_exit:
+                continue
+            mine_held = waits.get(me.id) or {}
+            if c.id not in mine_held and not any(
+                    (o := world.cars.get(w)) is not None and o.route
+                    and o.route[0] == my_exit.id for w in mine_held):
+                continue
+        else:
+            held = waits.get(c.id)
+            on_exit = _held_by_exit(held, jn, exit_c, world) if held else None
+            if on_exit is None:
+                continue            # held by a car outside (or me, or none): not next
+            if on_exit and not same_exit:
+                continue            # it waits for room on a lane I do not take
         mine = priority(me, world) if mine is None else mine
         if not priority(c, world) < mine:
             continue
@@ -293,10 +330,26 @@ def _waiting_first(ctx: _Ctx, params: SensorParams) -> str | None:
         if any(_swept_area(ln, c.length, c.width, c.rear_overhang).intersects(me.body)
                for ln in theirs):
             continue                # I stand in its way: it waits for me (`_box_blocked`)
-        if not _paths_cross(mine_paths, theirs, me, c):
+        if not same_exit and not _paths_cross(mine_paths, theirs, me, c):
             continue
         return c.id
     return None
+
+
+def _held_by_exit(held, jn: frozenset[str], exit_c: LaneView | None, world: WorldView
+                  ) -> bool | None:
+    """Return whether the cars a car waited for at the last step (`held`) are all inside
+    an intersection (False) or on the lane it leaves it by (`exit_c`) and inside (True:
+    it waits for room there), or None when one of them is anywhere else."""
+    on_exit = False
+    for w in held:
+        if w in jn:
+            continue
+        o = world.cars.get(w)
+        if exit_c is None or o is None or not o.route or o.route[0] != exit_c.id:
+            return None
+        on_exit = True
+    return on_exit
 
 
 def _paths_cross(mine: list[LaneView], theirs: list[LaneView], me: CarView, c: CarView
@@ -314,19 +367,41 @@ def _paths_cross(mine: list[LaneView], theirs: list[LaneView], me: CarView, c: C
 
 
 def _into_sweep(ctx: _Ctx, params: SensorParams) -> str | None:
-    """Return the id of a car in an intersection (on another path than mine) whose body
-    sweep along its path I would enter within `stop_window` ahead of my front: the strip
-    of my width from my front bumper that far ahead (None otherwise). A car already in an
-    intersection has priority over me (I am outside one), and it never waits for me on
-    this rule; a car behind me that drives my way or turns onto my lane is a follower, not
-    one to wait for."""
+    """Return the id of a car in an intersection, or entering it (`entering`: its front
+    already in it), on another path than mine, whose body sweep along its path I would
+    enter within `stop_window` ahead of my front: the strip of my width from my front
+    bumper that far ahead (None otherwise). A car already in an intersection has priority
+    over me (I am outside one), and it never waits for me on this rule; nor does a car
+    entering it, unless I am entering too: then I yield only to one ahead of me in the
+    order (`priority`), nor when my body already lies in its sweep (it waits for me,
+    `_box_blocked`). So I do not drive up to the border into the sweep of a car that
+    has begun to cross, where it would have to stop for my body with its own in my way.
+    A car behind me that drives my way or turns onto my lane is a follower, not one to
+    wait for."""
     me, world = ctx.me, ctx.world
     jn = _junction_movers(world)
-    if not jn:
-        return None
-    idx = [i for i in ctx.mover_idx if ctx.vis[i].id in jn
-           and ctx.vis[i].route[0] not in me.route]
-    if not idx:
+    cand: list[tuple[int, list[LaneView]]] = []
+    mine = None
+    for i in ctx.mover_idx:
+        o = ctx.vis[i]
+        if o.id in jn:
+            if o.route[0] not in me.route:
+                cand.append((i, [world.lanes[o.route[0]]]))
+            continue
+        if o.route and o.route[0] in me.route or not entering(o, world):
+            continue                # a leader on my lane, or not entering
+        paths = _next_paths(o, world)[0]
+        if not paths or any(ln.id in me.route for ln in paths):
+            continue
+        if entering(me, world):
+            mine = priority(me, world) if mine is None else mine
+            if not priority(o, world) < mine:
+                continue            # both entering: the one first in the order goes
+        if any(_swept_area(ln, o.length, o.width, o.rear_overhang).intersects(me.body)
+               for ln in paths):
+            continue                # I stand in its way: it waits for me (`_box_blocked`)
+        cand.append((i, paths))
+    if not cand:
         return None
     window = params.stop_window + (params.release if me.stop else 0.0)
     th = me.theta
@@ -338,18 +413,22 @@ def _into_sweep(ctx: _Ctx, params: SensorParams) -> str | None:
     bx0, bx1 = min(p[0] for p in corners), max(p[0] for p in corners)
     by0, by1 = min(p[1] for p in corners), max(p[1] for p in corners)
     band = None
-    for i in idx:
+    for i, paths in cand:
         o = ctx.vis[i]
-        lane = world.lanes[o.route[0]]
-        x0, y0, x1, y1 = _swept_box(lane, o.length, o.width, o.rear_overhang)
-        if x0 > bx1 or x1 < bx0 or y0 > by1 or y1 < by0:
-            continue                # bounding boxes apart: the areas are too
+        near = []
+        for lane in paths:
+            x0, y0, x1, y1 = _swept_box(lane, o.length, o.width, o.rear_overhang)
+            if not (x0 > bx1 or x1 < bx0 or y0 > by1 or y1 < by0):
+                near.append(lane)   # bounding boxes apart: the areas are too
+        if not near:
+            continue
         if ctx.axle(i)[0] <= ctx.s_ref and (abs(_wrap(o.theta - me.theta)) < params.aligned
                                             or me.route[0] in o.route[1:]):
             continue                # a car behind me, my way or turning onto my lane: a
             # follower (its own sensors keep it behind me)
         band = Polygon(corners) if band is None else band
-        if _swept_area(lane, o.length, o.width, o.rear_overhang).intersects(band):
+        if any(_swept_area(lane, o.length, o.width, o.rear_overhang).intersects(band)
+               for lane in near):
             return o.id
     return None
 
