@@ -4,11 +4,13 @@ resumable log, its exit status, and a small slice of it run for real (slow)."""
 from __future__ import annotations
 
 import json
+from dataclasses import replace
 
 import pytest
 
 from courteous import stress
 from courteous.errors import ConfigError
+from courteous.resources import block_net
 
 
 def test_draws_are_reproducible_and_within_the_documented_ranges():
@@ -144,3 +146,19 @@ def test_campaign_runs_that_stood_off_or_touched_now_run_clean(seed, tmp_path, c
     tot = json.loads((out / "totals.json").read_text())
     assert (tot["collisions"], tot["deadlocks"], tot["failed"], rc) == (0, 0, 0, 0), \
         capsys.readouterr()
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize(("occupancy", "seed", "horizon"), [(0.8, 2, 800.0), (0.9, 3, 700.0)])
+def test_sweep_default_runs_that_stalled_at_a_merge_now_run_clean(occupancy, seed, horizon,
+                                                                  tmp_path):
+    """Runs of the SUMO campaign at the sweep's defaults (`--preset sweep`) that stalled at
+    SW, replayed over their first `horizon` seconds: at 0.8, seed 2, a leaver on W_out stood
+    240 s while right-turners from S_in took the room on W_in on their green (and a
+    searcher that had crept into SW stood with its front in the leaver's U-turn); at 0.9,
+    seed 3, a car on the south side road stood 240 s for room on W_in likewise
+    (`courteous.sense.junction._waiting_first`, `entering`, `_box_blocked`)."""
+    run = next(r for r in stress.sweep_runs(5) if r.occupancy == occupancy and r.seed == seed)
+    row = stress.execute(replace(run, horizon=horizon), str(block_net()), str(tmp_path))
+    assert row["status"] == "ok", row
+    assert (row["collisions"], row["deadlocks"]) == (0, 0), row
