@@ -8,7 +8,11 @@ entries), 0-8 leavers, 0-10 SUMO through cars (in SUMO only) and a horizon drawn
 is the courteous co-simulation (`courteous.article.run`) in the fake world or in SUMO
 (``--simulator``), one process per run, ``--workers`` at a time. One JSON line per finished
 run goes to OUT/stress.jsonl (a killed campaign keeps every finished run; ``--resume``
-runs only the missing ones). At the end it prints the totals: collisions, deadlocks,
+runs only the missing ones). A run's folder OUT/runs/<index> keeps its events, demand and
+summary; its trajectories only when it had a collision, a deadlock or an error flag, or
+with ``--keep-all`` (a clean fake-world run's trajectories take about 10 MB, a SUMO run's
+100 MB). A full disk stops the campaign with one line; every run finished before it is
+kept. At the end it prints the totals: collisions, deadlocks,
 runs that failed, and searchers left unparked while a space was free (`unparked_while_free`)
 and exits 1 when any run had a collision or a deadlock or failed, else 0.
 
@@ -20,6 +24,7 @@ and exits 1 when any run had a collision or a deadlock or failed, else 0.
 from __future__ import annotations
 
 import argparse
+import errno
 import json
 import math
 import os
@@ -114,8 +119,24 @@ def unparked_while_free(events: list[dict[str, Any]], summary: dict[str, Any],
                and entered.get(o["car_id"], math.inf) <= since)
 
 
-def execute(run: StressRun, net: str, out: str) -> dict[str, Any]:
-    """Run one campaign run into OUT/runs/<index> and return its row (never raises)."""
+#: the files a clean run's folder keeps (`execute`); the rest (trajectories) only with
+#: ``--keep-all`` or a run with a collision, deadlock or error flag
+LIGHT_FILES = frozenset({"events.jsonl", "summary.json", "demand.json"})
+
+
+def _lighten(run_dir: Path) -> None:
+    """Remove every file of a run's folder but `LIGHT_FILES`, and the folders left empty."""
+    for p in sorted(run_dir.rglob("*"), key=lambda q: len(q.parts), reverse=True):
+        if p.is_file() and p.name not in LIGHT_FILES:
+            p.unlink()
+        elif p.is_dir() and not any(p.iterdir()):
+            p.rmdir()
+
+
+def execute(run: StressRun, net: str, out: str, keep_all: bool = True) -> dict[str, Any]:
+    """Run one campaign run into OUT/runs/<index> and return its row (never raises; a
+    full disk sets ``disk_full`` in the row). Unless `keep_all`, a clean run (no collision,
+    deadlock or error flag) keeps only `LIGHT_FILES`."""
     from courteous import article
     from courteous.runlog import read_events
     from courteous.scenario import make_demand
@@ -140,8 +161,12 @@ def execute(run: StressRun, net: str, out: str) -> dict[str, Any]:
                    unparked_while_free=unparked_while_free(
                        events, summary, set(block.spaces), set(demand.occupied),
                        float(summary["timing"]["sim_time_s"])))
+        if not keep_all and not (row["collisions"] or row["deadlocks"] or row["errors"]):
+            _lighten(run_dir)
     except Exception as exc:  # noqa: BLE001 - a failed run is a row, the campaign goes on
         row.update(status="failed", error=f"{type(exc).__name__}: {exc}"[:300])
+        if isinstance(exc, OSError) and exc.errno == errno.ENOSPC:
+            row["disk_full"] = True
     row["wall_s"] = round(time.perf_counter() - t0, 2)
     return row
 
@@ -164,6 +189,18 @@ def read_rows(path: Path) -> dict[int, dict[str, Any]]:
                 continue
             raise ConfigError(f"{path}:{k}: not a stress row ({exc})") from None
     return rows
+
+
+def _drop_torn_tail(path: Path) -> None:
+    """Cut a stress.jsonl back to its last complete line (a line torn by a kill or a full
+    disk, which `read_rows` ignores), so that the rows appended next start on a line of
+    their own."""
+    if not path.exists():
+        return
+    data = path.read_bytes()
+    if data and not data.endswith(b"\n"):
+        with open(path, "r+b") as fh:
+            fh.truncate(data.rfind(b"\n") + 1)
 
 
 def totals(rows: list[dict[str, Any]]) -> dict[str, Any]:
@@ -206,6 +243,9 @@ def build_parser() -> argparse.ArgumentParser:
                    help="runs at a time (default: all cores)")
     p.add_argument("--out", default="runs/stress", help="campaign folder (runs/stress)")
     p.add_argument("--resume", action="store_true", help="run only the runs OUT lacks")
+    p.add_argument("--keep-all", action="store_true",
+                   help="keep every run's trajectories (default: only those of runs with a "
+                        "collision, deadlock or error flag)")
     p.add_argument("--no-progress", action="store_true", help="no progress bar")
     return p
 
@@ -251,6 +291,7 @@ def main(argv: list[str] | None = None) -> int:
         if log.exists() and not args.resume:
             raise ConfigError(f"--out {out} holds a campaign: add --resume, or another --out")
         done = read_rows(log)
+        _drop_torn_tail(log)
     except ConfigError as exc:
         print(f"python -m courteous.stress: {exc}", file=sys.stderr)
         return 2
@@ -266,11 +307,15 @@ def main(argv: list[str] | None = None) -> int:
     try:
         with open(log, "a", encoding="utf-8") as fh, ProcessPoolExecutor(
                 max_workers=args.workers, max_tasks_per_child=1) as pool:
-            pending = {pool.submit(execute, r, net, str(out)) for r in todo}
+            pending = {pool.submit(execute, r, net, str(out), args.keep_all) for r in todo}
             while pending:
                 finished, pending = wait(pending, return_when=FIRST_COMPLETED)
                 for f in finished:
                     row = f.result()
+                    if row.get("disk_full"):
+                        for g in pending:
+                            g.cancel()      # the runs not started; the others end soon
+                        raise OSError(errno.ENOSPC, f"run {row['index']}: {row['error']}")
                     fh.write(json.dumps(row) + "\n")
                     fh.flush()
                     rows[row["index"]] = row
@@ -284,6 +329,16 @@ def main(argv: list[str] | None = None) -> int:
         print(f"python -m courteous.stress: interrupted; {len(rows)} runs kept in {log} "
               "(--resume runs the rest)", file=sys.stderr)
         return 130
+    except OSError as exc:
+        if exc.errno != errno.ENOSPC:
+            raise
+        if bar is not None:
+            bar.close()
+            bar = None
+        print(f"python -m courteous.stress: the disk is full ({exc.strerror}); {len(rows)} "
+              f"runs kept in {log} (free some space, then --resume runs the rest)",
+              file=sys.stderr)
+        return 1
     finally:
         if bar is not None:
             bar.close()

@@ -86,7 +86,7 @@ def test_a_net_that_is_not_the_block_is_one_line_before_any_run(capsys, tmp_path
     assert not (tmp_path / "o").exists()
 
 
-def _collide(run, net, out):
+def _collide(run, net, out, keep_all=True):
     """A stand-in for `stress.execute`: run 1 has a collision."""
     return {**stress.asdict(run), "status": "ok", "collisions": int(run.index == 1),
             "deadlocks": 0, "errors": 0, "min_clearance": -0.1 if run.index == 1 else 0.5,
@@ -106,6 +106,45 @@ def test_a_collision_is_loud_and_exits_1_and_resume_runs_only_the_missing(tmp_pa
     assert stress.main(["--runs", "4", "--out", str(out), "--no-progress", "--resume"]) == 1
     rows = [json.loads(x) for x in (out / "stress.jsonl").read_text().splitlines()]
     assert sorted(r["index"] for r in rows) == [0, 1, 2, 3]           # run 3 added once
+
+
+def _disk_full(run, net, out, keep_all=True):
+    """A stand-in for `stress.execute`: runs from 2 on find the disk full."""
+    if run.index >= 2:
+        return {**stress.asdict(run), "status": "failed", "disk_full": True, "wall_s": 0.0,
+                "error": "OSError: [Errno 28] No space left on device"}
+    return _collide(run, net, out)
+
+
+def test_a_full_disk_stops_the_campaign_in_one_line_and_keeps_what_finished(
+        tmp_path, capsys, monkeypatch):
+    """A full disk ends the campaign with one line and exit 1 (not a failed row for every
+    run left); the rows written before it stay, and a torn last line (cut by the full disk
+    or a kill) is cut off before --resume appends, so that every line stays a row."""
+    monkeypatch.setattr(stress, "execute", _disk_full)
+    out = tmp_path / "d"
+    assert stress.main(["--runs", "6", "--out", str(out), "--no-progress", "--workers",
+                        "1"]) == 1
+    err = capsys.readouterr().err.strip()
+    assert err.count("\n") == 0 and "the disk is full" in err and "--resume" in err
+    log = out / "stress.jsonl"
+    assert sorted(stress.read_rows(log)) == [0, 1]
+    with open(log, "a", encoding="utf-8") as fh:
+        fh.write('{"index": 2, "se')                       # torn by the full disk
+    monkeypatch.setattr(stress, "execute", _collide)
+    assert stress.main(["--runs", "6", "--out", str(out), "--no-progress", "--resume"]) == 1
+    rows = [json.loads(x) for x in log.read_text().splitlines()]
+    assert sorted(r["index"] for r in rows) == [0, 1, 2, 3, 4, 5]
+
+
+def test_a_clean_run_keeps_its_events_and_summary_not_its_trajectories(tmp_path):
+    run = tmp_path / "00000"
+    (run / "traj_chunks").mkdir(parents=True)
+    for name in ("events.jsonl", "summary.json", "demand.json", "trajectories.npz",
+                 "fcd.xml", "traj_chunks/chunk_00000.npz"):
+        (run / name).write_text("x")
+    stress._lighten(run)
+    assert sorted(p.name for p in run.iterdir()) == sorted(stress.LIGHT_FILES)
 
 
 @pytest.mark.slow
