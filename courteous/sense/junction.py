@@ -338,9 +338,10 @@ def _waiting_first(ctx: _Ctx, params: SensorParams) -> str | None:
 
 def _held_by_exit(held, jn: frozenset[str], exit_c: LaneView | None, world: WorldView
                   ) -> bool | None:
-    """Return whether the cars a car waited for at the last step (`held`) are all inside
-    an intersection (False) or on the lane it leaves it by (`exit_c`) and inside (True:
-    it waits for room there), or None when one of them is anywhere else."""
+    """Return None when one of the cars a car waited for at the last step (`held`) is
+    neither inside an intersection nor on the lane the car leaves it by (`exit_c`); else
+    True when one of them is on that lane (it waits for room there), False when all are
+    inside."""
     on_exit = False
     for w in held:
         if w in jn:
@@ -388,7 +389,7 @@ def _into_sweep(ctx: _Ctx, params: SensorParams) -> str | None:
             if o.route[0] not in me.route:
                 cand.append((i, [world.lanes[o.route[0]]]))
             continue
-        if o.route and o.route[0] in me.route or not entering(o, world):
+        if (o.route and o.route[0] in me.route) or not entering(o, world):
             continue                # a leader on my lane, or not entering
         paths = _next_paths(o, world)[0]
         if not paths or any(ln.id in me.route for ln in paths):
@@ -415,13 +416,13 @@ def _into_sweep(ctx: _Ctx, params: SensorParams) -> str | None:
     band = None
     for i, paths in cand:
         o = ctx.vis[i]
-        near = []
+        near = []                   # its paths whose area's bounding box meets my strip's
         for lane in paths:
             x0, y0, x1, y1 = _swept_box(lane, o.length, o.width, o.rear_overhang)
             if not (x0 > bx1 or x1 < bx0 or y0 > by1 or y1 < by0):
-                near.append(lane)   # bounding boxes apart: the areas are too
+                near.append(lane)
         if not near:
-            continue
+            continue                # bounding boxes apart: the areas are too
         if ctx.axle(i)[0] <= ctx.s_ref and (abs(_wrap(o.theta - me.theta)) < params.aligned
                                             or me.route[0] in o.route[1:]):
             continue                # a car behind me, my way or turning onto my lane: a
