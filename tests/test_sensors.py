@@ -1211,3 +1211,44 @@ def test_standing_at_the_border_i_wait_for_room_beyond_not_for_the_queue_to_move
     driving = CarView("p15", -37.0, -30.5, PI, v=2.0, mode="search", since=516.95,
                       route=route)
     assert not yield_turn(driving, world(driving)).value
+
+
+def test_a_leaver_in_its_lane_yields_at_the_intersection_its_manoeuvre_runs_into():
+    """Fake-world campaign, seed 1221: l00 left P_N_out_2, the space just before NT, and its
+    manoeuvre ran on into the right turn there, exempt from the intersection rules; p04,
+    which had entered NT from the north side road first, stood in its way, nose to nose.
+    Once its body is in its lane (`courteous.sense.order._committed`), a leaver yields at
+    an intersection as a driving car does; while it is still pulling out, it does not."""
+    lanes, spaces = _block_views()
+    leaver = CarView("l00", 14.5, 33.5, PI, v=0.85, mode="leave", since=0.0,
+                     route=("N_out", "turnR:NT:from_E:1", "turnR:NT:from_E:2", "exit_NT_N"))
+    inside = CarView("p04", -1.5, 41.02, -PI / 2, mode="search", since=15.4, signal_l=True,
+                     route=("turnL:NT:from_N:1", "turnL:NT:from_N:2", "N_in"))
+    w = WorldView(0.0, {c.id: c for c in (leaver, inside)}, lanes, spaces, frozenset())
+    h = hazard(leaver, w)
+    assert (h.value, h.cause, h.other) == (True, "yield_turn", "p04")
+    pulling_out = CarView("l00", 16.0, 36.5, PI, v=0.5, mode="leave", since=0.0,
+                          route=leaver.route)           # its body still over the curb
+    w2 = WorldView(0.0, {c.id: c for c in (pulling_out, inside)}, lanes, spaces, frozenset())
+    assert not yield_turn(pulling_out, w2).value
+
+
+def test_a_manoeuvre_beside_the_lane_i_turn_into_is_no_queue_i_could_not_clear():
+    """Fake-world campaign, seed 1216: p21, standing at the end of the south side road to
+    turn left into S_in, waited for l04, which was leaving a space on S_out with its corner
+    over S_in's line, while l04 waited for p21 in its right turn's sweep. The stretch
+    beyond an intersection holds me only for a car on that lane."""
+    lanes, spaces = _block_views()
+    p21 = CarView("p21", 1.5, -45.55, PI / 2, mode="search", since=52.6, stop=True,
+                  route=("entry_ST_S", "turnL:ST:from_S:1", "turnL:ST:from_S:2", "S_in"))
+    l04 = CarView("l04", -16.29, -33.72, 0.25, v=1.0, mode="leave", since=47.1,
+                  route=("S_out", "turnR:ST:from_W:1", "turnR:ST:from_W:2", "exit_ST_S"))
+    w = WorldView(0.0, {c.id: c for c in (p21, l04)}, lanes, spaces, frozenset())
+    from shapely.geometry import LineString
+
+    assert l04.body.intersects(LineString([(-20.0, -32.0), (0.0, -32.0)]))   # S_in's edge
+    assert not yield_turn(p21, w).value
+    on_lane = CarView("p30", -14.0, -30.5, PI, mode="search", since=40.0,
+                      route=("S_in",))                 # a car standing on S_in there does
+    w2 = WorldView(0.0, {c.id: c for c in (p21, on_lane)}, lanes, spaces, frozenset())
+    assert yield_turn(p21, w2).other == "p30"
