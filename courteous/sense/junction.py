@@ -21,7 +21,7 @@ from courteous.sense.index import (
     entering,
     in_junction,
 )
-from courteous.sense.order import _committed, priority
+from courteous.sense.order import priority
 from courteous.sense.world import (
     DEFAULT_PARAMS,
     NO_HAZARD,
@@ -50,13 +50,9 @@ def yield_turn(me: CarView, world: WorldView, params: SensorParams = DEFAULT_PAR
     whose remaining path crosses mine ahead of my front (two cars that entered on the same
     green from opposite approaches). The wait-for relation goes one way in each case. A car
     turning ahead of me along my own path is a leader (`ahead` keeps the gap), not a car to
-    yield to. A leaving car follows these rules once its body is in its lane
-    (`_committed`): a space just before an intersection has its leaving manoeuvre run on
-    into it, and a leaver exempt there would drive into a car that entered the
-    intersection first.
+    yield to.
     """
-    if me.mode in ("park", "parked", "other") or (
-            me.mode == "leave" and not _committed(me, world)):
+    if me.mode in ("park", "leave", "parked", "other"):
         return NO_HAZARD
     ctx = _ctx(me, world, params)
     if ctx.path is None:
@@ -242,9 +238,6 @@ def _box_blocked(ctx: _Ctx, params: SensorParams) -> str | None:
             continue                 # a car driving on will clear the way (once I stand,
             # I wait for the room itself: starting behind a queue that stops and goes,
             # I would creep into the intersection a little at each of its starts)
-        if not c.route or c.route[0] != beyond.id:
-            continue                 # not on that lane (a manoeuvre beside it, its corner
-            # over the line, is no queue I could not clear)
         r = _radius(c)
         if c.x + r < x0 or c.x - r > x1 or c.y + r < y0 or c.y - r > y1:
             continue

@@ -66,8 +66,7 @@ REGISTRY: tuple[Condition, ...] = (
     Condition("space_leaving", space_leaving, ("space_leaving",), "manoeuvre", True,
               frozenset({"search"})),
     Condition("parking_ahead", parking_ahead, ("parking_ahead",), "manoeuvre", True, _DRIVING),
-    Condition("yield_turn", yield_turn, ("yield_turn",), "junction", True,
-              _DRIVING | {"leave"}),        # a leaver once in its lane (`yield_turn`)
+    Condition("yield_turn", yield_turn, ("yield_turn",), "junction", True, _DRIVING),
     Condition("ahead", ahead, ("safe_distance", "crossing"), "lane", False, _ANY),
 )
 
