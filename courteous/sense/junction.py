@@ -173,6 +173,13 @@ def _swept_area(lane: LaneView, length: float, width: float, rear_overhang: floa
     return hit
 
 
+def _in_sweep_of(me: CarView, c: CarView, paths: list[LaneView]) -> bool:
+    """Return whether my body lies in the area car c sweeps along `paths` (`_swept_area`):
+    then c waits for me there (`_box_blocked`)."""
+    return any(_swept_area(ln, c.length, c.width, c.rear_overhang).intersects(me.body)
+               for ln in paths)
+
+
 def _swept_box(lane: LaneView, length: float, width: float, rear_overhang: float
                ) -> tuple[float, float, float, float]:
     """Return the bounding box (xmin, ymin, xmax, ymax) [m] of `_swept_area`, memoised."""
@@ -327,8 +334,7 @@ def _waiting_first(ctx: _Ctx, params: SensorParams) -> str | None:
         cc = _ctx(c, world, params)
         if cc.path is None or not _about_to_enter(cc, theirs, params):
             continue
-        if any(_swept_area(ln, c.length, c.width, c.rear_overhang).intersects(me.body)
-               for ln in theirs):
+        if _in_sweep_of(me, c, theirs):
             continue                # I stand in its way: it waits for me (`_box_blocked`)
         if not same_exit and not _paths_cross(mine_paths, theirs, me, c):
             continue
@@ -398,8 +404,7 @@ def _into_sweep(ctx: _Ctx, params: SensorParams) -> str | None:
             mine = priority(me, world) if mine is None else mine
             if not priority(o, world) < mine:
                 continue            # both entering: the one first in the order goes
-        if any(_swept_area(ln, o.length, o.width, o.rear_overhang).intersects(me.body)
-               for ln in paths):
+        if _in_sweep_of(me, o, paths):
             continue                # I stand in its way: it waits for me (`_box_blocked`)
         cand.append((i, paths))
     if not cand:
