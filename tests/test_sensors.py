@@ -35,6 +35,8 @@ from courteous.sense import (
     space_leaving,
     yield_turn,
 )
+from courteous.sense.manoeuvre import leave_reach
+from courteous.sense.world import DEFAULT_PARAMS
 
 PI = math.pi
 LANES = {
@@ -990,6 +992,26 @@ def test_a_hop_of_a_few_cm_where_two_paths_join_has_no_heading_of_its_own():
     ctx = _ctx(me, w, DEFAULT_PARAMS)
     assert np.isinf(ctx.swept_first(other.samples[None], 6.0, [0.1])[0])
     assert not ahead(me, w).value
+
+
+def test_i_do_not_pull_out_into_the_stretch_a_parker_ahead_backs_through():
+    """The fake-world campaign's collision (stress seed 1414): l01 pulled out of a space
+    two spaces behind the one p02 was parking into, and stood with its front past that
+    space's start when p02 backed in. A leaver's front counts where its manoeuvre takes
+    it: two space lengths past its space's start, plus rear axle to front."""
+    sp = SPACES["P_E_0"]                                  # x in [20, 27]
+    me = CarView("me", 22.0, -2.7, 0.0, mode="leave", space=sp.id, route=("E",))
+    reach = 20.0 + leave_reach(me, sp)
+    assert reach == pytest.approx(20.0 + 14.0 + me.length - me.rear_overhang)
+    def parker(k):                      # beside and past its space, about to back in
+        return CarView("p", 20.0 + 7 * k + 8.5, 0.0, 0.0, v=0.5, mode="park",
+                       space=f"P_E_{k}", route=("E",))
+    for k in (1, 2):                    # starts at 27, 34: within park_clear of my reach
+        h = parking_ahead(me, world(me, parker(k)))
+        assert (h.value, h.cause, h.other) == (True, "parking_ahead", "p")
+        assert hazard(me, world(me, parker(k))).value
+    assert 20.0 + 7 * 3 - reach >= DEFAULT_PARAMS.park_clear
+    assert not hazard(me, world(me, parker(3))).value         # far enough ahead
 
 
 def test_a_space_behind_where_my_path_joins_its_lane_is_not_ahead():

@@ -31,8 +31,12 @@ def parking_ahead(me: CarView, world: WorldView,
 
     I stop while my front bumper is within `park_clear` of the space's start (or past it),
     as long as the space's start is ahead of my rear bumper (spaces behind me are ignored).
+    Leaving a space, my front is where my manoeuvre takes it: the leaving composite hands
+    over to the lane two space lengths past my space's start (`leave_reach`), so I do not
+    pull out into the stretch a parker ahead on my curb is about to back through (it pauses
+    for no manoeuvre on its own curb: `parking_conflict`).
     """
-    if me.mode not in ("search", "drive") or not _parkers(world):
+    if me.mode not in ("search", "drive", "leave") or not _parkers(world):
         return NO_HAZARD
     ctx = _ctx(me, world, params)
     if ctx.path is None:
@@ -42,16 +46,32 @@ def parking_ahead(me: CarView, world: WorldView,
         return NO_HAZARD
     lanes_ahead = {lid for lid, _a, b in ctx.spans if b > ctx.s_ref}
     rear = ctx.s_ref - me.rear_overhang
+    front = ctx.s_front
+    if me.mode == "leave":
+        mine = world.spaces.get(me.space) if me.space else None
+        s_mine = _space_s(ctx, mine) if mine is not None else None
+        if s_mine is None:
+            return NO_HAZARD
+        front = max(front, s_mine + leave_reach(me, mine))
+        rear = min(rear, s_mine)
     for c in parkers:
         sp = world.spaces[c.space]
-        if sp.lane not in lanes_ahead:
+        if sp.lane not in lanes_ahead or c.space == me.space:
             continue
         s_start = _space_s(ctx, sp)
         if s_start is None:
             continue                # on a stretch of its lane my path leaves out
-        if s_start > rear + 1e-6 and s_start - ctx.s_front < params.park_clear:
+        if s_start > rear + 1e-6 and s_start - front < params.park_clear:
             return Hazard(True, "parking_ahead", c.id)
     return NO_HAZARD
+
+
+def leave_reach(me: CarView, sp: SpaceView) -> float:
+    """Return how far [m] past the start of space `sp` my front bumper reaches when my
+    leaving manoeuvre hands over to the lane: two space lengths (the leaving composite's
+    hand-over, `courteous.policy.cache.leaving_template`) plus my rear axle to front."""
+    length = math.dist(sp.start, sp.end)
+    return 2.0 * length + me.length - me.rear_overhang
 
 
 def _parkers(world: WorldView) -> bool:

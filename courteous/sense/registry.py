@@ -65,7 +65,8 @@ REGISTRY: tuple[Condition, ...] = (
     Condition("oncoming", oncoming, ("passing",), "manoeuvre", True, _MANOEUVRE),
     Condition("space_leaving", space_leaving, ("space_leaving",), "manoeuvre", True,
               frozenset({"search"})),
-    Condition("parking_ahead", parking_ahead, ("parking_ahead",), "manoeuvre", True, _DRIVING),
+    Condition("parking_ahead", parking_ahead, ("parking_ahead",), "manoeuvre", True,
+              _DRIVING | {"leave"}),
     Condition("yield_turn", yield_turn, ("yield_turn",), "junction", True, _DRIVING),
     Condition("ahead", ahead, ("safe_distance", "crossing"), "lane", False, _ANY),
 )
