@@ -18,10 +18,12 @@ from courteous.sense.index import (
     _join,
     _junction_movers,
     _s_of,
+    _space_s,
     entering,
     in_junction,
 )
-from courteous.sense.order import priority
+from courteous.sense.manoeuvre import leave_reach
+from courteous.sense.order import _committed, priority
 from courteous.sense.world import (
     DEFAULT_PARAMS,
     NO_HAZARD,
@@ -48,11 +50,17 @@ def yield_turn(me: CarView, world: WorldView, params: SensorParams = DEFAULT_PAR
     (`_waiting_first`). Inside an intersection I
     yield only to a car also inside with priority over me (`priority`: it entered earlier)
     whose remaining path crosses mine ahead of my front (two cars that entered on the same
-    green from opposite approaches). The wait-for relation goes one way in each case. A car
+    green from opposite approaches). Leaving a space by a manoeuvre that runs into an
+    intersection, I do not start into my lane while a car is in it or entering it on a path
+    that crosses mine (`_leave_blocked`); at its border a car waits for me then
+    (`_waiting_first`). The wait-for relation goes one way in each case. A car
     turning ahead of me along my own path is a leader (`ahead` keeps the gap), not a car to
     yield to.
     """
-    if me.mode in ("park", "leave", "parked", "other"):
+    if me.mode == "leave":
+        busy = _leave_blocked(me, world, params)
+        return NO_HAZARD if busy is None else Hazard(True, "yield_turn", busy)
+    if me.mode in ("park", "parked", "other"):
         return NO_HAZARD
     ctx = _ctx(me, world, params)
     if ctx.path is None:
@@ -304,6 +312,14 @@ def _waiting_first(ctx: _Ctx, params: SensorParams) -> str | None:
     mine = None
     waits = world.waits or {}
     for c in ctx.movers:
+        if c.mode == "leave" and c.id not in jn:
+            theirs = _leaving_into(c, world, params)
+            if theirs and theirs[0].node == node and not waits.get(c.id):
+                mine = priority(me, world) if mine is None else mine
+                if priority(c, world) < mine and not _in_sweep_of(me, c, theirs) and (
+                        _paths_cross(mine_paths, theirs, me, c)):
+                    return c.id     # its manoeuvre runs on into the intersection
+            continue
         if c.id in jn or c.mode not in ("search", "drive") or not c.route \
                 or abs(c.v) > params.moving:
             continue
@@ -339,6 +355,61 @@ def _waiting_first(ctx: _Ctx, params: SensorParams) -> str | None:
         if not same_exit and not _paths_cross(mine_paths, theirs, me, c):
             continue
         return c.id
+    return None
+
+
+def _leaving_into(c: CarView, world: WorldView, params: SensorParams) -> list[LaneView] | None:
+    """Return the paths through the next intersection on the route of car c when c leaves
+    a space by a manoeuvre that runs on into that intersection: it hands over to its lane
+    (`leave_reach`) within `stop_window` of the intersection's first path, or past it
+    (None otherwise)."""
+    sp = world.spaces.get(c.space) if c.space else None
+    if c.mode != "leave" or sp is None:
+        return None
+    paths = _next_paths(c, world)[0]
+    if not paths:
+        return None
+    cc = _ctx(c, world, params)
+    if cc.path is None:
+        return None
+    s0 = _space_s(cc, sp)
+    if s0 is None or _s_of(cc, paths[0].shape[0]) - (s0 + leave_reach(c, sp)) \
+            > params.stop_window:
+        return None
+    return paths
+
+
+def _leave_blocked(me: CarView, world: WorldView, params: SensorParams) -> str | None:
+    """Return the id of a car in, or entering, the intersection my leaving manoeuvre runs
+    into (`_leaving_into`) on a path whose swept area meets mine through it, while my body
+    is not yet in my lane (`_committed`); None otherwise, and for a car whose sweep my
+    body already lies in (it waits for me, `_box_blocked`). Such a car is in the conflict
+    area, and none of them waits for a car in its space (a car at the border does:
+    `_waiting_first`), so I start once it is out of my way."""
+    if not _junction_movers(world) and not any(
+            entering(c, world) for c in _ctx(me, world, params).movers):
+        return None
+    mine = _leaving_into(me, world, params)
+    if not mine or _committed(me, world):
+        return None
+    node = mine[0].node
+    jn = _junction_movers(world)
+    for c in _ctx(me, world, params).movers:
+        if c.id in jn:
+            theirs = []
+            for lid in c.route:
+                ln = world.lanes.get(lid)
+                if ln is None or not ln.junction:
+                    break
+                theirs.append(ln)
+        elif entering(c, world):
+            theirs = _next_paths(c, world)[0]
+        else:
+            continue
+        if not theirs or theirs[0].node != node or _in_sweep_of(me, c, theirs):
+            continue
+        if _paths_cross(mine, theirs, me, c):
+            return c.id
     return None
 
 

@@ -67,7 +67,8 @@ REGISTRY: tuple[Condition, ...] = (
               frozenset({"search"})),
     Condition("parking_ahead", parking_ahead, ("parking_ahead",), "manoeuvre", True,
               _DRIVING | {"leave"}),
-    Condition("yield_turn", yield_turn, ("yield_turn",), "junction", True, _DRIVING),
+    Condition("yield_turn", yield_turn, ("yield_turn",), "junction", True,
+              _DRIVING | {"leave"}),
     Condition("ahead", ahead, ("safe_distance", "crossing"), "lane", False, _ANY),
 )
 
