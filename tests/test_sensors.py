@@ -1233,3 +1233,23 @@ def test_standing_at_the_border_i_wait_for_room_beyond_not_for_the_queue_to_move
     driving = CarView("p15", -37.0, -30.5, PI, v=2.0, mode="search", since=516.95,
                       route=route)
     assert not yield_turn(driving, world(driving)).value
+
+
+def test_a_cycle_of_order_waits_is_broken_by_its_last_car_in_the_order():
+    """The fake-world campaign's stall at SW (stress seed 1168): p08 inside the
+    intersection waited for p04 parking ahead of it (a manoeuvre for the traffic behind
+    it), p04 paused for l00 leaving a space across the street (it began first), and l00
+    waited for p08 to clear its way: order-waits alone, one of them up the order. The car
+    last in the order on the cycle gives its wait up, and only that one."""
+    from courteous.sense.order import _closes_cycle
+    cars = {cid: east(cid, 10.0 * k, since=since)
+            for k, (cid, since) in enumerate((("p08", 34.3), ("l00", 38.9), ("p04", 40.6)))}
+    waits = {"p08": {"p04": False}, "p04": {"l00": False}, "l00": {"p08": False}}
+    w = WorldView(0.0, cars, LANES, SPACES, waits=waits)
+    assert _closes_cycle(w, "l00", cars["p04"])
+    assert not _closes_cycle(w, "p08", cars["l00"])
+    assert not _closes_cycle(w, "p04", cars["p08"])
+    # no cycle: nobody gives a wait up
+    w = WorldView(0.0, cars, LANES, SPACES, waits={"p08": {"p04": False}, "p04": {"l00": False}})
+    assert not any(_closes_cycle(w, o, cars[m]) for m, o in
+                   (("p04", "l00"), ("l00", "p08"), ("p08", "p04")))

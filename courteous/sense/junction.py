@@ -385,7 +385,11 @@ def _leave_blocked(me: CarView, world: WorldView, params: SensorParams) -> str |
     is not yet in my lane (`_committed`); None otherwise, and for a car whose sweep my
     body already lies in (it waits for me, `_box_blocked`). Such a car is in the conflict
     area, and none of them waits for a car in its space (a car at the border does:
-    `_waiting_first`), so I start once it is out of my way."""
+    `_waiting_first`), so I start once it is out of my way. A car that waited for
+    another at the last step (`WorldView.waits`) counts only when it is ahead of me in the
+    order (`priority`): its wait may lead to a car that waits for me (a parker across the
+    street, `parking_conflict`), and an order-wait of mine for a car after me would close
+    the cycle."""
     if not _junction_movers(world) and not any(
             entering(c, world) for c in _ctx(me, world, params).movers):
         return None
@@ -394,7 +398,13 @@ def _leave_blocked(me: CarView, world: WorldView, params: SensorParams) -> str |
         return None
     node = mine[0].node
     jn = _junction_movers(world)
+    waits = world.waits or {}
+    key = None
     for c in _ctx(me, world, params).movers:
+        if waits.get(c.id):         # held: I wait for it only down the order
+            key = priority(me, world) if key is None else key
+            if not priority(c, world) < key:
+                continue
         if c.id in jn:
             theirs = []
             for lid in c.route:

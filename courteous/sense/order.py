@@ -41,14 +41,18 @@ others, for a car whose next stretch my body lies in. I am inside that car's con
 and go first, as in the rule above, which is the chain of one. Only order-waits are given
 up so; a physical wait never is, so no car drives into a body.
 
-**Why no cycle lasts.** Order-waits go strictly down the order, so a cycle of them alone
-is impossible. A cycle with both kinds has a physical wait followed by an order-wait
-(somewhere its kind changes); that order-wait's car is inside the conflict area of the
-physical waiter, and gives its wait up at the next step. So such a cycle lasts one step at
-most. What remains is a cycle of physical waits alone: a closed ring of bodies, each within
-`safe_gap` ahead of the one behind it, a gridlocked queue which only the amount of traffic
-can make, and which the deadlock watchdog (`courteous.safety`) reports; the stress
-campaign (`python -m courteous.stress`) measures how often that happens.
+**Why no cycle lasts.** Order-waits go down the order, but for the waits by construction
+above (a car inside for one outside, a manoeuvre for the traffic behind it), which go up
+it. A cycle with both kinds has a physical wait followed by an order-wait (somewhere its
+kind changes); that order-wait's car is inside the conflict area of the physical waiter,
+and gives its wait up at the next step. A cycle of order-waits alone needs one of the waits
+up the order (a car inside an intersection waits for a parker ahead of it, which pauses
+for a leaver across the street, which waits for the car inside to clear its way): the
+car last in the order on it gives its wait up (`_closes_cycle`). So either cycle lasts one
+step at most. What remains is a cycle of physical waits alone: a closed ring of bodies,
+each within `safe_gap` ahead of the one behind it, a gridlocked queue which only the
+amount of traffic can make, and which the deadlock watchdog (`courteous.safety`) reports;
+the stress campaign (`python -m courteous.stress`) measures how often that happens.
 
 **Assumptions** (the article's "correct modulo environment assumptions"): every controlled
 car senses and obeys these conditions each step; SUMO's own cars keep their lanes and
@@ -201,6 +205,42 @@ def _leads_back(world: WorldView, start: str, me: str) -> bool:
     return False
 
 
+def _closes_cycle(world: WorldView, start: str, me: CarView) -> bool:
+    """Return whether the last step's order-waits (`WorldView.waits`, none of them for a
+    body) lead from car `start` back to me, and I come last in the order (`priority`)
+    among the cars on that chain: then my order-wait for `start` closes a cycle of
+    order-waits, and mine is the one given up (one car of the cycle, the same one each
+    step). A cycle with a physical wait is `_leads_back`'s."""
+    waits = world.waits
+    if not waits or start not in waits:
+        return False
+    parent: dict[str, str | None] = {start: None}
+    todo = [start]
+    found = False
+    while todo and not found:
+        cur = todo.pop()
+        for nxt, physical in waits.get(cur, {}).items():
+            if physical:
+                continue
+            if nxt == me.id:
+                parent[me.id] = cur
+                found = True
+                break
+            if nxt not in parent:
+                parent[nxt] = cur
+                todo.append(nxt)
+    if not found:
+        return False
+    mine = priority(me, world)
+    node = parent[me.id]
+    while node is not None:
+        c = world.cars.get(node)
+        if c is None or not priority(c, world) < mine:
+            return False
+        node = parent[node]
+    return True
+
+
 def is_physical(h: Hazard) -> bool:
     """Return whether a hazard is for a body in my next stretch (`ahead`'s
     ``safe_distance``; ``Hazard.body``: a leaving car's merge stretch, `passing`) or for no
@@ -225,13 +265,15 @@ def holds(cond, me: CarView, world: WorldView, params: SensorParams) -> Hazard:
     there would hold us both). Such a car is taken out of my view and the condition asked
     again, until it holds for a car I may wait for, or not at all. The same is done for a
     car that waits for me by the simulator's account (`waits_for_me`), or whose waits at the
-    last step led back to me, the last for my body (`_leads_back`): waiting for it would
+    last step led back to me, the last for my body (`_leads_back`), or led back to me
+    through cars all ahead of me in the order (`_closes_cycle`): waiting for it would
     close a cycle."""
     h = cond(me, world, params)
     while h.value and not is_physical(h):
         other = world.cars.get(h.other)
         if other is None or not (waits_for_me(other, me, world, params)
                                  or _leads_back(world, h.other, me.id)
+                                 or _closes_cycle(world, h.other, me)
                                  or _in_next_stretch(me, other, world, params)):
             return h
         world = _without(world, h.other)
