@@ -301,11 +301,15 @@ def test_wait_for_car_leaving_my_next_space():
     pk = parked("x", 2)
     leaver = CarView("L", pk.x, pk.y, pk.theta, mode="leave", space="P_E_2", signal_l=True,
                      route=("E",))
-    me = east("me", 5.0, mode="search")
+    me = east("me", 29.0, mode="search")       # front at 33: 1 m before the space start
     w = world(me, leaver, *occupied)
     assert next_space(me, w) == "P_E_2"
     h = space_leaving(me, w)
     assert (h.value, h.cause, h.other) == (True, "space_leaving", "L")
+    # further back I drive on up to the space (I wait behind it, not where I am)
+    far = east("me", 5.0, mode="search")
+    assert next_space(far, world(far, leaver, *occupied)) == "P_E_2"
+    assert not space_leaving(far, world(far, leaver, *occupied)).value
     # a car that is not looking for a space, or a leaver of another space: no hazard
     assert not space_leaving(east("me", 5.0, mode="drive"), w).value
     me_t = east("me", 5.0, mode="search", target_space="P_E_3")

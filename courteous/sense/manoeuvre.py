@@ -124,18 +124,24 @@ def next_space(me: CarView, world: WorldView,
 
 def space_leaving(me: CarView, world: WorldView,
                   params: SensorParams = DEFAULT_PARAMS) -> Hazard:
-    """Return a hazard when another car is leaving the space I will park in next."""
+    """Return a hazard when another car is leaving the space I will park in next and my
+    front bumper is within `park_clear` of the space's start: I wait there, behind the
+    space, as behind a car parking into it (`parking_ahead`), not wherever I am when it
+    starts (inside an intersection I would hold every car that crosses it)."""
     if me.mode != "search":
         return NO_HAZARD
-    leaving = [c for c in _ctx(me, world, params).movers if c.mode == "leave"]
+    ctx = _ctx(me, world, params)
+    leaving = [c for c in ctx.movers if c.mode == "leave"]
     if not leaving:
         return NO_HAZARD
     target = next_space(me, world, params)
-    if target is None:
+    if target is None or ctx.path is None:
         return NO_HAZARD
     for c in leaving:
         if c.space == target:
-            return Hazard(True, "space_leaving", c.id)
+            s_start = _space_s(ctx, world.spaces[target])
+            if s_start is not None and s_start - ctx.s_front < params.park_clear:
+                return Hazard(True, "space_leaving", c.id)
     return NO_HAZARD
 
 
