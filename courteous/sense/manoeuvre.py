@@ -35,6 +35,11 @@ def parking_ahead(me: CarView, world: WorldView,
     over to the lane two space lengths past my space's start (`leave_reach`), so I do not
     pull out into the stretch a parker ahead on my curb is about to back through (it pauses
     for no manoeuvre on its own curb: `parking_conflict`).
+
+    The wait is physical (``Hazard.body``): the stretch the parker backs through is its
+    sweep, as good as its body, and no rule of right of way lets me drive into it (were
+    it lifted to break a cycle of waits, I would drive up behind the parker and it would
+    back into me).
     """
     if me.mode not in ("search", "drive", "leave") or not _parkers(world):
         return NO_HAZARD
@@ -62,7 +67,7 @@ def parking_ahead(me: CarView, world: WorldView,
         if s_start is None:
             continue                # on a stretch of its lane my path leaves out
         if s_start > rear + 1e-6 and s_start - front < params.park_clear:
-            return Hazard(True, "parking_ahead", c.id)
+            return Hazard(True, "parking_ahead", c.id, body=True)
     return NO_HAZARD
 
 

@@ -14,14 +14,16 @@ now, with its body already in the other's way, and each would stand in the other
 - *physically*: another body lies in my next stretch, my corridor from my front bumper
   over `safe_gap`, or on a bend my body swept along my path over that distance (`ahead`'s
   ``safe_distance``, whatever the other's heading or priority), or, leaving a space, in
-  the stretch of lane I merge into (`passing` with ``Hazard.body``); no order may let me
-  drive into a body. A body of ours across my corridor further on is one such wait to
-  come, and I keep its claim (`claimed_poses`) out of my next stretch as well (`ahead`),
-  so that it can drive out of my way: a physical wait too, given up only by the car first
-  in the order when the other waits for its body (two cars each in the other's claim);
+  the stretch of lane I merge into (`passing` with ``Hazard.body``), or a parker ahead
+  will back through my next stretch (`parking_ahead`: its sweep is as good as its body);
+  no order may let me drive into a body. A body of ours across my corridor further on is
+  one such wait to come, and I keep its claim (`claimed_poses`) out of my next stretch as
+  well (`ahead`), so that it can drive out of my way: a physical wait too, given up only
+  by the car first in the order when the other waits for its body (two cars each in the
+  other's claim);
 - *by order*: every other condition that names a car (``crossing``, ``yield_turn``,
-  ``parking_conflict``, ``passing``, ``parking_ahead``, ``space_leaving``) makes me wait
-  only for a car ahead of me in the order, or for a car that by construction never waits
+  ``parking_conflict``, ``passing``, ``space_leaving``) makes me wait only for a car
+  ahead of me in the order, or for a car that by construction never waits
   for me by that condition: a car inside an intersection for one outside it, a manoeuvre
   for the traffic behind it, a moving car for a car not yet in its lane
   (`courteous.sense.manoeuvre._waits_for` checks the other car's own conditions).
@@ -243,8 +245,9 @@ def _closes_cycle(world: WorldView, start: str, me: CarView) -> bool:
 
 def is_physical(h: Hazard) -> bool:
     """Return whether a hazard is for a body in my next stretch (`ahead`'s
-    ``safe_distance``; ``Hazard.body``: a leaving car's merge stretch, `passing`) or for no
-    car (a red light): waits that right of way never lifts."""
+    ``safe_distance``; ``Hazard.body``: a leaving car's merge stretch, `passing`, or the
+    stretch a parker ahead backs through, `parking_ahead`) or for no car (a red light):
+    waits that right of way never lifts."""
     return h.other is None or h.cause == "safe_distance" or h.body
 
 

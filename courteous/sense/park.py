@@ -10,6 +10,7 @@ from collections.abc import Iterable, Sequence
 import numpy as np
 
 from courteous.sense.index import _cars_table, _Ctx, _ctx, _holders, _s_of
+from courteous.sense.order import _committed
 from courteous.sense.world import DEFAULT_PARAMS, CarView, SensorParams, SpaceView, WorldView
 
 
@@ -58,7 +59,8 @@ def park(me: CarView, world: WorldView, candidates: Sequence[str] | Iterable[str
 
     A space also counts as not free for me when a car behind me in my lane is so close that
     my manoeuvre would sweep it (its front within `park_clear` of the space's start while
-    the space's start is behind my rear): I drive on instead of stopping (no car waits).
+    the space's start is behind my rear), or while a neighbour on its curb parks or leaves
+    (`_neighbour_manoeuvre`): I drive on instead of stopping (no car waits).
     """
     ctx = _ctx(me, world, params)
     for sid in candidates:
@@ -67,8 +69,32 @@ def park(me: CarView, world: WorldView, candidates: Sequence[str] | Iterable[str
             continue                                          # parks into it)
         if ctx.path is not None and _follower_in_sweep(ctx, sp):
             continue
+        if _neighbour_manoeuvre(sp, world, me.id, params):
+            continue
         return sid
     return None
+
+
+def _neighbour_manoeuvre(sp: SpaceView, world: WorldView, me: str,
+                         params: SensorParams) -> bool:
+    """Return whether a car parks into or leaves a space on the same curb within
+    `conflict_dist` of `sp` (centre to centre), a leaver with its body not yet in its lane
+    (`_committed`): its manoeuvre, in progress, sweeps the lane beside its neighbours
+    (a parker drives on past its space and backs in, a leaver backs up towards them and
+    pulls out beside them), and a parking manoeuvre started beside it would sweep the same
+    stretch. I drive on instead (no car waits; `parking_conflict` orders manoeuvres
+    already under way, and the follower rules keep me behind a parker)."""
+    for c in world.cars.values():
+        if c.id == me or c.mode not in ("park", "leave") or c.space is None \
+                or c.space == sp.id:
+            continue
+        other = world.spaces.get(c.space)
+        if other is None or other.lane != sp.lane:
+            continue
+        if math.dist(other.centre, sp.centre) < params.conflict_dist and not (
+                c.mode == "leave" and _committed(c, world)):
+            return True
+    return False
 
 
 def _follower_in_sweep(ctx: _Ctx, sp: SpaceView) -> bool:
