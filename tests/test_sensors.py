@@ -608,6 +608,44 @@ def test_park_declines_a_space_when_a_follower_would_be_swept():
     assert park(me, world(me, distant), ["P_E_2"]) == "P_E_2"
 
 
+def test_i_start_no_manoeuvre_beside_a_neighbours_manoeuvre_on_my_curb():
+    """The fake-world campaign's collisions at seeds 56 and 68: a searcher began parking
+    into the space behind one a car was parking into (56) or leaving (68), and the two
+    manoeuvres swept the same stretch. While a neighbour on my curb within conflict_dist
+    parks, or leaves and is not yet in its lane, the space is not mine (I drive on)."""
+    me = east("me", 30.0, mode="search")             # beside P_E_1 (27-34)
+    for mode, space in (("park", "P_E_2"), ("leave", "P_E_2"), ("leave", "P_E_0")):
+        sp = SPACES[space]
+        o = CarView("o", sp.centre[0] - 1.5, sp.centre[1], 0.0, mode=mode, space=space,
+                    route=("E",))
+        assert park(me, world(me, o), ["P_E_1"]) is None, (mode, space)
+    far = SPACES["P_E_4"]                            # centres 28 m apart
+    o = CarView("o", far.centre[0] - 1.5, far.centre[1], 0.0, mode="park", space="P_E_4",
+                route=("E",))
+    assert park(me, world(me, o), ["P_E_1"]) == "P_E_1"
+    # across the street (another lane), or a leaver already in its lane: mine
+    across = CarView("o", 38.0, 5.7, PI, mode="leave", space="P_W_2", route=("W",))
+    merged = CarView("o", 45.0, 0.0, 0.0, mode="leave", space="P_E_2", route=("E",))
+    for o in (across, merged):
+        assert park(me, world(me, o), ["P_E_1"]) == "P_E_1"
+
+
+def test_a_parkers_sweep_is_a_wait_no_cycle_breaker_lifts():
+    """The fake-world campaign's collision at seed 56: p16 behind p24, which was parking,
+    dropped its `parking_ahead` wait when p24's waits led back to a car waiting for p16's
+    body, drove up behind p24, and p24 backed into it. The wait is physical."""
+    sp = SPACES["P_E_2"]
+    p = CarView("p", 42.5, 0.0, 0.0, v=0.0, mode="park", space=sp.id, route=("E",))
+    me = east("me", 29.0, mode="search")             # front at 33: 1 m before the start
+    h = parking_ahead(me, world(me, p))
+    assert (h.value, h.other, h.body, is_physical(h)) == (True, "p", True, True)
+    # p waits for l, l for my body: the chain leads back to me, and I still wait
+    leaver = CarView("l", 25.0, -2.7, 0.0, mode="leave", space="P_E_0", route=("E",))
+    w = WorldView(0.0, {"me": me, "p": p, "l": leaver}, LANES, SPACES,
+                  waits={"p": {"l": False}, "l": {"me": True}})
+    assert hazard(me, w).other == "p"
+
+
 def test_a_space_someone_is_parking_into_is_not_free():
     other = CarView("o", 43.0, 0.0, 0.0, mode="park", space="P_E_2", route=("E",))
     me = CarView("me", 32.0, 3.0, PI, mode="search", route=("W",))
@@ -1257,3 +1295,45 @@ def test_a_cycle_of_order_waits_is_broken_by_its_last_car_in_the_order():
     w = WorldView(0.0, cars, LANES, SPACES, waits={"p08": {"p04": False}, "p04": {"l00": False}})
     assert not any(_closes_cycle(w, o, cars[m]) for m, o in
                    (("p04", "l00"), ("l00", "p08"), ("p08", "p04")))
+
+
+def test_a_leaver_running_into_an_intersection_and_a_car_at_its_border_take_turns():
+    """The fake-world campaign's standoff at NT (stress seed 1221): l00 left the space just
+    before NT, its manoeuvre running on into a right turn there; p04 at the side road's
+    border went as soon as l00's body was out of its sweep, and each then stood in the
+    other's way inside NT. A leaver whose manoeuvre runs into an intersection is first in
+    the order (a manoeuvre): the car at the border waits for it; and it does not start
+    into its lane while a car is in the intersection on a crossing path."""
+    from courteous.sense.index import entering, in_junction
+
+    lanes, spaces = _block_views()
+    sp = spaces["P_N_out_2"]
+    leave = ("N_out", "turnR:NT:from_E:1", "turnR:NT:from_E:2", "exit_NT_N")
+    side = ("entry_NT_N", "turnL:NT:from_N:1", "turnL:NT:from_N:2", "N_in")
+
+    def world(*cars):
+        return WorldView(20.0, {c.id: c for c in cars}, lanes, spaces, frozenset())
+
+    # pulling out, its body out of p04's sweep: p04 at its border still waits for it
+    l00 = CarView("l00", 15.5, 33.57, 3.276, v=1.0, mode="leave", space=sp.id, since=0.0,
+                  route=leave)
+    p04 = CarView("p04", -1.5, 47.05, -PI / 2, mode="search", since=0.4, route=side)
+    w = world(l00, p04)
+    assert not entering(l00, w) and not in_junction(p04, w)
+    h = yield_turn(p04, w)
+    assert (h.value, h.cause, h.other) == (True, "yield_turn", "l00")
+    assert not yield_turn(l00, w).value          # it does not wait for the car at the border
+    # a leaver whose manoeuvre ends well before the intersection is not waited for
+    far = spaces["P_N_out_0"]
+    early = CarView("l00", far.centre[0], far.centre[1], PI, mode="leave", space=far.id,
+                    since=0.0, route=leave)
+    assert not yield_turn(p04, world(early, p04)).value
+    # still in its space, while p04 is inside NT on its left turn: the leaver waits
+    parked_pose = CarView("l00", sp.centre[0] + 1.45, sp.centre[1], PI, mode="leave",
+                          space=sp.id, since=0.0, route=leave)
+    inside = CarView("p04", -1.0, 36.0, -1.2, v=3.0, mode="search", since=15.4,
+                     route=side[1:])
+    w = world(parked_pose, inside)
+    assert in_junction(inside, w)
+    h = yield_turn(parked_pose, w)
+    assert (h.value, h.cause, h.other) == (True, "yield_turn", "p04")
