@@ -188,6 +188,25 @@ def test_campaign_runs_that_stood_off_or_touched_now_run_clean(seed, tmp_path, c
 
 
 @pytest.mark.slow
+@pytest.mark.parametrize("seed", [56, 1122, 1221, 1414])
+def test_fresh_seed_runs_that_touched_or_stalled_now_run_clean(seed, tmp_path, capsys):
+    """Runs that touched or stalled on fresh seeds (`--seed-base 1000`) or under an
+    earlier version of this code: 1414, a leaver pulled out into the stretch a parker ahead
+    of it backs through (`courteous.sense.manoeuvre.parking_ahead` for leavers); 1221, a
+    leaver whose manoeuvre runs into NT and a car at NT's border each in the other's way
+    (`courteous.sense.junction._leave_blocked`, `_waiting_first`); 1122, a stall of 240 s
+    that the same change removed; 56, a follower let into a parker's sweep by a cycle
+    breaker, and a parker starting beside a neighbour's manoeuvre
+    (`courteous.sense.park._neighbour_manoeuvre`)."""
+    out = tmp_path / "s"
+    rc = stress.main(["--runs", "1", "--seed-base", str(seed), "--horizon", "300,600",
+                      "--out", str(out), "--no-progress", "--workers", "1"])
+    tot = json.loads((out / "totals.json").read_text())
+    assert (tot["collisions"], tot["deadlocks"], tot["failed"], rc) == (0, 0, 0, 0), \
+        capsys.readouterr()
+
+
+@pytest.mark.slow
 @pytest.mark.parametrize(("occupancy", "seed", "horizon"), [(0.8, 2, 800.0), (0.9, 3, 700.0)])
 def test_sweep_default_runs_that_stalled_at_a_merge_now_run_clean(occupancy, seed, horizon,
                                                                   tmp_path):
