@@ -27,8 +27,10 @@ Conditions (each returns a `Hazard` with its cause and the car it is for):
 - ``crossing``: a car crossing my corridor that has priority over me (see `priority`),
   its body swept `predict` seconds ahead within `cross_range` of my front.
 - ``parking_ahead``: a car ahead is parking into a space beside my route: I stay
-  `park_clear` behind the space's start (being polite).
-- ``space_leaving``: a car is leaving the space I will park in next.
+  `park_clear` behind the space's start (being polite); leaving a space, I count my front
+  where my manoeuvre will take it. A physical wait: the parker backs through that stretch.
+- ``space_leaving``: a car is leaving the space I will park in next: I wait `park_clear`
+  behind that space's start.
 - ``passing``: I am leaving a space, not yet in the lane, and a moving car approaches in
   the lane (or the lane ahead of my space is blocked); or I am about to swing over the lane
   divider (parking, before reversing; leaving) while a car drives alongside in the opposite
@@ -38,8 +40,10 @@ Conditions (each returns a `Hazard` with its cause and the car it is for):
   intersection; a car standing in the area my body will sweep through my next
   intersection; a car inside an intersection whose sweep I would enter within
   `stop_window`; a car of ours standing about to enter my next intersection across my
-  way, ahead of me in the order, with no red light before it; inside an intersection, a
-  car that entered it before me and whose path crosses mine ahead.
+  way, ahead of me in the order, with no red light before it, or leaving a space by a
+  manoeuvre that runs on into it; inside an intersection, a car that entered it before me
+  and whose path crosses mine ahead. Leaving a space by such a manoeuvre, a car in or
+  entering that intersection on a crossing path, before I pull out.
 - ``parking_conflict``: two cars parking (or one parking, one leaving) close to each other
   at opposite curbs (article Fig. 6e-f), or a leaver next to another manoeuvre on its own
   curb: the one that started later pauses.

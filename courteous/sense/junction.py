@@ -1,7 +1,8 @@
 """Conditions at intersections (``yield_turn``): a turning car already inside one whose
 claimed path crosses mine, a U-turn in progress, a car standing where my body would sweep
-through the intersection or just beyond it, and, inside one, a car with priority whose
-path crosses mine ahead.
+through the intersection or just beyond it, a car first in the order next to go there,
+and, inside one, a car with priority whose path crosses mine ahead; for a car leaving a
+space by a manoeuvre that runs on into an intersection, a car in it on a crossing path.
 """
 
 from __future__ import annotations
@@ -295,6 +296,11 @@ def _waiting_first(ctx: _Ctx, params: SensorParams) -> str | None:
     - held by a red light, when I leave by the same lane and at the last step I waited
       for room on that lane (or for this car): on its green the room is still its.
 
+    - leaving a space by a manoeuvre that runs on into the intersection (`_leaving_into`),
+      held by nobody at the last step, its path's swept area overlapping mine: a
+      manoeuvre in progress, it comes first (and it waits for no car at a border,
+      `_leave_blocked`).
+
     So the cars at an intersection's borders enter it, and take the room on a lane they
     merge into, in the order: a stream on one approach does not keep a car on another out
     for good. A car held by anything else (a car outside, a queue on a lane I do not take,
@@ -390,17 +396,17 @@ def _leave_blocked(me: CarView, world: WorldView, params: SensorParams) -> str |
     order (`priority`): its wait may lead to a car that waits for me (a parker across the
     street, `parking_conflict`), and an order-wait of mine for a car after me would close
     the cycle."""
-    if not _junction_movers(world) and not any(
-            entering(c, world) for c in _ctx(me, world, params).movers):
+    movers = _ctx(me, world, params).movers
+    jn = _junction_movers(world)
+    if not jn and not any(entering(c, world) for c in movers):
         return None
     mine = _leaving_into(me, world, params)
     if not mine or _committed(me, world):
         return None
     node = mine[0].node
-    jn = _junction_movers(world)
     waits = world.waits or {}
     key = None
-    for c in _ctx(me, world, params).movers:
+    for c in movers:
         if waits.get(c.id):         # held: I wait for it only down the order
             key = priority(me, world) if key is None else key
             if not priority(c, world) < key:
