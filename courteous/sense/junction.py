@@ -265,16 +265,28 @@ def _box_blocked(ctx: _Ctx, params: SensorParams) -> str | None:
 def _next_paths(car: CarView, world: WorldView) -> tuple[list[LaneView], LaneView | None]:
     """Return the paths through the next intersection on a car's route (the junction lanes
     after its first lane) and the lane it leaves that intersection by (None: not on its
-    route)."""
+    route), memoised per route and lanes mapping on its first lane (the callers do not
+    change the list)."""
+    route = car.route
+    first = world.lanes.get(route[0]) if route else None
+    key = ("_next_paths", route)
+    if first is not None:
+        hit = first.routes.get(key)
+        if hit is not None and hit[0] is world.lanes:
+            return hit[1]           # (the same lanes: a view of the same net)
     paths: list[LaneView] = []
-    for lid in car.route[1:]:
+    out: tuple[list[LaneView], LaneView | None] = (paths, None)
+    for lid in route[1:]:
         ln = world.lanes.get(lid)
         if ln is None:
             break
         if not ln.junction:
-            return paths, (ln if paths else None)
+            out = (paths, ln if paths else None)
+            break
         paths.append(ln)
-    return paths, None
+    if first is not None:
+        first.routes[key] = (world.lanes, out)
+    return out
 
 
 def _about_to_enter(ctx: _Ctx, paths: list[LaneView], params: SensorParams) -> bool:
