@@ -1337,3 +1337,32 @@ def test_a_leaver_running_into_an_intersection_and_a_car_at_its_border_take_turn
     assert in_junction(inside, w)
     h = yield_turn(parked_pose, w)
     assert (h.value, h.cause, h.other) == (True, "yield_turn", "p04")
+
+
+def test_a_claimed_path_is_sampled_on_a_grid_that_does_not_move_with_the_car():
+    """A turning car's claim is its path's points on a fixed 0.5 m grid past it: as the
+    car drives on, its claim only loses points behind it."""
+    from courteous.sense.junction import _claim_points
+    from courteous.sense.world import Polyline
+
+    path = Polyline(np.array([[0.0, 0.0], [10.0, 0.0]]))
+    a, b = _claim_points(path, 0.3), _claim_points(path, 0.7)
+    assert a[0, 0] == pytest.approx(0.3) and b[0, 0] == pytest.approx(0.7)
+    assert np.allclose(a[1:4, 0], [0.5, 1.0, 1.5])
+    assert np.allclose(a[2:], b[1:])                 # b's grid points are a's, less one
+    assert a[-1, 0] == pytest.approx(10.0)
+
+
+def test_standing_for_a_turning_car_i_wait_until_its_claim_is_release_clear():
+    """Fresh-seed run 1050: p27 turned right inside NE away across the end of l01's path;
+    l01 at the border stopped, found the turn just clear of its corridor, drove a step,
+    found it in again, and so crept on past the end of its cell (an error flag). Standing
+    for a turning car, I wait until its claim is `release` clear of my corridor."""
+    lanes = dict(LANES, P=LaneView("P", ((62.0, 3.8), (80.0, 3.8)), junction=True))
+    c = CarView("c", 64.0, 3.8, 0.0, v=3.0, signal_r=True, route=("P",), since=1.0)
+    moving = east("me", 56.0, v=3.0, since=5.0)         # front at 60
+    standing = east("me", 56.0, stop=True, since=5.0)
+    for me, held in ((moving, False), (standing, True)):
+        w = WorldView(0.0, {"me": me, "c": c}, lanes, SPACES)
+        h = yield_turn(me, w)
+        assert h.value is held and (h.other == "c") is held

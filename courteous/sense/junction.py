@@ -76,6 +76,9 @@ def yield_turn(me: CarView, world: WorldView, params: SensorParams = DEFAULT_PAR
         if blocker is not None:
             return Hazard(True, "yield_turn", blocker)
     a, b = ctx.s_front, min(ctx.path.length - 1e-6, ctx.s_front + params.yield_range)
+    # standing, I wait until its claim is `release` clear of my corridor (a hysteresis: a
+    # car turning away across the end of my path would let me creep on a step at a time)
+    extra = params.release if me.stop else 0.0
     jn = _junction_movers(world)
     if not jn:
         return NO_HAZARD
@@ -98,10 +101,10 @@ def yield_turn(me: CarView, world: WorldView, params: SensorParams = DEFAULT_PAR
         if claim is None:
             continue
         jl, s_c = claim
-        pts = np.concatenate([jl.sample(s_c, jl.length, 1.0), c.samples])
+        pts = np.concatenate([_claim_points(jl, s_c), c.samples])
         s, lat = ctx.path.project(pts)
-        if ((s >= a) & (s <= b) & (np.abs(lat) <= ctx.corridor_half + c.width / 2)).any() \
-                and not _in_claim(me, c, claim, params):
+        if ((s >= a) & (s <= b) & (np.abs(lat) <= ctx.corridor_half + c.width / 2 + extra)
+                ).any() and not _in_claim(me, c, claim, params):
             return Hazard(True, "yield_turn", c.id)
     return NO_HAZARD
 
@@ -142,6 +145,22 @@ def _claim(c: CarView, world: WorldView) -> tuple[Polyline, float] | None:
             out = (path, s0)
     world.cache[key] = (c, out)
     return out
+
+
+def _claim_points(path: Polyline, s0: float, step: float = 0.5) -> np.ndarray:
+    """Return points of a claimed path from arc length `s0` [m] to its end: the point at
+    s0, then the path's points on a fixed grid every `step` [m] past it (memoised on the
+    path). The grid does not move with the car, so as the car drives on its claim only
+    loses points behind it: a point near the edge of my corridor does not come and go at
+    each step (a car at a border stopped and crept on by turns)."""
+    key = ("_claim_grid", step)
+    grid = path.memo.get(key)
+    if grid is None:
+        s = np.append(np.arange(0.0, path.length, step), path.length)
+        grid = path.memo[key] = (s, path.point_at(s))
+    s, pts = grid
+    i = int(np.searchsorted(s, s0, side="right"))
+    return np.concatenate([path.point_at(np.array([s0])), pts[i:]])
 
 
 def _in_claim(me: CarView, c: CarView, claim: tuple[Polyline, float],
