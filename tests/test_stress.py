@@ -190,8 +190,8 @@ def test_campaign_runs_that_stood_off_or_touched_now_run_clean(seed, tmp_path, c
 @pytest.mark.slow
 @pytest.mark.parametrize("seed", [56, 1122, 1221, 1414])
 def test_fresh_seed_runs_that_touched_or_stalled_now_run_clean(seed, tmp_path, capsys):
-    """Runs that touched or stalled on fresh seeds (`--seed-base 1000`) or under an
-    earlier version of this code: 1414, a leaver pulled out into the stretch a parker ahead
+    """Runs that touched or stalled, each without the mechanism named: 1414 (fresh seeds,
+    `--seed-base 1000`), a leaver pulled out into the stretch a parker ahead
     of it backs through (`courteous.sense.manoeuvre.parking_ahead` for leavers); 1221, a
     leaver whose manoeuvre runs into NT and a car at NT's border each in the other's way
     (`courteous.sense.junction._leave_blocked`, `_waiting_first`); 1122, a stall of 240 s
