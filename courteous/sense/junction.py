@@ -328,7 +328,8 @@ def _waiting_first(ctx: _Ctx, params: SensorParams) -> str | None:
       for room on that lane (or for this car): on its green the room is still its.
 
     - leaving a space by a manoeuvre that runs on into the intersection (`_leaving_into`),
-      held by nobody at the last step, its path's swept area overlapping mine: a
+      held by nobody at the last step nor by a red light, its path's swept area
+      overlapping mine: a
       manoeuvre in progress, it comes first (and it waits for no car at a border,
       `_leave_blocked`).
 
@@ -351,7 +352,8 @@ def _waiting_first(ctx: _Ctx, params: SensorParams) -> str | None:
     for c in ctx.movers:
         if c.mode == "leave" and c.id not in jn:
             theirs = _leaving_into(c, world, params)
-            if theirs and theirs[0].node == node and not waits.get(c.id):
+            if theirs and theirs[0].node == node and not waits.get(c.id) \
+                    and c.route[0] not in world.red_lanes:
                 mine = priority(me, world) if mine is None else mine
                 if priority(c, world) < mine and not _in_sweep_of(me, c, theirs) and (
                         _paths_cross(mine_paths, theirs, me, c)):
