@@ -168,6 +168,17 @@ def test_a_slice_of_the_campaign_has_no_collision(tmp_path, capsys):
     assert rc == (1 if tot["deadlocks"] else 0), capsys.readouterr()
 
 
+def _assert_one_run_clean(seed: int, tmp_path, capsys) -> None:
+    """Run stress seed `seed` alone (horizon 300-600 s) and assert 0 collisions, 0
+    deadlocks, 0 failed runs and exit status 0."""
+    out = tmp_path / "s"
+    rc = stress.main(["--runs", "1", "--seed-base", str(seed), "--horizon", "300,600",
+                      "--out", str(out), "--no-progress", "--workers", "1"])
+    tot = json.loads((out / "totals.json").read_text())
+    assert (tot["collisions"], tot["deadlocks"], tot["failed"], rc) == (0, 0, 0, 0), \
+        capsys.readouterr()
+
+
 @pytest.mark.slow
 @pytest.mark.parametrize("seed", [68, 78, 90, 94, 97])
 def test_campaign_runs_that_stood_off_or_touched_now_run_clean(seed, tmp_path, capsys):
@@ -179,12 +190,7 @@ def test_campaign_runs_that_stood_off_or_touched_now_run_clean(seed, tmp_path, c
     `courteous.sense.lane.ahead`); 97, a leaver backing into a neighbour's parking sweep
     (`courteous.sense.manoeuvre.parking_conflict`); 78, 38 searchers at once for 8 free
     spaces filling the block's ring from light to light (`CosimConfig.search_cap`)."""
-    out = tmp_path / "s"
-    rc = stress.main(["--runs", "1", "--seed-base", str(seed), "--horizon", "300,600",
-                      "--out", str(out), "--no-progress", "--workers", "1"])
-    tot = json.loads((out / "totals.json").read_text())
-    assert (tot["collisions"], tot["deadlocks"], tot["failed"], rc) == (0, 0, 0, 0), \
-        capsys.readouterr()
+    _assert_one_run_clean(seed, tmp_path, capsys)
 
 
 @pytest.mark.slow
@@ -198,12 +204,7 @@ def test_fresh_seed_runs_that_touched_or_stalled_now_run_clean(seed, tmp_path, c
     that the same change removed; 56, a follower let into a parker's sweep by a cycle
     breaker, and a parker starting beside a neighbour's manoeuvre
     (`courteous.sense.park._neighbour_manoeuvre`)."""
-    out = tmp_path / "s"
-    rc = stress.main(["--runs", "1", "--seed-base", str(seed), "--horizon", "300,600",
-                      "--out", str(out), "--no-progress", "--workers", "1"])
-    tot = json.loads((out / "totals.json").read_text())
-    assert (tot["collisions"], tot["deadlocks"], tot["failed"], rc) == (0, 0, 0, 0), \
-        capsys.readouterr()
+    _assert_one_run_clean(seed, tmp_path, capsys)
 
 
 @pytest.mark.slow
