@@ -599,6 +599,8 @@ class SumoPort:
                 self.vanished.append(cid)
         self._written.clear()
         self._tls_now.clear()
+        if self._claims:
+            self._release_overrun_claims()
         if len(self._want_claim) != len(self._claims):
             self._place_claims()
         self._guard()
@@ -934,6 +936,47 @@ class SumoPort:
             self._claim_args[cid] = self._moves[cid][1]
             self._move_to_xy(*self._claim_args[cid])
 
+    def _release_overrun_claims(self) -> None:
+        """End each claim that a SUMO car's body lies in (see `intend`).
+
+        A claim stops SUMO's cars behind it; a SUMO car already in the stretch (one that
+        followed a car of ours through it, or could not brake short of it) sees the claim
+        as a leader it overlaps and stands there for good, beside the car that claimed it,
+        which waits for that car to pass. So the claim ends while such a car is in it, and
+        is placed again once the stretch is clear (`_place_claims`). A car still within
+        `SETTLE_NEAR` of its lot (a leaver waiting to pull out) goes back into SUMO's parking
+        stop there, off the lane, until it claims the stretch again; any other is written at
+        its true pose again.
+        """
+        api = self._api
+        for cid, lane in list(self._claims.items()):
+            want = self._want_claim.get(cid)
+            if want is None:
+                continue
+            _, a, b = want
+            hit = False
+            for vid in api.lane.getLastStepVehicleIDs(lane):
+                if vid in self._cars:
+                    continue
+                front = float(api.vehicle.getLanePosition(vid))
+                if front > a and front - float(api.vehicle.getLength(vid)) < b:
+                    hit = True
+                    break
+            if not hit:
+                continue
+            self._unblock(cid)
+            c = self._cars[cid]
+            lot = self._lot_near(c.x, c.y, c.theta)
+            if lot is None:
+                continue
+            try:
+                api.vehicle.remove(cid)
+            except Exception as exc:
+                raise SimulationError(f"cannot park {cid} in SUMO again: {exc}") from exc
+            self._moves.pop(cid, None)
+            self._route_set.pop(cid, None)
+            self._insert(cid, lot.x, lot.y, lot.theta, None, lot)
+
     def _unblock(self, car_id: str) -> None:
         """End a car's claim on a lane stretch, if any: its body length and true pose again."""
         if self._claims.pop(car_id, None) is not None:
@@ -957,11 +1000,7 @@ class SumoPort:
         self._unblock(car_id)
         if car_id not in self._cars or car_id in self._parked:
             return
-        best, lot = SETTLE_NEAR, None
-        for cand in self._lots.values():
-            d = math.hypot(cand.x - x, cand.y - y)
-            if d < best and abs(math.remainder(cand.theta - theta, 2.0 * math.pi)) < 0.2:
-                best, lot = d, cand
+        lot = self._lot_near(x, y, theta)
         if lot is None:
             return
         try:
@@ -971,6 +1010,16 @@ class SumoPort:
         self._moves.pop(car_id, None)
         self._route_set.pop(car_id, None)
         self._insert(car_id, x, y, theta, None, lot)
+
+    def _lot_near(self, x: float, y: float, theta: float) -> Lot | None:
+        """Return the lot within `SETTLE_NEAR` [m] of rear-axle pose (x, y, theta) [m, m,
+        rad], heading within 0.2 rad of it (the nearest), or None."""
+        best, lot = SETTLE_NEAR, None
+        for cand in self._lots.values():
+            d = math.hypot(cand.x - x, cand.y - y)
+            if d < best and abs(math.remainder(cand.theta - theta, 2.0 * math.pi)) < 0.2:
+                best, lot = d, cand
+        return lot
 
     # -- SUMO's cars yield to the bodies of ours ------------------------------------------------
     def _guard(self) -> None:

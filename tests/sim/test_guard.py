@@ -122,3 +122,62 @@ def test_a_sumo_car_at_a_left_turns_waiting_point_is_held_for_ours_on_a_foe_lane
         assert port.held_back() == {"t08": frozenset({"p07"})}
     finally:
         port.close()
+
+
+@pytest.mark.sumo
+def test_a_claim_with_a_sumo_car_in_it_ends_until_the_stretch_is_clear(tmp_path):
+    """A leaver claims its space's stretch of lane (`SumoPort.intend`). A SUMO car that is
+    already in the stretch (the campaign's deadlock at occupancy 0.8, seed 3: it followed
+    one of ours through) would see the claim as a leader it overlaps and stand there for
+    good, beside the leaver that waits for it to pass. The claim ends while the car is in
+    it: the leaver is parked in SUMO again, off the lane, the SUMO car drives on, and the
+    claim is placed again once the stretch is clear."""
+    from courteous.article import lots_for_block, sumo_roads
+    from courteous.sim.net import read_block
+    from courteous.sim.sumo import SumoSimulation
+
+    block = read_block(NET)
+    lots, path = lots_for_block(block, tmp_path)
+    port = SumoPort(SumoSimulation(block.net_path, [block.parking_path, path],
+                                   step_length=0.05), lots=lots, **sumo_roads(block))
+    try:
+        api = port._api
+        for tls in api.trafficlight.getIDList():
+            api.trafficlight.setProgram(tls, "off")
+        space = block.spaces["P_S_in_2"]
+        lot = min(lots, key=lambda lt: (lt.lane != space.lane,
+                                        abs(lt.start_pos - space.start_pos)))
+        port.add_car("l01", lot.x, lot.y, lot.theta)
+        port.intend("l01", ("S_in",), "P_S_in_2")
+        for _ in range(3):
+            port.hold(["l01"])
+            port.step()
+        assert port._claims.get("l01") == space.lane
+        assert not api.vehicle.isStoppedParking("l01")
+        # a SUMO car put into the claimed stretch, its front 3 m past the space's start
+        edges = list(block.ring_lanes["S_in"].edges)
+        api.route.add("r", edges[edges.index(api.lane.getEdgeID(space.lane)):])
+        api.vehicle.add("t08", "r", departPos="0")
+        port.hold(["l01"])
+        port.step()
+        api.vehicle.moveTo("t08", space.lane, float(space.start_pos) + 3.0)
+        released = clear = False
+        for _ in range(200):
+            port.hold(["l01"])
+            port.step()
+            if "l01" not in port._claims:
+                released = True
+                assert "l01" in port._parked      # parked in SUMO again (from its next step)
+            if "t08" not in api.vehicle.getIDList() or api.vehicle.getLaneID("t08") not in (
+                    "", space.lane) or (api.vehicle.getLanePosition("t08")
+                                        - api.vehicle.getLength("t08") > space.end_pos):
+                clear = True
+                break
+        assert clear, "the SUMO car stands in the claimed stretch"
+        assert released
+        for _ in range(5):
+            port.hold(["l01"])
+            port.step()
+        assert port._claims.get("l01") == space.lane          # claimed again
+    finally:
+        port.close()
