@@ -53,6 +53,7 @@ from courteous.sense import (
     SensorParams,
     SpaceView,
     WorldView,
+    claim_yields,
     claimed_poses,
     first_hazard,
     is_physical,
@@ -1107,7 +1108,8 @@ class Cosim:
                     sp = self.config.sensors
                     claim(cid, _HERE if red or was is None else
                           claimed_poses(was, self.world, sp),
-                          frozenset(h.other for h in hz if h.other), sp.corridor_margin)
+                          frozenset(h.other for h in hz if h.other) if was is None else
+                          claim_yields(was, hz, self.world), sp.corridor_margin)
             sig = (SIGNAL_LEFT if sl else 0) | (SIGNAL_RIGHT if sr else 0)
             if bulk is not None:
                 pose_ids.append(cid)

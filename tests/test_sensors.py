@@ -16,6 +16,7 @@ import pytest
 
 from courteous.sense import (
     CarView,
+    Hazard,
     LaneView,
     SensorParams,
     SpaceView,
@@ -229,6 +230,26 @@ def test_inside_a_junction_i_claim_my_path_out_of_it():
     before = CarView("me", 20.0, -20.0, 0.0, route=("A", "J"))
     got = claimed_poses(before, WorldView(0.0, {"me": before}, lanes, SPACES), p)
     assert got[-1, 0] == pytest.approx(20.0 + p.safe_gap + p.release)
+
+
+def test_inside_a_junction_my_claim_holds_back_a_simulator_car_i_wait_for_by_order():
+    """My claim spares the cars I wait for (a claim against one would hold us both), but
+    inside an intersection only those I wait for physically: a simulator's car I wait for
+    by order alone is kept out of my way out (the campaign's deadlock at NT, occupancy 0.9,
+    seed 4: p07, going straight, stopped inside NT for SUMO's t04 turning left out of the
+    side road; spared by p07's claim, t04 drove up to p07's body, into p07's next stretch,
+    and held us both)."""
+    from courteous.sense import claim_yields
+
+    lanes = dict(LANES, J2=LaneView("J2", ((50.0, -20.0), (80.0, -20.0)), junction=True))
+    inside = CarView("me", 52.0, -20.0, 0.0, route=("J2",))
+    before = CarView("me", 20.0, -20.0, 0.0, route=("A", "J"))
+    hz = (Hazard(True, "crossing", "t04"), Hazard(True, "safe_distance", "t05"),
+          Hazard(True, "passing", "t06", body=True), Hazard(True, "red_light"))
+    assert claim_yields(inside, hz, WorldView(0.0, {"me": inside}, lanes, SPACES)) == {
+        "t05", "t06"}
+    assert claim_yields(before, hz, WorldView(0.0, {"me": before}, lanes, SPACES)) == {
+        "t04", "t05", "t06"}
 
 
 def test_a_body_in_my_next_stretch_stops_me_whatever_its_priority():

@@ -60,7 +60,7 @@ from courteous.sense.manoeuvre import (
     passing,
     space_leaving,
 )
-from courteous.sense.order import claimed_poses, holds, is_physical, priority
+from courteous.sense.order import claim_yields, claimed_poses, holds, is_physical, priority
 from courteous.sense.park import park, space_free
 from courteous.sense.registry import (
     CONDITIONS,
@@ -87,7 +87,8 @@ from courteous.sense.world import (
 __all__ = [
     "CONDITIONS", "DEFAULT_PARAMS", "MODES", "NO_HAZARD", "REGISTRY", "CarView", "Condition",
     "Hazard", "LaneView", "Polyline", "SensorParams", "SpaceView", "WorldView", "ahead",
-    "claimed_poses", "first_hazard", "hazard", "hazards", "holds", "in_junction", "is_physical",
+    "claim_yields", "claimed_poses", "first_hazard", "hazard", "hazards", "holds",
+    "in_junction", "is_physical",
     "next_space", "oncoming", "park", "parking_ahead", "parking_conflict", "passing",
     "priority", "red_light",
     "space_free", "space_leaving", "visible", "wait_for", "yield_turn",

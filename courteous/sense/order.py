@@ -70,6 +70,7 @@ verified policies), so its corridor and claimed path cover where it goes.
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 
 import numpy as np
 
@@ -147,8 +148,8 @@ def claimed_poses(me: CarView, world: WorldView, params: SensorParams) -> np.nda
     simulator's must not stop on my way out of it); only my pose when I leave my path.
     The caller leaves out what
     I am not entitled to: my next stretch while a red light holds me, and any claim
-    against a car I wait for (`courteous.sim.sumo.SumoPort.claim_path`), so that no wait
-    of mine holds the car I wait for: it passes, kept only from my body."""
+    against a car I wait for (`claim_yields`, `courteous.sim.sumo.SumoPort.claim_path`),
+    so that no wait of mine holds the car I wait for: it passes, kept only from my body."""
     here = np.array([[me.x, me.y, me.theta]])
     ctx = _ctx(me, world, params)
     if not _keeps_corridor(ctx):
@@ -159,6 +160,19 @@ def claimed_poses(me: CarView, world: WorldView, params: SensorParams) -> np.nda
     d_max = max(0.0, min(want, ctx.path.length - 1e-6 - ctx.s_ref))
     d = ctx.s_ref + np.linspace(0.0, d_max, int(math.ceil(d_max)) + 1)
     return np.column_stack([ctx.path.point_at(d), ctx.path.headings_at(d)])
+
+
+def claim_yields(me: CarView, hazards: Sequence[Hazard], world: WorldView) -> frozenset[str]:
+    """Return the cars my claim (`claimed_poses`) does not hold back: the cars `hazards`
+    has me wait for, so that no wait of mine holds the car I wait for. Inside an
+    intersection only those I wait for physically: I am inside the conflict area, so an
+    order-wait of mine for a simulator's car must not let it drive on into my way out (it
+    would stop against my body, in my next stretch, and hold us both); my claim holds it
+    back, and once it stands held for me (`waits_for_me`) my order-wait for it no longer
+    counts."""
+    inside = in_junction(me, world)
+    return frozenset(h.other for h in hazards
+                     if h.other and (not inside or is_physical(h)))
 
 
 def _committed(me: CarView, world: WorldView) -> bool:
