@@ -221,3 +221,19 @@ def test_sweep_default_runs_that_stalled_at_a_merge_now_run_clean(occupancy, see
     row = stress.execute(replace(run, horizon=horizon), str(block_net()), str(tmp_path))
     assert row["status"] == "ok", row
     assert (row["collisions"], row["deadlocks"]) == (0, 0), row
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize(("occupancy", "seed", "horizon"), [(0.8, 3, 520.0), (0.9, 4, 200.0)])
+def test_sweep_default_runs_that_stalled_beside_a_sumo_car_now_run_clean(occupancy, seed,
+                                                                         horizon, tmp_path):
+    """Runs of the SUMO campaign at the sweep's defaults that ended in deadlocks with one of
+    SUMO's cars, replayed until the watchdog had reported them: at 0.8, seed 3, SUMO's t08
+    followed one of ours into the stretch a leaver waiting in its space claimed, and stood
+    in it for good beside the leaver (`courteous.sim.sumo.SumoPort._release_overrun_claims`);
+    at 0.9, seed 4, p07 stopped inside NT for SUMO's t04, whose way its claim then left
+    open up to p07's body (`courteous.sense.order.claim_yields`)."""
+    run = next(r for r in stress.sweep_runs(5) if r.occupancy == occupancy and r.seed == seed)
+    row = stress.execute(replace(run, horizon=horizon), str(block_net()), str(tmp_path))
+    assert row["status"] == "ok", row
+    assert (row["collisions"], row["deadlocks"]) == (0, 0), row

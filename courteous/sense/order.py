@@ -61,7 +61,8 @@ car senses and obeys these conditions each step; SUMO's own cars keep their lane
 their car-following and junction models (they are rank 0: ours yield to them, they do not
 wait by our rules), and do not drive into the body of one of ours on their path, nor into
 what one of ours claims ahead (`claimed_poses`: its next stretch, but not while a red light
-holds it, nor against a car it waits for; in SUMO the port caps their speed for both:
+holds it, nor against a car it waits for, inside an intersection only physically,
+`claim_yields`; in SUMO the port caps their speed for both:
 `courteous.sim.sumo.SumoPort`); every car that matters is
 within `SensorParams.range`; a car's body stays within its tube around its path (the
 verified policies), so its corridor and claimed path cover where it goes.
