@@ -904,15 +904,7 @@ class SumoPort:
         for cid, (lane, a, b) in list(self._want_claim.items()):
             if cid in self._claims:
                 continue
-            busy = False
-            for vid in api.lane.getLastStepVehicleIDs(lane):
-                if vid in self._cars:
-                    continue
-                front = float(api.vehicle.getLanePosition(vid))
-                if front > a - 0.5 and front - float(api.vehicle.getLength(vid)) < b + 0.5:
-                    busy = True
-                    break
-            if busy:
+            if self._sumo_car_in(lane, a - 0.5, b + 0.5):
                 continue
             edge, _, idx = lane.rpartition("_")
             if cid in self._parked:         # still parked in SUMO (leaving): drive off
@@ -936,6 +928,18 @@ class SumoPort:
             self._claim_args[cid] = self._moves[cid][1]
             self._move_to_xy(*self._claim_args[cid])
 
+    def _sumo_car_in(self, lane: str, a: float, b: float) -> bool:
+        """Return whether the body of one of SUMO's own cars on SUMO lane `lane` overlaps
+        the stretch from `a` to `b` [m] along it."""
+        api = self._api
+        for vid in api.lane.getLastStepVehicleIDs(lane):
+            if vid in self._cars:
+                continue
+            front = float(api.vehicle.getLanePosition(vid))
+            if front > a and front - float(api.vehicle.getLength(vid)) < b:
+                return True
+        return False
+
     def _release_overrun_claims(self) -> None:
         """End each claim that a SUMO car's body lies in (see `intend`).
 
@@ -953,16 +957,7 @@ class SumoPort:
             want = self._want_claim.get(cid)
             if want is None:
                 continue
-            _, a, b = want
-            hit = False
-            for vid in api.lane.getLastStepVehicleIDs(lane):
-                if vid in self._cars:
-                    continue
-                front = float(api.vehicle.getLanePosition(vid))
-                if front > a and front - float(api.vehicle.getLength(vid)) < b:
-                    hit = True
-                    break
-            if not hit:
+            if not self._sumo_car_in(lane, want[1], want[2]):
                 continue
             self._unblock(cid)
             c = self._cars[cid]
