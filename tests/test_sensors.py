@@ -232,6 +232,25 @@ def test_inside_a_junction_i_claim_my_path_out_of_it():
     assert got[-1, 0] == pytest.approx(20.0 + p.safe_gap + p.release)
 
 
+def test_inside_a_junction_my_claim_runs_through_every_cell_of_my_path_out():
+    """A turn made of several cells (a U-turn's three junction paths) is claimed to where
+    it leaves the intersection, not to the end of the cell I am in: in the 3 x 3 city a
+    SUMO car turning left stopped at its waiting point in the second half of p86's U-turn,
+    which the claim of the first cell left open, and each waited for the other."""
+    from courteous.sense import claimed_poses
+
+    lanes = dict(LANES,
+                 C1=LaneView("C1", ((50.0, -20.0), (54.0, -20.0)), junction=True),
+                 C2=LaneView("C2", ((54.0, -20.0), (70.0, -20.0)), junction=True),
+                 C3=LaneView("C3", ((70.0, -20.0), (80.0, -20.0)), junction=True),
+                 X=LaneView("X", ((80.0, -20.0), (120.0, -20.0))))
+    p = SensorParams()
+    me = CarView("me", 51.0, -20.0, 0.0, route=("C1", "C2", "C3", "X"))
+    got = claimed_poses(me, WorldView(0.0, {"me": me}, lanes, SPACES), p)
+    assert got[0, 0] == pytest.approx(51.0) and got[-1, 0] == pytest.approx(80.0)
+    assert 54.0 - 51.0 < p.safe_gap + p.release < 80.0 - 51.0
+
+
 def test_inside_a_junction_my_claim_holds_back_a_simulator_car_i_wait_for_by_order():
     """My claim spares the cars I wait for (a claim against one would hold us both), but
     inside an intersection only those I wait for physically: a simulator's car I wait for

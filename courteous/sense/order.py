@@ -144,9 +144,11 @@ def claimed_poses(me: CarView, world: WorldView, params: SensorParams) -> np.nda
     """Return the rear-axle poses (k, 3) [m, m, rad] whose bodies make up what I claim for
     the simulator's own cars to keep out of: my next stretch, my body placed on my path
     every metre from where I am over `safe_gap` + `release`, while I keep my corridor
-    (`ahead` applies to me), and inside an intersection on to the end of my path through
-    it (I am inside the conflict area: right of way puts me first, so a car of the
-    simulator's must not stop on my way out of it); only my pose when I leave my path.
+    (`ahead` applies to me), and inside an intersection on to where my path leaves it,
+    through every junction path of my route on (a turn made of several cells; I am inside
+    the conflict area: right of way puts me first, so a car of the simulator's must not
+    stop on my way out of it, as SUMO's left-turners stop at their waiting points in a
+    U-turn's way); only my pose when I leave my path.
     The caller leaves out what
     I am not entitled to: my next stretch while a red light holds me, and any claim
     against a car I wait for (`claim_yields`, `courteous.sim.sumo.SumoPort.claim_path`),
@@ -157,7 +159,12 @@ def claimed_poses(me: CarView, world: WorldView, params: SensorParams) -> np.nda
         return here
     want = params.safe_gap + params.release
     if in_junction(me, world) and ctx.spans:
-        want = max(want, ctx.spans[0][2] - ctx.s_ref)     # to my junction path's end
+        end = ctx.spans[0][2]
+        for lid, _, b in ctx.spans[1:]:   # a path made of cells: on through all of them
+            if not world.lanes[lid].junction:
+                break
+            end = b
+        want = max(want, end - ctx.s_ref)     # to where my path leaves the intersection
     d_max = max(0.0, min(want, ctx.path.length - 1e-6 - ctx.s_ref))
     d = ctx.s_ref + np.linspace(0.0, d_max, int(math.ceil(d_max)) + 1)
     return np.column_stack([ctx.path.point_at(d), ctx.path.headings_at(d)])
