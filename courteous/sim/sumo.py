@@ -535,6 +535,7 @@ class SumoPort:
         self._moves: dict[str, tuple[tuple, tuple]] = {}   # car -> (pose, moveToXY args)
         self._lots = {(lot.x, lot.y, lot.theta): lot for lot in lots}   # pose -> lot
         self._parked: dict[str, tuple[float, float, float]] = {}  # car parked by SUMO -> pose
+        self._absent: set[str] = set()   # parked cars with no SUMO vehicle now (`_release...`)
         self._inserted = False          # a car added since SUMO last stepped
         self._tls_now: dict[str, str] = {}                 # light states of this step
         self._others: tuple[float, dict[str, CarState]] | None = None  # (time, other cars)
@@ -698,13 +699,17 @@ class SumoPort:
             # it drives off: a new SUMO vehicle of the same id, moved from now on (ending
             # the parking stop instead leaves SUMO checking a stop behind the moved car)
             del self._parked[car_id]
-            try:
-                self._api.vehicle.remove(car_id)
-            except Exception as exc:
-                raise SimulationError(f"cannot take {car_id} out of its lot: {exc}") from exc
+            if car_id in self._absent:
+                self._absent.discard(car_id)
+            else:
+                try:
+                    self._api.vehicle.remove(car_id)
+                except Exception as exc:
+                    raise SimulationError(f"cannot take {car_id} out of its lot: {exc}"
+                                          ) from exc
             self._insert(car_id, x, y, theta, lane, None)
-        if signals or signals != old.signals:   # SUMO keeps signals set for one step only
-            self._set_signals(car_id, int(signals))
+        if (signals or signals != old.signals) and car_id not in self._absent:
+            self._set_signals(car_id, int(signals))     # SUMO keeps them for one step only
         if (old.x != x or old.y != y or old.theta != theta or old.v != v or old.lane != lane
                 or old.signals != signals):
             self._cars[car_id] = CarStateLike(car_id, float(x), float(y), float(theta),
@@ -772,6 +777,7 @@ class SumoPort:
         self._others = None
         self._moves.pop(car_id, None)
         self._parked.pop(car_id, None)
+        self._absent.discard(car_id)
         self._written.discard(car_id)
         try:
             self._api.vehicle.remove(car_id)
@@ -910,10 +916,14 @@ class SumoPort:
             if cid in self._parked:         # still parked in SUMO (leaving): drive off
                 del self._parked[cid]
                 c = self._cars[cid]
-                try:
-                    api.vehicle.remove(cid)
-                except Exception as exc:
-                    raise SimulationError(f"cannot take {cid} out of its lot: {exc}") from exc
+                if cid in self._absent:         # out of SUMO (`_release_overrun_claims`)
+                    self._absent.discard(cid)
+                else:
+                    try:
+                        api.vehicle.remove(cid)
+                    except Exception as exc:
+                        raise SimulationError(f"cannot take {cid} out of its lot: {exc}"
+                                              ) from exc
                 self._insert(cid, c.x, c.y, c.theta, None, None)
             try:
                 x, y = api.simulation.convert2D(edge, b, int(idx))
@@ -948,9 +958,11 @@ class SumoPort:
         as a leader it overlaps and stands there for good, beside the car that claimed it,
         which waits for that car to pass. So the claim ends while such a car is in it, and
         is placed again once the stretch is clear (`_place_claims`). A car still within
-        `SETTLE_NEAR` of its lot (a leaver waiting to pull out) goes back into SUMO's parking
-        stop there, off the lane, until it claims the stretch again; any other is written at
-        its true pose again.
+        `SETTLE_NEAR` of its lot (a leaver waiting to pull out) is taken out of SUMO until it
+        claims the stretch again (written at its space, SUMO would keep it on the lane, 2.49 m
+        off the centre line, where the car in the stretch would stand behind it as well;
+        inserting it at its lot's parking stop instead crashed SUMO 1.2x's step); any other
+        is written at its true pose again.
         """
         api = self._api
         for cid, lane in list(self._claims.items()):
@@ -961,16 +973,16 @@ class SumoPort:
                 continue
             self._unblock(cid)
             c = self._cars[cid]
-            lot = self._lot_near(c.x, c.y, c.theta)
-            if lot is None:
+            if self._lot_near(c.x, c.y, c.theta) is None:
                 continue
             try:
                 api.vehicle.remove(cid)
             except Exception as exc:
-                raise SimulationError(f"cannot park {cid} in SUMO again: {exc}") from exc
+                raise SimulationError(f"cannot take {cid} off its lane: {exc}") from exc
             self._moves.pop(cid, None)
             self._route_set.pop(cid, None)
-            self._insert(cid, lot.x, lot.y, lot.theta, None, lot)
+            self._parked[cid] = (c.x, c.y, c.theta)
+            self._absent.add(cid)
 
     def _unblock(self, car_id: str) -> None:
         """End a car's claim on a lane stretch, if any: its body length and true pose again."""
@@ -1356,6 +1368,11 @@ class SumoPort:
     def car(self, car_id: str) -> CarState:
         """Return a car's state as SUMO holds it (converted to the world frame)."""
         api = self._api
+        if car_id in self._absent:      # out of SUMO for now: as last written
+            c = self._cars[car_id]
+            p = self.vehicle
+            return CarState(car_id, c.x, c.y, c.theta, c.v, p.length, p.width, p.rear_overhang,
+                            bool(c.signals & SIGNAL_LEFT), bool(c.signals & SIGNAL_RIGHT), None)
         if car_id in self._cars:
             if car_id not in api.vehicle.getIDList():
                 raise SimulationError(f"controlled car {car_id!r} is not in SUMO")
@@ -1380,7 +1397,8 @@ class SumoPort:
         if memo is not None and memo[0] == now:
             return dict(memo[1])
         out: dict[str, CarState] = {}
-        if not self._inserted and self.simulation.has_vehicles(len(self._cars)):
+        if not self._inserted and self.simulation.has_vehicles(len(self._cars)
+                                                               - len(self._absent)):
             # only ours (all of them running: none added since SUMO last stepped)
             self._others = (now, out)
             return {}

@@ -130,8 +130,9 @@ def test_a_claim_with_a_sumo_car_in_it_ends_until_the_stretch_is_clear(tmp_path)
     already in the stretch (the campaign's deadlock at occupancy 0.8, seed 3: it followed
     one of ours through) would see the claim as a leader it overlaps and stand there for
     good, beside the leaver that waits for it to pass. The claim ends while the car is in
-    it: the leaver is parked in SUMO again, off the lane, the SUMO car drives on, and the
-    claim is placed again once the stretch is clear."""
+    it: the leaver's SUMO vehicle is taken off the lane (out of SUMO until it claims the
+    stretch again), the SUMO car drives on, and the claim is placed again once the stretch
+    is clear."""
     from courteous.article import lots_for_block, sumo_roads
     from courteous.sim.net import read_block
     from courteous.sim.sumo import SumoSimulation
@@ -167,7 +168,8 @@ def test_a_claim_with_a_sumo_car_in_it_ends_until_the_stretch_is_clear(tmp_path)
             port.step()
             if "l01" not in port._claims:
                 released = True
-                assert "l01" in port._parked      # parked in SUMO again (from its next step)
+                assert "l01" not in api.vehicle.getIDList()     # off the lane
+                assert port.car("l01").x == lot.x                 # still ours, where it was
             if "t08" not in api.vehicle.getIDList() or api.vehicle.getLaneID("t08") not in (
                     "", space.lane) or (api.vehicle.getLanePosition("t08")
                                         - api.vehicle.getLength("t08") > space.end_pos):
