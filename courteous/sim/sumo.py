@@ -535,7 +535,7 @@ class SumoPort:
         self._moves: dict[str, tuple[tuple, tuple]] = {}   # car -> (pose, moveToXY args)
         self._lots = {(lot.x, lot.y, lot.theta): lot for lot in lots}   # pose -> lot
         self._parked: dict[str, tuple[float, float, float]] = {}  # car parked by SUMO -> pose
-        self._absent: set[str] = set()   # parked cars with no SUMO vehicle now (`_release...`)
+        self._absent: set[str] = set()   # parked cars out of SUMO (`_release_overrun_claims`)
         self._inserted = False          # a car added since SUMO last stepped
         self._tls_now: dict[str, str] = {}                 # light states of this step
         self._others: tuple[float, dict[str, CarState]] | None = None  # (time, other cars)
@@ -698,15 +698,7 @@ class SumoPort:
             # SUMO cars it waits for would wait for it)
             # it drives off: a new SUMO vehicle of the same id, moved from now on (ending
             # the parking stop instead leaves SUMO checking a stop behind the moved car)
-            del self._parked[car_id]
-            if car_id in self._absent:
-                self._absent.discard(car_id)
-            else:
-                try:
-                    self._api.vehicle.remove(car_id)
-                except Exception as exc:
-                    raise SimulationError(f"cannot take {car_id} out of its lot: {exc}"
-                                          ) from exc
+            self._off_lot(car_id)
             self._insert(car_id, x, y, theta, lane, None)
         if (signals or signals != old.signals) and car_id not in self._absent:
             self._set_signals(car_id, int(signals))     # SUMO keeps them for one step only
@@ -914,16 +906,8 @@ class SumoPort:
                 continue
             edge, _, idx = lane.rpartition("_")
             if cid in self._parked:         # still parked in SUMO (leaving): drive off
-                del self._parked[cid]
+                self._off_lot(cid)
                 c = self._cars[cid]
-                if cid in self._absent:         # out of SUMO (`_release_overrun_claims`)
-                    self._absent.discard(cid)
-                else:
-                    try:
-                        api.vehicle.remove(cid)
-                    except Exception as exc:
-                        raise SimulationError(f"cannot take {cid} out of its lot: {exc}"
-                                              ) from exc
                 self._insert(cid, c.x, c.y, c.theta, None, None)
             try:
                 x, y = api.simulation.convert2D(edge, b, int(idx))
@@ -961,7 +945,7 @@ class SumoPort:
         `SETTLE_NEAR` of its lot (a leaver waiting to pull out) is taken out of SUMO until it
         claims the stretch again (written at its space, SUMO would keep it on the lane, 2.49 m
         off the centre line, where the car in the stretch would stand behind it as well;
-        inserting it at its lot's parking stop instead crashed SUMO 1.2x's step); any other
+        inserting it at its lot's parking stop instead crashed SUMO 1.28's step); any other
         is written at its true pose again.
         """
         api = self._api
@@ -983,6 +967,19 @@ class SumoPort:
             self._route_set.pop(cid, None)
             self._parked[cid] = (c.x, c.y, c.theta)
             self._absent.add(cid)
+
+    def _off_lot(self, car_id: str) -> None:
+        """Take a parked car out of its lot: its SUMO vehicle is removed (none to remove
+        while it is out of SUMO, `_release_overrun_claims`), so that it can be inserted as
+        a moved car."""
+        del self._parked[car_id]
+        if car_id in self._absent:
+            self._absent.discard(car_id)
+            return
+        try:
+            self._api.vehicle.remove(car_id)
+        except Exception as exc:
+            raise SimulationError(f"cannot take {car_id} out of its lot: {exc}") from exc
 
     def _unblock(self, car_id: str) -> None:
         """End a car's claim on a lane stretch, if any: its body length and true pose again."""
