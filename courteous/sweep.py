@@ -596,15 +596,29 @@ def lock_sweep_dir(out: Path) -> Iterator[None]:
         os.close(fd)
 
 
+#: signals that arrived while `_signals_held` held them back (raised when the hold ends)
+_HELD: list[int] = []
+_HOLDING = [0]
+
+
 @contextlib.contextmanager
 def _signals_held() -> Iterator[None]:
-    """Hold SIGINT and SIGTERM back for the block (a row is written whole, or not at all)."""
+    """Hold SIGINT and SIGTERM back for the block (a row is written whole, or not at all; a
+    worker is started whole). The signals are blocked in this thread, and `_stop_on_signals`
+    defers one that another thread of this process took (the kernel may hand a process's
+    signal to any thread that does not block it, and Python then runs the handler in the
+    main thread at once: a worker's start cut short leaves it reading its preparation data
+    from a closed pipe, and its traceback on the sweep's stderr)."""
     sigs = {signal.SIGINT, signal.SIGTERM}
     old = signal.pthread_sigmask(signal.SIG_BLOCK, sigs)
+    _HOLDING[0] += 1
     try:
         yield
     finally:
+        _HOLDING[0] -= 1
         signal.pthread_sigmask(signal.SIG_SETMASK, old)
+        if _HELD and not _HOLDING[0]:
+            raise _Stopped(_HELD.pop())
 
 
 def run_sweep(specs: Sequence[RunSpec], out_dir: str | Path, workers: int | None = None,
@@ -1069,14 +1083,19 @@ def _stop_on_signals() -> Iterator[None]:
     """Turn SIGINT and SIGTERM into `_Stopped` for the block (handlers restored after)."""
 
     def stop(signum: int, _frame: Any) -> None:
+        if _HOLDING[0]:
+            _HELD[:] = [signum]         # raised when the hold ends (`_signals_held`)
+            return
         raise _Stopped(signum)
 
+    _HELD.clear()
     old = {sig: signal.signal(sig, stop) for sig in (signal.SIGINT, signal.SIGTERM)}
     try:
         yield
     finally:
         for sig, handler in old.items():
             signal.signal(sig, handler)
+        _HELD.clear()
 
 
 def _sweep(args: argparse.Namespace, specs: Sequence[RunSpec], out: Path) -> int:
