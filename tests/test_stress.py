@@ -207,6 +207,15 @@ def test_fresh_seed_runs_that_touched_or_stalled_now_run_clean(seed, tmp_path, c
     _assert_one_run_clean(seed, tmp_path, capsys)
 
 
+def _assert_sweep_run_clean(occupancy: float, seed: int, horizon: float, tmp_path) -> None:
+    """Replay run (occupancy, seed) of the sweep-default SUMO campaign (`--preset sweep`)
+    over its first `horizon` seconds and assert it ran with 0 collisions, 0 deadlocks."""
+    run = next(r for r in stress.sweep_runs(5) if r.occupancy == occupancy and r.seed == seed)
+    row = stress.execute(replace(run, horizon=horizon), str(block_net()), str(tmp_path))
+    assert row["status"] == "ok", row
+    assert (row["collisions"], row["deadlocks"]) == (0, 0), row
+
+
 @pytest.mark.slow
 @pytest.mark.parametrize(("occupancy", "seed", "horizon"), [(0.8, 2, 800.0), (0.9, 3, 700.0)])
 def test_sweep_default_runs_that_stalled_at_a_merge_now_run_clean(occupancy, seed, horizon,
@@ -217,10 +226,7 @@ def test_sweep_default_runs_that_stalled_at_a_merge_now_run_clean(occupancy, see
     searcher that had crept into SW stood with its front in the leaver's U-turn); at 0.9,
     seed 3, a car on the south side road stood 240 s for room on W_in likewise
     (`courteous.sense.junction._waiting_first`, `entering`, `_box_blocked`)."""
-    run = next(r for r in stress.sweep_runs(5) if r.occupancy == occupancy and r.seed == seed)
-    row = stress.execute(replace(run, horizon=horizon), str(block_net()), str(tmp_path))
-    assert row["status"] == "ok", row
-    assert (row["collisions"], row["deadlocks"]) == (0, 0), row
+    _assert_sweep_run_clean(occupancy, seed, horizon, tmp_path)
 
 
 @pytest.mark.slow
@@ -233,7 +239,4 @@ def test_sweep_default_runs_that_stalled_beside_a_sumo_car_now_run_clean(occupan
     in it for good beside the leaver (`courteous.sim.sumo.SumoPort._release_overrun_claims`);
     at 0.9, seed 4, p07 stopped inside NT for SUMO's t04, whose way its claim then left
     open up to p07's body (`courteous.sense.order.claim_yields`)."""
-    run = next(r for r in stress.sweep_runs(5) if r.occupancy == occupancy and r.seed == seed)
-    row = stress.execute(replace(run, horizon=horizon), str(block_net()), str(tmp_path))
-    assert row["status"] == "ok", row
-    assert (row["collisions"], row["deadlocks"]) == (0, 0), row
+    _assert_sweep_run_clean(occupancy, seed, horizon, tmp_path)
