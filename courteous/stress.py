@@ -1,20 +1,23 @@
 """Stress campaign: randomised demands on the block, counting collisions and deadlocks.
 
-``python -m courteous.stress --runs 1000`` draws each run's demand from its own seed
-(run index + ``--seed-base``): initial occupancy uniform in [0, 0.95], 8-40 searchers,
-an arrival window of 0, 15, 60, 120 or 300 s (0: every car due at once, queued at the
-entries), 0-8 leavers, 0-10 SUMO through cars (in SUMO only) and a horizon drawn in
-``--horizon LO,HI`` [s] (whole 10 s). Each run
-is the courteous co-simulation (`courteous.article.run`) in the fake world or in SUMO
-(``--simulator``), one process per run, ``--workers`` at a time. One JSON line per finished
-run goes to OUT/stress.jsonl (a killed campaign keeps every finished run; ``--resume``
-runs only the missing ones). A run's folder OUT/runs/<index> keeps its events, demand and
-summary; its trajectories only when it had a collision, a deadlock or an error flag, or
-with ``--keep-all`` (a clean fake-world run's trajectories take about 10 MB, a SUMO run's
-100 MB). A full disk stops the campaign with one line; every run finished before it is
-kept. At the end it prints the totals: collisions, deadlocks,
-runs that failed, and searchers left unparked while a space was free (`unparked_while_free`)
-and exits 1 when any run had a collision or a deadlock or failed, else 0.
+``python -m courteous.stress --runs 1000`` draws each run's demand from its own seed (run
+index + ``--seed-base``): initial occupancy uniform in [0, 0.95], 8-40 searchers, an arrival
+window of 0, 15, 60, 120 or 300 s (0: every car due at once, queued at the entries), 0-8
+leavers, 0-10 SUMO through cars (in SUMO only) and a horizon drawn in ``--horizon LO,HI``
+[s] (whole 10 s). Each run is the courteous co-simulation (`courteous.article.run`) in the
+fake world or in SUMO (``--simulator``), one process per run, ``--workers`` at a time. One
+JSON line per finished run goes to OUT/stress.jsonl (a killed campaign keeps every finished
+run; ``--resume`` runs only the missing ones). OUT/campaign.json records the campaign's
+settings (net, runs, seed base, horizon, simulator, preset, seeds): ``--resume`` takes from
+it what is not given, refuses a setting given that differs (more ``--runs`` extend the
+campaign), and refuses rows of OUT/stress.jsonl that are other runs than the settings draw.
+A run's folder OUT/runs/<index> keeps its events, demand and summary; its trajectories only
+when it had a collision, a deadlock or an error flag, or with ``--keep-all`` (a clean
+fake-world run's trajectories take about 10 MB, a SUMO run's 100 MB). A full disk stops the
+campaign with one line; every run finished before it is kept. At the end it prints the
+totals: collisions, deadlocks, runs that failed, and searchers left unparked while a space
+was free (`unparked_while_free`) and exits 1 when any run had a collision or a deadlock or
+failed, else 0.
 
 ``--preset sweep`` runs the sweep's default demand instead (20 searchers, 3 leavers,
 10 through cars, a 300 s window, 1500 s) over occupancies 0.5-0.95 in 8 levels, seeds
@@ -230,19 +233,23 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--net", default=None,
                    help="SUMO block network (default: the shipped block, "
                         "sumo_net/block.net.xml)")
-    p.add_argument("--runs", type=int, default=100, help="randomised runs (default 100)")
-    p.add_argument("--seed-base", type=int, default=0, help="seed of run 0 (default 0)")
-    p.add_argument("--horizon", default="300,600", help="LO,HI of the horizon [s] (300,600)")
-    p.add_argument("--simulator", choices=("fake", "sumo"), default="fake",
+    p.add_argument("--runs", type=int, default=None, help="randomised runs (default 100; "
+                   "--resume: the campaign's, or more to extend it)")
+    p.add_argument("--seed-base", type=int, default=None, help="seed of run 0 (default 0)")
+    p.add_argument("--horizon", default=None, help="LO,HI of the horizon [s] (300,600)")
+    p.add_argument("--simulator", choices=("fake", "sumo"), default=None,
                    help="fake world (default) or SUMO")
-    p.add_argument("--preset", choices=("random", "sweep"), default="random",
+    p.add_argument("--preset", choices=("random", "sweep"), default=None,
                    help="random demands (default) or the sweep's defaults over occupancy "
                         "0.5-0.95, in SUMO")
-    p.add_argument("--seeds", type=int, default=5, help="--preset sweep: seeds per level (5)")
+    p.add_argument("--seeds", type=int, default=None,
+                   help="--preset sweep: seeds per level (5)")
     p.add_argument("--workers", type=int, default=os.cpu_count() or 1,
                    help="runs at a time (default: all cores)")
     p.add_argument("--out", default="runs/stress", help="campaign folder (runs/stress)")
-    p.add_argument("--resume", action="store_true", help="run only the runs OUT lacks")
+    p.add_argument("--resume", action="store_true",
+                   help="run only the runs OUT lacks, with the settings OUT/campaign.json "
+                        "records")
     p.add_argument("--keep-all", action="store_true",
                    help="keep every run's trajectories (default: only those of runs with a "
                         "collision, deadlock or error flag)")
@@ -260,18 +267,103 @@ def _horizon(text: str) -> tuple[float, float]:
     return lo, hi
 
 
+#: OUT/campaign.json: the settings a campaign was made with (`campaign_settings`)
+CAMPAIGN = "campaign.json"
+#: the campaign's settings when not given (``net`` None: the shipped block)
+DEFAULTS: dict[str, Any] = {"net": None, "runs": 100, "seed_base": 0, "horizon": "300,600",
+                            "simulator": "fake", "preset": "random", "seeds": 5}
+
+
+def _flag(key: str) -> str:
+    return "--" + key.replace("_", "-")
+
+
+def read_campaign(path: Path) -> dict[str, Any]:
+    """Return the settings a campaign file records, checked; ConfigError naming the file
+    when it is not one (unreadable, other keys, or a value the command line would refuse)."""
+    try:
+        data = json.loads(path.read_text(encoding="utf-8"))
+    except (OSError, UnicodeDecodeError, json.JSONDecodeError) as exc:
+        raise ConfigError(f"{path}: not a stress campaign file ({exc})") from None
+    bad = None
+    if not isinstance(data, dict) or set(data) != set(DEFAULTS):
+        bad = f"its keys must be {sorted(DEFAULTS)}"
+    else:
+        checks = {"net": lambda v: v is None or isinstance(v, str),
+                  "runs": lambda v: type(v) is int and v >= 1,
+                  "seed_base": lambda v: type(v) is int and v >= 0,
+                  "horizon": lambda v: isinstance(v, str),
+                  "simulator": lambda v: v in ("fake", "sumo"),
+                  "preset": lambda v: v in ("random", "sweep"),
+                  "seeds": lambda v: type(v) is int and v >= 1}
+        bad = next((f"{k} {data[k]!r}" for k, ok in checks.items() if not ok(data[k])), None)
+        if bad is None:
+            try:
+                _horizon(data["horizon"])
+            except ConfigError as exc:
+                bad = str(exc)
+    if bad is not None:
+        raise ConfigError(f"{path}: not a stress campaign file ({bad})")
+    return data
+
+
+def campaign_settings(args: argparse.Namespace, out: Path) -> dict[str, Any]:
+    """Return the settings of the campaign to run in `out`: those given on the command line,
+    the rest from the defaults (`DEFAULTS`) or, with ``--resume``, from the campaign's file
+    (`CAMPAIGN`). On a resume a setting given that differs from the recorded one is a
+    ConfigError naming both, but ``--runs``: more runs extend the campaign."""
+    given = {k: getattr(args, k) for k in DEFAULTS if getattr(args, k) is not None}
+    if "horizon" in given:
+        lo, hi = _horizon(given["horizon"])
+        given["horizon"] = f"{lo:g},{hi:g}"
+    cfile = out / CAMPAIGN
+    if args.resume and cfile.exists():
+        recorded = read_campaign(cfile)
+        diff = [k for k, v in given.items() if k != "runs" and v != recorded[k]]
+        if diff:
+            was = ", ".join(f"{_flag(k)} {recorded[k]}" for k in diff)
+            now = ", ".join(f"{_flag(k)} {given[k]}" for k in diff)
+            raise ConfigError(f"--resume: {out} is a campaign of {was}, not {now}")
+        return {**recorded, **given}
+    return {**DEFAULTS, **given}
+
+
+def _check_rows(plan: list[StressRun], done: dict[int, dict[str, Any]], log: Path) -> None:
+    """ConfigError when a finished row of `log` is another run than the plan's of its index
+    (a resume with other settings than the campaign's)."""
+    for r in plan:
+        row = done.get(r.index)
+        if row is None:
+            continue
+        other = [k for k, v in asdict(r).items() if row.get(k) != v]
+        if other:
+            k = other[0]
+            raise ConfigError(f"--resume: {log} has run {r.index} with {k} {row.get(k)!r}, "
+                              f"not {getattr(r, k)!r}: give the campaign's --seed-base, "
+                              "--horizon, --simulator and --preset")
+
+
 def main(argv: list[str] | None = None) -> int:
     """Run the campaign; return 0 when no run had a collision or deadlock or failed."""
     args = build_parser().parse_args(argv)
     try:
-        for name in ("runs", "workers", "seeds"):
-            if getattr(args, name) < 1:
-                raise ConfigError(f"--{name} must be at least 1, got {getattr(args, name)}")
-        if args.seed_base < 0:
-            raise ConfigError(f"--seed-base must be >= 0, got {args.seed_base}")
+        out = Path(args.out)
+        log = out / "stress.jsonl"
+        if log.exists() and not args.resume:
+            raise ConfigError(f"--out {out} holds a campaign: add --resume, or another --out")
+        if args.resume and not log.exists() and not (out / CAMPAIGN).exists():
+            raise ConfigError(f"--resume: {out} holds no campaign to resume")
+        cfg = campaign_settings(args, out)
+        for name in ("runs", "seeds"):
+            if cfg[name] < 1:
+                raise ConfigError(f"--{name} must be at least 1, got {cfg[name]}")
+        if args.workers < 1:
+            raise ConfigError(f"--workers must be at least 1, got {args.workers}")
+        if cfg["seed_base"] < 0:
+            raise ConfigError(f"--seed-base must be >= 0, got {cfg['seed_base']}")
         from courteous.resources import block_net
 
-        net = str(Path(args.net) if args.net is not None else block_net())
+        net = str(Path(cfg["net"]) if cfg["net"] is not None else block_net())
         if not Path(net).is_file():
             raise ConfigError(f"--net: no such file: {net}")
         from courteous.sim.net import read_block
@@ -280,23 +372,23 @@ def main(argv: list[str] | None = None) -> int:
             read_block(net)
         except CourteousError as exc:
             raise ConfigError(f"--net: {exc}") from None
-        if args.preset == "sweep":
-            plan = sweep_runs(args.seeds)
+        if cfg["preset"] == "sweep":
+            plan = sweep_runs(cfg["seeds"])
         else:
-            hz = _horizon(args.horizon)
-            plan = [draw_run(i, args.seed_base, hz, args.simulator) for i in range(args.runs)]
-        out = Path(args.out)
-        out.mkdir(parents=True, exist_ok=True)
-        log = out / "stress.jsonl"
-        if log.exists() and not args.resume:
-            raise ConfigError(f"--out {out} holds a campaign: add --resume, or another --out")
+            hz = _horizon(cfg["horizon"])
+            plan = [draw_run(i, cfg["seed_base"], hz, cfg["simulator"])
+                    for i in range(cfg["runs"])]
         done = read_rows(log)
+        _check_rows(plan, done, log)
+        out.mkdir(parents=True, exist_ok=True)
+        from courteous.sweep import write_settings
+
+        write_settings(out / CAMPAIGN, cfg)
         _drop_torn_tail(log)
     except ConfigError as exc:
         print(f"python -m courteous.stress: {exc}", file=sys.stderr)
         return 2
-    todo = [r for r in plan if r.index not in done or done[r.index].get("status") != "ok"
-            or asdict(r).items() - done[r.index].items()]
+    todo = [r for r in plan if r.index not in done or done[r.index].get("status") != "ok"]
     bar = None
     if not args.no_progress:
         from tqdm import tqdm

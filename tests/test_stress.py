@@ -240,3 +240,40 @@ def test_sweep_default_runs_that_stalled_beside_a_sumo_car_now_run_clean(occupan
     at 0.9, seed 4, p07 stopped inside NT for SUMO's t04, whose way its claim then left
     open up to p07's body (`courteous.sense.order.claim_yields`)."""
     _assert_sweep_run_clean(occupancy, seed, horizon, tmp_path)
+
+
+def test_resume_takes_the_campaigns_settings_and_refuses_others(tmp_path, capsys,
+                                                                 monkeypatch):
+    """``--resume`` with no settings runs the recorded campaign's (seed base, horizon), a
+    differing setting is one line naming both, more ``--runs`` extend it, and a tampered
+    campaign file is refused naming the file."""
+    monkeypatch.setattr(stress, "execute", _collide)
+    out = tmp_path / "r"
+    args = ["--out", str(out), "--no-progress", "--workers", "1"]
+    assert stress.main(["--runs", "2", "--seed-base", "1000", "--horizon", "300,400",
+                        *args]) == 1
+    capsys.readouterr()
+    recorded = json.loads((out / "campaign.json").read_text())
+    assert recorded == {**stress.DEFAULTS, "runs": 2, "seed_base": 1000, "horizon": "300,400"}
+    assert stress.main(["--runs", "3", "--resume", *args]) == 1
+    rows = stress.read_rows(out / "stress.jsonl")
+    assert sorted(rows) == [0, 1, 2] and rows[2]["seed"] == 1002
+    assert rows[2] == {**rows[2], **stress.asdict(stress.draw_run(2, 1000, (300.0, 400.0),
+                                                                  "fake"))}
+    capsys.readouterr()
+    assert stress.main(["--seed-base", "0", "--resume", *args]) == 2
+    err = capsys.readouterr().err.strip()
+    assert err == (f"python -m courteous.stress: --resume: {out} is a campaign of "
+                   "--seed-base 1000, not --seed-base 0")
+    (out / "campaign.json").unlink()        # a campaign from before the file: rows checked
+    assert stress.main(["--resume", *args]) == 2
+    err = capsys.readouterr().err.strip()
+    assert err.startswith(f"python -m courteous.stress: --resume: {out / 'stress.jsonl'} has "
+                          "run 0 with seed 1000, not 0") and "\n" not in err
+    (out / "campaign.json").write_text(json.dumps({**recorded, "runs": 0}))
+    assert stress.main(["--resume", *args]) == 2
+    err = capsys.readouterr().err.strip()
+    assert err == (f"python -m courteous.stress: {out / 'campaign.json'}: not a stress "
+                   "campaign file (runs 0)")
+    assert stress.main(["--resume", "--out", str(tmp_path / "none"), "--no-progress"]) == 2
+    assert "holds no campaign to resume" in capsys.readouterr().err
