@@ -223,6 +223,7 @@ class AutomatonController:
         self.park_value = False
         self.v = 0.0
         self.since = 0.0
+        self.stood = math.inf            # when my current spell of standing began [s]
         self._mode_prev: str | None = None
         self._rank_prev: int | None = None
         self.finished: str | None = None
@@ -305,10 +306,14 @@ class AutomatonController:
     def view(self, t: float) -> CarView:
         """Return what this car shows (pose, speed, signals, stop, mode, route, space);
         the same object while none of them changed (one per step at most)."""
+        if abs(self.v) > self.sensor_params.moving:
+            self.stood = math.inf
+        elif self.stood == math.inf:
+            self.stood = t      # a new spell of standing (`CarView.stood`)
         x, y, th = self.state.tolist()[:3]
         d = self.decision
         shown = None if d is None else (d.state, d.policy, d.stop, d.signal_l, d.signal_r)
-        key = (x, y, th, self.v, shown, self.since, self.finished, self.vehicle,
+        key = (x, y, th, self.v, shown, self.since, self.stood, self.finished, self.vehicle,
                self.recovering)
         cached = self._view
         if cached is not None and cached[0] == key:
@@ -319,7 +324,8 @@ class AutomatonController:
                          bool(d and d.signal_l), bool(d and d.signal_r),
                          bool(d is None or d.stop) and not self.recovering,
                          self.v < -1e-3, self.mode(),
-                         self.planned_route(), None, inf.space, None, self.since)
+                         self.planned_route(), None, inf.space, None, self.since,
+                         self.stood)
         self._view = (key, d, v)
         return v
 

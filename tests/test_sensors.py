@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import math
 import random
+from dataclasses import replace
 
 import numpy as np
 import pytest
@@ -984,7 +985,8 @@ def test_a_view_made_fast_is_the_view_of_the_dataclass():
                 rng.random() < 0.5, rng.random() < 0.5,
                 rng.choice(("search", "drive", "park", "leave", "parked", "other")),
                 ("E", "W")[:rng.randrange(3)], rng.choice((None, 3.5)),
-                rng.choice((None, "P_E_0")), rng.choice((None, "P_W_1")), rng.uniform(0, 9))
+                rng.choice((None, "P_E_0")), rng.choice((None, "P_W_1")), rng.uniform(0, 9),
+                rng.choice((math.inf, 4.5)))
         fast, slow = CarView.make(*args), CarView(*args)
         assert fast == slow and astuple(fast) == args and len(args) == len(fields(CarView))
         assert np.array_equal(fast.samples, slow.samples) and fast.table_row == slow.table_row
@@ -1268,9 +1270,11 @@ def test_the_car_first_in_the_order_takes_the_room_on_a_lane_two_approaches_merg
     lanes, spaces = _block_views()
     uturn = ("W_out", "uturn:SW:from_N:1", "uturn:SW:from_N:2", "uturn:SW:from_N:3",
              "uturn:SW:from_N:4", "W_in")
-    l01 = CarView("l01", -51.5, -16.04, -PI / 2, mode="drive", since=290.9, route=uturn)
+    l01 = CarView("l01", -51.5, -16.04, -PI / 2, mode="drive", since=290.9, route=uturn,
+                  stood=300.0)
     p14 = CarView("p14", -37.0, -30.5, PI, mode="search", since=436.35, stop=True,
-                  route=("S_in", "turnR:SW:from_E:1", "turnR:SW:from_E:2", "W_in"))
+                  route=("S_in", "turnR:SW:from_E:1", "turnR:SW:from_E:2", "W_in"),
+                  stood=440.0)
     p11 = CarView("p11", -48.5, -2.0, PI / 2, v=2.0, mode="search", since=445.0,
                   route=("W_in",))                    # the queue on W_in, moving off
     p09 = CarView("p09", -37.0, -30.5, PI, mode="search", since=436.35, stop=True,
@@ -1288,6 +1292,10 @@ def test_the_car_first_in_the_order_takes_the_room_on_a_lane_two_approaches_merg
         == "l01"
     # I did not wait for W_in: the room is mine while its light is red
     assert not yield_turn(p14, at((l01, p14, p11), {}, {"W_out"})).value
+    # fake world, seed 1168: at red, a car that came to stand after me does not keep the
+    # room idle through my green (it could take it only on its own)
+    later = replace(l01, stood=450.0)
+    assert not yield_turn(p14, at((later, p14, p11), {"p14": {"p11": False}}, {"W_out"})).value
     # on green, l01 held only by the queue on W_in: it comes first
     assert yield_turn(p14, at((l01, p14, p11), {"l01": {"p11": False}})).other == "l01"
     # a car not taking W_in does not wait for a car waiting for room on W_in

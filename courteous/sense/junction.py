@@ -324,8 +324,10 @@ def _waiting_first(ctx: _Ctx, params: SensorParams) -> str | None:
       path's swept area overlapping mine;
     - held only by cars inside it and on the lane it leaves it by, when I leave it by the
       same lane: it waits for room there, and the room goes to it first;
-    - held by a red light, when I leave by the same lane and at the last step I waited
-      for room on that lane (or for this car): on its green the room is still its.
+    - held by a red light, when I leave by the same lane, at the last step I waited for
+      room on that lane (or for this car), and it has stood longer than I
+      (`CarView.stood`): on its green the room is still its. One that came to stand after
+      me does not keep the room idle through my green.
 
     - leaving a space by a manoeuvre that runs on into the intersection (`_leaving_into`),
       held by nobody at the last step nor by a red light, its path's swept area
@@ -368,8 +370,10 @@ def _waiting_first(ctx: _Ctx, params: SensorParams) -> str | None:
         same_exit = exit_c is not None and my_exit is not None and exit_c.id == my_exit.id
         if c.route[0] in world.red_lanes:
             # a red light holds it: it comes first to the room on the lane we both take
-            # once I waited for that room (or for it) at the last step
-            if not same_exit:
+            # once I waited for that room (or for it) at the last step, when it has stood
+            # longer than I (it cannot take the room before its green: a car come after me
+            # would keep the room idle through my green)
+            if not same_exit or not c.stood < me.stood:
                 continue
             mine_held = waits.get(me.id) or {}
             if c.id not in mine_held and not any(

@@ -313,7 +313,8 @@ class CarView:
     the car is parked in, parking into or leaving; target_space: the space it will park in
     next (searching cars; None: the next free-or-vacating space along its route); since: time
     the car's current spell of one rank began [s] (`courteous.sense.order.priority`),
-    earlier has priority.
+    earlier has priority; stood: time the car's current spell of standing (speed within
+    `SensorParams.moving`) began [s], inf while it drives.
     """
 
     id: str
@@ -334,6 +335,7 @@ class CarView:
     space: str | None = None
     target_space: str | None = None
     since: float = 0.0
+    stood: float = math.inf
 
     def __post_init__(self) -> None:
         if self.mode not in MODES:
@@ -343,7 +345,8 @@ class CarView:
     def make(cls, id: str, x: float, y: float, theta: float, v: float, length: float,
              width: float, rear_overhang: float, signal_l: bool, signal_r: bool, stop: bool,
              reversing: bool, mode: str, route: tuple[str, ...], s: float | None,
-             space: str | None, target_space: str | None, since: float) -> CarView:
+             space: str | None, target_space: str | None, since: float,
+             stood: float = math.inf) -> CarView:
         """Return ``CarView(...)`` of every field, in order (units as in the class): the
         same view, made without the frozen dataclass's one setattr per field (the step loop
         makes one per moving car and step)."""
@@ -354,7 +357,7 @@ class CarView:
             id=id, x=x, y=y, theta=theta, v=v, length=length, width=width,
             rear_overhang=rear_overhang, signal_l=signal_l, signal_r=signal_r, stop=stop,
             reversing=reversing, mode=mode, route=route, s=s, space=space,
-            target_space=target_space, since=since)
+            target_space=target_space, since=since, stood=stood)
         return view
 
     @cached_property
