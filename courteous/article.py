@@ -237,6 +237,7 @@ def run(net: str | Path, demand: Any, duration: float, out_dir: str | Path, *,
 
     city = None
     park_auts = None
+    plans = None
     if is_block(net, parking):
         pset, _ = deploy_block(net)
         refuse_failed_deployment(pset, net, cache)   # before any synthesis
@@ -257,7 +258,8 @@ def run(net: str | Path, demand: Any, duration: float, out_dir: str | Path, *,
         citymod.check_city(city, cache)               # before any synthesis
         pset = city.pset
         park_aut = None
-        park_auts = citymod.park_automata(city, demand, cache)
+        plans = citymod.search_plans(city, demand, cache)
+        park_auts = {cid: plan.automaton(plan.area) for cid, plan in plans.items()}
         block = None
         place = city
         exits_used = sorted({lv.exit for lv in demand.leavers})
@@ -320,7 +322,8 @@ def run(net: str | Path, demand: Any, duration: float, out_dir: str | Path, *,
     cs = Cosim(sim, lanes, spaces, RunLog(out),
                CosimConfig(horizon=duration, search_cap=search_capacity(lanes, spaces)),
                light_lanes)
-    populate(cs, demand, place, pset, park_aut, leave_auts, infos, park_automata=park_auts)
+    populate(cs, demand, place, pset, park_aut, leave_auts, infos, park_automata=park_auts,
+             search_plans=plans)
     if disturbances:
         from courteous.disturbances import Disturber
 

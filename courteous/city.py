@@ -23,6 +23,15 @@ before (in arrival order); on a city, the block it enters by unless that block i
 one per lane with spaces; the groups are part of the synthesis cache key) and cached on
 disk; the parkers of an area share it.
 
+Moving on. A searcher that has been in every visit cell of its area without taking a space
+(a tour of it: each of its lanes with spaces passed once) moves on to the nearest area it
+has not tried, measured from where it is, and is handed to that area's parking automaton
+at its pose (`SearchPlan`, `courteous.executive.Executive.switch`); once it has tried them
+all it starts a new round. The article's spec is unchanged: each automaton still visits
+its area's lanes infinitely often; what changes is which area's automaton drives the car,
+as a leaver is handed from the leaving to the exit controller. A net of one area (the
+block) keeps its searchers circling it.
+
 Demand: `courteous.scenario.make_demand` draws on a `City` as on the block: occupied spaces
 among the deployed spaces, parkers from the deployed entries, leavers through the deployed
 exits, through traffic between entries and exits at different junctions.
@@ -42,7 +51,8 @@ from typing import Any
 
 from courteous.errors import ConfigError, NetworkError
 
-__all__ = ["AREA_LINK", "City", "Gate", "area_automaton", "area_of_entry", "area_of_space",
+__all__ = ["AREA_LINK", "City", "Gate", "SearchPlan", "area_automaton", "area_of_entry",
+           "area_of_space", "areas_near", "search_plans",
            "areas_by_distance", "assign_areas", "check_city", "fake_simulator", "is_block",
            "load_city", "park_automata", "search_areas", "sumo_roads"]
 
@@ -88,6 +98,7 @@ class City:
     parking_path: str | None
     bounds: tuple[float, float, float, float]
     _automata: dict[str, Any] = field(default_factory=dict, repr=False)
+    _goals: dict[str, frozenset[str]] = field(default_factory=dict, repr=False)
 
     @property
     def pset(self) -> Any:
@@ -135,13 +146,19 @@ def search_areas(road: Any, lanes: Mapping[str, Any] | None = None, link: float 
     return {f"area{k}": tuple(g) for k, g in enumerate(groups.values())}
 
 
+def areas_near(city: City, point: tuple[float, float]) -> list[str]:
+    """Return the search areas by the distance [m] from ``point`` (x, y) [m] to their
+    nearest lane middle, nearest first (ties: net order)."""
+    dist = {aid: min(math.dist(point, _middle(city.road.lanes[lid])) for lid in lids)
+            for aid, lids in city.areas.items()}
+    return sorted(city.areas, key=lambda aid: round(dist[aid], 6))
+
+
 def areas_by_distance(city: City, entry: str) -> list[str]:
     """Return the search areas by the distance [m] from the end of the lane of ``entry``
     (an entry edge id) to their nearest lane middle, nearest first (ties: net order)."""
     end = city.road.lanes[city.entries[entry].lane].shape[-1]
-    dist = {aid: min(math.dist(end, _middle(city.road.lanes[lid])) for lid in lids)
-            for aid, lids in city.areas.items()}
-    return sorted(city.areas, key=lambda aid: round(dist[aid], 6))
+    return areas_near(city, (float(end[0]), float(end[1])))
 
 
 def area_of_entry(city: City, entry: str) -> str:
@@ -267,6 +284,76 @@ def area_automaton(city: City, area: str, cache_dir: str | Path) -> Any:
                                  policy_set=ps)
         city._automata[area] = aut
     return aut
+
+
+class SearchPlan:
+    """A searching car's search areas in turn (module docstring, "Moving on").
+
+    area: the area it searches now; tried: the areas it searched since it last tried them
+    all. `due` notes each cell the car drives in and is true once it has been in every
+    visit cell of its area (a tour of it with no space taken); then the car moves on to
+    `next_area`, the nearest area it has not tried (all tried: the nearest but its own),
+    whose parking automaton (`area_automaton`, synthesized once per area and cached) it
+    is handed to (`courteous.cosim.AutomatonController`). On a net of one area it never
+    moves on."""
+
+    def __init__(self, city: City, area: str, cache_dir: str | Path) -> None:
+        self.city = city
+        self.area = area
+        self.cache_dir = cache_dir
+        self.tried = {area}
+        self.seen: set[str] = set()
+        self._waiting: str | None = None
+
+    def goals(self, area: str) -> frozenset[str]:
+        """Return the visit cells (policy ids) of ``area``: one per lane with spaces."""
+        hit = self.city._goals.get(area)
+        if hit is None:
+            lanes, pset = set(self.city.areas[area]), self.city.pset
+            hit = self.city._goals[area] = frozenset(
+                p for p in pset.groups["VisitPolicy"] if pset[p].lanes[0] in lanes)
+        return hit
+
+    def due(self, policy: str) -> bool:
+        """Note that the car drives in cell ``policy``; return whether it has been in every
+        visit cell of its area (and the last hand-over did not fail in this cell)."""
+        goals = self.goals(self.area)
+        if policy in goals:
+            self.seen.add(policy)
+        return (len(self.city.areas) > 1 and policy != self._waiting
+                and goals <= self.seen)
+
+    def next_area(self, point: tuple[float, float]) -> str | None:
+        """Return the area to move on to from ``point`` (x, y) [m]: the nearest not tried,
+        else the nearest but its own (None on a net of one area)."""
+        order = [a for a in areas_near(self.city, point) if a != self.area]
+        if not order:
+            return None
+        return next((a for a in order if a not in self.tried), order[0])
+
+    def automaton(self, area: str) -> Any:
+        """Return the parking automaton of ``area`` (`area_automaton`)."""
+        return area_automaton(self.city, area, self.cache_dir)
+
+    def move_to(self, area: str) -> None:
+        """Record that the car searches ``area`` now (a new tour; all areas tried: a new
+        round)."""
+        if area in self.tried:
+            self.tried = {self.area}
+        self.tried.add(area)
+        self.area = area
+        self.seen = set()
+        self._waiting = None
+
+    def wait(self, policy: str) -> None:
+        """Record that moving on failed in cell ``policy``: asked again in the next cell."""
+        self._waiting = policy
+
+
+def search_plans(city: City, demand: Any, cache_dir: str | Path) -> dict[str, SearchPlan]:
+    """Return parker id -> its search plan, starting in its area (`assign_areas`)."""
+    return {cid: SearchPlan(city, aid, cache_dir)
+            for cid, aid in assign_areas(city, demand).items()}
 
 
 def park_automata(city: City, demand: Any, cache_dir: str | Path) -> dict[str, Any]:

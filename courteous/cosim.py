@@ -34,7 +34,7 @@ from collections.abc import Callable, Iterable, Mapping, Sequence
 from collections.abc import Set as AbstractSet
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import TYPE_CHECKING, Protocol
+from typing import TYPE_CHECKING, Any, Protocol
 
 import numpy as np
 
@@ -189,7 +189,10 @@ class AutomatonController:
     hazard_fn: the hazard sensor (default `courteous.sense.first_hazard`; returns the
     hazards that hold, or the first of them, each with its cause and the car it waits
     for); route_depth: how many planned policies ahead the sensed route extends
-    (`planned_route`).
+    (`planned_route`); search_plan: a searcher's search areas in turn
+    (`courteous.city.SearchPlan`; None: it keeps its automaton's area): once it has been
+    in every visit cell of its area, it moves on to the nearest area it has not tried
+    (`_move_on`, event ``search_area``).
     `since` (priority) is the time the car began its current spell of one rank
     (`courteous.sense.order.priority`): a leaving car that drives on from its space straight
     into an intersection keeps the time it began to leave.
@@ -202,8 +205,9 @@ class AutomatonController:
                  hazard_input: str = "hazard", park_input: str = "park",
                  hazard_fn: Callable[[CarView, WorldView, SensorParams],
                                      list[Hazard]] = first_hazard,
-                 route_depth: int = 6) -> None:
+                 route_depth: int = 6, search_plan: Any = None) -> None:
         self.car_id = car_id
+        self.search_plan = search_plan
         self.hazard_fn = hazard_fn
         self.executive = executive
         executive.in_domain = self._replan_guard(executive.in_domain)
@@ -424,6 +428,10 @@ class AutomatonController:
             self._decided = (pose, inputs)
         self.decision = d
         self._log_decision(cmd, before, d, hs, inputs)
+        plan = self.search_plan
+        if (plan is not None and d.policy is not None and not d.error
+                and self.mode() == "search" and plan.due(d.policy)):
+            d = self._move_on(pose, inputs, cmd)
         recover = self._recover(t, world, d, hs, cmd)
         mode = self.mode()
         route = self._info().route
@@ -444,6 +452,25 @@ class AutomatonController:
         if d.policy is None or d.stop:
             return cmd, None
         return cmd, self.policies[d.policy]
+
+    def _move_on(self, pose: tuple, inputs: Mapping[str, bool | int], cmd: Command
+                 ) -> Decision:
+        """Hand this searcher to the parking automaton of the next area of its search plan
+        (`courteous.city.SearchPlan.next_area`) at its pose and inputs; return the decision
+        it drives by now (the last one when there is no next area, or no state of the new
+        automaton holds the pose: asked again in the next cell)."""
+        plan, d = self.search_plan, self.decision
+        nxt = plan.next_area(pose[:2])
+        new = None if nxt is None else self.executive.switch(plan.automaton(nxt), pose,
+                                                             inputs)
+        if new is None:
+            plan.wait(d.policy)
+            return d
+        cmd.events.append(("search_area", {"area": nxt, "left": plan.area}))
+        plan.move_to(nxt)
+        self._routes.clear()
+        self.decision = new
+        return new
 
     def _candidates(self, d: Decision) -> list[tuple[str, Policy]]:
         """Return the policies a lost car may re-enter: the one it was running, then those of
@@ -1686,7 +1713,8 @@ def populate(cs: Cosim, demand, block: Block, pset, park_automaton, leave_automa
              infos: Mapping[str, PolicyInfo], policies: Mapping[str, Policy] | None = None,
              leave_inputs: Callable[[str], Mapping[str, bool | int]] | None = None,
              sensor_params: SensorParams = DEFAULT_PARAMS,
-             park_automata: Mapping[str, object] | None = None) -> Mapping[str, Policy]:
+             park_automata: Mapping[str, object] | None = None,
+             search_plans: Mapping[str, Any] | None = None) -> Mapping[str, Policy]:
     """Schedule a `courteous.scenario.Demand` on a `Cosim` (the article's scenario).
 
     Parked cars (``demand.occupied``) stand in their spaces from t = 0 (`parked_state`;
@@ -1698,9 +1726,10 @@ def populate(cs: Cosim, demand, block: Block, pset, park_automaton, leave_automa
     Through traffic is the simulator's own (`courteous.article.schedule_through`), not
     scheduled here. park_automata: parker id -> its own parking automaton (one per search
     area on a road network, `courteous.city.park_automata`), `park_automaton` for the
-    parkers it does not name. block: any place with ``spaces`` by id (a `Block`, a
-    `courteous.city.City`). Returns the policy mapping used (default
-    `DeployedPolicies(pset)`).
+    parkers it does not name; search_plans: parker id -> its search plan
+    (`courteous.city.search_plans`; `AutomatonController`'s search_plan). block: any place
+    with ``spaces`` by id (a `Block`, a `courteous.city.City`). Returns the policy mapping
+    used (default `DeployedPolicies(pset)`).
     """
     from courteous.scenario import parked_car_id
 
@@ -1716,8 +1745,10 @@ def populate(cs: Cosim, demand, block: Block, pset, park_automaton, leave_automa
         aut = park_automaton if park_automata is None else park_automata.get(
             a.car_id, park_automaton)
         ex = Executive(aut, domain_test(pols))
+        plan = None if search_plans is None else search_plans.get(a.car_id)
         cs.add(AutomatonController(a.car_id, ex, pols, (*start, 0.0), infos,
-                                   base_mode="search", sensor_params=sensor_params),
+                                   base_mode="search", sensor_params=sensor_params,
+                                   search_plan=plan),
                at=a.time, entry=a.entry)
     for lv in demand.leavers:
         aut = leave_automata[lv.exit]

@@ -214,6 +214,29 @@ class Executive:
             decision = replace(decision, replanned=True)
         return decision
 
+    def switch(self, automaton: Automaton, pose: Pose, inputs: Inputs) -> Decision | None:
+        """Hand the car over to another automaton over the same policies (another search
+        area's parking automaton): its first state consistent with the inputs whose policy
+        is the current one and holds the pose, else its first consistent state whose policy
+        holds the pose. Return that state's decision, or None, changing nothing, when it
+        has no such state."""
+        if self.state is None or self.error:
+            return None
+        current = self.policy_of(self.automaton.states[self.state])
+        old = (self.automaton, self.policy_names, self._input_names, self._succ)
+        self._set_automaton(automaton)
+        states = automaton.states
+        same = [i for i in range(len(states)) if self.policy_of(states[i]) == current]
+        found = self.find_state(pose, inputs, same)
+        if found is None:
+            found = self.find_state(pose, inputs)
+        if found is None:
+            self.automaton, self.policy_names, self._input_names, self._succ = old
+            return None
+        self.state = found
+        self._last = None
+        return self._decision(None, False, replanned=True)   # no state before it in this one
+
     def _request_plan(self, pose: Pose, inputs: Inputs) -> bool:
         if self.replan is not None:
             new = self.replan(pose, inputs)

@@ -222,3 +222,24 @@ def test_a_new_automaton_without_a_consistent_state_leaves_no_stale_state():
     assert d.error and d.stop and d.state is None and d.policy is None
     d = ex.step(pose(105.0), {"hazard": False})    # now Z's state fits
     assert d.replanned and not d.error and ex.policy_of(new.states[ex.state]) == "Z"
+
+
+def test_switch_hands_the_car_to_the_state_of_its_policy_in_another_automaton():
+    """`Executive.switch`: the new automaton's first consistent state with the current
+    policy that holds the pose (not an earlier state of another policy that also holds
+    it), then steps run in it; with no state holding the pose nothing changes."""
+    ex = Executive(automaton(), in_domain)
+    ex.start(pose(1.0), {"hazard": False})
+    ex.step(pose(9.0), {"hazard": False})                    # 0:A -> 1:B
+    # the other automaton: 0:A (holds x = 9 too), 1:C, 2:B -> 1
+    other = Automaton(automaton().inputs, automaton().outputs,
+                      [st(0, False, 0, [2]), st(1, False, 2, [1]), st(2, False, 1, [1])],
+                      (0,), {"policy": ("A", "B", "C")})
+    d = ex.switch(other, pose(9.0), {"hazard": False})
+    assert ex.automaton is other and (d.state, d.policy, d.replanned) == (2, "B", True)
+    assert ex.step(pose(19.0), {"hazard": False}).policy == "C"
+    far = Automaton(automaton().inputs, automaton().outputs, [st(0, False, 3, [0])], (0,),
+                    {"policy": ("A", "B", "C", "Z")})
+    assert ex.switch(far, pose(19.0), {"hazard": False}) is None
+    assert ex.automaton is other and ex.state == 1
+    assert ex.step(pose(20.0), {"hazard": False}).policy == "C"

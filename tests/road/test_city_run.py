@@ -102,6 +102,43 @@ def test_a_parker_searches_the_nearest_block_with_room(city22):
     assert got["p2"] == near
 
 
+def test_a_searcher_moves_on_after_a_tour_of_its_area_to_the_nearest_area_not_tried(
+        city22, tmp_path):
+    """`SearchPlan`: due once the car has been in each of its area's 12 visit cells (one
+    per lane with spaces), not before; then the nearest other area from where it is, the
+    areas not tried first, and once all are tried a new round; a failed hand-over waits for
+    the next cell."""
+    c = city22
+    start = sorted(c.areas)[0]
+    plan = citymod.SearchPlan(c, start, tmp_path)
+    goals = sorted(plan.goals(start))
+    assert len(goals) == 12 and all(c.pset[g].lanes[0] in c.areas[start] for g in goals)
+    other = next(p for p in c.pset.policies if p not in goals)
+    assert not any(plan.due(g) for g in goals[:-1]) and not plan.due(other)
+    assert plan.due(goals[-1]) and plan.due(other)           # a tour done: due in any cell
+    here = citymod._middle(c.road.lanes[c.areas[start][0]])
+    dist = {a: min(math.dist(here, citymod._middle(c.road.lanes[lid])) for lid in lids)
+            for a, lids in c.areas.items()}
+    nearest = min((a for a in c.areas if a != start), key=dist.get)
+    assert plan.next_area(here) == nearest
+    plan.wait(other)
+    assert not plan.due(other) and plan.due(goals[0])        # asked again in the next cell
+    plan.move_to(nearest)
+    assert (plan.area, plan.tried, plan.seen) == (nearest, {start, nearest}, set())
+    assert not plan.due(goals[-1])                           # a new tour, of the new area
+    order = []
+    while len(plan.tried) < 4:
+        nxt = plan.next_area(here)
+        assert nxt not in plan.tried
+        order.append(nxt)
+        plan.move_to(nxt)
+    assert len(set(order)) == 2
+    back = plan.next_area(here)                              # all tried: the nearest
+    assert back == min((a for a in c.areas if a != plan.area), key=dist.get)
+    plan.move_to(back)
+    assert plan.tried == {order[-1], back}                   # a new round
+
+
 def test_the_city_is_deployed_once_per_process(city22):
     assert citymod.load_city(city22.net_path, report=None) is city22
 
@@ -146,6 +183,40 @@ def test_a_three_by_three_city_runs_end_to_end(tmp_path):
     assert s["run"]["collisions"] == 0 and s["run"]["deadlocks"] == 0
     assert s["figures"]["n_parked"] == 3
     assert s["figures"]["leavers_not_out"] == 0
+
+
+@pytest.mark.slow
+def test_a_searcher_finding_its_block_full_moves_on_and_parks_in_the_next(tmp_path):
+    """A 1 x 2 city in the pure-Python world: every space of the block p00 enters by is
+    taken, but for a leaver's space that frees only after the horizon, so p00 is given that
+    block (`assign_areas` counts the leaver's space as room). After a tour of it with no
+    space free p00 moves on to the other block (event ``search_area``) and parks there."""
+    import json
+
+    from courteous import article
+    from courteous.scenario import Arrival, Demand, Leaver
+
+    net = build(tmp_path / "net", 1, 2)
+    c = citymod.load_city(net, report=None)
+    entry = sorted(c.entries)[0]
+    near, far = citymod.areas_by_distance(c, entry)[:2]
+    spaces = {a: [s for lid in c.areas[a] for s in c.road.lanes[lid].spaces] for a in c.areas}
+    free = set(spaces[far][::4])
+    occupied = tuple(sorted(s for s in c.spaces if s not in free))
+    late = Leaver("l00", spaces[near][5], 5000.0, sorted(c.exits)[0])
+    demand = Demand(seed=0, occupied=occupied, parkers=(Arrival("p00", 0.0, entry),),
+                    leavers=(late,))
+    assert citymod.assign_areas(c, demand) == {"p00": near}
+    s = article.run(net, demand, 900.0, tmp_path / "run", simulator="fake",
+                    cache_dir=tmp_path / "cache", stop_when_done=True)
+    events = [json.loads(x) for x in (tmp_path / "run" / "events.jsonl").read_text()
+              .splitlines()]
+    moves = [e for e in events if e["type"] == "search_area"]
+    assert [(e["car"], e["left"], e["area"]) for e in moves] == [("p00", near, far)]
+    parked = [e for e in events if e["type"] == "parked"]
+    assert [(e["car"], e["space"] in free) for e in parked] == [("p00", True)]
+    assert parked[0]["t"] > moves[0]["t"]
+    assert s["run"]["collisions"] == 0 and s["run"]["deadlocks"] == 0
 
 
 GRID = Path(__file__).resolve().parents[2] / "examples" / "grid_mix"
