@@ -217,6 +217,18 @@ def _assert_sweep_run_clean(occupancy: float, seed: int, horizon: float, tmp_pat
 
 
 @pytest.mark.slow
+@pytest.mark.parametrize("seed", [1106, 1168])
+def test_fresh_seed_runs_whose_queues_stood_behind_a_red_light_reservation_now_run_clean(
+        seed, tmp_path, capsys):
+    """Fresh-seed runs (`--seed-base 1000`) whose queues back from NW stood over 240 s: at
+    each green of W_in, its head left N_in's room to a U-turner from N_out that had come to
+    stand at its red after it, and which could take the room only on its own green
+    (`courteous.sense.junction._waiting_first`, `CarView.stood`); 1106 had 4 deadlocks and
+    1168 2 on the code before."""
+    _assert_one_run_clean(seed, tmp_path, capsys)
+
+
+@pytest.mark.slow
 @pytest.mark.parametrize(("occupancy", "seed", "horizon"), [(0.8, 2, 800.0), (0.9, 3, 700.0)])
 def test_sweep_default_runs_that_stalled_at_a_merge_now_run_clean(occupancy, seed, horizon,
                                                                   tmp_path):
