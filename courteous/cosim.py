@@ -34,7 +34,7 @@ from collections.abc import Callable, Iterable, Mapping, Sequence
 from collections.abc import Set as AbstractSet
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import TYPE_CHECKING, Any, Protocol
+from typing import TYPE_CHECKING, Protocol
 
 import numpy as np
 
@@ -66,6 +66,7 @@ from courteous.vehicle import MINIVAN, VehicleParams
 from courteous.vehicle import step as vehicle_step
 
 if TYPE_CHECKING:
+    from courteous.city import SearchPlan
     from courteous.road.model import RoadNetwork
     from courteous.sim.net import Block
 
@@ -205,7 +206,7 @@ class AutomatonController:
                  hazard_input: str = "hazard", park_input: str = "park",
                  hazard_fn: Callable[[CarView, WorldView, SensorParams],
                                      list[Hazard]] = first_hazard,
-                 route_depth: int = 6, search_plan: Any = None) -> None:
+                 route_depth: int = 6, search_plan: SearchPlan | None = None) -> None:
         self.car_id = car_id
         self.search_plan = search_plan
         self.hazard_fn = hazard_fn
@@ -1714,7 +1715,7 @@ def populate(cs: Cosim, demand, block: Block, pset, park_automaton, leave_automa
              leave_inputs: Callable[[str], Mapping[str, bool | int]] | None = None,
              sensor_params: SensorParams = DEFAULT_PARAMS,
              park_automata: Mapping[str, object] | None = None,
-             search_plans: Mapping[str, Any] | None = None) -> Mapping[str, Policy]:
+             search_plans: Mapping[str, SearchPlan] | None = None) -> Mapping[str, Policy]:
     """Schedule a `courteous.scenario.Demand` on a `Cosim` (the article's scenario).
 
     Parked cars (``demand.occupied``) stand in their spaces from t = 0 (`parked_state`;
