@@ -567,6 +567,9 @@ class SumoPort:
         #: SUMO car standing at the last step -> the moving cars of ours its junction model
         #: has it wait for (``vehicle.getJunctionFoes``: ours on a foe lane ahead of it)
         self.junction_waits: dict[str, frozenset[str]] = {}
+        #: SUMO car -> the cars of ours its junction model ignores as foes now, each of
+        #: them waiting for it (`_ignore_foes`)
+        self.ignoring: dict[str, frozenset[str]] = {}
         self._route_set: dict[str, tuple[str, ...]] = {}  # car -> SUMO route last set
         self._claims: dict[str, str] = {}              # car -> lane it claims now
         self._claim_args: dict[str, tuple] = {}          # car -> its moveToXY there
@@ -1081,6 +1084,7 @@ class SumoPort:
                     caps[vid], waits[vid] = got
         self.guard_waits = waits
         self.junction_waits = self._junction_waits(moving, others)
+        self._ignore_foes(others)
         for vid in self._guarded - set(caps):
             with contextlib.suppress(Exception):     # gone from SUMO meanwhile
                 api.vehicle.setSpeed(vid, -1.0)
@@ -1135,6 +1139,42 @@ class SumoPort:
             if mine:
                 out[vid] = frozenset(mine)
         return out
+
+    def _ignore_foes(self, others: dict[str, CarState]) -> None:
+        """Have each SUMO car that SUMO's junction model holds for cars of ours that wait
+        for it (the cars in their claims' yields, `claim_path`) ignore those cars as
+        junction foes (``junctionModel.ignoreIDs``), from this step until they no longer
+        wait for it; and take them out of its `junction_waits`.
+
+        SUMO sees one of ours on the internal lane it maps it onto: a car of ours standing
+        with its front in a junction, or stopped in it, is a foe there that SUMO's car
+        waits for, though ours waits for it (a U-turn whose way a SUMO car at a left turn's
+        waiting point stands in; the 3 x 3 city, p74 and SUMO's t08 at r2c2_SE). Neither
+        would move. SUMO's car now goes first, as our rules have it; the guard still keeps
+        it out of our car's body (and out of its claim, but for the cars that claim
+        yields to)."""
+        want: dict[str, frozenset[str]] = {}
+        paths = self._paths
+        for vid in set(self.junction_waits) | set(self.ignoring):
+            if vid not in others or vid in self._rogues:
+                continue
+            cands = self.junction_waits.get(vid, _NO_ONE) | self.ignoring.get(vid, _NO_ONE)
+            mine = frozenset(cid for cid in cands
+                             if cid in paths and vid in paths[cid][1])
+            if mine:
+                want[vid] = mine
+        for vid in set(self.ignoring) | set(want):
+            ids = want.get(vid, _NO_ONE)
+            if ids != self.ignoring.get(vid, _NO_ONE) and vid in others:
+                self._api.vehicle.setParameter(vid, "junctionModel.ignoreIDs",
+                                               " ".join(sorted(ids)))
+        self.ignoring = want
+        for vid, ids in want.items():
+            left = self.junction_waits.get(vid, _NO_ONE) - ids
+            if left:
+                self.junction_waits[vid] = left
+            else:
+                self.junction_waits.pop(vid, None)
 
     def _internal_foes(self, lane: str) -> frozenset[str]:
         """Return the internal lanes whose cars a car waiting at the end of internal lane

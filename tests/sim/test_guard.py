@@ -125,6 +125,52 @@ def test_a_sumo_car_at_a_left_turns_waiting_point_is_held_for_ours_on_a_foe_lane
 
 
 @pytest.mark.sumo
+def test_a_sumo_car_held_at_its_waiting_point_for_ours_that_waits_for_it_goes_on():
+    """The standoff of the 3 x 3 city (p74's U-turn at r2c2_SE and SUMO's t08), at NW: t08
+    waits at its left turn's waiting point for p07, which SUMO maps onto a foe lane. Once
+    p07 waits for t08 (its claim yields to it), t08 ignores p07 as a junction foe
+    (``junctionModel.ignoreIDs``) and drives on out of the junction, no longer listed as
+    held for p07; when p07 no longer waits for it the parameter is cleared. Without the
+    wait, t08 stands for good."""
+    from courteous.sim.sumo import SumoSimulation
+
+    port = SumoPort(SumoSimulation(NET, step_length=0.05))
+    try:
+        api = port._api
+        for tls in api.trafficlight.getIDList():
+            api.trafficlight.setProgram(tls, "off")
+        pose = (-48.5, 20.924, np.pi / 2)
+        port.add_car("p07", *pose)
+        api.route.add("r", ["entry_NW_N", "N_in_0"])
+        api.vehicle.add("t08", "r", departPos="20", departSpeed="5")
+        here = np.array([pose])
+
+        def step(yields):
+            port.set_pose("p07", *pose, 0.0)
+            port.claim_path("p07", here, yields)
+            port.step()
+
+        for _ in range(200):
+            step(frozenset())
+        waiting = api.vehicle.getLaneID("t08")
+        assert waiting.startswith(":NW_") and api.vehicle.getSpeed("t08") < 0.01
+        assert port.held_back() == {"t08": frozenset({"p07"})}
+        step(frozenset({"t08"}))
+        assert port.ignoring == {"t08": frozenset({"p07"})} and port.held_back() == {}
+        assert api.vehicle.getParameter("t08", "junctionModel.ignoreIDs") == "p07"
+        lanes = set()
+        for _ in range(100):
+            step(frozenset({"t08"}))
+            lanes.add(api.vehicle.getLaneID("t08"))
+        assert "N_in_0_0" in lanes and port.ignoring == {"t08": frozenset({"p07"})}
+        step(frozenset())
+        assert port.ignoring == {}
+        assert api.vehicle.getParameter("t08", "junctionModel.ignoreIDs") == ""
+    finally:
+        port.close()
+
+
+@pytest.mark.sumo
 def test_a_claim_with_a_sumo_car_in_it_ends_until_the_stretch_is_clear(tmp_path):
     """A leaver claims its space's stretch of lane (`SumoPort.intend`). A SUMO car that is
     already in the stretch (the campaign's deadlock at occupancy 0.8, seed 3: it followed
