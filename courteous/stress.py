@@ -13,11 +13,12 @@ it what is not given, refuses a setting given that differs (more ``--runs`` exte
 campaign), and refuses rows of OUT/stress.jsonl that are other runs than the settings draw.
 A run's folder OUT/runs/<index> keeps its events, demand and summary; its trajectories only
 when it had a collision, a deadlock or an error flag, or with ``--keep-all`` (a clean
-fake-world run's trajectories take about 10 MB, a SUMO run's 100 MB). A full disk stops the
-campaign with one line; every run finished before it is kept. At the end it prints the
-totals: collisions, deadlocks, runs that failed, and searchers left unparked while a space
-was free (`unparked_while_free`) and exits 1 when any run had a collision or a deadlock or
-failed, else 0.
+fake-world run's trajectories take about 10 MB, a SUMO run's 100 MB). A full disk, SIGINT or
+SIGTERM stops the campaign with one line; every run finished before it is kept, and the
+workers end with it (the runs under way are dropped). At the end it prints the totals:
+collisions, deadlocks, runs that failed, and searchers left unparked while a space was free
+(`unparked_while_free`) and exits 1 when any run had a collision or a deadlock or failed,
+else 0.
 
 ``--preset sweep`` runs the sweep's default demand instead (20 searchers, 3 leavers,
 10 through cars, a 300 s window, 1500 s) over occupancies 0.5-0.95 in 8 levels, seeds
@@ -172,6 +173,17 @@ def execute(run: StressRun, net: str, out: str, keep_all: bool = True) -> dict[s
             row["disk_full"] = True
     row["wall_s"] = round(time.perf_counter() - t0, 2)
     return row
+
+
+def _worker_start(parent: int) -> None:
+    """Start a campaign worker: it leaves SIGINT to the campaign (which stops it), and it
+    ends with the campaign's process (`courteous.sweep.watch_parent`)."""
+    import signal
+
+    from courteous.sweep import watch_parent
+
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+    watch_parent(parent)
 
 
 def read_rows(path: Path) -> dict[int, dict[str, Any]]:
@@ -396,9 +408,13 @@ def main(argv: list[str] | None = None) -> int:
         bar = tqdm(total=len(todo), unit="run", desc="stress")
     rows = {k: v for k, v in done.items() if k in {r.index for r in plan}}
     t0 = time.perf_counter()
+    from courteous.sweep import Stopped, stop_on_signals
+
+    pool = ProcessPoolExecutor(max_workers=args.workers, max_tasks_per_child=1,
+                               initializer=_worker_start, initargs=(os.getpid(),))
+    stopped = False
     try:
-        with open(log, "a", encoding="utf-8") as fh, ProcessPoolExecutor(
-                max_workers=args.workers, max_tasks_per_child=1) as pool:
+        with stop_on_signals(), open(log, "a", encoding="utf-8") as fh:
             pending = {pool.submit(execute, r, net, str(out), args.keep_all) for r in todo}
             while pending:
                 finished, pending = wait(pending, return_when=FIRST_COMPLETED)
@@ -417,10 +433,15 @@ def main(argv: list[str] | None = None) -> int:
                             bar.write(f"run {row['index']} (seed {row['seed']}): "
                                       f"{row['collisions']} collisions, "
                                       f"{row['deadlocks']} deadlocks")
-    except KeyboardInterrupt:
-        print(f"python -m courteous.stress: interrupted; {len(rows)} runs kept in {log} "
-              "(--resume runs the rest)", file=sys.stderr)
-        return 130
+    except (KeyboardInterrupt, Stopped) as exc:
+        stopped = True
+        name = getattr(exc, "name", "SIGINT")
+        if bar is not None:
+            bar.close()
+            bar = None
+        print(f"python -m courteous.stress: stopped by {name}; {len(rows)} runs kept in "
+              f"{log}, the runs under way dropped (--resume runs the rest)", file=sys.stderr)
+        return 128 + getattr(exc, "signum", 2)
     except OSError as exc:
         if exc.errno != errno.ENOSPC:
             raise
@@ -434,6 +455,10 @@ def main(argv: list[str] | None = None) -> int:
     finally:
         if bar is not None:
             bar.close()
+        if stopped:                 # end the runs under way now, not when they finish
+            for proc in list(getattr(pool, "_processes", {}).values()):
+                proc.kill()
+        pool.shutdown(wait=not stopped, cancel_futures=True)
     tot = totals(list(rows.values()))
     tot["campaign_wall_s"] = round(time.perf_counter() - t0, 1)
     (out / "totals.json").write_text(json.dumps(tot, indent=2) + "\n")

@@ -318,7 +318,7 @@ def execute_in_subprocess(spec: RunSpec, sweep_dir: str,
 # --------------------------------------------------------------------------- worker processes
 
 
-def _watch_parent(parent: int) -> None:
+def watch_parent(parent: int) -> None:
     """Make this process end when its parent (pid `parent`) does."""
     import threading
 
@@ -352,7 +352,7 @@ def _worker(spec: RunSpec, sweep_dir: str, conn: Any, parent: int) -> None:
     signal.signal(signal.SIGINT, signal.SIG_IGN)
     # started while the parent held the signals back: the mask is inherited
     signal.pthread_sigmask(signal.SIG_UNBLOCK, {signal.SIGINT, signal.SIGTERM})
-    _watch_parent(parent)
+    watch_parent(parent)
     row = execute(spec, sweep_dir)
     conn.send(row)
     conn.close()
@@ -604,7 +604,7 @@ _HOLDING = [0]
 @contextlib.contextmanager
 def _signals_held() -> Iterator[None]:
     """Hold SIGINT and SIGTERM back for the block (a row is written whole, or not at all; a
-    worker is started whole). The signals are blocked in this thread, and `_stop_on_signals`
+    worker is started whole). The signals are blocked in this thread, and `stop_on_signals`
     defers one that another thread of this process took (the kernel may hand a process's
     signal to any thread that does not block it, and Python then runs the handler in the
     main thread at once: a worker's start cut short leaves it reading its preparation data
@@ -618,7 +618,7 @@ def _signals_held() -> Iterator[None]:
         _HOLDING[0] -= 1
         signal.pthread_sigmask(signal.SIG_SETMASK, old)
         if _HELD and not _HOLDING[0]:
-            raise _Stopped(_HELD.pop())
+            raise Stopped(_HELD.pop())
 
 
 def run_sweep(specs: Sequence[RunSpec], out_dir: str | Path, workers: int | None = None,
@@ -1050,10 +1050,10 @@ def main(argv: list[str] | None = None) -> int:
         if args.resume and not Path(out).is_dir():     # and do not make it
             raise ConfigError(f"--resume: {out} holds no sweep to resume")
         make_output_dir("--out", out)
-        with lock_sweep_dir(Path(out)), _stop_on_signals():
+        with lock_sweep_dir(Path(out)), stop_on_signals():
             claim_sweep_dir(Path(out), settings, {s.key() for s in specs}, args.resume)
             return _sweep(args, specs, Path(out))
-    except _Stopped as e:
+    except Stopped as e:
         print(f"{PROG}: stopped by {e.name}: {e.recorded} runs recorded in {e.results}; "
               "continue with --resume", file=sys.stderr)
         return 128 + e.signum
@@ -1067,7 +1067,7 @@ def main(argv: list[str] | None = None) -> int:
         return 1
 
 
-class _Stopped(Exception):
+class Stopped(Exception):
     """SIGINT or SIGTERM arrived during a sweep (raised by the handler in the main thread)."""
 
     def __init__(self, signum: int) -> None:
@@ -1079,14 +1079,14 @@ class _Stopped(Exception):
 
 
 @contextlib.contextmanager
-def _stop_on_signals() -> Iterator[None]:
-    """Turn SIGINT and SIGTERM into `_Stopped` for the block (handlers restored after)."""
+def stop_on_signals() -> Iterator[None]:
+    """Turn SIGINT and SIGTERM into `Stopped` for the block (handlers restored after)."""
 
     def stop(signum: int, _frame: Any) -> None:
         if _HOLDING[0]:
             _HELD[:] = [signum]         # raised when the hold ends (`_signals_held`)
             return
-        raise _Stopped(signum)
+        raise Stopped(signum)
 
     _HELD.clear()
     old = {sig: signal.signal(sig, stop) for sig in (signal.SIGINT, signal.SIGTERM)}
@@ -1107,7 +1107,7 @@ def _sweep(args: argparse.Namespace, specs: Sequence[RunSpec], out: Path) -> int
         rows = run_sweep(specs, out, workers=args.workers, resume=args.resume,
                          scheduler=args.scheduler, progress=not args.no_progress,
                          timeout=args.timeout, retries=args.retries, lock=False)
-    except _Stopped as e:
+    except Stopped as e:
         keys = {s.key() for s in specs}
         e.recorded = sum(r["key"] in keys for r in read_results(results)) \
             if results.is_file() else 0

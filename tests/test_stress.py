@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import json
 from dataclasses import replace
+from pathlib import Path
 
 import pytest
 
@@ -289,3 +290,43 @@ def test_resume_takes_the_campaigns_settings_and_refuses_others(tmp_path, capsys
                    "campaign file (runs 0)")
     assert stress.main(["--resume", "--out", str(tmp_path / "none"), "--no-progress"]) == 2
     assert "holds no campaign to resume" in capsys.readouterr().err
+
+
+@pytest.mark.parametrize("sig", ["SIGTERM", "SIGINT"])
+def test_a_signal_stops_the_campaign_in_one_line_with_its_workers(tmp_path, sig):
+    """SIGTERM or SIGINT to a running campaign: exit 128 + the signal's number at once
+    (not when the runs under way end), one line on stderr naming the signal and the rows
+    kept, every row written whole, and no worker left running."""
+    import signal
+    import subprocess
+    import sys
+    import time
+
+    out = tmp_path / "g"
+    proc = subprocess.Popen([sys.executable, "-m", "courteous.stress", "--runs", "40",
+                             "--horizon", "300,300", "--workers", "1", "--out", str(out),
+                             "--no-progress"], stderr=subprocess.PIPE, text=True,
+                            cwd=Path(__file__).resolve().parents[1])
+    children: set[int] = set()
+    deadline = time.monotonic() + 120
+    while time.monotonic() < deadline and not children:
+        time.sleep(0.5)
+        task = Path(f"/proc/{proc.pid}/task")
+        for t in task.glob("*/children") if task.exists() else ():
+            children |= {int(x) for x in t.read_text().split()}
+    time.sleep(3.0)                     # the worker is in its first run (300 s simulated)
+    sent = time.monotonic()
+    proc.send_signal(getattr(signal, sig))
+    _, err = proc.communicate(timeout=60)
+    assert proc.returncode == 128 + getattr(signal, sig)
+    assert time.monotonic() - sent < 20
+    line = err.strip().splitlines()[-1]
+    assert line.startswith(f"python -m courteous.stress: stopped by {sig}; ")
+    assert "--resume" in line
+    assert all("Traceback" not in x for x in err.splitlines())
+    stress.read_rows(out / "stress.jsonl")          # whole rows only
+    time.sleep(1.0)
+    alive = [c for c in children if Path(f"/proc/{c}").exists()
+             and Path(f"/proc/{c}/stat").read_text().split()[2] != "Z"]
+    assert children and not alive
+    assert json.loads((out / "campaign.json").read_text())["runs"] == 40
