@@ -91,6 +91,23 @@ def test_a_sumo_car_waits_at_its_stop_line_for_a_turn_that_sweeps_past_it():
         port.close()
 
 
+def _left_turner_at_nw() -> tuple[SumoPort, tuple[float, float, float]]:
+    """A port on the block with its lights off, our p07 standing with its front 1.9 m into
+    NW from W_in, and SUMO's t08 about to turn left from the north stub into N_in; returns
+    (port, p07's pose)."""
+    from courteous.sim.sumo import SumoSimulation
+
+    port = SumoPort(SumoSimulation(NET, step_length=0.05))
+    api = port._api
+    for tls in api.trafficlight.getIDList():
+        api.trafficlight.setProgram(tls, "off")
+    pose = (-48.5, 20.924, np.pi / 2)
+    port.add_car("p07", *pose)
+    api.route.add("r", ["entry_NW_N", "N_in_0"])
+    api.vehicle.add("t08", "r", departPos="20", departSpeed="5")
+    return port, pose
+
+
 @pytest.mark.sumo
 def test_a_sumo_car_at_a_left_turns_waiting_point_is_held_for_ours_on_a_foe_lane():
     """A SUMO car turning left from the north stub at NW waits inside the junction, at its
@@ -100,17 +117,9 @@ def test_a_sumo_car_at_a_left_turns_waiting_point_is_held_for_ours_on_a_foe_lane
     lists that SUMO car as held back for ours (`junction_waits`), which SUMO's
     ``getJunctionFoes`` does not tell for an internal junction, so our car does not yield
     to the car that waits for it."""
-    from courteous.sim.sumo import SumoSimulation
-
-    port = SumoPort(SumoSimulation(NET, step_length=0.05))
+    port, pose = _left_turner_at_nw()
     try:
         api = port._api
-        for tls in api.trafficlight.getIDList():
-            api.trafficlight.setProgram(tls, "off")
-        pose = (-48.5, 20.924, np.pi / 2)
-        port.add_car("p07", *pose)
-        api.route.add("r", ["entry_NW_N", "N_in_0"])
-        api.vehicle.add("t08", "r", departPos="20", departSpeed="5")
         for _ in range(200):
             port.set_pose("p07", *pose, 0.0)
             port.step()
@@ -132,17 +141,9 @@ def test_a_sumo_car_held_at_its_waiting_point_for_ours_that_waits_for_it_goes_on
     (``junctionModel.ignoreIDs``) and drives on out of the junction, no longer listed as
     held for p07; when p07 no longer waits for it the parameter is cleared. Without the
     wait, t08 stands for good."""
-    from courteous.sim.sumo import SumoSimulation
-
-    port = SumoPort(SumoSimulation(NET, step_length=0.05))
+    port, pose = _left_turner_at_nw()
     try:
         api = port._api
-        for tls in api.trafficlight.getIDList():
-            api.trafficlight.setProgram(tls, "off")
-        pose = (-48.5, 20.924, np.pi / 2)
-        port.add_car("p07", *pose)
-        api.route.add("r", ["entry_NW_N", "N_in_0"])
-        api.vehicle.add("t08", "r", departPos="20", departSpeed="5")
         here = np.array([pose])
 
         def step(yields):
