@@ -36,12 +36,12 @@ def test_cosim_bench_prints_its_json_and_where_a_step_goes(tmp_path):
     assert p.stdout.strip().splitlines()[-1] == (
         f"wrote {tmp_path / 'cosim_bench.json'} and {png}")
     assert sorted((row["round"], row["mode"]) for row in every) == sorted(
-        (k, m) for k in (0, 1) for m in ("sumo", "cosim", "cosim-process", "fake"))
+        (k, m) for k in (0, 1) for m in ("sumo", "cosim", "cosim-process", "fake", "lean"))
     assert all(row["cars"] == 3 and row["steps"] == 20 for row in every)
     assert all(row.get("collisions", 0) == 0 for row in every)
     # the table shows each mode's faster run of the two (the upper middle of an even number)
     r = {m: max((row for row in every if row["mode"] == m), key=lambda row: row["steps_per_s"])
-         for m in ("sumo", "cosim", "cosim-process", "fake")}
+         for m in ("sumo", "cosim", "cosim-process", "fake", "lean")}
     lines = p.stdout.splitlines()
     rounds = lines[lines.index("-- each round's cosim / sumo and process / sumo (wall clock)")
                    + 1].split()
@@ -71,6 +71,18 @@ def test_cosim_bench_prints_its_json_and_where_a_step_goes(tmp_path):
     assert int(over[0]) == 3
     assert [float(v.rstrip("x")) for v in over[1:5]] == pytest.approx(want, abs=0.06)
     assert " ".join(over[5:]) == ("met" if min(want) <= 3.0 else "not met")
+    # against the lean peer: µs per car and step of it, courteous in and beside SUMO, their
+    # ratios to it, the cars each sees, and whether one ratio meets the target
+    head = next(k for k, line in enumerate(lines) if line.startswith("-- against the lean"))
+    lean = lines[head + 2].split()
+    us = {m: 1e6 / r[m]["steps_per_s"] / 3 for m in ("lean", "cosim", "cosim-process")}
+    assert int(lean[0]) == 3
+    assert [float(v) for v in lean[1:4]] == pytest.approx(
+        [us[m] for m in ("lean", "cosim", "cosim-process")], rel=1e-3, abs=6e-3)
+    ratio = [us[m] / us["lean"] for m in ("cosim", "cosim-process")]
+    assert [float(v.rstrip("x")) for v in lean[4:6]] == pytest.approx(ratio, abs=0.06)
+    assert float(lean[6]) == pytest.approx(2.0)
+    assert " ".join(lean[7:]) == ("met" if min(ratio) <= 5.0 else "not met")
     # the phases are disjoint parts of the timed steps' wall time and hold most of it (the
     # loop around them adds the rest: more on a busy machine, where it is preempted too)
     ph = r["cosim"]["phase_us"]

@@ -3,7 +3,7 @@
 ``python -m courteous.bench cosim [--cars 10,50,200] [--parked P] [--steps N] [--repeat R]
 [--out DIR]``
 
-For each car count N, four runs, each in its own process (libsumo: one simulation per
+For each car count N, five runs, each in its own process (libsumo: one simulation per
 process), on the block network with the N cars driven on straight parallel lanes laid out
 beside the block (10 cars per lane, 12 m apart, off SUMO's lanes: keepRoute=2), and P cars
 standing (parked) in a row south of the lanes, 6.5 m apart (the article's scenario has 35
@@ -17,20 +17,24 @@ parked and up to 11 moving):
 - ``cosim-process``: the same loop with SUMO in a child process (`SumoSimulation`'s
   `process`, the default of `courteous.run` on two cores): moveToXY, SUMO's step and the
   safety monitor run on the second core; its CPU time adds the child's (Linux's /proc);
-- ``fake``: the same courteous loop over the pure-Python fake simulator (no SUMO).
+- ``fake``: the same courteous loop over the pure-Python fake simulator (no SUMO);
+- ``lean``: the lean peer: the same cars in SUMO, each written by one raw libsumo
+  ``vehicle.moveToXY`` per step and then ``simulationStep``, with no adapter objects (what
+  the coupling costs at the least; ``sumo`` adds `SumoPort.set_pose`'s bookkeeping).
 
 Each run's timed steps have what was built before them frozen out of Python's cyclic
 collector, as `courteous.run`'s loop has.
 
-The four runs are repeated R times (default 3), in rounds (sumo, cosim, cosim-process,
-fake, then again), so that a change of the machine's speed over a minute meets every mode
+The five runs are repeated R times (default 3), in rounds (sumo, cosim, cosim-process,
+fake, lean, then again), so that a change of the machine's speed over a minute meets every mode
 alike; each figure printed is that of the mode's middle run of the R (by the figure's own
 measure; of an even number, the faster of the two middle ones), and each round's ratios
 are listed too.
 
 Prints steps/s of each and the ratios cosim / sumo and cosim-process / sumo, by wall clock
 and by CPU time (steadier on a shared machine), the overhead (plain SUMO's steps/s over
-courteous's, in and beside SUMO, against the target of at most 3x), then where a
+courteous's, in and beside SUMO, against the target of at most 3x), the same against the
+lean peer (µs per car and step of both, against the target of at most 5x), then where a
 courteous step goes: its wall time per phase of the loop (sensing, decisions, control,
 writing, SUMO's step, the rest), per car and step against plain SUMO's, with the number
 of cars each moving car sees (at the end of the run), and writes
@@ -66,9 +70,11 @@ CELL = 12.0         # [m] cell spacing along a lane
 N_CELLS = 34        # cells per lane (about 410 m)
 PARKED_GAP = 6.5    # [m] between parked cars
 PARKED_Y = Y0 - 6.0  # [m] the parked row, south of the first lane
-MODES = ("sumo", "cosim", "cosim-process", "fake")
-#: the co-simulation's target: at most this many times slower than plain SUMO (issue 7)
+MODES = ("sumo", "cosim", "cosim-process", "fake", "lean")
+#: the co-simulation's target: at most this many times slower than plain SUMO
 TARGET_OVERHEAD = 3.0
+#: the target against the lean peer (raw libsumo moveToXY and step)
+TARGET_LEAN = 5.0
 
 
 def _net() -> Path:
@@ -227,7 +233,7 @@ def _run_one(mode: str, n_cars: int, steps: int, n_parked: int, freeze: bool) ->
             cpu = time.process_time() + _child_cpu(port) - c0
             extra = {"collisions": len(cs.safety.collisions),
                      "phase_us": _phase_us(cs, ph0, steps), "visible": _visible_per_car(cs)}
-        elif mode == "sumo":
+        elif mode in ("sumo", "lean"):
             poses = []
             for i in range(n_cars):
                 j, k = divmod(i, CARS_PER_LANE)
@@ -239,21 +245,42 @@ def _run_one(mode: str, n_cars: int, steps: int, n_parked: int, freeze: bool) ->
             if freeze:
                 gc.freeze()
             t0, c0 = time.perf_counter(), time.process_time()
-            for n in range(steps):
-                dx = 0.25 * (n + 1)
-                for cid, x, y in poses:
-                    port.set_pose(cid, x + dx, y, 0.0, 5.0)
-                for cid, x, y in parked:
-                    port.set_pose(cid, x, y, 0.0, 0.0)
-                port.step()
+            if mode == "sumo":
+                for n in range(steps):
+                    dx = 0.25 * (n + 1)
+                    for cid, x, y in poses:
+                        port.set_pose(cid, x + dx, y, 0.0, 5.0)
+                    for cid, x, y in parked:
+                        port.set_pose(cid, x, y, 0.0, 0.0)
+                    port.step()
+            else:
+                _lean_steps(port, poses, parked, steps)
             wall, cpu = time.perf_counter() - t0, time.process_time() - c0
             extra = {}
         else:
-            raise ConfigError(f"mode must be sumo, cosim, cosim-process or fake, got {mode!r}")
+            raise ConfigError(f"mode must be one of {', '.join(MODES)}, got {mode!r}")
     finally:
         port.close()
     return {"mode": mode, "cars": n_cars, "parked": n_parked, "steps": steps, "wall": wall,
             "steps_per_s": steps / wall, "cpu": cpu, "cpu_steps_per_s": steps / cpu, **extra}
+
+
+def _lean_steps(port, poses: list[tuple[str, float, float]],
+                parked: list[tuple[str, float, float]], steps: int) -> None:
+    """The lean peer's timed steps: every car written by one raw ``vehicle.moveToXY`` of
+    libsumo (front-bumper point, SUMO's heading 90 deg = east, keepRoute 2, the port's
+    match threshold), the moving ones 0.25 m further each step, then ``simulationStep``."""
+    api = port.simulation.api
+    move, step = api.vehicle.moveToXY, api.simulationStep
+    front, thr = port._front, port.match_threshold
+    still = [(cid, x + front, y) for cid, x, y in parked]
+    for n in range(steps):
+        dx = 0.25 * (n + 1) + front
+        for cid, x, y in poses:
+            move(cid, "", -1, x + dx, y, 90.0, 2, thr)
+        for cid, x, y in still:
+            move(cid, "", -1, x, y, 90.0, 2, thr)
+        step()
 
 
 def middle_run(rows: list[dict], cars: int, mode: str, key: str) -> dict:
@@ -268,7 +295,8 @@ def middle_run(rows: list[dict], cars: int, mode: str, key: str) -> dict:
 _LOOK = {"sumo": ("plain SUMO + moveToXY (the peer)", "tab:blue"),
          "cosim": ("courteous, SUMO in-process", "tab:green"),
          "cosim-process": ("courteous, SUMO in a child process", "tab:olive"),
-         "fake": ("courteous, fake world (no SUMO)", "tab:gray")}
+         "fake": ("courteous, fake world (no SUMO)", "tab:gray"),
+         "lean": ("raw libsumo moveToXY + step (the lean peer)", "tab:purple")}
 
 
 def plot_bench(rows: list[dict], path: Path) -> Path:
@@ -349,7 +377,7 @@ def _parse(argv: list[str] | None) -> argparse.Namespace:
     p.add_argument("--steps", default=None,
                    help="timed steps per run, >= 1 (default: 4000 / cars, at least 20)")
     p.add_argument("--repeat", default="3",
-                   help="rounds of the four runs per car count (default 3); the middle run "
+                   help="rounds of the five runs per car count (default 3); the middle run "
                         "of each mode is shown")
     p.add_argument("--out", default="runs/bench", help="directory for cosim_bench.json")
     p.add_argument("--one", nargs=2, metavar=("MODE", "CARS"), help=argparse.SUPPRESS)
@@ -428,6 +456,18 @@ def main(argv: list[str] | None = None) -> int:
                 f"{by[k, 'cosim']['steps_per_s'] / by[k, 'sumo']['steps_per_s']:.3f} / "
                 f"{by[k, 'cosim-process']['steps_per_s'] / by[k, 'sumo']['steps_per_s']:.3f}"
                 for k in range(args.repeat)))
+    print(f"-- against the lean peer (raw libsumo moveToXY + step), wall clock, middle runs "
+          f"(target <= {TARGET_LEAN:g}x) [µs per car and step]")
+    print(f"{'cars':>5} {'lean':>9} {'courteous':>10} {'process':>9} {'ratio':>8} "
+          f"{'process':>8} {'visible':>8}   verdict")
+    for n in counts:
+        r = {m: middle_run(rows, n, m, "steps_per_s") for m in ("lean", "cosim", "cosim-process")}
+        us = {m: 1e6 / r[m]["steps_per_s"] / n for m in r}
+        ratio = [us[m] / us["lean"] for m in ("cosim", "cosim-process")]
+        print(f"{n:>5} {us['lean']:>9.2f} {us['cosim']:>10.2f} {us['cosim-process']:>9.2f} "
+              + " ".join(f"{x:>7.1f}x" for x in ratio)
+              + f" {r['cosim']['visible']:>8.1f}   "
+              + ("met" if min(ratio) <= TARGET_LEAN else "not met"))
     print("-- where a step goes (wall clock, courteous over SUMO, its middle run) [µs per "
           "step]; the same per car and step, and plain SUMO's; the cars each moving car "
           "sees")
