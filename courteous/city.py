@@ -21,7 +21,11 @@ before (in arrival order); on a city, the block it enters by unless that block i
 (`assign_areas`). One parking automaton is synthesized per search area
 (`courteous.policy.deploy_road.with_search_area`: the goal set is the area's visit cells,
 one per lane with spaces; the groups are part of the synthesis cache key) and cached on
-disk; the parkers of an area share it.
+disk; the parkers of an area share it. The automaton pursues the goals in turn, each by the
+drive with the fewest cells, so their order is the route of its tour: `with_search_area`
+orders them as a closed tour with the fewest U-turns, then the fewest cells
+(`courteous.policy.deploy_road.tour_order`). A U-turn holds its lane and crosses every flow
+at its corner; in lane-id order a tour of a block of the city had 8 of them, in tour order 2.
 
 Moving on. A searcher that has been in every visit cell of its area without taking a space
 (a tour of it: each of its lanes with spaces passed once) moves on to the nearest area it

@@ -70,7 +70,8 @@ from courteous.policy.deploy import (
 from courteous.road.model import Lane, RoadNetwork, Space
 from courteous.vehicle import MINIVAN
 
-__all__ = ["RoadDeployment", "deploy_road", "main", "search_lanes", "with_search_area"]
+__all__ = ["RoadDeployment", "deploy_road", "main", "search_lanes", "tour_costs", "tour_order",
+           "with_search_area"]
 
 MIN_LANE_WIDTH = cells.LANE_WIDTH  # [m] the cross-section the cells were verified on
 CURB_TO_LANE_CENTRE = cells.LANE_Y  # [m] the parking manoeuvre's curb -> lane centre
@@ -341,13 +342,78 @@ def search_lanes(road: RoadNetwork, centre: tuple[float, float], radius: float
     return tuple(out)
 
 
+def tour_costs(pset: PolicySet, visit: tuple[str, ...]
+               ) -> dict[str, dict[str, tuple[int, int]]]:
+    """Return visit cell -> visit cell -> (U-turns, cells) of the drive from the one to the
+    other that the parking automaton takes: its strategy descends in rank, so the drive has
+    the fewest cells of the prepares graph (parking and leaving composites left out); among
+    drives of that many cells, the one with the fewest U-turns. A cell the other cannot be
+    reached from is left out of its row."""
+    graph = pset.graph.subgraph(p for p in pset.ids if not pset[p].is_composite)
+    big = graph.number_of_nodes() + 1          # more U-turns than any drive has
+
+    def weight(u: str, v: str, _d: dict) -> int:
+        return big + (pset[v].kind == "uturn" and pset[u].kind != "uturn")
+
+    out: dict[str, dict[str, tuple[int, int]]] = {}
+    targets = set(visit)
+    for a in visit:
+        dist = nx.single_source_dijkstra_path_length(graph, a, weight=weight)
+        out[a] = {b: (int(dist[b]) % big, int(dist[b]) // big)
+                  for b in targets if b != a and b in dist}
+    return out
+
+
+def tour_order(visit: tuple[str, ...], cost: dict[str, dict[str, tuple[int, int]]]
+               ) -> tuple[str, ...]:
+    """Return ``visit`` in the order of a closed tour with few U-turns, then few cells, under
+    ``cost`` (`tour_costs`): the nearest-neighbour tour from each cell, then moves of one
+    cell to another place in the tour while one lowers its cost (a local optimum; on the 12
+    cells of a block of the city the exact optimum, `tests/road/test_city_run.py`). The tour
+    starts at ``visit[0]``; ``visit`` as given when some cell cannot reach another (no closed
+    tour)."""
+    n = len(visit)
+    if n <= 2 or any(len(cost[a]) < n - 1 for a in visit):
+        return visit
+
+    def length(order: list[str]) -> tuple[int, int]:
+        legs = [cost[order[k]][order[(k + 1) % n]] for k in range(n)]
+        return sum(u for u, _ in legs), sum(c for _, c in legs)
+
+    best: list[str] | None = None
+    for start in visit:
+        order, left = [start], set(visit) - {start}
+        while left:
+            order.append(min(sorted(left), key=lambda b: cost[order[-1]][b]))
+            left.discard(order[-1])
+        improved = True
+        while improved:
+            improved = False
+            for k in range(n):
+                for m in range(n):
+                    if m == k:
+                        continue
+                    trial = order[:k] + order[k + 1:]
+                    trial.insert(m, order[k])
+                    if length(trial) < length(order):
+                        order, improved = trial, True
+        if best is None or length(order) < length(best):
+            best = order
+    assert best is not None
+    k = best.index(visit[0])
+    return tuple(best[k:] + best[:k])
+
+
 def with_search_area(pset: PolicySet, lanes) -> PolicySet:
-    """Return ``pset`` with VisitPolicy narrowed to the visit cells on ``lanes`` (policies,
-    graph and the other groups shared); PolicyError when none of them has a visit cell."""
+    """Return ``pset`` with VisitPolicy narrowed to the visit cells on ``lanes``, in the
+    order of a cheap closed tour of them (`tour_order`: fewest U-turns, then fewest cells),
+    which is the order the parking automaton pursues its goals in (policies, graph and the
+    other groups shared); PolicyError when none of them has a visit cell."""
     mine = set(lanes)
     visit = tuple(p for p in pset.groups["VisitPolicy"] if pset[p].lanes[0] in mine)
     if not visit:
         raise PolicyError(f"no visit cell on the search area's lanes {sorted(mine)}")
+    visit = tour_order(visit, tour_costs(pset, visit))
     out = PolicySet(pset.policies, pset.graph, {**pset.groups, "VisitPolicy": visit},
                     pset.block, pset.cache)
     out.timings = dict(pset.timings)

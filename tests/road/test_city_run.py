@@ -139,6 +139,53 @@ def test_a_searcher_moves_on_after_a_tour_of_its_area_to_the_nearest_area_not_tr
     assert plan.tried == {order[-1], back}                   # a new round
 
 
+def _plus(a: tuple[int, int], b: tuple[int, int]) -> tuple[int, int]:
+    return a[0] + b[0], a[1] + b[1]
+
+
+def _best_tour(cells: tuple[str, ...], cost) -> tuple[int, int]:
+    """The cheapest closed tour's (U-turns, cells), exactly (Held and Karp's recursion)."""
+    n = len(cells)
+    best = {(1 << k, k): cost[cells[0]][cells[k]] for k in range(1, n)}
+    for size in range(2, n):
+        for mask in range(1 << n):
+            if mask & 1 or bin(mask).count("1") != size:
+                continue
+            for k in range(1, n):
+                if mask >> k & 1:
+                    prev = mask & ~(1 << k)
+                    best[mask, k] = min(_plus(best[prev, m], cost[cells[m]][cells[k]])
+                                        for m in range(1, n) if prev >> m & 1)
+    full = (1 << n) - 2
+    return min(_plus(best[full, k], cost[cells[k]][cells[0]]) for k in range(1, n))
+
+
+def _total(order: tuple[str, ...], cost) -> tuple[int, int]:
+    """A closed tour's (U-turns, cells)."""
+    legs = [cost[a][b] for a, b in zip(order, order[1:] + order[:1], strict=True)]
+    return sum(u for u, _ in legs), sum(n for _, n in legs)
+
+
+def test_a_search_area_is_toured_with_the_fewest_u_turns(city22):
+    """The parking automaton pursues an area's visit cells in `with_search_area`'s order,
+    driving from one to the next with the fewest cells (`tour_costs`). On each block of a
+    2 x 2 city that order is a cheapest closed tour, fewest U-turns first and then fewest
+    cells, as an exact search over all tours finds; the order of the lanes' ids has more
+    U-turns."""
+    from courteous.policy.deploy_road import tour_costs, with_search_area
+
+    c = city22
+    ps = c.pset
+    for aid, lids in sorted(c.areas.items()):
+        tour = with_search_area(ps, lids).groups["VisitPolicy"]
+        by_id = tuple(p for p in ps.groups["VisitPolicy"] if ps[p].lanes[0] in set(lids))
+        assert sorted(tour) == sorted(by_id) == sorted(citymod.SearchPlan(c, aid, "").goals(aid))
+        cost = tour_costs(ps, tour)
+
+        assert _total(tour, cost) == _best_tour(tour, cost), aid
+        assert _total(tour, cost)[0] < _total(by_id, cost)[0], aid
+
+
 def test_the_city_is_deployed_once_per_process(city22):
     assert citymod.load_city(city22.net_path, report=None) is city22
 
