@@ -28,9 +28,9 @@ with spaces. `with_search_area(pset, search_lanes(road, centre, radius))` narrow
 lanes with spaces whose middle lies within ``radius`` of ``centre`` (a car's destination
 block and, with a larger radius, the blocks next to it): the parking spec's goal becomes
 "visit every lane of the search area", and since the groups are part of the synthesis cache
-key there is one automaton per search area. On a 2 x 2 city the parking spec with the 48
-lanes of the whole city takes 17,600 automaton states, with the 12 lanes of one block (radius
-60 m around its centre) 3,230.
+key there is one automaton per search area. The goals are ordered as a closed tour with the
+fewest U-turns (`tour_order`). On a 3 x 3 city the parking automaton of one block's 12
+lanes has 1,830-2,090 states.
 
 Lanes closed to passenger cars (sidewalks, bike lanes) are not the cars' and are left out
 silently. What else cannot be deployed is left out and reported, one line each, naming the
