@@ -1,6 +1,6 @@
 """Benchmark: co-simulation step rate vs plain SUMO stepping with moveToXY.
 
-``python -m courteous.bench cosim [--cars 10,50,200] [--parked P] [--steps N] [--repeat R]
+``python -m courteous.bench cosim [--cars 10,50,200,1000] [--parked P] [--steps N] [--repeat R]
 [--out DIR]``
 
 For each car count N, five runs, each in its own process (libsumo: one simulation per
@@ -371,7 +371,8 @@ def _cars(text: str) -> list[int]:
 def _parse(argv: list[str] | None) -> argparse.Namespace:
     """Parse and check the command line; ConfigError naming the bad argument."""
     p = ArgumentParser(prog=PROG, description=__doc__.split("\n")[0])
-    p.add_argument("--cars", default="10,50,200", help="comma-separated car counts")
+    p.add_argument("--cars", default="10,50,200,1000",
+                   help="comma-separated car counts (default 10,50,200,1000)")
     p.add_argument("--parked", default="0",
                    help="parked cars standing beside the lanes in every run (default 0)")
     p.add_argument("--steps", default=None,
