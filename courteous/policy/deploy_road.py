@@ -76,6 +76,8 @@ __all__ = ["RoadDeployment", "deploy_road", "main", "search_lanes", "tour_costs"
 MIN_LANE_WIDTH = cells.LANE_WIDTH  # [m] the cross-section the cells were verified on
 CURB_TO_LANE_CENTRE = cells.LANE_Y  # [m] the parking manoeuvre's curb -> lane centre
 _ANGLE_TOL = 1e-3  # [rad]
+#: areas of up to this many visit cells get `tour_order`'s local search
+TOUR_SEARCH = 16
 
 
 @dataclass
@@ -369,9 +371,10 @@ def tour_order(visit: tuple[str, ...], cost: dict[str, dict[str, tuple[int, int]
     """Return ``visit`` in the order of a closed tour with few U-turns, then few cells, under
     ``cost`` (`tour_costs`): the nearest-neighbour tour from each cell, then moves of one
     cell to another place in the tour while one lowers its cost (a local optimum; on the 12
-    cells of a block of the city the exact optimum, `tests/road/test_city_run.py`). The tour
-    starts at ``visit[0]``; ``visit`` as given when some cell cannot reach another (no closed
-    tour)."""
+    cells of a block of the city the exact optimum, `tests/road/test_city_run.py`). Over
+    `TOUR_SEARCH` cells (the search's cost grows as n⁴), the nearest-neighbour tour from
+    ``visit[0]`` alone. The tour starts at ``visit[0]``; ``visit`` as given when some cell
+    cannot reach another (no closed tour)."""
     n = len(visit)
     if n <= 2 or any(len(cost[a]) < n - 1 for a in visit):
         return visit
@@ -381,12 +384,12 @@ def tour_order(visit: tuple[str, ...], cost: dict[str, dict[str, tuple[int, int]
         return sum(u for u, _ in legs), sum(c for _, c in legs)
 
     best: list[str] | None = None
-    for start in visit:
+    for start in visit if n <= TOUR_SEARCH else visit[:1]:
         order, left = [start], set(visit) - {start}
         while left:
             order.append(min(sorted(left), key=lambda b: cost[order[-1]][b]))
             left.discard(order[-1])
-        improved = True
+        improved = n <= TOUR_SEARCH
         while improved:
             improved = False
             for k in range(n):

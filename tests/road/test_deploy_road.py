@@ -177,3 +177,23 @@ def test_the_parking_spec_on_a_search_area_is_realizable_with_its_goals(block_pa
     area = with_search_area(dep.pset, search_lanes(read_network(NET), (0.0, 32.0), 30.0))
     report = synthesize(NET_DIR.parent / "specs" / "parking.spec", area, cache_dir=None)
     assert report.realizable and report.sizes["goals"] == 4
+
+
+@pytest.mark.parametrize("n", [7, 20])
+def test_a_tour_of_cells_round_a_one_way_loop_follows_the_loop(n):
+    """Cells 0..n-1 round a one-way loop, the drive from i to j (j - i) mod n cells with no
+    U-turn, and from 3 and 5 to the next cell one U-turn of 1 cell (a shortcut in cells that
+    the tour must not take): the cheapest closed tour is the loop itself (n cells, 0
+    U-turns), whichever order the cells are given in; found by the local search (7 cells)
+    and by the nearest-neighbour tour alone (20, over `TOUR_SEARCH`)."""
+    import random
+
+    from courteous.policy.deploy_road import TOUR_SEARCH, tour_order
+
+    assert (n <= TOUR_SEARCH) == (n == 7)
+    ids = [f"c{k}" for k in range(n)]
+    cost = {a: {b: (0, (j - i) % n) for j, b in enumerate(ids) if j != i}
+            for i, a in enumerate(ids)}
+    cost["c3"]["c2"] = cost["c5"]["c4"] = (1, 1)
+    given = ids[:1] + random.Random(n).sample(ids[1:], n - 1)
+    assert tour_order(tuple(given), cost) == tuple(ids)
