@@ -18,9 +18,10 @@ parked and up to 11 moving):
   `process`, the default of `courteous.run` on two cores): moveToXY, SUMO's step and the
   safety monitor run on the second core; its CPU time adds the child's (Linux's /proc);
 - ``fake``: the same courteous loop over the pure-Python fake simulator (no SUMO);
-- ``lean``: the lean peer: the same cars in SUMO, each written by one raw libsumo
-  ``vehicle.moveToXY`` per step and then ``simulationStep``, with no adapter objects (what
-  the coupling costs at the least; ``sumo`` adds `SumoPort.set_pose`'s bookkeeping).
+- ``lean``: the lean peer: the same cars in SUMO, each written by one call of libsumo's
+  compiled ``vehicle_moveToXY`` per step and then ``simulationStep``, with no adapter
+  objects (what the coupling costs at the least; ``sumo`` adds `SumoPort.set_pose`'s
+  bookkeeping).
 
 Each run's timed steps have what was built before them frozen out of Python's cyclic
 collector, as `courteous.run`'s loop has.
@@ -34,7 +35,8 @@ are listed too.
 Prints steps/s of each and the ratios cosim / sumo and cosim-process / sumo, by wall clock
 and by CPU time (steadier on a shared machine), the overhead (plain SUMO's steps/s over
 courteous's, in and beside SUMO, against the target of at most 3x), the same against the
-lean peer (µs per car and step of both, against the target of at most 5x), then where a
+lean peer (µs per car and step of it and of courteous in and beside SUMO, against the
+target of at most 5x), then where a
 courteous step goes: its wall time per phase of the loop (sensing, decisions, control,
 writing, SUMO's step, the rest), per car and step against plain SUMO's, with the number
 of cars each moving car sees (at the end of the run), and writes
@@ -267,11 +269,14 @@ def _run_one(mode: str, n_cars: int, steps: int, n_parked: int, freeze: bool) ->
 
 def _lean_steps(port, poses: list[tuple[str, float, float]],
                 parked: list[tuple[str, float, float]], steps: int) -> None:
-    """The lean peer's timed steps: every car written by one raw ``vehicle.moveToXY`` of
-    libsumo (front-bumper point, SUMO's heading 90 deg = east, keepRoute 2, the port's
-    match threshold), the moving ones 0.25 m further each step, then ``simulationStep``."""
+    """The lean peer's timed steps: every car written by one call of libsumo's compiled
+    ``vehicle_moveToXY`` (as `SumoPort` calls it: front-bumper point [m], SUMO's heading
+    90 deg = east, keepRoute 2, the port's match threshold), the moving ones 0.25 m further
+    each step, then ``simulationStep``."""
     api = port.simulation.api
-    move, step = api.vehicle.moveToXY, api.simulationStep
+    raw = getattr(getattr(api, "_libsumo", None), "vehicle_moveToXY", None)
+    move = raw if callable(raw) else api.vehicle.moveToXY
+    step = api.simulationStep
     front, thr = port._front, port.match_threshold
     still = [(cid, x + front, y) for cid, x, y in parked]
     for n in range(steps):

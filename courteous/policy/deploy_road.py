@@ -346,11 +346,12 @@ def search_lanes(road: RoadNetwork, centre: tuple[float, float], radius: float
 
 def tour_costs(pset: PolicySet, visit: tuple[str, ...]
                ) -> dict[str, dict[str, tuple[int, int]]]:
-    """Return visit cell -> visit cell -> (U-turns, cells) of the drive from the one to the
-    other that the parking automaton takes: its strategy descends in rank, so the drive has
-    the fewest cells of the prepares graph (parking and leaving composites left out); among
-    drives of that many cells, the one with the fewest U-turns. A cell the other cannot be
-    reached from is left out of its row."""
+    """Return a -> b -> (U-turns, cells) of the drive from visit cell a to visit cell b:
+    cells, the fewest cells entered on the way through the prepares graph (parking and
+    leaving composites left out), which is the drive the parking automaton takes, its
+    strategy descending in rank; U-turns, the fewest U-turns started on a drive of that many
+    cells (the strategy's own choice among such drives may start more). b is left out of
+    ``out[a]`` when it cannot be reached from a."""
     graph = pset.graph.subgraph(p for p in pset.ids if not pset[p].is_composite)
     big = graph.number_of_nodes() + 1          # more U-turns than any drive has
 

@@ -170,20 +170,27 @@ def test_a_search_area_is_toured_with_the_fewest_u_turns(city22):
     """The parking automaton pursues an area's visit cells in `with_search_area`'s order,
     driving from one to the next with the fewest cells (`tour_costs`). On each block of a
     2 x 2 city that order is a cheapest closed tour, fewest U-turns first and then fewest
-    cells, as an exact search over all tours finds; the order of the lanes' ids has more
-    U-turns."""
+    cells, as an exact search over all tours finds, beginning where the lanes' id order
+    does: 2 U-turns, where the order of the lanes' ids has more. Each leg's cells are the
+    fewest cells from one visit cell to the next (breadth-first search)."""
+    import networkx as nx
+
     from courteous.policy.deploy_road import tour_costs, with_search_area
 
     c = city22
     ps = c.pset
+    drive = ps.graph.subgraph(p for p in ps.ids if not ps[p].is_composite)
     for aid, lids in sorted(c.areas.items()):
         tour = with_search_area(ps, lids).groups["VisitPolicy"]
         by_id = tuple(p for p in ps.groups["VisitPolicy"] if ps[p].lanes[0] in set(lids))
         assert sorted(tour) == sorted(by_id) == sorted(citymod.SearchPlan(c, aid, "").goals(aid))
         cost = tour_costs(ps, tour)
 
+        assert tour[0] == by_id[0]
+        for a, b in zip(tour, tour[1:] + tour[:1], strict=True):   # a drive's cells
+            assert cost[a][b][1] == nx.shortest_path_length(drive, a, b)
         assert _total(tour, cost) == _best_tour(tour, cost), aid
-        assert _total(tour, cost)[0] < _total(by_id, cost)[0], aid
+        assert _total(tour, cost)[0] == 2 < _total(by_id, cost)[0], aid
 
 
 def test_the_city_is_deployed_once_per_process(city22):

@@ -180,20 +180,46 @@ def test_the_parking_spec_on_a_search_area_is_realizable_with_its_goals(block_pa
 
 
 @pytest.mark.parametrize("n", [7, 20])
-def test_a_tour_of_cells_round_a_one_way_loop_follows_the_loop(n):
-    """Cells 0..n-1 round a one-way loop, the drive from i to j (j - i) mod n cells with no
-    U-turn, and from 3 and 5 to the next cell one U-turn of 1 cell (a shortcut in cells that
-    the tour must not take): the cheapest closed tour is the loop itself (n cells, 0
-    U-turns), whichever order the cells are given in; found by the local search (7 cells)
-    and by the nearest-neighbour tour alone (20, over `TOUR_SEARCH`)."""
+def test_a_tour_takes_the_fewest_u_turns_before_the_fewest_cells(n):
+    """Cells 0..n-1 round a two-way loop: forward to the k-th next cell 2k cells with no
+    U-turn, back to the k-th previous one k cells with one U-turn; a leg is the fewer cells
+    of the two. Round the loop forward costs 0 U-turns and 2n cells, round it back n U-turns
+    and n cells: the tour goes forward, from the first cell given, whatever the order the
+    others are given in; found by the local search (7 cells) and by the nearest-neighbour
+    tour alone (20, over `TOUR_SEARCH`)."""
     import random
 
     from courteous.policy.deploy_road import TOUR_SEARCH, tour_order
 
     assert (n <= TOUR_SEARCH) == (n == 7)
     ids = [f"c{k}" for k in range(n)]
-    cost = {a: {b: (0, (j - i) % n) for j, b in enumerate(ids) if j != i}
-            for i, a in enumerate(ids)}
-    cost["c3"]["c2"] = cost["c5"]["c4"] = (1, 1)
-    given = ids[:1] + random.Random(n).sample(ids[1:], n - 1)
-    assert tour_order(tuple(given), cost) == tuple(ids)
+    cost = {}
+    for i, a in enumerate(ids):
+        cost[a] = {}
+        for j, b in enumerate(ids):
+            if j != i:
+                ahead, back = 2 * ((j - i) % n), (i - j) % n
+                cost[a][b] = (0, ahead) if ahead <= back else (1, back)
+    given = ids[3:4] + random.Random(n).sample(ids[:3] + ids[4:], n - 1)
+    assert tour_order(tuple(given), cost) == tuple(ids[3:] + ids[:3])
+
+
+def test_a_tour_is_the_cheapest_of_every_start_begun_at_the_first_cell():
+    """Four cells whose nearest-neighbour tour from the first (a) is a trap: a -> c (1), c
+    -> d (2), d -> b (10), b -> a (10), 23 cells, while the tour a b c d costs 8. The tour
+    returned is the cheapest of all 6 (brute force), and begins at a."""
+    from itertools import permutations
+
+    from courteous.policy.deploy_road import tour_order
+
+    ids = ("a", "b", "c", "d")
+    legs = {("a", "b"): 2, ("b", "c"): 2, ("c", "d"): 2, ("d", "a"): 2, ("a", "c"): 1}
+    cost = {x: {y: (0, legs.get((x, y), 10)) for y in ids if y != x} for x in ids}
+
+    def total(order):
+        return sum(cost[order[k]][order[(k + 1) % 4]][1] for k in range(4))
+
+    assert total(("a", "c", "d", "b")) == 23
+    best = min(total(("a", *p)) for p in permutations(ids[1:]))
+    got = tour_order(ids, cost)
+    assert got[0] == "a" and total(got) == best == 8
