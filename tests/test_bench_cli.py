@@ -80,9 +80,13 @@ def test_cosim_bench_prints_its_json_and_where_a_step_goes(tmp_path):
     assert [float(v) for v in lean[1:4]] == pytest.approx(
         [us[m] for m in ("lean", "cosim", "cosim-process")], rel=1e-3, abs=6e-3)
     ratio = [us[m] / us["lean"] for m in ("cosim", "cosim-process")]
-    assert [float(v.rstrip("x")) for v in lean[4:6]] == pytest.approx(ratio, abs=0.06)
-    assert float(lean[6]) == pytest.approx(2.0)
-    assert " ".join(lean[7:]) == ("met" if min(ratio) <= 5.0 else "not met")
+    cpu = {m: max((row for row in every if row["mode"] == m),
+                  key=lambda row: row["cpu_steps_per_s"])["cpu_steps_per_s"]
+           for m in ("lean", "cosim")}
+    ratio.append(cpu["lean"] / cpu["cosim"])
+    assert [float(v.rstrip("x")) for v in lean[4:7]] == pytest.approx(ratio, abs=0.06)
+    assert float(lean[7]) == pytest.approx(2.0)
+    assert " ".join(lean[8:]) == ("met" if min(ratio) <= 5.0 else "not met")
     # the phases are disjoint parts of the timed steps' wall time and hold most of it (the
     # loop around them adds the rest: more on a busy machine, where it is preempted too)
     ph = r["cosim"]["phase_us"]

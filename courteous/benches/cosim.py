@@ -35,8 +35,8 @@ are listed too.
 Prints steps/s of each and the ratios cosim / sumo and cosim-process / sumo, by wall clock
 and by CPU time (steadier on a shared machine), the overhead (plain SUMO's steps/s over
 courteous's, in and beside SUMO, against the target of at most 3x), the same against the
-lean peer (µs per car and step of it and of courteous in and beside SUMO, against the
-target of at most 5x), then where a
+lean peer (µs per car and step of it and of courteous in and beside SUMO, wall clock, and
+the ratio of courteous in SUMO by CPU time, against the target of at most 5x), then where a
 courteous step goes: its wall time per phase of the loop (sensing, decisions, control,
 writing, SUMO's step, the rest), per car and step against plain SUMO's, with the number
 of cars each moving car sees (at the end of the run), and writes
@@ -465,11 +465,14 @@ def main(argv: list[str] | None = None) -> int:
     print(f"-- against the lean peer (raw libsumo moveToXY + step), wall clock, middle runs "
           f"(target <= {TARGET_LEAN:g}x) [µs per car and step]")
     print(f"{'cars':>5} {'lean':>9} {'courteous':>10} {'process':>9} {'ratio':>8} "
-          f"{'process':>8} {'visible':>8}   verdict")
+          f"{'process':>8} {'CPU':>8} {'visible':>8}   verdict")
     for n in counts:
         r = {m: middle_run(rows, n, m, "steps_per_s") for m in ("lean", "cosim", "cosim-process")}
         us = {m: 1e6 / r[m]["steps_per_s"] / n for m in r}
         ratio = [us[m] / us["lean"] for m in ("cosim", "cosim-process")]
+        cpu = {m: middle_run(rows, n, m, "cpu_steps_per_s")["cpu_steps_per_s"]
+               for m in ("lean", "cosim")}
+        ratio.append(cpu["lean"] / cpu["cosim"])
         print(f"{n:>5} {us['lean']:>9.2f} {us['cosim']:>10.2f} {us['cosim-process']:>9.2f} "
               + " ".join(f"{x:>7.1f}x" for x in ratio)
               + f" {r['cosim']['visible']:>8.1f}   "
