@@ -55,7 +55,8 @@ from typing import Any
 
 from courteous.errors import ConfigError, NetworkError
 
-__all__ = ["AREA_LINK", "City", "Gate", "SearchPlan", "area_automaton", "area_of_entry",
+__all__ = ["AREA_LINK", "REPORT_LINES", "City", "Gate", "SearchPlan", "area_automaton",
+           "area_of_entry", "unserved_report",
            "area_of_space", "areas_near", "search_plans",
            "areas_by_distance", "assign_areas", "check_city", "fake_simulator", "is_block",
            "load_city", "park_automata", "search_areas", "sumo_roads"]
@@ -207,12 +208,27 @@ def _digest(*paths: str | None) -> str:
     return h.hexdigest()
 
 
+#: lines of what was not deployed a run shows before it sums up the rest
+REPORT_LINES = 5
+
+
+def unserved_report(unserved: list[str], net: str | Path) -> list[str]:
+    """Return the lines a run shows of what was not deployed on ``net``: the first
+    `REPORT_LINES`, then one line counting the rest and naming the command that lists all."""
+    if len(unserved) <= REPORT_LINES:
+        return list(unserved)
+    return [*unserved[:REPORT_LINES],
+            f"and {len(unserved) - REPORT_LINES} more (all of them: python -m "
+            f"courteous.policy.deploy_road --net {net} --no-collisions)"]
+
+
 def load_city(net: str | Path, parking: str | Path | None = None,
               report: Any = sys.stderr) -> City:
     """Return the `City` of a SUMO net and its parking file (default the
     ``X.parking.add.xml`` beside ``X.net.xml``; module docstring), deployed once per process
     for the same files' contents. What could not be deployed is written to ``report``, one
-    line each (``courteous: not deployed: ...``), once per deployment; the rest runs.
+    line each (``courteous: not deployed: ...``; over `REPORT_LINES`, the rest counted in one
+    line, `unserved_report`), once per deployment; the rest runs.
     NetworkError naming the file on a missing or malformed net; ConfigError when no space,
     entry or exit carries policies."""
     from courteous.cosim import sensor_lanes
@@ -227,7 +243,7 @@ def load_city(net: str | Path, parking: str | Path | None = None,
     dep = deploy_road(road)
     pset = dep.pset
     if report is not None:
-        for line in dep.unserved:
+        for line in unserved_report(dep.unserved, net):
             print(f"courteous: not deployed: {line}", file=report)
     spaces = {sid: road.spaces[sid] for sid in sorted(
         p.space for p in pset.policies.values() if p.kind == "park")}

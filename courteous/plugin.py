@@ -169,7 +169,7 @@ class Plugin:
             from courteous import city as citymod
 
             self.city = city = citymod.load_city(sim.net_path, parking, report=None)
-            for line in city.unserved:
+            for line in citymod.unserved_report(city.unserved, sim.net_path):
                 self.warn(f"courteous.plugin: not deployed: {line}")
             citymod.check_city(city, cache)
             self.block = block = city

@@ -16,7 +16,8 @@ leaving composites from the spaces. The rules are those of `courteous.policy.dep
   lanes turn by 90 degrees and the template ends on the departing lane;
 - at each signalised junction, the bulb U-turn (4 cells) from every approach lane off the
   fringe to the departing lane off the fringe that runs back 3.0 m to its left, where the
-  template ends on it;
+  template ends on it and every cell's swept bodies stay on the road's surface
+  (`courteous.policy.prepares.road_surface`, as the collision check has it);
 - a parking and a leaving composite at every space whose curb fits the verified manoeuvre.
 
 Ids: ``entry:<edge>:k``, ``exit:<edge>:k``, ``flow:<lane>:k``,
@@ -234,6 +235,7 @@ def _junction_cells(road: RoadNetwork, served: dict[str, Stretch], cache: Policy
     uturns: list[DeployedPolicy] = []
     fringe = set(road.entries) | set(road.exits)
     halves_u = list(cache.uturn())
+    offroad: list | None = None          # built for the first U-turn
     for jid, junction in road.junctions.items():
         for c in junction.paths:
             if c.from_lane not in served or c.to_lane not in served:
@@ -289,12 +291,53 @@ def _junction_cells(road: RoadNetwork, served: dict[str, Stretch], cache: Policy
                 if not _same_pose(end, b.start):
                     continue  # not the lane 3.0 m to the left: no U-turn here
                 pose = a.end
+                mine = []
                 for k, h in enumerate(halves_u, start=1):
-                    uturns.append(DeployedPolicy(f"uturn:{jid}:{a.id}:{k}", "uturn",
-                                                 junction=jid, lanes=(a.id, b.id),
-                                                 template=h.name, frame=pose, _template=h))
+                    mine.append(DeployedPolicy(f"uturn:{jid}:{a.id}:{k}", "uturn",
+                                               junction=jid, lanes=(a.id, b.id),
+                                               template=h.name, frame=pose, _template=h))
                     pose = place_pose(pose, exit_junction(h))
+                if offroad is None:
+                    offroad = _offroad_parts(road)
+                depth = _off_road_depth(mine, offroad)
+                if depth is not None:
+                    unserved.append(f"junction {jid}: the U-turn from {a.id} to {b.id} leaves "
+                                    f"the road by {depth:.2f} m (the lane's strip and the "
+                                    "junction's outline do not hold it)")
+                    continue
+                uturns.extend(mine)
     return out, uturns
+
+
+def _offroad_parts(road: RoadNetwork) -> list:
+    """Return the parts of everything off the road's surface (`prepares.road_surface`)."""
+    from courteous.policy import prepares as prep
+
+    off = prep.road_obstacles(road).offroad
+    return list(getattr(off, "geoms", [off]))
+
+
+def _off_road_depth(cells_: list[DeployedPolicy], offroad: list) -> float | None:
+    """Return how deep [m] the swept bodies of ``cells_`` reach off the road (the deepest
+    cell, `prepares.penetration`), or None when every one is clear of it (the domain
+    clearance of `prepares.check_collisions`, with its sampling)."""
+    import shapely
+
+    from courteous.policy import prepares as prep
+    from courteous.policy.verify import domain_clearance
+
+    worst = None
+    for dp in cells_:
+        cell = dp.policy()
+        x0, y0, x1, y1 = prep.cell_bounds(cell)
+        region = shapely.box(x0 - 5.5, y0 - 5.5, x1 + 5.5, y1 + 5.5)
+        local = [g for g in (shapely.intersection(p, region) for p in offroad)
+                 if not g.is_empty]
+        n_s = max(2, int(math.ceil(cell.segment.length / 0.5)) + 1)
+        if local and not domain_clearance(cell, local, n_s=n_s, n_t=12) > 0:
+            depth = prep.penetration(cell, shapely.union_all(local))
+            worst = depth if worst is None else max(worst, depth)
+    return worst
 
 
 def _groups(policies: dict[str, DeployedPolicy], graph: nx.DiGraph,

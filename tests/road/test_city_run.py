@@ -39,7 +39,9 @@ def test_the_search_areas_of_a_city_are_its_blocks(city22):
     """4 areas of 12 lanes and 40 spaces, each within one block's rectangle (lane middles
     within half a pitch of its centre)."""
     c = city22
-    assert c.unserved == [] and len(c.spaces) == 160
+    assert len(c.spaces) == 160
+    # the U-turns at the 16 ends of the 8 links between corners cut the blocks' corners
+    assert len(c.unserved) == 16 and all("U-turn from link_" in u for u in c.unserved)
     assert len(c.areas) == 4
     centres = block_centres(2, 2)
     seen = set()
@@ -52,6 +54,16 @@ def test_the_search_areas_of_a_city_are_its_blocks(city22):
                    for x, y in mids)
         seen.add(k)
     assert seen == {0, 1, 2, 3}
+
+
+def test_a_run_names_the_first_cells_not_deployed_and_counts_the_rest(city22):
+    """Of the 2 x 2 city's 16 U-turns left out, a run shows the first 5 and one line with
+    the other 11 and the command that lists them all."""
+    lines = citymod.unserved_report(city22.unserved, city22.net_path)
+    assert lines[:5] == city22.unserved[:5] and len(lines) == 6
+    assert lines[5] == (f"and 11 more (all of them: python -m courteous.policy.deploy_road "
+                        f"--net {city22.net_path} --no-collisions)")
+    assert citymod.unserved_report(city22.unserved[:5], "x") == city22.unserved[:5]
 
 
 def test_a_car_searches_the_block_it_enters_by(city22):
@@ -217,7 +229,8 @@ def test_a_three_by_three_city_runs_end_to_end(tmp_path):
 
     net = build(tmp_path / "net", 3, 3)
     c = citymod.load_city(net, report=None)
-    assert len(c.spaces) == 360 and len(c.areas) == 9 and c.unserved == []
+    assert len(c.spaces) == 360 and len(c.areas) == 9
+    assert len(c.unserved) == 48 and all("U-turn from link_" in u for u in c.unserved)
     by_area: dict[str, list[str]] = {}
     for eid in sorted(c.entries):
         by_area.setdefault(citymod.area_of_entry(c, eid), []).append(eid)

@@ -129,24 +129,30 @@ def test_a_two_by_two_city_deploys_fully_with_closed_form_counts(tmp_path):
     """Per block what the block has (ring flow 68, turns 40 + 40, straight 20, 40 spaces);
     6 entry cells per 41 m entry and 5 per exit, 6C + 4R of each; 12 cells on each 82 m link
     lane (11 pitches and a 5 m lead); a U-turn (4 cells) at every corner arm off the fringe:
-    2 ring arms per corner and the 2 ends of every link between corners."""
+    2 ring arms per corner. At the 2 ends of every link between corners the U-turn would
+    cut the block's square corner (its swept bodies leave the road's surface by 0.63-0.64
+    m): each is left out and named, one line each."""
     from courteous import net as netbuild
 
     rows = cols = 2
     paths = netbuild.build_city(rows, cols, NET_DIR, tmp_path)
     dep = deploy_road(read_network(paths["net"]), n_goal=N_GOAL)
-    assert dep.unserved == []
     c = dep.pset.counts()
     blocks, fringe = rows * cols, 6 * cols + 4 * rows
     link_pairs = 2 * rows * (cols - 1) + 3 * cols * (rows - 1)
     corner_links = 2 * rows * (cols - 1) + 2 * cols * (rows - 1)
+    assert len(dep.unserved) == 2 * corner_links
+    pattern = re.compile(r"^junction (\S+): the U-turn from link_\S+ to link_\S+ leaves the "
+                         r"road by 0\.6[34] m \(the lane's strip and the junction's outline do "
+                         r"not hold it\)$")
+    assert all(pattern.match(u) for u in dep.unserved), dep.unserved[:3]
     assert c["entry"] == 6 * fringe and c["exit"] == 5 * fringe
     assert math.ceil(41.0 / 7.0) == 6 and (82.0 - 5.0) / 7.0 == 11
     assert c["flow"] == 68 * blocks + 12 * 2 * link_pairs
     assert (c["turnL"], c["turnR"], c["straight"]) == (40 * blocks, 40 * blocks, 20 * blocks)
-    assert c["uturn"] == 4 * (2 * 4 * blocks + 2 * corner_links)
+    assert c["uturn"] == 4 * 2 * 4 * blocks
     assert c["park"] == c["leave"] == 40 * blocks
-    assert c["total"] == 1644
+    assert c["total"] == 1644 - 4 * 2 * corner_links
 
 
 def test_a_search_area_narrows_the_visit_goals(block_pair):
