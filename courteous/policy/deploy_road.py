@@ -31,7 +31,7 @@ block and, with a larger radius, the blocks next to it): the parking spec's goal
 "visit every lane of the search area", and since the groups are part of the synthesis cache
 key there is one automaton per search area. The goals are ordered as a closed tour with the
 fewest U-turns (`tour_order`). On a 3 x 3 city the parking automaton of one block's 12
-lanes has 1,830-2,090 states.
+lanes has 1,830-2,100 states.
 
 Lanes closed to passenger cars (sidewalks, bike lanes) are not the cars' and are left out
 silently. What else cannot be deployed is left out and reported, one line each, naming the
