@@ -39,8 +39,8 @@ lane, junction or space and the reason (`RoadDeployment.unserved`): a lane that 
 straight, narrower than the cells' 3.0 m, or an exit lane shorter than one pitch; a junction
 path that turns by an angle the cache has no template for, or whose turn radius differs from
 the template's (too tight for the steering limit when below the car's minimum radius); a
-space of another length than the pitch, left of its lane, or whose curb is not 3.9 m from
-the lane centre.
+U-turn whose swept bodies leave the road's surface (by how much); a space of another length
+than the pitch, left of its lane, or whose curb is not 3.9 m from the lane centre.
 """
 
 from __future__ import annotations
