@@ -273,10 +273,7 @@ def _lean_steps(port, poses: list[tuple[str, float, float]],
     ``vehicle_moveToXY`` (as `SumoPort` calls it: front-bumper point [m], SUMO's heading
     90 deg = east, keepRoute 2, the port's match threshold), the moving ones 0.25 m further
     each step, then ``simulationStep``."""
-    api = port.simulation.api
-    raw = getattr(getattr(api, "_libsumo", None), "vehicle_moveToXY", None)
-    move = raw if callable(raw) else api.vehicle.moveToXY
-    step = api.simulationStep
+    move, step = port._move_to_xy, port.simulation.api.simulationStep
     front, thr = port._front, port.match_threshold
     still = [(cid, x + front, y) for cid, x, y in parked]
     for n in range(steps):

@@ -319,25 +319,13 @@ def _offroad_parts(road: RoadNetwork) -> list:
 
 def _off_road_depth(cells_: list[DeployedPolicy], offroad: list) -> float | None:
     """Return how deep [m] the swept bodies of ``cells_`` reach off the road (the deepest
-    cell, `prepares.penetration`), or None when every one is clear of it (the domain
-    clearance of `prepares.check_collisions`, with its sampling)."""
-    import shapely
-
+    cell), or None when every one is clear of it (`prepares.cell_clearance`, the collision
+    check's sampling)."""
     from courteous.policy import prepares as prep
-    from courteous.policy.verify import domain_clearance
 
-    worst = None
-    for dp in cells_:
-        cell = dp.policy()
-        x0, y0, x1, y1 = prep.cell_bounds(cell)
-        region = shapely.box(x0 - 5.5, y0 - 5.5, x1 + 5.5, y1 + 5.5)
-        local = [g for g in (shapely.intersection(p, region) for p in offroad)
-                 if not g.is_empty]
-        n_s = max(2, int(math.ceil(cell.segment.length / 0.5)) + 1)
-        if local and not domain_clearance(cell, local, n_s=n_s, n_t=12) > 0:
-            depth = prep.penetration(cell, shapely.union_all(local))
-            worst = depth if worst is None else max(worst, depth)
-    return worst
+    hits = [prep.cell_clearance(dp.policy(), offroad) for dp in cells_]
+    depths = [d for c, d in hits if not c > 0]
+    return max(depths) if depths else None
 
 
 def _groups(policies: dict[str, DeployedPolicy], graph: nx.DiGraph,

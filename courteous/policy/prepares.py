@@ -412,6 +412,25 @@ def penetration(cell: TubePolicy, obstacle: shapely.Geometry, n_t: int = 24,
     return float(shapely.distance(pts[inside], obstacle.boundary).max())
 
 
+def cell_clearance(cell: TubePolicy, offroad_parts: Sequence[shapely.Geometry],
+                   near=None, n_t: int = 12, station: float = 0.5) -> tuple[float, float]:
+    """Return (clearance, depth) [m] of a cell's swept bodies against the parts of the
+    off-road area near it (within 5.5 m of its bounds) and the polygons ``near(region)``
+    gives for that region (none when None): `verify.domain_clearance` every ``station``
+    [m] with ``n_t`` angles, and, when that is not positive, how deep a body corner reaches
+    into them (`penetration`; else 0)."""
+    x0, y0, x1, y1 = cell_bounds(cell)
+    region = shapely.box(x0 - 5.5, y0 - 5.5, x1 + 5.5, y1 + 5.5)
+    local = [g for g in (shapely.intersection(p, region) for p in offroad_parts)
+             if not g.is_empty]
+    obstacles_ = [*local, *(near(region) if near is not None else ())]
+    if not obstacles_:
+        return math.inf, 0.0
+    n_s = max(2, int(math.ceil(cell.segment.length / station)) + 1)
+    c = domain_clearance(cell, obstacles_, n_s=n_s, n_t=n_t)
+    return c, (0.0 if c > 0 else penetration(cell, shapely.union_all(obstacles_)))
+
+
 def check_collisions(pset, obs: Obstacles | None = None, n_t: int = 12, station: float = 0.5,
                      composites: bool = True, only: Sequence[str] | None = None,
                      by_place: bool = False) -> Check:
@@ -442,18 +461,14 @@ def check_collisions(pset, obs: Obstacles | None = None, n_t: int = 12, station:
         if dp.is_composite and not composites:
             continue
         for cell in dp.component_cells():
-            x0, y0, x1, y1 = cell_bounds(cell)
-            region = shapely.box(x0 - 5.5, y0 - 5.5, x1 + 5.5, y1 + 5.5)
-            near = [cars[k] for k in tree.query(region) if ids[k] != dp.space]
-            local = [shapely.intersection(p, region) for p in offroad_parts]
-            local = [p for p in local if not p.is_empty]
-            n_s = max(2, int(math.ceil(cell.segment.length / station)) + 1)
-            c = domain_clearance(cell, [*local, *near], n_s=n_s, n_t=n_t)
+            c, depth = cell_clearance(
+                cell, offroad_parts,
+                lambda region, dp=dp: [cars[k] for k in tree.query(region)
+                                       if ids[k] != dp.space], n_t, station)
             n += 1
             if c < worst[0]:
                 worst = (c, cell.name)
             if not c > 0:
-                depth = penetration(cell, shapely.union_all([*local, *near]))
                 key = place_of(dp) if by_place else f"{dp.kind}/{dp.template}"
                 bad.setdefault(key, []).append((cell.name, depth))
     if bad:
