@@ -1533,13 +1533,14 @@ def views_from_road(road: RoadNetwork, chains: Mapping[str, Sequence[str]] | Non
 
     chains: sensor lane id -> the driving lanes (`RoadNetwork.lanes` ids) it runs along, in
     travel order (default `sensor_lanes`: one sensor lane per car lane). Lanes: one
-    `LaneView` per chain, its centre line the lanes' centre lines joined, with its stop line
-    (the arc length [m] along it of the end of its last lane: the junction's border, where
-    its cells end) when a traffic light governs that last lane. Our cars wait for a red
-    light at the border, not at the net's stop line (`Lane.stop_offset`, which keeps SUMO's
-    cars out of our turns' sweeps: `courteous.policy.stoplines`): their own junction rules
-    keep them out of each other's way, and the 2.0 m more that every queue would need cost
-    more at high occupancy (the README's campaign) than it gave. Spaces: one `SpaceView` per
+    `LaneView` per chain, its centre line the lanes' centre lines joined, its `hold` the
+    last lane's `Lane.stop_offset` (the net's stop line, which keeps a car waiting there out
+    of the other approaches' turns: `courteous.policy.stoplines`), and its stop line (the
+    arc length [m] along it of the net's stop line) when a traffic light governs that last
+    lane. Our cars wait for an intersection there, for a red light and for the cars in
+    it alike: a car waiting at the border itself would stand in a right turn's sweep from
+    the next approach, which could neither pass it nor wait for it to go when it waits for
+    that turn (the stress campaign's deadlocks). Spaces: one `SpaceView` per
     space on a chained lane (lane = the chain's id, start / end = its curb segment's ends,
     travel order). light_lanes: sensor lane id ->
     the SUMO lane whose light to ask. Paths through junctions come from the policy
@@ -1556,11 +1557,13 @@ def views_from_road(road: RoadNetwork, chains: Mapping[str, Sequence[str]] | Non
         shape = _joined(road.lanes[lid].shape for lid in chain)
         last = chain[-1]
         stop = None
+        end = road.lanes[last].shape[-1]
+        border = float(LineString(shape).project(Point(end)))
+        hold = min(max(0.0, road.lanes[last].stop_offset), border)
         if last in governed:
-            end = road.lanes[last].shape[-1]
-            stop = float(LineString(shape).project(Point(end)))
+            stop = border - hold
             light_lanes[cid] = last
-        lanes[cid] = LaneView(cid, shape, lane_width, False, stop)
+        lanes[cid] = LaneView(cid, shape, lane_width, False, stop, hold=hold)
         chain_of.update({lid: cid for lid in chain})
     spaces = {sid: SpaceView(sid, chain_of[sp.lane], tuple(sp.corners), tuple(sp.curb[0]),
                              tuple(sp.curb[1]))

@@ -5,7 +5,9 @@ taken. Start: a linear search for a state whose inputs equal the sensed inputs a
 policy domain contains the car's pose (the initial states first, then all states). Each
 step: read the inputs; list the successors of the current state whose inputs equal them
 (in the automaton's order); take the first whose policy domain contains the pose;
-otherwise stay while the pose is still in the current policy's domain; otherwise raise the
+otherwise stay while the pose is still in the current policy's domain; otherwise, when
+the car crossed into a successor's domain during the last step, take that transition a
+step late (`Executive.step`); otherwise raise the
 error flag: halt the car, report the reason, and request a new plan (a `replan` callback
 may hand back another automaton; replanning from the current pose is the same linear
 search again). While the flag is up the car stays halted and every step retries the plan
@@ -84,6 +86,7 @@ class Executive:
         self.error: bool = False
         self.reason: str | None = None
         self._last: tuple | None = None      # (what `_decision` got, its decision)
+        self._inputs: Inputs | None = None   # the last step's inputs (`step`)
 
     def _set_automaton(self, automaton: Automaton) -> None:
         if self.policy_var not in {v.name for v in automaton.outputs}:
@@ -188,10 +191,42 @@ class Executive:
         car that stopped in a state whose successors (once the hazard is gone) all lie in
         the next policy would stand still forever, since only driving on in its current
         policy brings it into their domains.
+
+        Another: when the pose has left the current policy's domain and no successor
+        consistent with the inputs holds it, but a successor consistent with the last
+        step's inputs does (the car crossed into the next cell during the last step, and
+        a hazard came on as it did), that transition is taken a step late and this step's
+        rule applied from there: still a run of the automaton, on the inputs as they came.
         """
         previous = self.state
+        last, self._inputs = self._inputs, inputs
         if self.state is None or self.error:
             return self._retry(pose, inputs, previous)
+        d = self._advance(pose, inputs, previous)
+        if d is not None:
+            return d
+        cur = self.automaton.states[self.state]
+        if last is not None:
+            for j, mid in self._successors(self.state, last):
+                if self.in_domain(self.policy_of(mid), pose):
+                    self.state = j
+                    d = self._advance(pose, inputs, previous)
+                    if d is not None:
+                        return replace(d, transitioned=True) if not d.transitioned else d
+                    self.state = cur.id
+                    break
+        self.error = True
+        self.reason = (f"pose outside the domain of policy {self.policy_of(cur)!r} (state "
+                       f"{cur.id}) and of every successor consistent with the inputs")
+        decision = self._decision(previous, False)
+        if self._request_plan(pose, inputs):
+            decision = replace(decision, replanned=True)
+        return decision
+
+    def _advance(self, pose: Pose, inputs: Inputs, previous: int | None) -> Decision | None:
+        """Apply one step's rule from the current state (`step`): the first successor
+        consistent with the inputs whose domain holds the pose, else stay while the current
+        policy's domain holds it; None when neither does."""
         cur = self.automaton.states[self.state]
         consistent = []
         for j, nxt in self._successors(self.state, inputs):
@@ -206,13 +241,7 @@ class Executive:
                 if want != d.stop:
                     d = replace(d, stop=want, held=want)
             return d
-        self.error = True
-        self.reason = (f"pose outside the domain of policy {self.policy_of(cur)!r} (state "
-                       f"{cur.id}) and of every successor consistent with the inputs")
-        decision = self._decision(previous, False)
-        if self._request_plan(pose, inputs):
-            decision = replace(decision, replanned=True)
-        return decision
+        return None
 
     def switch(self, automaton: Automaton, pose: Pose, inputs: Inputs) -> Decision | None:
         """Hand the car over to another automaton over the same policies (another search

@@ -199,7 +199,7 @@ def test_run_outputs_are_readable_by_metrics(tmp_path, policies):
     assert rec.collisions == 0
 
 
-def test_views_from_block_put_stop_lines_at_lane_ends():
+def test_views_from_block_put_stop_lines_at_the_nets_stop_lines():
     from pathlib import Path
 
     from courteous.cosim import views_from_block
@@ -213,9 +213,10 @@ def test_views_from_block_put_stop_lines_at_lane_ends():
     lanes, spaces, light_lanes = views_from_block(block)
     assert len(spaces) == 40 and set(block.ring_lanes) <= set(lanes)
     n_in = lanes["N_in"]
-    # light at NE: our cars wait at the lane's end (the border; SUMO's stop line, the net's
-    # stopOffset, lies 2.0 m before it)
-    assert n_in.stop_line == pytest.approx(n_in.line.length)
+    # light at NE: our cars wait at the net's stop line (its stopOffset, 2.0 m before the
+    # lane's end, the junction's border), for the light and for the cars in it alike
+    assert n_in.stop_line == pytest.approx(n_in.line.length - 2.0)
+    assert n_in.hold == 2.0
     assert light_lanes["N_in"] == "N_in_1_0"
     assert all(sp.lane in lanes for sp in spaces.values())
     sp = spaces["P_N_in_0"]

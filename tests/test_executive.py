@@ -243,3 +243,24 @@ def test_switch_hands_the_car_to_the_state_of_its_policy_in_another_automaton():
     assert ex.switch(far, pose(19.0), {"hazard": False}) is None
     assert ex.automaton is other and ex.state == 1
     assert ex.step(pose(20.0), {"hazard": False}).policy == "C"
+
+
+def test_a_cell_crossed_as_a_hazard_comes_on_is_a_transition_taken_a_step_late():
+    """The campaign's error flags (fake world, seeds 1342, 1349, 1682, 1775): a car stood at
+    the end of its cell (A), drove one step on once its hazard went, and that step took it
+    past A's domain into the next cell's (B) just as a hazard came on again. The only
+    successor consistent with the hazard is "A, stopped", whose domain no longer holds the
+    pose; the move to B that the last step's inputs allowed is taken a step late, then the
+    hazard's successor from there: B, stopped. No error flag."""
+    ex = Executive(automaton(), in_domain)
+    ex.start(pose(7.9), {"hazard": False})            # A only (B starts at 8)
+    d = ex.step(pose(7.95), {"hazard": False})
+    assert (d.state, d.policy, d.error) == (0, "A", False)
+    d = ex.step(pose(10.05), {"hazard": True})        # past A (ends at 10), in B only
+    assert (d.state, d.policy, d.stop, d.error) == (4, "B", True, False)
+    assert d.transitioned and d.previous == 0
+    # with no such successor under the last inputs either, the flag goes up as before
+    ex2 = Executive(automaton(), in_domain)
+    ex2.start(pose(7.9), {"hazard": False})
+    d2 = ex2.step(pose(25.0), {"hazard": True})       # C only: not a successor of A
+    assert d2.error and d2.stop and "outside the domain of policy 'A'" in d2.reason

@@ -1246,8 +1246,9 @@ def test_i_keep_out_of_the_sweep_of_a_car_whose_front_is_already_in_the_intersec
     assert not yield_turn(l01, world(at_border, l01)).value
     # once my body lies in its sweep it waits for me (`_box_blocked`), not I for it by
     # this rule (here its front lies in my U-turn's sweep too: each is in the other's way,
-    # which this rule keeps from happening)
-    in_sweep = CarView("l01", -51.5, -17.54, -PI / 2, mode="drive", since=290.9, route=uturn)
+    # which this rule keeps from happening); standing, it is in the sweep within 0.1 m
+    # (`standing_margin`; 0.05 m here, 1.3 m short of W_out's end, past its stop line)
+    in_sweep = CarView("l01", -51.5, -17.8, -PI / 2, mode="drive", since=290.9, route=uturn)
     assert _into_sweep(_ctx(in_sweep, world(p15, in_sweep), DEFAULT_PARAMS),
                        DEFAULT_PARAMS) is None
     # two cars entering: the one first in the order goes
@@ -1414,3 +1415,136 @@ def test_standing_for_a_turning_car_i_wait_until_its_claim_is_release_clear():
         w = WorldView(0.0, {"me": me, "c": c}, lanes, SPACES)
         h = yield_turn(me, w)
         assert h.value is held and (h.other == "c") is held
+
+
+def test_a_red_light_beyond_the_intersection_a_leaver_turns_off_at_does_not_hold_it():
+    """The fake campaign's deadlock (seed 1320): l00 left P_S_out_2 by a manoeuvre that runs
+    on into ST, turning right to exit_ST_S; p07 waited at its border for it. S_out's light
+    turned red, and p07 took that for l00's being held and entered. But that light stands
+    at S_out's end, at SE, beyond ST: l00 drove on, each came to stand in the other's way.
+    A red light holds a car only before its stop line (`red_holds`)."""
+    from courteous.sense.index import _ctx, _s_of
+    from courteous.sense.junction import _next_paths
+    from courteous.sense.lane import red_holds
+
+    lanes, spaces = _block_views()
+    p07 = CarView("p07", 1.5, -48.05, PI / 2, mode="search", stop=True, since=0.7, stood=7.8,
+                  route=("entry_ST_S", "turnL:ST:from_S:1", "turnL:ST:from_S:2", "S_in"))
+    l00 = CarView("l00", -15.4016, -33.5551, 0.12034, v=1.0, signal_l=True, mode="leave",
+                  since=0.0, space="P_S_out_2",
+                  route=("S_out", "turnR:ST:from_W:1", "turnR:ST:from_W:2", "exit_ST_S"))
+    w = WorldView(14.35, {c.id: c for c in (p07, l00)}, lanes, spaces,
+                  frozenset({"S_in", "S_out"}), waits={"p07": {"l00": False}})
+    st = _s_of(_ctx(l00, w, DEFAULT_PARAMS), _next_paths(l00, w)[0][0].shape[0])
+    assert lanes["S_out"].stop_line > st + 30.0          # S_out's stop line: far beyond ST
+    assert not red_holds(l00, w, DEFAULT_PARAMS, st)
+    assert red_holds(l00, w, DEFAULT_PARAMS, lanes["S_out"].stop_line)
+    h = yield_turn(p07, w)
+    assert (h.value, h.other) == (True, "l00")           # it runs on into ST: I wait
+
+
+def test_a_body_standing_in_my_sweep_through_an_intersection_is_a_physical_wait():
+    """The fake campaign's deadlock (seed 1615): l01 drove down N_out to turn right at NT
+    while p11 stood at entry_NT_N's border, its front within 0.05 m of l01's sweep. l01's
+    wait for it was an order-wait, and given up: p11 waited, through others, for a car
+    that waited for l01's body (`_leads_back`). l01 drove in and stood in p11's way. A body
+    where I must drive to clear the intersection is a physical wait, never given up."""
+    from courteous.sense import hazard
+
+    lanes, spaces = _block_views()
+    l01 = CarView("l01", 9.8025, 33.5, PI, v=5.0, mode="drive", since=62.1,
+                  route=("N_out", "turnR:NT:from_E:1", "turnR:NT:from_E:2", "exit_NT_N"))
+    p11 = CarView("p11", -1.5, 41.8, -PI / 2, mode="search", stop=True, since=23.5,
+                  stood=132.85,
+                  route=("entry_NT_N", "turnL:NT:from_N:1", "turnL:NT:from_N:2", "N_in"))
+    waits = {"p11": {"l03": False}, "l03": {"l01": True}}   # p11's waits lead back to me
+    w = WorldView(156.5, {c.id: c for c in (l01, p11)}, lanes, spaces, frozenset({"N_in"}),
+                  waits=waits)
+    h = hazard(l01, w)
+    assert (h.value, h.cause, h.other, h.body) == (True, "yield_turn", "p11", True)
+
+
+def test_a_body_at_the_edge_of_the_lane_i_turn_into_leaves_my_way_open():
+    """The fake campaign's deadlock (seed 1779): l07, leaving P_W_out_4 by a U-turn at SW,
+    stood with its front corner over the edge of W_in, 1.26 m from its centre line; p03
+    stood at S_in's border to turn right into W_in, in l07's sweep, and waited for the room
+    that corner took (the whole lane's width, 1.5 m either side). Where I drive past a
+    standing body, `ahead` keeps half my width and `standing_margin` (1.1 m) to it: that
+    room is enough, and p03 goes first."""
+    from courteous.sense.index import _ctx
+    from courteous.sense.junction import _box_blocked
+
+    lanes, spaces = _block_views()
+    l07 = CarView("l07", -51.7206, -15.7144, -1.32102, signal_l=True, mode="leave",
+                  since=13.5, space="P_W_out_4",
+                  route=("W_out", "uturn:SW:from_N:1", "uturn:SW:from_N:2",
+                         "uturn:SW:from_N:3", "uturn:SW:from_N:4", "W_in"))
+    p03 = CarView("p03", -40.6992, -30.5, PI, mode="search", stop=True, since=15.65,
+                  stood=26.4, route=("S_in", "turnR:SW:from_E:1", "turnR:SW:from_E:2", "W_in"))
+    w = WorldView(51.95, {c.id: c for c in (l07, p03)}, lanes, spaces, frozenset())
+    _, lat = lanes["W_in"].poly.project(l07.samples)
+    reach = float(np.abs(lat).min())
+    assert p03.width / 2 + DEFAULT_PARAMS.standing_margin < reach < lanes["W_in"].width / 2
+    assert _box_blocked(_ctx(p03, w, DEFAULT_PARAMS), DEFAULT_PARAMS) is None
+
+
+def test_cars_wait_for_an_intersection_at_the_nets_stop_line_out_of_the_turns_sweeps():
+    """The fake campaign's deadlocks (seeds 1659, 1778): a car waiting at entry_SW_W's
+    border (or E_out's at NE) stood within 0.08 m of the sweep of the right turn from the
+    next approach, which could neither pass it nor wait for it to go. Our cars wait at the
+    net's stop line (`LaneView.hold`, its stopOffset: 2.0 m on the block), where that sweep
+    clears them; a red light holds a car before it, not once past it."""
+    from courteous.sense.index import _ctx
+    from courteous.sense.junction import _about_to_enter, _next_paths, _swept_area
+    from courteous.sense.lane import red_light
+
+    lanes, spaces = _block_views()
+    sw_w = lanes["entry_SW_W"]
+    assert sw_w.hold == 2.0 and sw_w.stop_line == pytest.approx(sw_w.poly.length - 2.0)
+    (ex, ey), = sw_w.poly.point_at(np.array([sw_w.poly.length]))
+    turn = lanes["turnR:SW:from_N:2"]
+    route = ("entry_SW_W", "turnL:SW:from_W:1", "turnL:SW:from_W:2", "W_in")
+
+    def standing(short):                 # front `short` m before the border, heading east
+        return CarView("p12", ex - short - 4.0, ey, 0.0, mode="search", route=route)
+
+    def gap(car):
+        return _swept_area(turn, 5.1, 2.0, 1.1, 0.0).distance(car.body)
+
+    assert gap(standing(1.0)) < DEFAULT_PARAMS.standing_margin      # at the border: in it
+    assert gap(standing(2.0)) > DEFAULT_PARAMS.standing_margin      # at the stop line: clear
+
+    def world(car, red=frozenset()):
+        return WorldView(0.0, {car.id: car}, lanes, spaces, red)
+
+    far = standing(2.0 + DEFAULT_PARAMS.stop_window + 0.5)
+    near = standing(2.0 + DEFAULT_PARAMS.stop_window - 0.5)
+    assert not _about_to_enter(_ctx(far, world(far), DEFAULT_PARAMS),
+                               _next_paths(far, world(far))[0], DEFAULT_PARAMS)
+    assert _about_to_enter(_ctx(near, world(near), DEFAULT_PARAMS),
+                           _next_paths(near, world(near))[0], DEFAULT_PARAMS)
+    red = frozenset({"entry_SW_W"})
+    assert red_light(near, world(near, red)).value
+    assert not red_light(standing(1.0), world(standing(1.0), red)).value   # past the line
+
+
+def test_a_leaving_car_does_not_drive_into_the_sweep_of_a_car_in_the_intersection():
+    """The fake campaign's deadlock (seed 1085, once cars waited at the stop line): l00
+    left P_E_out_4, the last space before NE, by a manoeuvre that runs on into NE; p02
+    stood in NE in its right turn into E_in, whose front corner swings out over E_out's
+    end. l00's manoeuvre drove its body there, and each stood in the other's way. A car
+    in an intersection has priority over one outside it, a leaving car too
+    (`_into_sweep`)."""
+    lanes, spaces = _block_views()
+    l00 = CarView("l00", 52.41, 14.0035, 2.0872, signal_l=True, mode="leave", stop=True,
+                  since=23.7, stood=43.95, space="P_E_out_4",
+                  route=("E_out", "turnL:NE:from_S:1", "turnL:NE:from_S:2", "N_out"))
+    p02 = CarView("p02", 45.5651, 28.9452, -0.6542, signal_r=True, mode="search", stop=True,
+                  since=41.8, stood=45.05, route=("turnR:NE:from_W:1", "turnR:NE:from_W:2",
+                                                  "E_in"))
+    w = WorldView(50.1, {c.id: c for c in (l00, p02)}, lanes, spaces, frozenset(),
+                  waits={"p02": {"p05": True}})
+    h = yield_turn(l00, w)
+    assert (h.value, h.other) == (True, "p02")
+    gone = WorldView(50.1, {"l00": l00}, lanes, spaces, frozenset())
+    assert not yield_turn(l00, gone).value

@@ -7,8 +7,8 @@ the minivan's body through the junction, and a right turn's front corner swings 
 the end of the lane to the left of the lane it turns into. Where that sweep reaches a car
 waiting at a stop line, the turning car can neither pass it nor wait for it to go: the waiting
 car may itself wait for the turning one (its light, its junction's right of way, the SUMO
-guard), and neither moves. (Our own cars wait at the junction's border, where their cells
-end; their junction rules keep them out of each other's sweeps.)
+guard), and neither moves. Our own cars wait at the net's stop line too
+(`courteous.sense.world.LaneView.hold`), SUMO's 1 m further back.
 
 `stop_line_setbacks(pset, road)` measures this for every junction cell deployed over a road
 network (`courteous.policy.deploy_road`). The sweep is the cell's whole domain, not its

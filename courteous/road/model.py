@@ -182,7 +182,7 @@ class Lane:
     @property
     def end_pose(self) -> Pose:
         """Return the pose (x [m], y [m], heading [rad]) at the lane's end (the junction's
-        border, where our cars stop for a red light)."""
+        border, where the junction cells start)."""
         return self.path.end_pose
 
     @property
@@ -272,9 +272,10 @@ class TrafficLight:
         return self.programs.get(self.program, ())
 
     def stop_lines(self, lanes: dict[str, Lane]) -> dict[str, Pose]:
-        """Return in-lane id -> its end pose for every lane this light governs: where our
-        cars stop for it (the junction's border; SUMO's cars stop `Lane.stop_offset` before
-        it, at `Lane.stop_pose`)."""
+        """Return in-lane id -> its end pose for every lane this light governs: the
+        junction's border, where the cells through it start (every car stops for it
+        `Lane.stop_offset` before that, at `Lane.stop_pose`: ours by
+        `courteous.sense.world.LaneView.hold`, SUMO's by its own stop line)."""
         return {c.from_lane: lanes[c.from_lane].end_pose for _, c in self.links}
 
 

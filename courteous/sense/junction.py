@@ -23,6 +23,7 @@ from courteous.sense.index import (
     entering,
     in_junction,
 )
+from courteous.sense.lane import red_holds
 from courteous.sense.manoeuvre import leave_reach
 from courteous.sense.order import _committed, priority
 from courteous.sense.world import (
@@ -46,33 +47,39 @@ def yield_turn(me: CarView, world: WorldView, params: SensorParams = DEFAULT_PAR
     whose remaining path crosses my path ahead, I keep out of an intersection with a U-turn
     in progress (`_uturn_ahead`), and I do not enter one while a car outside it stands (or
     drives) in the area my body sweeps through it, or stands on my lane just beyond it so
-    that I could not clear it (`_box_blocked`), nor into the sweep of a car entering it
+    that I could not clear it (`_box_blocked`: a body where I must drive, a physical wait,
+    ``Hazard.body``; a leaving car too), nor into the sweep of a car entering it
     (`_into_sweep`), nor ahead of a car first in the order that is next to go there
     (`_waiting_first`). Inside an intersection I
     yield only to a car also inside with priority over me (`priority`: it entered earlier)
     whose remaining path crosses mine ahead of my front (two cars that entered on the same
     green from opposite approaches). Leaving a space by a manoeuvre that runs into an
-    intersection, I do not start into my lane while a car is in it or entering it on a path
-    that crosses mine (`_leave_blocked`); at its border a car waits for me then
+    intersection, I do not drive into the sweep of a car in it or entering it
+    (`_into_sweep`), nor start into my lane while such a car's path crosses mine
+    (`_leave_blocked`); at its border a car waits for me then
     (`_waiting_first`). The wait-for relation goes one way in each case. A car
     turning ahead of me along my own path is a leader (`ahead` keeps the gap), not a car to
     yield to.
     """
-    if me.mode == "leave":
-        busy = _leave_blocked(me, world, params)
-        return NO_HAZARD if busy is None else Hazard(True, "yield_turn", busy)
     if me.mode in ("park", "parked", "other"):
         return NO_HAZARD
     ctx = _ctx(me, world, params)
+    inside = in_junction(me, world)
+    if ctx.path is not None and not inside:
+        boxed = _box_blocked(ctx, params)
+        if boxed is not None:       # a body where I must drive to clear the intersection
+            return Hazard(True, "yield_turn", boxed, body=True)
+    if me.mode == "leave":
+        busy = (_into_sweep(ctx, params) if ctx.path is not None and not inside else None
+                ) or _leave_blocked(me, world, params)
+        return NO_HAZARD if busy is None else Hazard(True, "yield_turn", busy)
     if ctx.path is None:
         return NO_HAZARD
-    inside = in_junction(me, world)
     if not inside:
         uturner = _uturn_ahead(me, world, ctx, params)
         if uturner is not None:
             return Hazard(True, "yield_turn", uturner)
-        blocker = (_box_blocked(ctx, params) or _into_sweep(ctx, params)
-                   or _waiting_first(ctx, params))
+        blocker = _into_sweep(ctx, params) or _waiting_first(ctx, params)
         if blocker is not None:
             return Hazard(True, "yield_turn", blocker)
     a, b = ctx.s_front, min(ctx.path.length - 1e-6, ctx.s_front + params.yield_range)
@@ -201,30 +208,40 @@ def _swept_area(lane: LaneView, length: float, width: float, rear_overhang: floa
     return hit
 
 
-def _in_sweep_of(me: CarView, c: CarView, paths: list[LaneView]) -> bool:
-    """Return whether my body lies in the area car c sweeps along `paths` (`_swept_area`):
-    then c waits for me there (`_box_blocked`)."""
-    return any(_swept_area(ln, c.length, c.width, c.rear_overhang).intersects(me.body)
+def _body_margin(c: CarView, params: SensorParams) -> float:
+    """Return the margin [m] a swept body keeps to car c's body: `standing_margin` while c
+    stands, else `corridor_margin` (as `ahead` keeps it on a bend)."""
+    if abs(c.v) <= params.moving:
+        return min(params.standing_margin, params.corridor_margin)
+    return params.corridor_margin
+
+
+def _in_sweep_of(me: CarView, c: CarView, paths: list[LaneView], params: SensorParams
+                 ) -> bool:
+    """Return whether my body lies in the area car c sweeps along `paths` (`_swept_area`,
+    grown by `_body_margin` of mine): then c waits for me there (`_box_blocked`)."""
+    m = _body_margin(me, params)
+    return any(_swept_area(ln, c.length, c.width, c.rear_overhang, m).intersects(me.body)
                for ln in paths)
 
 
-def _swept_box(lane: LaneView, length: float, width: float, rear_overhang: float
-               ) -> tuple[float, float, float, float]:
+def _swept_box(lane: LaneView, length: float, width: float, rear_overhang: float,
+               margin: float = 0.3) -> tuple[float, float, float, float]:
     """Return the bounding box (xmin, ymin, xmax, ymax) [m] of `_swept_area`, memoised."""
-    key = ("_swept_box", length, width, rear_overhang)
+    key = ("_swept_box", length, width, rear_overhang, margin)
     hit = lane.routes.get(key)
     if hit is None:
-        b = _swept_area(lane, length, width, rear_overhang).bounds
+        b = _swept_area(lane, length, width, rear_overhang, margin).bounds
         hit = lane.routes[key] = tuple(float(v) for v in b)
     return hit
 
 
-def _exit_band(lane: LaneView, start: tuple[float, float], reach: float
+def _exit_band(lane: LaneView, start: tuple[float, float], reach: float, half: float
                ) -> tuple[Polygon, tuple[float, ...]]:
     """Return the band of `lane` from the point nearest `start` (x, y) [m] (where a path
-    through an intersection joins it) `reach` [m] on, the lane's width wide, and its
-    bounding box (xmin, ymin, xmax, ymax) [m]; memoised on the lane."""
-    key = ("_exit_band", start, reach)
+    through an intersection joins it) `reach` [m] on, `half` [m] either side of its centre
+    line, and its bounding box (xmin, ymin, xmax, ymax) [m]; memoised on the lane."""
+    key = ("_exit_band", start, reach, half)
     hit = lane.routes.get(key)
     if hit is None:
         poly = lane.poly
@@ -232,7 +249,7 @@ def _exit_band(lane: LaneView, start: tuple[float, float], reach: float
         s1 = min(s0 + reach, poly.length)
         pts = (poly.sample(s0, s1, 0.5) if s1 - s0 > 0.5
                else poly.point_at(np.array([s0, max(s1, s0 + 1e-3)])))
-        band = LineString(pts).buffer(lane.width / 2, cap_style="flat")
+        band = LineString(pts).buffer(half, cap_style="flat")
         shapely.prepare(band)
         hit = lane.routes[key] = (band, tuple(float(v) for v in band.bounds))
     return hit
@@ -252,27 +269,29 @@ def _box_blocked(ctx: _Ctx, params: SensorParams) -> str | None:
     paths, beyond = _next_paths(me, world)
     if not paths or not _about_to_enter(ctx, paths, params):
         return None
-    areas = [_swept_area(ln, me.length, me.width, me.rear_overhang) for ln in paths]
-    boxes = [_swept_box(ln, me.length, me.width, me.rear_overhang) for ln in paths]
+    widest = max(params.corridor_margin, params.standing_margin)
+    boxes = [_swept_box(ln, me.length, me.width, me.rear_overhang, widest) for ln in paths]
     jn = _junction_movers(world)
     for c in ctx.movers:
         if c.id in jn:
             continue
         r = _radius(c)
-        for area, (x0, y0, x1, y1) in zip(areas, boxes, strict=True):
+        m = _body_margin(c, params)
+        for ln, (x0, y0, x1, y1) in zip(paths, boxes, strict=True):
             if c.x + r < x0 or c.x - r > x1 or c.y + r < y0 or c.y - r > y1:
                 continue             # the body lies outside the area's bounding box
-            if area.intersects(c.body):
+            if _swept_area(ln, me.length, me.width, me.rear_overhang, m).intersects(c.body):
                 return c.id
     if beyond is None:
         return None
-    band, (x0, y0, x1, y1) = _exit_band(beyond, paths[-1].shape[-1],
-                                        me.length + params.safe_gap)
     for c in ctx.movers:
         if c.id in jn or (abs(c.v) > params.moving and not me.stop):
             continue                 # a car driving on will clear the way (once I stand,
             # I wait for the room itself: starting behind a queue that stops and goes,
             # I would creep into the intersection a little at each of its starts)
+        band, (x0, y0, x1, y1) = _exit_band(beyond, paths[-1].shape[-1],
+                                            me.length + params.safe_gap,
+                                            me.width / 2 + _body_margin(c, params))
         r = _radius(c)
         if c.x + r < x0 or c.x - r > x1 or c.y + r < y0 or c.y - r > y1:
             continue
@@ -310,9 +329,13 @@ def _next_paths(car: CarView, world: WorldView) -> tuple[list[LaneView], LaneVie
 
 def _about_to_enter(ctx: _Ctx, paths: list[LaneView], params: SensorParams) -> bool:
     """Return whether my front is within `stop_window` (plus `release` while I stand: a
-    hysteresis) of the first of the paths through the next intersection."""
+    hysteresis) of where I wait for the next intersection: its first path's start, less
+    the `LaneView.hold` of my lane (the net's stop line)."""
     window = params.stop_window + (params.release if ctx.me.stop else 0.0)
-    return _s_of(ctx, paths[0].shape[0]) - ctx.s_front <= window
+    route, lanes = ctx.me.route, ctx.world.lanes
+    first = lanes.get(route[0]) if route else None
+    hold = first.hold if first is not None and not first.junction else 0.0
+    return _s_of(ctx, paths[0].shape[0]) - hold - ctx.s_front <= window
 
 
 def _waiting_first(ctx: _Ctx, params: SensorParams) -> str | None:
@@ -324,13 +347,15 @@ def _waiting_first(ctx: _Ctx, params: SensorParams) -> str | None:
       path's swept area overlapping mine;
     - held only by cars inside it and on the lane it leaves it by, when I leave it by the
       same lane: it waits for room there, and the room goes to it first;
-    - held by a red light, when I leave by the same lane, at the last step I waited for
+    - held by a red light before the intersection (`red_holds`), when I leave by the
+      same lane, at the last step I waited for
       room on that lane (or for this car), and it has stood longer than I
       (`CarView.stood`): on its green the room is still its. One that came to stand after
       me does not keep the room idle through my green.
 
     - leaving a space by a manoeuvre that runs on into the intersection (`_leaving_into`),
-      held by nobody at the last step nor by a red light, its path's swept area
+      held by nobody at the last step nor by a red light before it (`red_holds`: a light
+      whose stop line lies beyond, where its lane ends, does not), its path's swept area
       overlapping mine: a
       manoeuvre in progress, it comes first (and it waits for no car at a border,
       `_leave_blocked`).
@@ -355,9 +380,10 @@ def _waiting_first(ctx: _Ctx, params: SensorParams) -> str | None:
         if c.mode == "leave" and c.id not in jn:
             theirs = _leaving_into(c, world, params)
             if theirs and theirs[0].node == node and not waits.get(c.id) \
-                    and c.route[0] not in world.red_lanes:
+                    and not red_holds(c, world, params, _s_of(_ctx(c, world, params),
+                                                              theirs[0].shape[0])):
                 mine = priority(me, world) if mine is None else mine
-                if priority(c, world) < mine and not _in_sweep_of(me, c, theirs) and (
+                if priority(c, world) < mine and not _in_sweep_of(me, c, theirs, params) and (
                         _paths_cross(mine_paths, theirs, me, c)):
                     return c.id     # its manoeuvre runs on into the intersection
             continue
@@ -368,7 +394,10 @@ def _waiting_first(ctx: _Ctx, params: SensorParams) -> str | None:
         if not theirs or theirs[0].node != node or theirs[0].id == mine_paths[0].id:
             continue                # another intersection, or my own way: a leader
         same_exit = exit_c is not None and my_exit is not None and exit_c.id == my_exit.id
-        if c.route[0] in world.red_lanes:
+        cc = _ctx(c, world, params)
+        if cc.path is None:
+            continue
+        if red_holds(c, world, params, _s_of(cc, theirs[0].shape[0])):
             # a red light holds it: it comes first to the room on the lane we both take
             # once I waited for that room (or for it) at the last step, when it has stood
             # longer than I (it cannot take the room before its green: a car come after me
@@ -390,10 +419,9 @@ def _waiting_first(ctx: _Ctx, params: SensorParams) -> str | None:
         mine = priority(me, world) if mine is None else mine
         if not priority(c, world) < mine:
             continue
-        cc = _ctx(c, world, params)
-        if cc.path is None or not _about_to_enter(cc, theirs, params):
+        if not _about_to_enter(cc, theirs, params):
             continue
-        if _in_sweep_of(me, c, theirs):
+        if _in_sweep_of(me, c, theirs, params):
             continue                # I stand in its way: it waits for me (`_box_blocked`)
         if not same_exit and not _paths_cross(mine_paths, theirs, me, c):
             continue
@@ -459,7 +487,7 @@ def _leave_blocked(me: CarView, world: WorldView, params: SensorParams) -> str |
             theirs = _next_paths(c, world)[0]
         else:
             continue
-        if not theirs or theirs[0].node != node or _in_sweep_of(me, c, theirs):
+        if not theirs or theirs[0].node != node or _in_sweep_of(me, c, theirs, params):
             continue
         if _paths_cross(mine, theirs, me, c):
             return c.id
@@ -499,9 +527,10 @@ def _paths_cross(mine: list[LaneView], theirs: list[LaneView], me: CarView, c: C
 
 def _into_sweep(ctx: _Ctx, params: SensorParams) -> str | None:
     """Return the id of a car in an intersection, or entering it (`entering`: its front
-    already in it), on another path than mine, whose body sweep along its path I would
-    enter within `stop_window` ahead of my front: the strip of my width from my front
-    bumper that far ahead (None otherwise). A car already in an intersection has priority
+    already in it), on another path than mine, whose body sweep along its path (inside
+    one, on through every junction path of its route) I would enter within `stop_window`
+    ahead of my front: the strip of my width from my front bumper that far ahead (None
+    otherwise). A car already in an intersection has priority
     over me (I am outside one), and it never waits for me on this rule; nor does a car
     entering it, unless I am entering too: then I yield only to one ahead of me in the
     order (`priority`), nor when my body already lies in its sweep (it waits for me,
@@ -515,9 +544,15 @@ def _into_sweep(ctx: _Ctx, params: SensorParams) -> str | None:
     mine = None
     for i in ctx.mover_idx:
         o = ctx.vis[i]
-        if o.id in jn:
-            if o.route[0] not in me.route:
-                cand.append((i, [world.lanes[o.route[0]]]))
+        if o.id in jn:              # its way on through the intersection
+            rest = []
+            for lid in o.route:
+                ln = world.lanes.get(lid)
+                if ln is None or not ln.junction or lid in me.route:
+                    break
+                rest.append(ln)
+            if rest:
+                cand.append((i, rest))
             continue
         if (o.route and o.route[0] in me.route) or not entering(o, world):
             continue                # a leader on my lane, or not entering
@@ -528,7 +563,7 @@ def _into_sweep(ctx: _Ctx, params: SensorParams) -> str | None:
             mine = priority(me, world) if mine is None else mine
             if not priority(o, world) < mine:
                 continue            # both entering: the one first in the order goes
-        if _in_sweep_of(me, o, paths):
+        if _in_sweep_of(me, o, paths, params):
             continue                # I stand in its way: it waits for me (`_box_blocked`)
         cand.append((i, paths))
     if not cand:

@@ -44,6 +44,27 @@ def red_light(me: CarView, world: WorldView, params: SensorParams = DEFAULT_PARA
     return NO_HAZARD
 
 
+def red_holds(c: CarView, world: WorldView, params: SensorParams, until: float) -> bool:
+    """Return whether a red light holds car c before arc length `until` [m] on its path:
+    a red stop line on its route lies ahead of its front (where `red_light` will stop it)
+    and at or before `until` (0.5 m of slack). A red light on its lane whose stop line lies
+    beyond where it leaves that lane (an intersection part-way along it, at which it turns
+    off) does not hold it there."""
+    ctx = _ctx(c, world, params)
+    if ctx.path is None:
+        return False
+    for lid, a, _b in ctx.spans:
+        if a > until + 0.5:
+            break
+        ln = world.lanes[lid]
+        if ln.stop_line is None or lid not in world.red_lanes:
+            continue
+        s_stop = a + ln.stop_line
+        if ctx.s_front <= s_stop <= until + 0.5:
+            return True
+    return False
+
+
 def _swept(c: CarView, horizon: float) -> np.ndarray:
     """Return outline samples of a car now and after driving straight on at its speed for
     1/3, 2/3 and 1 of `horizon` [s], shape (64, 2) [m]."""

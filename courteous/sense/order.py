@@ -15,7 +15,9 @@ now, with its body already in the other's way, and each would stand in the other
   over `safe_gap`, or on a bend my body swept along my path over that distance (`ahead`'s
   ``safe_distance``, whatever the other's heading or priority), or, leaving a space, in
   the stretch of lane I merge into (`passing` with ``Hazard.body``), or a parker ahead
-  will back through my next stretch (`parking_ahead`: its sweep is as good as its body);
+  will back through my next stretch (`parking_ahead`: its sweep is as good as its body),
+  or, about to enter an intersection, a body outside it lies where I must drive to clear
+  it (`courteous.sense.junction._box_blocked`: my sweep through it, or my lane just beyond);
   no order may let me drive into a body. A body of ours across my corridor further on is
   one such wait to come, and I keep its claim (`claimed_poses`) out of my next stretch as
   well (`ahead`), so that it can drive out of my way: a physical wait too, given up only

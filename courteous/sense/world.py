@@ -242,8 +242,10 @@ class LaneView:
     width [m]; junction: True for a path inside an intersection; stop_line: arc length of
     the stop line along this lane [m] (None: no light); node: the id of the intersection a
     path inside one runs through (None: not known, or not such a path); uturn: True for a
-    U-turn path (it turns back across its intersection's approaches). Ids are never parsed:
-    a path's intersection and kind are these fields.
+    U-turn path (it turns back across its intersection's approaches); hold: how far before
+    its end [m] a car waits for the intersection it leads into (the net's stop line, which
+    keeps a waiting car out of the other approaches' turns; the stop line of a light lies
+    there too). Ids are never parsed: a path's intersection and kind are these fields.
     """
 
     id: str
@@ -253,6 +255,7 @@ class LaneView:
     stop_line: float | None = None
     node: str | None = None
     uturn: bool = False
+    hold: float = 0.0
 
     @cached_property
     def line(self) -> LineString:

@@ -17,9 +17,11 @@ from courteous.sim.net import read_block
 NET = Path(__file__).resolve().parents[2] / "sumo_net" / "block.net.xml"
 
 
-def block_views_directly(block, lane_width: float = 3.0):
-    """The sensors' views computed from the Block alone: its ring lanes' and stubs' shapes,
-    each light's stop line projected on the lane whose last SUMO lane it governs."""
+def block_views_directly(block, road, lane_width: float = 3.0):
+    """The sensors' views computed from the Block: its ring lanes' and stubs' shapes, each
+    light's stop line (the junction's border) projected on the lane whose last SUMO lane it
+    governs, less that SUMO lane's stop offset (the net's stop line, where our cars wait:
+    `LaneView.hold`)."""
     stops = {lane: (x, y) for tl in block.lights.values()
              for lane, (x, y, _h) in tl.stop_lines.items()}
     lanes, light_lanes = {}, {}
@@ -28,10 +30,12 @@ def block_views_directly(block, lane_width: float = 3.0):
               for st in (*block.entries.values(), *block.exits.values())]
     for lid, shape, sumo_lane in items:
         stop = None
+        hold = road.lanes[sumo_lane].stop_offset
         if sumo_lane in stops:
-            stop = float(LineString(shape).project(Point(stops[sumo_lane])))
+            stop = float(LineString(shape).project(Point(stops[sumo_lane]))) - hold
             light_lanes[lid] = sumo_lane
-        lanes[lid] = LaneView(lid, tuple(tuple(p) for p in shape), lane_width, False, stop)
+        lanes[lid] = LaneView(lid, tuple(tuple(p) for p in shape), lane_width, False, stop,
+                              hold=hold)
     spaces = {sp.id: SpaceView(sp.id, sp.ring_lane, tuple(sp.corners), tuple(sp.curb[0]),
                                tuple(sp.curb[1])) for sp in block.spaces.values()}
     return lanes, spaces, light_lanes
@@ -40,7 +44,7 @@ def block_views_directly(block, lane_width: float = 3.0):
 def test_views_of_the_block_are_the_block_case_of_the_road_views():
     block = read_block(NET)
     got = views_from_block(block)
-    want = block_views_directly(block)
+    want = block_views_directly(block, read_network(NET))
     assert got[0].keys() == want[0].keys() and got[1].keys() == want[1].keys()
     assert got[0] == want[0]
     assert got[1] == want[1]
@@ -62,7 +66,11 @@ def test_default_views_have_one_lane_per_car_lane_and_every_space(tmp_path):
         assert chains[sv.lane] == (road.spaces[sid].lane,)
     governed = {c.from_lane for tl in road.lights.values() for _, c in tl.links}
     assert {chains[v][0] for v in light_lanes} == governed
-    for vid, sumo_lane in light_lanes.items():     # at the border, not the net's stop line
+    for vid, sumo_lane in light_lanes.items():     # at the net's stop line
         assert road.lanes[sumo_lane].stop_offset == 2.0
-        assert lanes[vid].stop_line == pytest.approx(road.lanes[sumo_lane].length, abs=0.05)
+        assert lanes[vid].stop_line == pytest.approx(road.lanes[sumo_lane].length - 2.0,
+                                                     abs=0.05)
     assert all(lv.stop_line is None for k, lv in lanes.items() if k not in light_lanes)
+    # every car waits for an intersection at the net's stop line, lights or none
+    assert all(lanes[k].hold == road.lanes[c[-1]].stop_offset for k, c in chains.items())
+    assert {lv.hold for lv in lanes.values()} == {0.0, 2.0}
