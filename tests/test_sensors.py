@@ -1548,3 +1548,41 @@ def test_a_leaving_car_does_not_drive_into_the_sweep_of_a_car_in_the_intersectio
     assert (h.value, h.other) == (True, "p02")
     gone = WorldView(50.1, {"l00": l00}, lanes, spaces, frozenset())
     assert not yield_turn(l00, gone).value
+
+
+def test_a_car_that_has_waited_long_to_leave_its_space_is_let_out():
+    """The fake campaign's stall (seed 1615): l06 waited to leave P_N_out_3 for 240 s, each
+    moment for another car passing in N_out's stream (`passing`). Once a leaving car has
+    stood for `let_out_wait`, a car of ours coming up behind its space stops `park_clear`
+    short of it (cause ``space_leaving``), and standing, no longer holds it."""
+    from courteous.sense.manoeuvre import let_out, passing
+
+    lanes, spaces = _block_views()
+    sp = spaces["P_N_out_3"]
+    lane = lanes[sp.lane]
+    (cx, cy), = [np.mean(np.asarray(sp.corners), axis=0)]
+    s0 = lane.poly.project_1(*sp.start)[0]
+    hd = lane.poly.heading_at(s0)
+    t = 300.0
+    leaver = CarView("l06", cx - 1.5 * math.cos(hd), cy - 1.5 * math.sin(hd), hd,
+                     mode="leave", signal_l=True, stop=True, since=20.0, space=sp.id,
+                     stood=t - DEFAULT_PARAMS.let_out_wait - 5.0, route=(sp.lane,))
+
+    def coming(gap, v=5.0):              # my front `gap` m before the space's start
+        (x, y), = lane.poly.point_at(np.array([s0 - gap - 4.0]))
+        return CarView("l03", float(x), float(y), hd, v=v, mode="drive", since=100.0,
+                       route=(sp.lane,))
+
+    def world(*cars):
+        return WorldView(t, {c.id: c for c in cars}, lanes, spaces, frozenset())
+
+    me = coming(1.5)
+    h = let_out(me, world(me, leaver))
+    assert (h.value, h.cause, h.other) == (True, "space_leaving", "l06")
+    assert not let_out(coming(6.0), world(coming(6.0), leaver)).value      # not yet there
+    assert not let_out(coming(-1.0), world(coming(-1.0), leaver)).value    # alongside: on
+    fresh = replace(leaver, stood=t - 5.0)
+    assert not let_out(me, world(me, fresh)).value        # the article's wait comes first
+    assert passing(leaver, world(me, leaver)).value       # a moving car behind holds it
+    standing = replace(me, v=0.0, stop=True)
+    assert not passing(leaver, world(standing, leaver)).value   # one that stopped does not

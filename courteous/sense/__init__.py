@@ -30,7 +30,8 @@ Conditions (each returns a `Hazard` with its cause and the car it is for):
   `park_clear` behind the space's start (being polite); leaving a space, I count my front
   where my manoeuvre will take it. A physical wait: the parker backs through that stretch.
 - ``space_leaving``: a car is leaving the space I will park in next: I wait `park_clear`
-  behind that space's start.
+  behind that space's start; so do I behind any space a car has stood leaving for
+  `let_out_wait` (`let_out`: in a stream it would wait for good).
 - ``passing``: I am leaving a space, not yet in the lane, and a moving car approaches in
   the lane (or the lane ahead of my space is blocked); or I am about to swing over the lane
   divider (parking, before reversing; leaving) while a car drives alongside in the opposite

@@ -150,6 +150,34 @@ def space_leaving(me: CarView, world: WorldView,
     return NO_HAZARD
 
 
+def let_out(me: CarView, world: WorldView, params: SensorParams = DEFAULT_PARAMS) -> Hazard:
+    """Return a hazard when a car has stood for `let_out_wait` or longer leaving a space
+    ahead of me on my path, its body not yet in the lane (`_committed`), and my front is
+    within `park_clear` of the space's start (plus `release` while I stand), not past it.
+
+    A leaving car waits for the cars that would pass it (`passing`, the article's rule),
+    so in a stream it may wait for good: it is first in the order (a manoeuvre), and a
+    wait up the order is one no car answers. Once it has waited that long, the cars of
+    ours coming up behind its space stop short of it; standing, they no longer hold it
+    (`passing` waits only for moving cars behind), and it pulls out. The bodies in the
+    stretch it merges into still hold it (a physical wait); I stop behind that stretch.
+    """
+    if me.mode not in ("search", "drive"):
+        return NO_HAZARD
+    ctx = _ctx(me, world, params)
+    if ctx.path is None:
+        return NO_HAZARD
+    reach = params.park_clear + (params.release if me.stop else 0.0)
+    for c in ctx.movers:
+        if c.mode != "leave" or c.space not in world.spaces \
+                or world.t - c.stood < params.let_out_wait or _committed(c, world):
+            continue
+        s_start = _space_s(ctx, world.spaces[c.space])
+        if s_start is not None and 0.0 <= s_start - ctx.s_front < reach:
+            return Hazard(True, "space_leaving", c.id)
+    return NO_HAZARD
+
+
 def passing(me: CarView, world: WorldView, params: SensorParams = DEFAULT_PARAMS) -> Hazard:
     """Return a hazard while I leave a space, am not yet in the lane, and the lane is busy.
 

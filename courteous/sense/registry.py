@@ -13,6 +13,7 @@ from courteous.sense.index import _ctx
 from courteous.sense.junction import yield_turn
 from courteous.sense.lane import ahead, red_light
 from courteous.sense.manoeuvre import (
+    let_out,
     oncoming,
     parking_ahead,
     parking_conflict,
@@ -65,6 +66,7 @@ REGISTRY: tuple[Condition, ...] = (
     Condition("oncoming", oncoming, ("passing",), "manoeuvre", True, _MANOEUVRE),
     Condition("space_leaving", space_leaving, ("space_leaving",), "manoeuvre", True,
               frozenset({"search"})),
+    Condition("let_out", let_out, ("space_leaving",), "manoeuvre", True, _DRIVING),
     Condition("parking_ahead", parking_ahead, ("parking_ahead",), "manoeuvre", True,
               _DRIVING | {"leave"}),
     Condition("yield_turn", yield_turn, ("yield_turn",), "junction", True,

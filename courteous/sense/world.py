@@ -206,6 +206,8 @@ class SensorParams:
     (below `moving`) instead of `corridor_margin` (it does not come towards me: what is
     left is my own tracking; a SUMO car held back at the end of its lane beside a turn I
     sweep stands closer than `corridor_margin` to my sweep, and would hold me there);
+    let_out_wait: how long [s] a leaving car stands before the cars coming up behind its
+    space stop to let it out (`courteous.sense.manoeuvre.let_out`);
     standing_wait: how long [s] into its manoeuvre a parking or leaving car still waits for
     a standing car alongside in the opposite lane (`oncoming`); recheck: how often [s] a car
     standing still for a hazard senses again (in between it keeps its inputs: standing is the
@@ -226,6 +228,7 @@ class SensorParams:
     conflict_dist: float = 16.0
     uturn_range: float = 25.0
     standing_wait: float = 10.0
+    let_out_wait: float = 30.0
     recheck: float = 0.2
     moving: float = 0.1
     standing_margin: float = 0.1
