@@ -92,8 +92,14 @@ def test_parked_state_is_the_park_goal_and_the_leave_start(setup):
 
 
 def _stop_lines(block):
-    return [(lane, x, y, h) for tl in block.lights.values()
-            for lane, (x, y, h) in tl.stop_lines.items()]
+    """Return (SUMO lane, x [m], y [m], heading [rad]) of the net's stop line of every lane a
+    light governs (its stopOffset before the junction's border): where a red light holds
+    our cars (`LaneView.hold`), and past which a car the red found there drives on."""
+    from courteous.road.read import read_network
+
+    road = read_network(block.net_path, block.parking_path)
+    return [(lane, *road.lanes[lane].stop_pose) for tl in block.lights.values()
+            for lane in tl.stop_lines]
 
 
 @pytest.mark.slow

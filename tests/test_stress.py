@@ -208,6 +208,18 @@ def test_fresh_seed_runs_that_touched_or_stalled_now_run_clean(seed, tmp_path, c
     _assert_one_run_clean(seed, tmp_path, capsys)
 
 
+@pytest.mark.slow
+@pytest.mark.parametrize("seed", [1320, 1778])
+def test_fresh_seed_runs_that_deadlocked_at_a_junction_now_run_clean(seed, tmp_path, capsys):
+    """Fresh-seed runs (`--seed-base 1000`) with a deadlock at an intersection: 1320, a
+    searcher entering ST took the red light at S_out's end, beyond ST, for one that held
+    a leaver turning off at ST (`courteous.sense.lane.red_holds`); 1778, a car waiting at
+    entry_SW_W's border stood in the sweep of the right turn from W_out (our cars wait at
+    the net's stop line, `courteous.sense.world.LaneView.hold`), and a leaver's front
+    corner over W_in's edge held the car that was to go first (`standing_margin`)."""
+    _assert_one_run_clean(seed, tmp_path, capsys)
+
+
 def _assert_sweep_run_clean(occupancy: float, seed: int, horizon: float, tmp_path) -> None:
     """Replay run (occupancy, seed) of the sweep-default SUMO campaign (`--preset sweep`)
     over its first `horizon` seconds and assert it ran with 0 collisions, 0 deadlocks."""

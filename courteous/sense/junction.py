@@ -25,7 +25,7 @@ from courteous.sense.index import (
 )
 from courteous.sense.lane import red_holds
 from courteous.sense.manoeuvre import leave_reach
-from courteous.sense.order import _committed, priority
+from courteous.sense.order import _committed, _in_next_stretch, priority
 from courteous.sense.world import (
     DEFAULT_PARAMS,
     NO_HAZARD,
@@ -47,9 +47,10 @@ def yield_turn(me: CarView, world: WorldView, params: SensorParams = DEFAULT_PAR
     whose remaining path crosses my path ahead, I keep out of an intersection with a U-turn
     in progress (`_uturn_ahead`), and I do not enter one while a car outside it stands (or
     drives) in the area my body sweeps through it, or stands on my lane just beyond it so
-    that I could not clear it (`_box_blocked`: a body where I must drive, a physical wait,
-    ``Hazard.body``; a leaving car too), nor into the sweep of a car entering it
-    (`_into_sweep`), nor ahead of a car first in the order that is next to go there
+    that I could not clear it (`_box_blocked`), nor into the sweep of a car in it or
+    entering it (`_into_sweep`): physical waits (``Hazard.body``: a body, or the sweep of
+    one in the conflict area, where I would drive next; a leaving car's wait for a
+    sweep is by order), nor ahead of a car first in the order that is next to go there
     (`_waiting_first`). Inside an intersection I
     yield only to a car also inside with priority over me (`priority`: it entered earlier)
     whose remaining path crosses mine ahead of my front (two cars that entered on the same
@@ -69,9 +70,13 @@ def yield_turn(me: CarView, world: WorldView, params: SensorParams = DEFAULT_PAR
         boxed = _box_blocked(ctx, params)
         if boxed is not None:       # a body where I must drive to clear the intersection
             return Hazard(True, "yield_turn", boxed, body=True)
+        swept = _into_sweep(ctx, params)
+        if swept is not None:       # the sweep of a car in the conflict area, just ahead
+            # of my front: driving on, I would stand in it; a manoeuvre's wait is by
+            # order (it keeps no corridor along a lane, and one in its way may wait for it)
+            return Hazard(True, "yield_turn", swept, body=me.mode != "leave")
     if me.mode == "leave":
-        busy = (_into_sweep(ctx, params) if ctx.path is not None and not inside else None
-                ) or _leave_blocked(me, world, params)
+        busy = _leave_blocked(me, world, params)
         return NO_HAZARD if busy is None else Hazard(True, "yield_turn", busy)
     if ctx.path is None:
         return NO_HAZARD
@@ -79,7 +84,7 @@ def yield_turn(me: CarView, world: WorldView, params: SensorParams = DEFAULT_PAR
         uturner = _uturn_ahead(me, world, ctx, params)
         if uturner is not None:
             return Hazard(True, "yield_turn", uturner)
-        blocker = _into_sweep(ctx, params) or _waiting_first(ctx, params)
+        blocker = _waiting_first(ctx, params)
         if blocker is not None:
             return Hazard(True, "yield_turn", blocker)
     a, b = ctx.s_front, min(ctx.path.length - 1e-6, ctx.s_front + params.yield_range)
@@ -534,7 +539,8 @@ def _into_sweep(ctx: _Ctx, params: SensorParams) -> str | None:
     over me (I am outside one), and it never waits for me on this rule; nor does a car
     entering it, unless I am entering too: then I yield only to one ahead of me in the
     order (`priority`), nor when my body already lies in its sweep (it waits for me,
-    `_box_blocked`). So I do not drive up to the border into the sweep of a car that
+    `_box_blocked`) or in its next stretch (`_in_next_stretch`: it waits for me by
+    `ahead`; my wait is physical, and both would stand). So I do not drive up to the border into the sweep of a car that
     has begun to cross, where it would have to stop for my body with its own in my way.
     A car behind me that drives my way or turns onto my lane is a follower, not one to
     wait for."""
@@ -551,8 +557,8 @@ def _into_sweep(ctx: _Ctx, params: SensorParams) -> str | None:
                 if ln is None or not ln.junction or lid in me.route:
                     break
                 rest.append(ln)
-            if rest:
-                cand.append((i, rest))
+            if rest and not _in_next_stretch(me, o, world, params):
+                cand.append((i, rest))      # (my body in its next stretch: it waits for me)
             continue
         if (o.route and o.route[0] in me.route) or not entering(o, world):
             continue                # a leader on my lane, or not entering
@@ -563,7 +569,7 @@ def _into_sweep(ctx: _Ctx, params: SensorParams) -> str | None:
             mine = priority(me, world) if mine is None else mine
             if not priority(o, world) < mine:
                 continue            # both entering: the one first in the order goes
-        if _in_sweep_of(me, o, paths, params):
+        if _in_sweep_of(me, o, paths, params) or _in_next_stretch(me, o, world, params):
             continue                # I stand in its way: it waits for me (`_box_blocked`)
         cand.append((i, paths))
     if not cand:
