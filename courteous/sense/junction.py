@@ -542,8 +542,8 @@ def _into_sweep(ctx: _Ctx, params: SensorParams) -> str | None:
     `_box_blocked`) or in its next stretch (`_in_next_stretch`: it waits for me by
     `ahead`; my wait is physical, and both would stand). So I do not drive up to the
     border into the sweep of a car that has begun to cross, where it would have to stop
-    for my body with its own in my way. A car behind me that drives my way or turns onto my lane is a follower, not one to
-    wait for."""
+    for my body with its own in my way. A car behind me that drives my way or turns onto
+    my lane is a follower, not one to wait for."""
     me, world = ctx.me, ctx.world
     jn = _junction_movers(world)
     cand: list[tuple[int, list[LaneView]]] = []
