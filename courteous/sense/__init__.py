@@ -54,6 +54,7 @@ from courteous.sense.index import in_junction, visible
 from courteous.sense.junction import yield_turn
 from courteous.sense.lane import ahead, red_light
 from courteous.sense.manoeuvre import (
+    let_out,
     next_space,
     oncoming,
     parking_ahead,
@@ -89,7 +90,7 @@ __all__ = [
     "CONDITIONS", "DEFAULT_PARAMS", "MODES", "NO_HAZARD", "REGISTRY", "CarView", "Condition",
     "Hazard", "LaneView", "Polyline", "SensorParams", "SpaceView", "WorldView", "ahead",
     "claim_yields", "claimed_poses", "first_hazard", "hazard", "hazards", "holds",
-    "in_junction", "is_physical",
+    "in_junction", "is_physical", "let_out",
     "next_space", "oncoming", "park", "parking_ahead", "parking_conflict", "passing",
     "priority", "red_light",
     "space_free", "space_leaving", "visible", "wait_for", "yield_turn",
