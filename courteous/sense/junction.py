@@ -213,19 +213,12 @@ def _swept_area(lane: LaneView, length: float, width: float, rear_overhang: floa
     return hit
 
 
-def _body_margin(c: CarView, params: SensorParams) -> float:
-    """Return the margin [m] a swept body keeps to car c's body: `standing_margin` while c
-    stands, else `corridor_margin` (as `ahead` keeps it on a bend)."""
-    if abs(c.v) <= params.moving:
-        return min(params.standing_margin, params.corridor_margin)
-    return params.corridor_margin
-
-
 def _in_sweep_of(me: CarView, c: CarView, paths: list[LaneView], params: SensorParams
                  ) -> bool:
     """Return whether my body lies in the area car c sweeps along `paths` (`_swept_area`,
-    grown by `_body_margin` of mine): then c waits for me there (`_box_blocked`)."""
-    m = _body_margin(me, params)
+    grown by the margin kept to me, `SensorParams.body_margin`): then c waits for me
+    there (`_box_blocked`)."""
+    m = params.body_margin(me.v)
     return any(_swept_area(ln, c.length, c.width, c.rear_overhang, m).intersects(me.body)
                for ln in paths)
 
@@ -274,14 +267,14 @@ def _box_blocked(ctx: _Ctx, params: SensorParams) -> str | None:
     paths, beyond = _next_paths(me, world)
     if not paths or not _about_to_enter(ctx, paths, params):
         return None
-    widest = max(params.corridor_margin, params.standing_margin)
-    boxes = [_swept_box(ln, me.length, me.width, me.rear_overhang, widest) for ln in paths]
+    boxes = [_swept_box(ln, me.length, me.width, me.rear_overhang, params.corridor_margin)
+             for ln in paths]              # the widest margin: the boxes hold every area
     jn = _junction_movers(world)
     for c in ctx.movers:
         if c.id in jn:
             continue
         r = _radius(c)
-        m = _body_margin(c, params)
+        m = params.body_margin(c.v)
         for ln, (x0, y0, x1, y1) in zip(paths, boxes, strict=True):
             if c.x + r < x0 or c.x - r > x1 or c.y + r < y0 or c.y - r > y1:
                 continue             # the body lies outside the area's bounding box
@@ -296,7 +289,7 @@ def _box_blocked(ctx: _Ctx, params: SensorParams) -> str | None:
             # I would creep into the intersection a little at each of its starts)
         band, (x0, y0, x1, y1) = _exit_band(beyond, paths[-1].shape[-1],
                                             me.length + params.safe_gap,
-                                            me.width / 2 + _body_margin(c, params))
+                                            me.width / 2 + params.body_margin(c.v))
         r = _radius(c)
         if c.x + r < x0 or c.x - r > x1 or c.y + r < y0 or c.y - r > y1:
             continue

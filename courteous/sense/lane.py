@@ -248,16 +248,15 @@ def ahead(me: CarView, world: WorldView, params: SensorParams = DEFAULT_PARAMS) 
     s_out, lat_out, s_ref, _ = ctx.project_some(cand)
     # a car standing still keeps `standing_margin` from my corridor's edge, not
     # `corridor_margin` (it does not come towards me), as on a bend
-    cut = params.corridor_margin - min(params.standing_margin, params.corridor_margin)
-    half_c = np.array([ctx.corridor_half - (cut if abs(ctx.vis[i].v) <= params.moving else 0.0)
+    half_c = np.array([ctx.corridor_half
+                       - (params.corridor_margin - params.body_margin(ctx.vis[i].v))
                        for i in cand])
     inside = ((s_out >= ctx.s_front) & (s_out <= ctx.s_front + keep)
               & (np.abs(lat_out) <= half_c[:, None]) & (s_out < ctx.path.length - 1e-6))
     first = np.where(inside, s_out, np.inf).min(axis=1)
     if bend:
         others = [ctx.vis[i] for i in cand]
-        margin = [params.corridor_margin if abs(c.v) > params.moving
-                  else min(params.standing_margin, params.corridor_margin) for c in others]
+        margin = [params.body_margin(c.v) for c in others]
         swept = ctx.swept_first(np.stack([c.samples for c in others]), keep, margin)
         first = np.minimum(first, ctx.s_front + swept)
     mine = None
@@ -289,8 +288,7 @@ def ahead(me: CarView, world: WorldView, params: SensorParams = DEFAULT_PARAMS) 
                 # body and comes after me is left to the rule below
                 mine = priority(me, world) if mine is None else mine
                 if not (mine < priority(c, world) and _leads_back(world, c.id, me.id)):
-                    m = (params.corridor_margin if abs(c.v) > params.moving
-                         else min(params.standing_margin, params.corridor_margin))
+                    m = params.body_margin(c.v)
                     gap = _claim_gap(ctx, c, keep, float(half_c[i]), bend, m)
                     if math.isfinite(gap):
                         h = Hazard(True, "safe_distance", c.id)
@@ -318,8 +316,7 @@ def ahead(me: CarView, world: WorldView, params: SensorParams = DEFAULT_PARAMS) 
             hit = (s >= ctx.s_front) & (s <= reach) & (np.abs(lat) <= half_c[i])
             gap = max(0.0, float(s[hit].min()) - ctx.s_front) if hit.any() else math.inf
             if cross_bend:
-                m = (params.corridor_margin if abs(c.v) > params.moving
-                     else min(params.standing_margin, params.corridor_margin))
+                m = params.body_margin(c.v)
                 gap = min(gap, float(ctx.swept_first(swept_c[None], reach - ctx.s_front,
                                                      [m])[0]))
             if not math.isfinite(gap):

@@ -130,13 +130,11 @@ def _in_next_stretch(me: CarView, c: CarView, world: WorldView, params: SensorPa
         keep = params.safe_gap + (params.release if c.stop else 0.0)
         s, lat = cc.path.project(me.samples)
         half = cc.corridor_half       # less, standing, by what `standing_margin` spares
-        if abs(me.v) <= params.moving:
-            half -= params.corridor_margin - min(params.standing_margin, params.corridor_margin)
+        half -= params.corridor_margin - params.body_margin(me.v)
         out = bool(((s >= cc.s_front) & (s <= cc.s_front + keep)
                     & (s < cc.path.length - 1e-6) & (np.abs(lat) <= half)).any())
         if not out and cc.bends(keep):      # on a bend: c's swept body (`ahead`)
-            m = (params.corridor_margin if abs(me.v) > params.moving
-                 else min(params.standing_margin, params.corridor_margin))
+            m = params.body_margin(me.v)
             out = bool(np.isfinite(cc.swept_first(me.samples[None], keep, [m])[0]))
     world.cache[key] = (me, c, out)
     return out

@@ -234,6 +234,14 @@ class SensorParams:
     standing_margin: float = 0.1
     aligned: float = math.radians(45.0)
 
+    def body_margin(self, v: float) -> float:
+        """Return the margin [m] a swept body or corridor keeps to a car at speed `v`
+        [m/s]: `standing_margin` while it stands (within `moving`; never more than
+        `corridor_margin`), else `corridor_margin`."""
+        if abs(v) <= self.moving:
+            return min(self.standing_margin, self.corridor_margin)
+        return self.corridor_margin
+
 
 DEFAULT_PARAMS = SensorParams()
 
