@@ -8,9 +8,12 @@ leavers, 0-10 SUMO through cars (in SUMO only) and a horizon drawn in ``--horizo
 fake world or in SUMO (``--simulator``), one process per run, ``--workers`` at a time. One
 JSON line per finished run goes to OUT/stress.jsonl (a killed campaign keeps every finished
 run; ``--resume`` runs only the missing ones). OUT/campaign.json records the campaign's
-settings (net, runs, seed base, horizon, simulator, preset, seeds): ``--resume`` takes from
-it what is not given, refuses a setting given that differs (more ``--runs`` extend the
-campaign), and refuses rows of OUT/stress.jsonl that are other runs than the settings draw.
+settings (net, runs, seed base, horizon, simulator, preset, seeds) and the fingerprint of
+the code and data the runs depend on (`courteous.fingerprint`; each row records it too):
+``--resume`` takes from it what is not given, refuses a setting given that differs (more
+``--runs`` extend the campaign), refuses rows of OUT/stress.jsonl that are other runs than
+the settings draw, and refuses to go on with other code than the campaign's: a campaign
+that stops and resumes, over days if need be, is one campaign of one code.
 A run's folder OUT/runs/<index> keeps its events, demand and summary; its trajectories only
 when it had a collision, a deadlock or an error flag, or with ``--keep-all`` (a clean
 fake-world run's trajectories take about 10 MB, a SUMO run's 100 MB). A full disk, SIGINT or
@@ -137,16 +140,18 @@ def _lighten(run_dir: Path) -> None:
             p.rmdir()
 
 
-def execute(run: StressRun, net: str, out: str, keep_all: bool = True) -> dict[str, Any]:
+def execute(run: StressRun, net: str, out: str, keep_all: bool = True,
+            code: str | None = None) -> dict[str, Any]:
     """Run one campaign run into OUT/runs/<index> and return its row (never raises; a
-    full disk sets ``disk_full`` in the row). Unless `keep_all`, a clean run (no collision,
+    full disk sets ``disk_full`` in the row), with `code`, the campaign's code fingerprint
+    (`courteous.fingerprint`), as ``code``. Unless `keep_all`, a clean run (no collision,
     deadlock or error flag) keeps only `LIGHT_FILES`."""
     from courteous import article
     from courteous.runlog import read_events
     from courteous.scenario import make_demand
     from courteous.sim.net import read_block
 
-    row: dict[str, Any] = asdict(run)
+    row: dict[str, Any] = {**asdict(run), "code": code}
     t0 = time.perf_counter()
     try:
         block = read_block(net)
@@ -291,15 +296,16 @@ def _flag(key: str) -> str:
 
 
 def read_campaign(path: Path) -> dict[str, Any]:
-    """Return the settings a campaign file records, checked; ConfigError naming the file
-    when it is not one (unreadable, other keys, or a value the command line would refuse)."""
+    """Return the settings a campaign file records and its code fingerprint (``code``),
+    checked; ConfigError naming the file when it is not one (unreadable, other keys, or a
+    value the command line would refuse)."""
     try:
         data = json.loads(path.read_text(encoding="utf-8"))
     except (OSError, UnicodeDecodeError, json.JSONDecodeError) as exc:
         raise ConfigError(f"{path}: not a stress campaign file ({exc})") from None
     bad = None
-    if not isinstance(data, dict) or set(data) != set(DEFAULTS):
-        bad = f"its keys must be {sorted(DEFAULTS)}"
+    if not isinstance(data, dict) or set(data) != set(DEFAULTS) | {"code"}:
+        bad = f"its keys must be {sorted(set(DEFAULTS) | {'code'})}"
     else:
         checks = {"net": lambda v: v is None or isinstance(v, str),
                   "runs": lambda v: type(v) is int and v >= 1,
@@ -307,7 +313,8 @@ def read_campaign(path: Path) -> dict[str, Any]:
                   "horizon": lambda v: isinstance(v, str),
                   "simulator": lambda v: v in ("fake", "sumo"),
                   "preset": lambda v: v in ("random", "sweep"),
-                  "seeds": lambda v: type(v) is int and v >= 1}
+                  "seeds": lambda v: type(v) is int and v >= 1,
+                  "code": lambda v: isinstance(v, str) and len(v) == 16}
         bad = next((f"{k} {data[k]!r}" for k, ok in checks.items() if not ok(data[k])), None)
         if bad is None:
             try:
@@ -323,7 +330,8 @@ def campaign_settings(args: argparse.Namespace, out: Path) -> dict[str, Any]:
     """Return the settings of the campaign to run in `out`: those given on the command line,
     the rest from the defaults (`DEFAULTS`) or, with ``--resume``, from the campaign's file
     (`CAMPAIGN`). On a resume a setting given that differs from the recorded one is a
-    ConfigError naming both, but ``--runs``: more runs extend the campaign."""
+    ConfigError naming both, but ``--runs``: more runs extend the campaign. The recorded
+    code fingerprint is returned as ``code`` (absent for a new campaign)."""
     given = {k: getattr(args, k) for k in DEFAULTS if getattr(args, k) is not None}
     if "horizon" in given:
         lo, hi = _horizon(given["horizon"])
@@ -340,13 +348,19 @@ def campaign_settings(args: argparse.Namespace, out: Path) -> dict[str, Any]:
     return {**DEFAULTS, **given}
 
 
-def _check_rows(plan: list[StressRun], done: dict[int, dict[str, Any]], log: Path) -> None:
+def _check_rows(plan: list[StressRun], done: dict[int, dict[str, Any]], log: Path,
+                code: str) -> None:
     """ConfigError when a finished row of `log` is another run than the plan's of its index
-    (a resume with other settings than the campaign's)."""
+    (a resume with other settings than the campaign's), or was made by other code than
+    `code` (its fingerprint)."""
     for r in plan:
         row = done.get(r.index)
         if row is None:
             continue
+        if row.get("code") != code:
+            raise ConfigError(f"--resume: {log} has run {r.index} made by other code "
+                              f"(fingerprint {row.get('code')}, this code {code}): a "
+                              "campaign is one code's; start a new one with another --out")
         other = [k for k, v in asdict(r).items() if row.get(k) != v]
         if other:
             k = other[0]
@@ -390,8 +404,16 @@ def main(argv: list[str] | None = None) -> int:
             hz = _horizon(cfg["horizon"])
             plan = [draw_run(i, cfg["seed_base"], hz, cfg["simulator"])
                     for i in range(cfg["runs"])]
+        from courteous.fingerprint import code_fingerprint
+
+        code = code_fingerprint(net)
+        if cfg.get("code", code) != code:
+            raise ConfigError(f"--resume: {out / CAMPAIGN} is a campaign of other code "
+                              f"(fingerprint {cfg['code']}, this code {code}): a campaign "
+                              "is one code's; start a new one with another --out")
+        cfg["code"] = code
         done = read_rows(log)
-        _check_rows(plan, done, log)
+        _check_rows(plan, done, log, code)
         out.mkdir(parents=True, exist_ok=True)
         from courteous.sweep import write_settings
 
@@ -415,7 +437,8 @@ def main(argv: list[str] | None = None) -> int:
     stopped = False
     try:
         with stop_on_signals(), open(log, "a", encoding="utf-8") as fh:
-            pending = {pool.submit(execute, r, net, str(out), args.keep_all) for r in todo}
+            pending = {pool.submit(execute, r, net, str(out), args.keep_all, code)
+                       for r in todo}
             while pending:
                 finished, pending = wait(pending, return_when=FIRST_COMPLETED)
                 for f in finished:

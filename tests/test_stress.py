@@ -11,6 +11,7 @@ import pytest
 
 from courteous import stress
 from courteous.errors import ConfigError
+from courteous.fingerprint import code_fingerprint
 from courteous.resources import block_net
 
 
@@ -87,9 +88,9 @@ def test_a_net_that_is_not_the_block_is_one_line_before_any_run(capsys, tmp_path
     assert not (tmp_path / "o").exists()
 
 
-def _collide(run, net, out, keep_all=True):
+def _collide(run, net, out, keep_all=True, code=None):
     """A stand-in for `stress.execute`: run 1 has a collision."""
-    return {**stress.asdict(run), "status": "ok", "collisions": int(run.index == 1),
+    return {**stress.asdict(run), "code": code, "status": "ok", "collisions": int(run.index == 1),
             "deadlocks": 0, "errors": 0, "min_clearance": -0.1 if run.index == 1 else 0.5,
             "parked": 1, "exited": 0, "unparked_while_free": 0, "wall_s": 0.0}
 
@@ -109,12 +110,12 @@ def test_a_collision_is_loud_and_exits_1_and_resume_runs_only_the_missing(tmp_pa
     assert sorted(r["index"] for r in rows) == [0, 1, 2, 3]           # run 3 added once
 
 
-def _disk_full(run, net, out, keep_all=True):
+def _disk_full(run, net, out, keep_all=True, code=None):
     """A stand-in for `stress.execute`: runs from 2 on find the disk full."""
     if run.index >= 2:
-        return {**stress.asdict(run), "status": "failed", "disk_full": True, "wall_s": 0.0,
-                "error": "OSError: [Errno 28] No space left on device"}
-    return _collide(run, net, out)
+        return {**stress.asdict(run), "code": code, "status": "failed", "disk_full": True,
+                "wall_s": 0.0, "error": "OSError: [Errno 28] No space left on device"}
+    return _collide(run, net, out, code=code)
 
 
 def test_a_full_disk_stops_the_campaign_in_one_line_and_keeps_what_finished(
@@ -279,7 +280,8 @@ def test_resume_takes_the_campaigns_settings_and_refuses_others(tmp_path, capsys
                         *args]) == 1
     capsys.readouterr()
     recorded = json.loads((out / "campaign.json").read_text())
-    assert recorded == {**stress.DEFAULTS, "runs": 2, "seed_base": 1000, "horizon": "300,400"}
+    assert recorded == {**stress.DEFAULTS, "runs": 2, "seed_base": 1000, "horizon": "300,400",
+                        "code": code_fingerprint(block_net())}
     assert stress.main(["--runs", "3", "--resume", *args]) == 1
     rows = stress.read_rows(out / "stress.jsonl")
     assert sorted(rows) == [0, 1, 2] and rows[2]["seed"] == 1002
@@ -302,6 +304,35 @@ def test_resume_takes_the_campaigns_settings_and_refuses_others(tmp_path, capsys
                    "campaign file (runs 0)")
     assert stress.main(["--resume", "--out", str(tmp_path / "none"), "--no-progress"]) == 2
     assert "holds no campaign to resume" in capsys.readouterr().err
+
+
+def test_resume_refuses_a_campaign_of_other_code(tmp_path, capsys, monkeypatch):
+    """A campaign is one code's: ``--resume`` after the code changed (another fingerprint in
+    the campaign file, or in a row when the file is gone) is one line naming both
+    fingerprints, exit 2, and no run is added."""
+    monkeypatch.setattr(stress, "execute", _collide)
+    out = tmp_path / "k"
+    args = ["--out", str(out), "--no-progress", "--workers", "1"]
+    assert stress.main(["--runs", "1", "--seed-base", "7", *args]) == 0
+    capsys.readouterr()
+    rows = stress.read_rows(out / "stress.jsonl")
+    code = code_fingerprint(block_net())
+    assert rows[0]["code"] == code
+    cfile = out / "campaign.json"
+    cfile.write_text(json.dumps({**json.loads(cfile.read_text()), "code": "0" * 16}))
+    assert stress.main(["--runs", "2", "--resume", *args]) == 2
+    err = capsys.readouterr().err.strip()
+    assert err == (f"python -m courteous.stress: --resume: {cfile} is a campaign of other "
+                   f"code (fingerprint {'0' * 16}, this code {code}): a campaign is one "
+                   "code's; start a new one with another --out")
+    cfile.unlink()
+    log = out / "stress.jsonl"
+    log.write_text(json.dumps({**rows[0], "code": "f" * 16}) + "\n")
+    assert stress.main(["--runs", "2", "--seed-base", "7", "--resume", *args]) == 2
+    err = capsys.readouterr().err.strip()
+    assert err.startswith(f"python -m courteous.stress: --resume: {log} has run 0 made by "
+                          f"other code (fingerprint {'f' * 16}, this code {code})")
+    assert len(stress.read_rows(log)) == 1
 
 
 @pytest.mark.parametrize("sig", ["SIGTERM", "SIGINT"])
