@@ -605,10 +605,12 @@ class CosimConfig:
     inserted (it waits at its entry until then): a small margin against overlap, not a
     following gap, since from any gap its own sensors keep it behind a car ahead, and a
     car standing in a space beside its start may be as close as cars passing it are;
-    search_cap: how many searching cars the lanes may hold beyond the free spaces (None: no
-    cap). A new searcher waits at its entry while as many search with no space left for
-    them (`Cosim._admits`): more than the lanes hold would fill a cycle of lanes from
-    junction to junction, a gridlock that no right of way resolves (`search_capacity`)."""
+    search_cap: how many cars of ours the lanes may hold on the move (None: no cap). A new
+    searcher waits at its entry while as many of our cars are in the block and not parked
+    (`Cosim._admits`): searching, parking, leaving or driving out, each takes room on the
+    lanes until it stands in its space or has left; more than the lanes hold would fill a
+    cycle of lanes from junction to junction, a gridlock that no right of way resolves
+    (`search_capacity`)."""
 
     horizon: float = 600.0
     sensors: SensorParams = SensorParams()
@@ -625,10 +627,11 @@ def search_capacity(lanes: Mapping[str, LaneView], spaces: Mapping[str, SpaceVie
                     sensors: SensorParams = DEFAULT_PARAMS) -> int:
     """Return the `CosimConfig.search_cap` of a road: a quarter of the cars that fit queued
     (a car's length plus `safe_gap` each) on the lanes with spaces beside them, the lanes
-    the searchers circle. A quarter: the searchers share one direction of travel around a
-    block (half the lanes), and a queue at each light and intersection with no car in its
-    box holds about half of its lane (the fake-world stress campaign's stalls at the block,
-    `python -m courteous.stress`, all had more than that many searchers with no space)."""
+    the searchers circle. A quarter: the cars may all share one direction of travel around
+    a block (half the lanes), and a queue at each light and intersection with no car in its
+    box holds about half of its lane (in the fake-world stress campaign's stalls at the
+    block, `python -m courteous.stress`, more than that many cars were on the move, with or
+    without a space left for them)."""
     search = {sp.lane for sp in spaces.values()}
     total = sum(lanes[lid].poly.length for lid in search if lid in lanes)
     return max(1, int(total / (vehicle.length + sensors.safe_gap) / 4))
@@ -871,24 +874,15 @@ class Cosim:
 
     def _admits(self, c: Controller) -> bool:
         """Return whether a new car may enter under `CosimConfig.search_cap`: any car but a
-        searcher, and a searcher while fewer than the cap search with no free space left
-        for them (the searchers in, less the spaces that no car is parked in, parking into
-        or leaving)."""
+        searcher, and a searcher while fewer than the cap of our cars are on the move in
+        the block (every automaton-driven car not parked: searching, parking, leaving or
+        driving out)."""
         cap = self.config.search_cap
         if cap is None or not isinstance(c, AutomatonController) or c.base_mode != "search":
             return True
-        searching, held = 0, set()
-        for o in self.controllers.values():
-            if isinstance(o, ParkedController):
-                held.add(o.space)
-                continue
-            mode = o.mode()
-            if mode == "search":
-                searching += 1
-            elif mode in ("parked", "park", "leave"):
-                held.add(o._info().space)
-        free = len(self.spaces) - len(held & self.spaces.keys())
-        return searching - free < cap
+        moving = sum(1 for o in self.controllers.values()
+                     if isinstance(o, AutomatonController) and o.mode() != "parked")
+        return moving < cap
 
     def _entry_clear(self, c: Controller, t: float) -> bool:
         """Return whether car `c`'s body at its start pose is at least the insertion

@@ -436,12 +436,12 @@ def test_a_step_leaves_no_cyclic_garbage(policies):
     assert found < 20, f"{found} objects in reference cycles after 200 steps"
 
 
-def test_a_searcher_waits_at_its_entry_while_the_lanes_hold_the_cap_beyond_the_free_spaces(
+def test_a_searcher_waits_at_its_entry_while_the_cap_of_our_cars_is_on_the_move(
         tmp_path, policies):
-    """`CosimConfig.search_cap`: with 2 free spaces and a cap of 1, searchers enter while
-    fewer than 1 search beyond the free spaces (0, 1 and 2 searching: 2 - 2 = 0 < 1); a
-    fourth waits at its entry while three search (3 - 2 = 1); a car of another mode is
-    never held."""
+    """`CosimConfig.search_cap`: with a cap of 3, a car driving out (``d``, never held
+    itself) and two searchers enter, and the other two searchers wait at their entries
+    while three of our cars are on the move, though 2 spaces are free (free spaces give no
+    room on the lanes: a searcher circles until it finds one)."""
     from courteous.cosim import search_capacity
     from courteous.sense import SpaceView
 
@@ -450,16 +450,16 @@ def test_a_searcher_waits_at_its_entry_while_the_lanes_hold_the_cap_beyond_the_f
                                  (70.0 + 7 * k, -1.5), (77.0 + 7 * k, -1.5)) for k in range(2)}
     sim = fake(red_until=1000.0)                       # all wait at the light: none leaves
     cs = Cosim(sim, LANES, spaces, RunLog(tmp_path / "run"),
-               CosimConfig(horizon=2.0, search_cap=1))
+               CosimConfig(horizon=2.0, search_cap=3))
+    cs.add(car("d", 49.0, policies), at=0.0)
     for k in range(4):
         c = car(f"s{k}", 1.0 + 12.0 * k, policies)
         c.base_mode = "search"
         cs.add(c, at=0.0)
-    cs.add(car("d", 49.0, policies), at=0.0)
     cs.run()
     cs.close()
     entered = {e["car"] for e in read_events(tmp_path / "run") if e["type"] == "enter"}
-    assert entered == {"s0", "s1", "s2", "d"}
+    assert entered == {"d", "s0", "s1"}
     # the cap of a road: a quarter of the cars that fit queued on its lanes with spaces
     assert search_capacity(LANES, spaces) == int(60.0 / (5.1 + 3.0) / 4)          # 1
     assert search_capacity(LANES, {}) == 1

@@ -221,6 +221,20 @@ def test_fresh_seed_runs_that_deadlocked_at_a_junction_now_run_clean(seed, tmp_p
     _assert_one_run_clean(seed, tmp_path, capsys)
 
 
+@pytest.mark.slow
+@pytest.mark.parametrize("seed", [1615, 1779])
+def test_fresh_seed_runs_whose_lanes_filled_with_our_cars_now_run_clean(seed, tmp_path,
+                                                                       capsys):
+    """Fresh-seed runs (`--seed-base 1000`) that stalled with up to 33 and 37 of our cars
+    on the move in the block at once: 1615, 29 searchers for 25 free spaces and 8 leavers
+    within 60 s (a cap on the searchers with no space left held none back); 1779, 37
+    searchers for 12 free spaces and 8 leavers. The clockwise ring stood full from light
+    to light (1779 at 300 s: 25 of 29 cars standing), and leavers waited over 240 s to get
+    out into it. A new searcher now waits at its entry while `CosimConfig.search_cap` of
+    our cars are on the move, whether or not a space is left for them."""
+    _assert_one_run_clean(seed, tmp_path, capsys)
+
+
 def _assert_sweep_run_clean(occupancy: float, seed: int, horizon: float, tmp_path) -> None:
     """Replay run (occupancy, seed) of the sweep-default SUMO campaign (`--preset sweep`)
     over its first `horizon` seconds and assert it ran with 0 collisions, 0 deadlocks."""
