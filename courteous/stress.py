@@ -20,8 +20,11 @@ fake-world run's trajectories take about 10 MB, a SUMO run's 100 MB). A full dis
 SIGTERM stops the campaign with one line; every run finished before it is kept, and the
 workers end with it (the runs under way are dropped). At the end it prints the totals:
 collisions, deadlocks, runs that failed, and searchers left unparked while a space was free
-(`unparked_while_free`) and exits 1 when any run had a collision or a deadlock or failed,
-else 0.
+(`unparked_while_free`), then one line per run with a collision, a deadlock or an error
+flag, or that failed, with the command that replays it alone, draws every run at its
+occupancy and number of cars in OUT/stress.png, and exits 1 when any run had a collision
+or a deadlock or failed, else 0. ``--report`` does the same from OUT without running
+anything (a campaign under way, or one that another code made).
 
 ``--preset sweep`` runs the sweep's default demand instead (20 searchers, 3 leavers,
 10 through cars, a 300 s window, 1500 s) over occupancies 0.5-0.95 in 8 levels, seeds
@@ -271,6 +274,9 @@ def build_parser() -> argparse.ArgumentParser:
                    help="keep every run's trajectories (default: only those of runs with a "
                         "collision, deadlock or error flag)")
     p.add_argument("--no-progress", action="store_true", help="no progress bar")
+    p.add_argument("--report", action="store_true",
+                   help="run nothing: print the totals and the failed runs of the campaign "
+                        "in OUT (finished or not) and draw OUT/stress.png")
     return p
 
 
@@ -349,15 +355,15 @@ def campaign_settings(args: argparse.Namespace, out: Path) -> dict[str, Any]:
 
 
 def _check_rows(plan: list[StressRun], done: dict[int, dict[str, Any]], log: Path,
-                code: str) -> None:
+                code: str | None) -> None:
     """ConfigError when a finished row of `log` is another run than the plan's of its index
     (a resume with other settings than the campaign's), or was made by other code than
-    `code` (its fingerprint)."""
+    `code` (its fingerprint; None: any code's)."""
     for r in plan:
         row = done.get(r.index)
         if row is None:
             continue
-        if row.get("code") != code:
+        if code is not None and row.get("code") != code:
             raise ConfigError(f"--resume: {log} has run {r.index} made by other code "
                               f"(fingerprint {row.get('code')}, this code {code}): a "
                               "campaign is one code's; start a new one with another --out")
@@ -369,12 +375,116 @@ def _check_rows(plan: list[StressRun], done: dict[int, dict[str, Any]], log: Pat
                               "--horizon, --simulator and --preset")
 
 
+def replay_command(row: dict[str, Any], cfg: dict[str, Any]) -> str | None:
+    """Return the command that runs one randomised campaign run alone (its seed as the
+    seed base draws the same demand and horizon), None for a ``--preset sweep`` run."""
+    if cfg.get("preset") == "sweep":
+        return None
+    net = f" --net {cfg['net']}" if cfg.get("net") else ""
+    sim = " --simulator sumo" if row.get("simulator") == "sumo" else ""
+    return (f"python -m courteous.stress --runs 1 --seed-base {row['seed']} --horizon "
+            f"{cfg['horizon']}{sim}{net} --out runs/replay-{row['seed']}")
+
+
+def failed_lines(rows: list[dict[str, Any]], cfg: dict[str, Any]) -> list[str]:
+    """Return one line per run with a collision, a deadlock or an error flag, or that
+    failed: what it was, what went wrong, and the command that replays it."""
+    out = []
+    for r in sorted(rows, key=lambda r: r["index"]):
+        ok = r.get("status") == "ok"
+        what = ([f"{r['collisions']} collisions"] if ok and r.get("collisions") else []) + (
+            [f"{r['deadlocks']} deadlocks"] if ok and r.get("deadlocks") else []) + (
+            [f"{r['errors']} error flags"] if ok and r.get("errors") else []) + (
+            [f"failed: {r.get('error', '?')}"] if not ok else [])
+        if not what:
+            continue
+        cmd = replay_command(r, cfg)
+        out.append(f"  run {r['index']} (seed {r['seed']}, occupancy {r['occupancy']:g}, "
+                   f"{r['parkers']} searchers, {r['leavers']} leavers, window "
+                   f"{r['window']:g} s, {r['horizon']:g} s): {', '.join(what)}"
+                   + (f"; replay: {cmd}" if cmd else ""))
+    return out
+
+
+def plot_campaign(rows: list[dict[str, Any]], path: Path, title: str, by_seed: bool = False
+                  ) -> Path:
+    """Draw every run of a campaign at its occupancy (x) and its cars of ours (y: searchers
+    and leavers; its seed when `by_seed`, for the sweep preset, whose runs all have the
+    same cars): a grey dot when clean, an orange triangle for a deadlock, a red cross for a
+    collision, a black square for a failed run. Writes `path` (PNG) and returns it."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    kinds = {"clean": ("o", "#9a9a9a", 12), "deadlock": ("^", "tab:orange", 40),
+             "collision": ("X", "tab:red", 60), "failed": ("s", "black", 40)}
+    groups: dict[str, tuple[list[float], list[float]]] = {k: ([], []) for k in kinds}
+    for r in rows:
+        if r.get("status") != "ok":
+            k = "failed"
+        elif r.get("collisions"):
+            k = "collision"
+        elif r.get("deadlocks"):
+            k = "deadlock"
+        else:
+            k = "clean"
+        groups[k][0].append(float(r["occupancy"]))
+        groups[k][1].append(float(r["seed"] if by_seed else r["parkers"] + r["leavers"]))
+    fig, ax = plt.subplots(figsize=(7.0, 4.2), dpi=110)
+    for k, (marker, colour, size) in kinds.items():
+        xs, ys = groups[k]
+        if xs:
+            ax.scatter(xs, ys, marker=marker, c=colour, s=size, label=f"{k} ({len(xs)})",
+                       zorder=3 if k != "clean" else 2, linewidths=0.5)
+    ax.set_xlabel("initial occupancy")
+    ax.set_ylabel("seed" if by_seed else "our cars (searchers + leavers)")
+    ax.set_title(title, fontsize=9)
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=8, loc="upper left", framealpha=0.9)
+    fig.tight_layout()
+    fig.savefig(path)
+    plt.close(fig)
+    return path
+
+
+def report(rows: dict[int, dict[str, Any]], cfg: dict[str, Any], out: Path, log: Path,
+           wall: float | None) -> int:
+    """Write OUT/totals.json and OUT/stress.png, print the totals line and one line per
+    failed run; return 1 when a run had a collision or a deadlock or failed, else 0."""
+    tot = totals(list(rows.values()))
+    if wall is not None:
+        tot["campaign_wall_s"] = round(wall, 1)
+    (out / "totals.json").write_text(json.dumps(tot, indent=2) + "\n")
+    loud = tot["collisions"] or tot["deadlocks"] or tot["failed"]
+    took = f"{tot['campaign_wall_s']} s; " if wall is not None else ""
+    print(("FAILED: " if loud else "") +
+          f"{tot['runs']} runs ({tot['cars']} cars): {tot['collisions']} collisions in "
+          f"{tot['runs_with_collisions']} runs, {tot['deadlocks']} deadlocks in "
+          f"{tot['runs_with_deadlocks']} runs, {tot['failed']} failed, "
+          f"{tot['unparked_while_free']} searchers unparked while a space was free, "
+          f"{tot['sumo_collisions']} overlaps of two SUMO cars (SUMO's own), "
+          f"smallest clearance {tot['min_clearance']} m; {took}{log}")
+    for line in failed_lines(list(rows.values()), cfg):
+        print(line)
+    if rows:
+        plot_campaign(list(rows.values()), out / "stress.png",
+                      f"{tot['runs']} runs, {tot['collisions']} collisions, "
+                      f"{tot['deadlocks']} deadlocks, {tot['failed']} failed "
+                      f"(code {cfg.get('code', '?')})", by_seed=cfg.get("preset") == "sweep")
+    return 1 if loud else 0
+
+
 def main(argv: list[str] | None = None) -> int:
     """Run the campaign; return 0 when no run had a collision or deadlock or failed."""
     args = build_parser().parse_args(argv)
+    if args.report:
+        args.resume = True          # the campaign's settings, as a resume takes them
     try:
         out = Path(args.out)
         log = out / "stress.jsonl"
+        if args.report and not log.exists():
+            raise ConfigError(f"--report: {out} holds no campaign (no {log.name})")
         if log.exists() and not args.resume:
             raise ConfigError(f"--out {out} holds a campaign: add --resume, or another --out")
         if args.resume and not log.exists() and not (out / CAMPAIGN).exists():
@@ -406,14 +516,24 @@ def main(argv: list[str] | None = None) -> int:
                     for i in range(cfg["runs"])]
         from courteous.fingerprint import code_fingerprint
 
-        code = code_fingerprint(net)
-        if cfg.get("code", code) != code:
-            raise ConfigError(f"--resume: {out / CAMPAIGN} is a campaign of other code "
-                              f"(fingerprint {cfg['code']}, this code {code}): a campaign "
-                              "is one code's; start a new one with another --out")
-        cfg["code"] = code
+        if args.report:             # a report reads any code's campaign, and names its code
+            code = cfg.get("code")
+        else:
+            code = code_fingerprint(net)
+            if cfg.get("code", code) != code:
+                raise ConfigError(f"--resume: {out / CAMPAIGN} is a campaign of other code "
+                                  f"(fingerprint {cfg['code']}, this code {code}): a "
+                                  "campaign is one code's; start a new one with another --out")
+            cfg["code"] = code
         done = read_rows(log)
         _check_rows(plan, done, log, code)
+    except ConfigError as exc:
+        print(f"python -m courteous.stress: {exc}", file=sys.stderr)
+        return 2
+    if args.report:
+        return report({k: v for k, v in done.items() if k in {r.index for r in plan}},
+                      cfg, out, log, None)
+    try:
         out.mkdir(parents=True, exist_ok=True)
         from courteous.sweep import write_settings
 
@@ -482,18 +602,7 @@ def main(argv: list[str] | None = None) -> int:
             for proc in list(getattr(pool, "_processes", {}).values()):
                 proc.kill()
         pool.shutdown(wait=not stopped, cancel_futures=True)
-    tot = totals(list(rows.values()))
-    tot["campaign_wall_s"] = round(time.perf_counter() - t0, 1)
-    (out / "totals.json").write_text(json.dumps(tot, indent=2) + "\n")
-    loud = tot["collisions"] or tot["deadlocks"] or tot["failed"]
-    print(("FAILED: " if loud else "") +
-          f"{tot['runs']} runs ({tot['cars']} cars): {tot['collisions']} collisions in "
-          f"{tot['runs_with_collisions']} runs, {tot['deadlocks']} deadlocks in "
-          f"{tot['runs_with_deadlocks']} runs, {tot['failed']} failed, "
-          f"{tot['unparked_while_free']} searchers unparked while a space was free, "
-          f"{tot['sumo_collisions']} overlaps of two SUMO cars (SUMO's own), "
-          f"smallest clearance {tot['min_clearance']} m; {tot['campaign_wall_s']} s; {log}")
-    return 1 if loud else 0
+    return report(rows, cfg, out, log, time.perf_counter() - t0)
 
 
 if __name__ == "__main__":

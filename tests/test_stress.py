@@ -4,6 +4,7 @@ resumable log, its exit status, and a small slice of it run for real (slow)."""
 from __future__ import annotations
 
 import json
+import re
 from dataclasses import replace
 from pathlib import Path
 
@@ -108,6 +109,39 @@ def test_a_collision_is_loud_and_exits_1_and_resume_runs_only_the_missing(tmp_pa
     assert stress.main(["--runs", "4", "--out", str(out), "--no-progress", "--resume"]) == 1
     rows = [json.loads(x) for x in (out / "stress.jsonl").read_text().splitlines()]
     assert sorted(r["index"] for r in rows) == [0, 1, 2, 3]           # run 3 added once
+
+
+def test_the_report_names_each_failed_run_with_the_command_that_replays_it(
+        tmp_path, capsys, monkeypatch):
+    """The campaign's closing lines name the run with a collision and a command that draws
+    the same run alone; ``--report`` prints them again from OUT without running anything
+    (exit 1 as the campaign's), and both draw OUT/stress.png."""
+    monkeypatch.setattr(stress, "execute", _collide)
+    out = tmp_path / "p"
+    assert stress.main(["--runs", "3", "--seed-base", "40", "--horizon", "300,500",
+                        "--out", str(out), "--no-progress", "--workers", "1"]) == 1
+    lines = capsys.readouterr().out.strip().splitlines()
+    assert len(lines) == 2 and lines[0].startswith("FAILED: 3 runs")
+    run = stress.draw_run(1, 40, (300.0, 500.0), "fake")
+    assert lines[1].startswith(f"  run 1 (seed 41, occupancy {run.occupancy:g}, "
+                               f"{run.parkers} searchers, {run.leavers} leavers")
+    cmd = lines[1].split("replay: ")[1]
+    assert cmd.startswith("python -m courteous.stress --runs 1 --seed-base 41 --horizon "
+                          "300,500 ")
+    again = stress.draw_run(0, 41, (300.0, 500.0), "fake")      # the command's one run
+    assert (again.occupancy, again.parkers, again.leavers, again.window, again.horizon) == (
+        run.occupancy, run.parkers, run.leavers, run.window, run.horizon)
+    assert (out / "stress.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    (out / "stress.png").unlink()
+    monkeypatch.setattr(stress, "execute", None)                # --report runs nothing
+    assert stress.main(["--report", "--out", str(out)]) == 1
+    again_lines = capsys.readouterr().out.strip().splitlines()
+    assert again_lines == [re.sub(r"; [0-9.]+ s; ", "; ", lines[0]), lines[1]]
+    assert (out / "stress.png").exists()
+    assert stress.main(["--report", "--out", str(tmp_path / "none")]) == 2
+    assert capsys.readouterr().err.strip() == (
+        f"python -m courteous.stress: --report: {tmp_path / 'none'} holds no campaign "
+        "(no stress.jsonl)")
 
 
 def _disk_full(run, net, out, keep_all=True, code=None):
