@@ -851,15 +851,27 @@ class Cosim:
         while self.pending and self.pending[0].t <= t + 1e-9:
             due.append(self.pending.pop(0))
         blocked = []
+        counted: list[int] = []     # our cars on the move (`_admits`), counted once
+        others: list[CarView] | None = None     # the bodies to clear (`_entry_bodies`)
         for p in due:
             c = p.controller
             if c.car_id not in self.controllers:
-                if not self._entry_clear(c, t) or not self._admits(c):
+                if not self._admits(c, counted):
+                    blocked.append(p)
+                    continue
+                if others is None:
+                    others = self._entry_bodies(t)
+                if not self._entry_clear(c, t, others):
                     blocked.append(p)
                     continue
                 x, y, th = (float(a) for a in c.state[:3])
                 self.sim.add_car(c.car_id, x, y, th, 0.0)
+                if not isinstance(c, ParkedController):
+                    others.append(c.view(t))
+            else:
+                others = None       # a car's controller replaced: its body as it is now
             self.controllers[c.car_id] = c
+            counted.clear()         # the count changed
             if isinstance(c, AutomatonController):
                 c.dt = self.sim.dt
             if not isinstance(c, ParkedController):
@@ -872,28 +884,34 @@ class Cosim:
                 self._event(t, c.car_id, p.event, **fields)
         self.pending[:0] = blocked              # due still: tried again next step
 
-    def _admits(self, c: Controller) -> bool:
+    def _admits(self, c: Controller, counted: list[int]) -> bool:
         """Return whether a new car may enter under `CosimConfig.search_cap`: any car but a
         searcher, and a searcher while fewer than the cap of our cars are on the move in
         the block (every automaton-driven car not parked: searching, parking, leaving or
-        driving out)."""
+        driving out). `counted` holds the count once made (empty: count them now), so that
+        the cars waiting at the entries in one step are counted for once."""
         cap = self.config.search_cap
         if cap is None or not isinstance(c, AutomatonController) or c.base_mode != "search":
             return True
-        moving = sum(1 for o in self.controllers.values()
-                     if isinstance(o, AutomatonController) and o.mode() != "parked")
-        return moving < cap
+        if not counted:
+            counted.append(sum(1 for o in self.controllers.values()
+                               if isinstance(o, AutomatonController) and o.mode() != "parked"))
+        return counted[0] < cap
 
-    def _entry_clear(self, c: Controller, t: float) -> bool:
-        """Return whether car `c`'s body at its start pose is at least the insertion
-        clearance [m] from every car's body but the parked ones (controlled and
-        simulator-driven)."""
-        gap = self.config.insert_clearance
-        me = c.view(t)
-        reach = math.hypot(me.length, me.width) + gap
+    def _entry_bodies(self, t: float) -> list[CarView]:
+        """Return the views at time `t` [s] of every car a new car's body must clear: ours
+        but the parked ones, and the simulator's."""
         others = [o.view(t) for o in self.controllers.values()
                   if not isinstance(o, ParkedController)]
         others += [_other_view(cid, o) for cid, o in self.sim.other_cars().items()]
+        return others
+
+    def _entry_clear(self, c: Controller, t: float, others: list[CarView]) -> bool:
+        """Return whether car `c`'s body at its start pose is at least the insertion
+        clearance [m] from the body of every car of `others` (`_entry_bodies`)."""
+        gap = self.config.insert_clearance
+        me = c.view(t)
+        reach = math.hypot(me.length, me.width) + gap
         body = None
         for o in others:
             if math.hypot(o.x - me.x, o.y - me.y) > reach + math.hypot(o.length, o.width):
