@@ -629,9 +629,9 @@ def search_capacity(lanes: Mapping[str, LaneView], spaces: Mapping[str, SpaceVie
     (a car's length plus `safe_gap` each) on the lanes with spaces beside them, the lanes
     the searchers circle. A quarter: the cars may all share one direction of travel around
     a block (half the lanes), and a queue at each light and intersection with no car in its
-    box holds about half of its lane (in the fake-world stress campaign's stalls at the
-    block, `python -m courteous.stress`, more than that many cars were on the move, with or
-    without a space left for them)."""
+    box holds about half of its lane (the fake-world stress campaign's stalls at the block,
+    `python -m courteous.stress`, each had more than that many cars of ours on the move,
+    with or without a space left for them)."""
     search = {sp.lane for sp in spaces.values()}
     total = sum(lanes[lid].poly.length for lid in search if lid in lanes)
     return max(1, int(total / (vehicle.length + sensors.safe_gap) / 4))
@@ -856,12 +856,11 @@ class Cosim:
         for p in due:
             c = p.controller
             if c.car_id not in self.controllers:
-                if not self._admits(c, counted):
-                    blocked.append(p)
-                    continue
                 if others is None:
                     others = self._entry_bodies(t)
-                if not self._entry_clear(c, t, others):
+                # the body first: it takes the car's view, which starts its spell of
+                # standing (`CarView.stood`) from the step it came due, admitted or not
+                if not self._entry_clear(c, t, others) or not self._admits(c, counted):
                     blocked.append(p)
                     continue
                 x, y, th = (float(a) for a in c.state[:3])
@@ -871,7 +870,7 @@ class Cosim:
             else:
                 others = None       # a car's controller replaced: its body as it is now
             self.controllers[c.car_id] = c
-            counted.clear()         # the count changed
+            counted.clear()         # the count may have changed
             if isinstance(c, AutomatonController):
                 c.dt = self.sim.dt
             if not isinstance(c, ParkedController):

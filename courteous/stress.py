@@ -9,22 +9,24 @@ fake world or in SUMO (``--simulator``), one process per run, ``--workers`` at a
 JSON line per finished run goes to OUT/stress.jsonl (a killed campaign keeps every finished
 run; ``--resume`` runs only the missing ones). OUT/campaign.json records the campaign's
 settings (net, runs, seed base, horizon, simulator, preset, seeds) and the fingerprint of
-the code and data the runs depend on (`courteous.fingerprint`; each row records it too):
-``--resume`` takes from it what is not given, refuses a setting given that differs (more
-``--runs`` extend the campaign), refuses rows of OUT/stress.jsonl that are other runs than
-the settings draw, and refuses to go on with other code than the campaign's: a campaign
-that stops and resumes, over days if need be, is one campaign of one code.
-A run's folder OUT/runs/<index> keeps its events, demand and summary; its trajectories only
-when it had a collision, a deadlock or an error flag, or with ``--keep-all`` (a clean
-fake-world run's trajectories take about 10 MB, a SUMO run's 100 MB). A full disk, SIGINT or
-SIGTERM stops the campaign with one line; every run finished before it is kept, and the
-workers end with it (the runs under way are dropped). At the end it prints the totals:
-collisions, deadlocks, runs that failed, and searchers left unparked while a space was free
-(`unparked_while_free`), then one line per run with a collision, a deadlock or an error
-flag, or that failed, with the command that replays it alone, draws every run at its
-occupancy and number of cars in OUT/stress.png, and exits 1 when any run had a collision
-or a deadlock or failed, else 0. ``--report`` does the same from OUT without running
-anything (a campaign under way, or one that another code made).
+the code and data the runs depend on (`courteous.fingerprint`, over the package, the net
+and its parking file; each row records the code it ran). ``--resume`` takes from it what
+is not given, refuses a setting given that differs (more ``--runs`` extend the campaign),
+refuses rows of OUT/stress.jsonl that are other runs than the settings draw, and refuses
+to go on with other code than the campaign's; a run that finds other code on disk stops
+the campaign. So a campaign that stops and resumes, over days if need be, is one campaign
+of one code. A run's folder OUT/runs/<index> keeps its events, demand and summary; its
+trajectories only when it had a collision, a deadlock or an error flag, or with
+``--keep-all`` (a clean fake-world run's trajectories take about 10 MB, a SUMO run's
+100 MB). A full disk, SIGINT or SIGTERM stops the campaign with one line; every run
+finished before it is kept, and the workers end with it (the runs under way are dropped).
+At the end it prints the totals: collisions, deadlocks, runs that failed, and searchers
+left unparked while a space was free (`unparked_while_free`), then one line per run with a
+collision, a deadlock or an error flag, or that failed, with the command that replays it
+alone (a randomised run); it draws every run at its occupancy and number of cars in
+OUT/stress.png, and exits 1 when any run had a collision or a deadlock or failed, else 0.
+``--report`` prints and draws the same from OUT without running anything (a campaign
+under way, or one that other code made), and leaves its totals.json as it is.
 
 ``--preset sweep`` runs the sweep's default demand instead (20 searchers, 3 leavers,
 10 through cars, a 300 s window, 1500 s) over occupancies 0.5-0.95 in 8 levels, seeds
@@ -38,150 +40,32 @@ import errno
 import json
 import math
 import os
-import random
+import shlex
 import sys
 import time
 from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
-from dataclasses import asdict, dataclass
+from dataclasses import asdict
 from pathlib import Path
 from typing import Any
 
+from courteous.campaign import (
+    FREE_WINDOW,
+    LIGHT_FILES,
+    SWEEP_OCCUPANCIES,
+    WINDOWS,
+    StressRun,
+    draw_run,
+    execute,
+    fingerprint_files,
+    free_spaces_at_end,
+    sweep_runs,
+    unparked_while_free,
+)
 from courteous.errors import ConfigError, CourteousError
 
-WINDOWS = (0.0, 15.0, 60.0, 120.0, 300.0)
-SWEEP_OCCUPANCIES = (0.5, 0.575, 0.65, 0.725, 0.8, 0.875, 0.9, 0.95)
-#: a searcher left unparked counts in `unparked_while_free` when a space stayed free for
-#: at least this long [s] at the end of the run while it was in the block (a lap of the
-#: block with its lights takes about 90 s)
-FREE_WINDOW = 240.0
-
-
-@dataclass(frozen=True)
-class StressRun:
-    """One run of the campaign: its demand's numbers, horizon [s] and simulator."""
-
-    index: int
-    seed: int
-    occupancy: float
-    parkers: int
-    leavers: int
-    through: int
-    window: float
-    horizon: float
-    simulator: str
-
-
-def draw_run(index: int, seed_base: int, horizon: tuple[float, float], simulator: str
-             ) -> StressRun:
-    """Return run `index` of a randomised campaign (its numbers drawn from its own seed)."""
-    seed = seed_base + index
-    rng = random.Random(f"stress:{seed}")
-    lo, hi = horizon
-    return StressRun(index=index, seed=seed, occupancy=round(rng.uniform(0.0, 0.95), 3),
-                     parkers=rng.randint(8, 40), leavers=rng.randint(0, 8),
-                     window=rng.choice(WINDOWS),
-                     horizon=float(10 * round(rng.uniform(lo, hi) / 10)), simulator=simulator,
-                     # SUMO's own through cars (the fake world has none)
-                     through=rng.randint(0, 10) if simulator == "sumo" else 0)
-
-
-def sweep_runs(seeds: int) -> list[StressRun]:
-    """Return the sweep-default runs: 8 occupancies x `seeds` seeds, in SUMO."""
-    out = []
-    for occ in SWEEP_OCCUPANCIES:
-        for s in range(seeds):
-            out.append(StressRun(index=len(out), seed=s, occupancy=occ, parkers=20, leavers=3,
-                                 through=10, window=300.0, horizon=1500.0, simulator="sumo"))
-    return out
-
-
-def free_spaces_at_end(events: list[dict[str, Any]], spaces: set[str], occupied: set[str],
-                       horizon: float) -> dict[str, float]:
-    """Return the spaces free at the end of a run with the time [s] each became free.
-
-    A space is taken from the start of a parking manoeuvre into it (or from t = 0 when
-    occupied) and free again from the start of a car's leaving it.
-    """
-    free = {s: 0.0 for s in spaces - occupied}
-    for e in sorted(events, key=lambda e: e.get("t", 0.0)):
-        sp = e.get("space")
-        if sp is None:
-            continue
-        if e["type"] in ("manoeuvre_start", "parked"):
-            free.pop(sp, None)
-        elif e["type"] == "leave_start":
-            free.setdefault(sp, float(e["t"]))
-    return free
-
-
-def unparked_while_free(events: list[dict[str, Any]], summary: dict[str, Any],
-                        spaces: set[str], occupied: set[str], end: float) -> int:
-    """Return the searchers unparked at `end` [s] that were in the block while a space
-    stayed free for the last `FREE_WINDOW` seconds."""
-    free = free_spaces_at_end(events, spaces, occupied, end)
-    if not free or end - min(free.values()) < FREE_WINDOW:
-        return 0
-    since = end - FREE_WINDOW
-    entered = {e["car"]: float(e["t"]) for e in events if e["type"] == "enter"}
-    parked = {e["car"] for e in events if e["type"] == "parked"}
-    return sum(1 for o in summary.get("cars_outcome", [])
-               if o.get("role") == "parker" and o["car_id"] not in parked
-               and entered.get(o["car_id"], math.inf) <= since)
-
-
-#: the files a clean run's folder keeps (`execute`); the rest (trajectories) only with
-#: ``--keep-all`` or a run with a collision, deadlock or error flag
-LIGHT_FILES = frozenset({"events.jsonl", "summary.json", "demand.json"})
-
-
-def _lighten(run_dir: Path) -> None:
-    """Remove every file of a run's folder but `LIGHT_FILES`, and the folders left empty."""
-    for p in sorted(run_dir.rglob("*"), key=lambda q: len(q.parts), reverse=True):
-        if p.is_file() and p.name not in LIGHT_FILES:
-            p.unlink()
-        elif p.is_dir() and not any(p.iterdir()):
-            p.rmdir()
-
-
-def execute(run: StressRun, net: str, out: str, keep_all: bool = True,
-            code: str | None = None) -> dict[str, Any]:
-    """Run one campaign run into OUT/runs/<index> and return its row (never raises; a
-    full disk sets ``disk_full`` in the row), with `code`, the campaign's code fingerprint
-    (`courteous.fingerprint`), as ``code``. Unless `keep_all`, a clean run (no collision,
-    deadlock or error flag) keeps only `LIGHT_FILES`."""
-    from courteous import article
-    from courteous.runlog import read_events
-    from courteous.scenario import make_demand
-    from courteous.sim.net import read_block
-
-    row: dict[str, Any] = {**asdict(run), "code": code}
-    t0 = time.perf_counter()
-    try:
-        block = read_block(net)
-        demand = make_demand(block, occupancy=run.occupancy, n_parkers=run.parkers,
-                             n_leavers=run.leavers, seed=run.seed,
-                             arrival_window=(0.0, run.window), n_through=run.through)
-        run_dir = Path(out) / "runs" / f"{run.index:05d}"
-        summary = article.run(net, demand, run.horizon, run_dir, simulator=run.simulator,
-                              seed=run.seed, sumo_process=False)
-        events = read_events(run_dir)
-        r = summary["run"]
-        row.update(status="ok", collisions=int(r["collisions"]), deadlocks=int(r["deadlocks"]),
-                   sumo_collisions=int(r.get("sumo_collisions", 0)),
-                   errors=int(r["errors"]), min_clearance=r["min_clearance"],
-                   parked=int(r["parked"]), exited=int(r["exited"]),
-                   unparked_while_free=unparked_while_free(
-                       events, summary, set(block.spaces), set(demand.occupied),
-                       float(summary["timing"]["sim_time_s"])))
-        if not keep_all and not (row["collisions"] or row["deadlocks"] or row["errors"]):
-            _lighten(run_dir)
-    except Exception as exc:  # noqa: BLE001 - a failed run is a row, the campaign goes on
-        row.update(status="failed", error=f"{type(exc).__name__}: {exc}"[:300])
-        if isinstance(exc, OSError) and exc.errno == errno.ENOSPC:
-            row["disk_full"] = True
-    row["wall_s"] = round(time.perf_counter() - t0, 2)
-    return row
-
+__all__ = ["FREE_WINDOW", "LIGHT_FILES", "SWEEP_OCCUPANCIES", "WINDOWS", "StressRun",
+           "asdict", "draw_run", "execute", "free_spaces_at_end", "main", "read_rows",
+           "sweep_runs", "totals", "unparked_while_free"]
 
 def _worker_start(parent: int) -> None:
     """Start a campaign worker: it leaves SIGINT to the campaign (which stops it), and it
@@ -194,23 +78,60 @@ def _worker_start(parent: int) -> None:
     watch_parent(parent)
 
 
+#: the keys of every row and their types (a run's settings; then its status)
+_ROW_RUN = {"index": int, "seed": int, "occupancy": (int, float), "parkers": int,
+            "leavers": int, "through": int, "window": (int, float),
+            "horizon": (int, float), "simulator": str}
+#: the figures of a finished ("ok") row and their types (None allowed for min_clearance)
+_ROW_OK = {"collisions": int, "deadlocks": int, "errors": int, "parked": int,
+           "exited": int, "unparked_while_free": int, "wall_s": (int, float)}
+
+
+def _row_problem(row: Any) -> str | None:
+    """Return what is wrong with a stress row (a missing key, a value of the wrong type),
+    None when it is one."""
+    if not isinstance(row, dict):
+        return "not an object"
+    need = dict(_ROW_RUN)
+    if row.get("status") == "ok":
+        need.update(_ROW_OK)
+    elif row.get("status") != "failed":
+        return f"status {row.get('status')!r}"
+    for k, t in need.items():
+        v = row.get(k)
+        if v is None or isinstance(v, bool) or not isinstance(v, t):
+            return f"{k} {v!r}"
+    mc = row.get("min_clearance")
+    if row["status"] == "ok" and mc is not None and (isinstance(mc, bool)
+                                                     or not isinstance(mc, (int, float))):
+        return f"min_clearance {mc!r}"
+    return None
+
+
 def read_rows(path: Path) -> dict[int, dict[str, Any]]:
-    """Return the rows of a stress.jsonl by run index; a torn last line is ignored, any
-    other unreadable line is a ConfigError naming the file and line."""
+    """Return the rows of a stress.jsonl by run index, each checked (`_row_problem`); a torn
+    last line is ignored, any other line that is not a row is a ConfigError naming the
+    file and line."""
     rows: dict[int, dict[str, Any]] = {}
     if not path.exists():
         return rows
-    lines = path.read_text(encoding="utf-8", errors="replace").split("\n")
+    try:
+        lines = path.read_text(encoding="utf-8", errors="replace").split("\n")
+    except OSError as exc:
+        raise ConfigError(f"{path}: cannot read it ({exc.strerror})") from None
     for k, line in enumerate(lines, 1):
         if not line.strip():
             continue
         try:
             row = json.loads(line)
-            rows[int(row["index"])] = row
-        except (ValueError, KeyError, TypeError) as exc:
+        except ValueError as exc:
             if k == len(lines):          # the last line, cut by a kill: run it again
                 continue
             raise ConfigError(f"{path}:{k}: not a stress row ({exc})") from None
+        bad = _row_problem(row)
+        if bad is not None:
+            raise ConfigError(f"{path}:{k}: not a stress row ({bad})")
+        rows[int(row["index"])] = row
     return rows
 
 
@@ -302,16 +223,18 @@ def _flag(key: str) -> str:
 
 
 def read_campaign(path: Path) -> dict[str, Any]:
-    """Return the settings a campaign file records and its code fingerprint (``code``),
-    checked; ConfigError naming the file when it is not one (unreadable, other keys, or a
-    value the command line would refuse)."""
+    """Return the settings a campaign file records and its code fingerprint (``code``;
+    absent in a campaign made before campaigns kept one), checked; ConfigError naming the
+    file when it is not one (unreadable, other keys, or a value the command line would
+    refuse)."""
     try:
         data = json.loads(path.read_text(encoding="utf-8"))
     except (OSError, UnicodeDecodeError, json.JSONDecodeError) as exc:
         raise ConfigError(f"{path}: not a stress campaign file ({exc})") from None
     bad = None
-    if not isinstance(data, dict) or set(data) != set(DEFAULTS) | {"code"}:
-        bad = f"its keys must be {sorted(set(DEFAULTS) | {'code'})}"
+    if not isinstance(data, dict) or not set(DEFAULTS) <= set(data) <= set(DEFAULTS) | {
+            "code"}:
+        bad = f"its keys must be {sorted(DEFAULTS)} and code"
     else:
         checks = {"net": lambda v: v is None or isinstance(v, str),
                   "runs": lambda v: type(v) is int and v >= 1,
@@ -321,7 +244,8 @@ def read_campaign(path: Path) -> dict[str, Any]:
                   "preset": lambda v: v in ("random", "sweep"),
                   "seeds": lambda v: type(v) is int and v >= 1,
                   "code": lambda v: isinstance(v, str) and len(v) == 16}
-        bad = next((f"{k} {data[k]!r}" for k, ok in checks.items() if not ok(data[k])), None)
+        bad = next((f"{k} {data[k]!r}" for k, ok in checks.items()
+                    if k in data and not ok(data[k])), None)
         if bad is None:
             try:
                 _horizon(data["horizon"])
@@ -332,7 +256,8 @@ def read_campaign(path: Path) -> dict[str, Any]:
     return data
 
 
-def campaign_settings(args: argparse.Namespace, out: Path) -> dict[str, Any]:
+def campaign_settings(args: argparse.Namespace, out: Path, flag: str = "--resume"
+                      ) -> dict[str, Any]:
     """Return the settings of the campaign to run in `out`: those given on the command line,
     the rest from the defaults (`DEFAULTS`) or, with ``--resume``, from the campaign's file
     (`CAMPAIGN`). On a resume a setting given that differs from the recorded one is a
@@ -349,13 +274,13 @@ def campaign_settings(args: argparse.Namespace, out: Path) -> dict[str, Any]:
         if diff:
             was = ", ".join(f"{_flag(k)} {recorded[k]}" for k in diff)
             now = ", ".join(f"{_flag(k)} {given[k]}" for k in diff)
-            raise ConfigError(f"--resume: {out} is a campaign of {was}, not {now}")
+            raise ConfigError(f"{flag}: {out} is a campaign of {was}, not {now}")
         return {**recorded, **given}
     return {**DEFAULTS, **given}
 
 
 def _check_rows(plan: list[StressRun], done: dict[int, dict[str, Any]], log: Path,
-                code: str | None) -> None:
+                code: str | None, flag: str = "--resume") -> None:
     """ConfigError when a finished row of `log` is another run than the plan's of its index
     (a resume with other settings than the campaign's), or was made by other code than
     `code` (its fingerprint; None: any code's)."""
@@ -364,13 +289,13 @@ def _check_rows(plan: list[StressRun], done: dict[int, dict[str, Any]], log: Pat
         if row is None:
             continue
         if code is not None and row.get("code") != code:
-            raise ConfigError(f"--resume: {log} has run {r.index} made by other code "
+            raise ConfigError(f"{flag}: {log} has run {r.index} made by other code "
                               f"(fingerprint {row.get('code')}, this code {code}): a "
                               "campaign is one code's; start a new one with another --out")
         other = [k for k, v in asdict(r).items() if row.get(k) != v]
         if other:
             k = other[0]
-            raise ConfigError(f"--resume: {log} has run {r.index} with {k} {row.get(k)!r}, "
+            raise ConfigError(f"{flag}: {log} has run {r.index} with {k} {row.get(k)!r}, "
                               f"not {getattr(r, k)!r}: give the campaign's --seed-base, "
                               "--horizon, --simulator and --preset")
 
@@ -380,7 +305,7 @@ def replay_command(row: dict[str, Any], cfg: dict[str, Any]) -> str | None:
     seed base draws the same demand and horizon), None for a ``--preset sweep`` run."""
     if cfg.get("preset") == "sweep":
         return None
-    net = f" --net {cfg['net']}" if cfg.get("net") else ""
+    net = f" --net {shlex.quote(cfg['net'])}" if cfg.get("net") else ""
     sim = " --simulator sumo" if row.get("simulator") == "sumo" else ""
     return (f"python -m courteous.stress --runs 1 --seed-base {row['seed']} --horizon "
             f"{cfg['horizon']}{sim}{net} --out runs/replay-{row['seed']}")
@@ -450,12 +375,13 @@ def plot_campaign(rows: list[dict[str, Any]], path: Path, title: str, by_seed: b
 
 def report(rows: dict[int, dict[str, Any]], cfg: dict[str, Any], out: Path, log: Path,
            wall: float | None) -> int:
-    """Write OUT/totals.json and OUT/stress.png, print the totals line and one line per
-    failed run; return 1 when a run had a collision or a deadlock or failed, else 0."""
+    """Print the totals line and one line per failed run (`failed_lines`) and draw
+    OUT/stress.png; at the end of a campaign (`wall` [s] given) write OUT/totals.json too
+    (``--report``, with `wall` None, leaves the campaign's). Return 1 when a run had a
+    collision or a deadlock or failed, else 0; 2 (one line) when OUT cannot be written."""
     tot = totals(list(rows.values()))
     if wall is not None:
         tot["campaign_wall_s"] = round(wall, 1)
-    (out / "totals.json").write_text(json.dumps(tot, indent=2) + "\n")
     loud = tot["collisions"] or tot["deadlocks"] or tot["failed"]
     took = f"{tot['campaign_wall_s']} s; " if wall is not None else ""
     print(("FAILED: " if loud else "") +
@@ -467,12 +393,30 @@ def report(rows: dict[int, dict[str, Any]], cfg: dict[str, Any], out: Path, log:
           f"smallest clearance {tot['min_clearance']} m; {took}{log}")
     for line in failed_lines(list(rows.values()), cfg):
         print(line)
-    if rows:
-        plot_campaign(list(rows.values()), out / "stress.png",
-                      f"{tot['runs']} runs, {tot['collisions']} collisions, "
-                      f"{tot['deadlocks']} deadlocks, {tot['failed']} failed "
-                      f"(code {cfg.get('code', '?')})", by_seed=cfg.get("preset") == "sweep")
+    target = out / "totals.json"
+    try:
+        if wall is not None:
+            target.write_text(json.dumps(tot, indent=2) + "\n")
+        if rows:
+            target = out / "stress.png"
+            plot_campaign(list(rows.values()), target,
+                          f"{tot['runs']} runs, {tot['collisions']} collisions, "
+                          f"{tot['deadlocks']} deadlocks, {tot['failed']} failed "
+                          f"(code {cfg.get('code') or 'not recorded'})",
+                          by_seed=cfg.get("preset") == "sweep")
+    except OSError as exc:
+        print(f"python -m courteous.stress: cannot write {target} ({exc.strerror})",
+              file=sys.stderr)
+        return 2
     return 1 if loud else 0
+
+
+class _CodeChanged(Exception):
+    """A run's row made by other code than its campaign's (files changed on disk)."""
+
+    def __init__(self, row: dict[str, Any]) -> None:
+        super().__init__(row.get("code"))
+        self.row = row
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -489,7 +433,8 @@ def main(argv: list[str] | None = None) -> int:
             raise ConfigError(f"--out {out} holds a campaign: add --resume, or another --out")
         if args.resume and not log.exists() and not (out / CAMPAIGN).exists():
             raise ConfigError(f"--resume: {out} holds no campaign to resume")
-        cfg = campaign_settings(args, out)
+        flag = "--report" if args.report else "--resume"
+        cfg = campaign_settings(args, out, flag)
         for name in ("runs", "seeds"):
             if cfg[name] < 1:
                 raise ConfigError(f"--{name} must be at least 1, got {cfg[name]}")
@@ -500,33 +445,40 @@ def main(argv: list[str] | None = None) -> int:
         from courteous.resources import block_net
 
         net = str(Path(cfg["net"]) if cfg["net"] is not None else block_net())
-        if not Path(net).is_file():
-            raise ConfigError(f"--net: no such file: {net}")
-        from courteous.sim.net import read_block
+        if not args.report:         # a report runs nothing: its net may have moved since
+            if not Path(net).is_file():
+                raise ConfigError(f"--net: no such file: {net}")
+            from courteous.sim.net import read_block
 
-        try:                        # a net that is not one block: one line, before any run
-            read_block(net)
-        except CourteousError as exc:
-            raise ConfigError(f"--net: {exc}") from None
+            try:                    # a net that is not one block: one line, before any run
+                read_block(net)
+            except CourteousError as exc:
+                raise ConfigError(f"--net: {exc}") from None
         if cfg["preset"] == "sweep":
             plan = sweep_runs(cfg["seeds"])
         else:
             hz = _horizon(cfg["horizon"])
             plan = [draw_run(i, cfg["seed_base"], hz, cfg["simulator"])
                     for i in range(cfg["runs"])]
-        from courteous.fingerprint import code_fingerprint
+        from courteous.fingerprint import code_fingerprint, source_digest
 
+        source = None
         if args.report:             # a report reads any code's campaign, and names its code
             code = cfg.get("code")
         else:
-            code = code_fingerprint(net)
+            extra = fingerprint_files(net)
+            code, source = code_fingerprint(*extra), source_digest(*extra)
+            if args.resume and (out / CAMPAIGN).exists() and "code" not in cfg:
+                raise ConfigError(f"--resume: {out / CAMPAIGN} is a campaign made before "
+                                  "campaigns kept the fingerprint of their code: start a "
+                                  "new one with another --out")
             if cfg.get("code", code) != code:
                 raise ConfigError(f"--resume: {out / CAMPAIGN} is a campaign of other code "
                                   f"(fingerprint {cfg['code']}, this code {code}): a "
                                   "campaign is one code's; start a new one with another --out")
             cfg["code"] = code
         done = read_rows(log)
-        _check_rows(plan, done, log, code)
+        _check_rows(plan, done, log, code, flag)
     except ConfigError as exc:
         print(f"python -m courteous.stress: {exc}", file=sys.stderr)
         return 2
@@ -557,7 +509,7 @@ def main(argv: list[str] | None = None) -> int:
     stopped = False
     try:
         with stop_on_signals(), open(log, "a", encoding="utf-8") as fh:
-            pending = {pool.submit(execute, r, net, str(out), args.keep_all, code)
+            pending = {pool.submit(execute, r, net, str(out), args.keep_all, code, source)
                        for r in todo}
             while pending:
                 finished, pending = wait(pending, return_when=FIRST_COMPLETED)
@@ -567,6 +519,8 @@ def main(argv: list[str] | None = None) -> int:
                         for g in pending:
                             g.cancel()      # the runs not started; the others end soon
                         raise OSError(errno.ENOSPC, f"run {row['index']}: {row['error']}")
+                    if row.get("code") != code:
+                        raise _CodeChanged(row)
                     fh.write(json.dumps(row) + "\n")
                     fh.flush()
                     rows[row["index"]] = row
@@ -585,6 +539,16 @@ def main(argv: list[str] | None = None) -> int:
         print(f"python -m courteous.stress: stopped by {name}; {len(rows)} runs kept in "
               f"{log}, the runs under way dropped (--resume runs the rest)", file=sys.stderr)
         return 128 + getattr(exc, "signum", 2)
+    except _CodeChanged as exc:         # the runs under way end (their rows dropped)
+        if bar is not None:
+            bar.close()
+            bar = None
+        print(f"python -m courteous.stress: the code changed under the campaign (run "
+              f"{exc.row['index']} would run code {exc.row['code']}, the campaign's is "
+              f"{code}); {len(rows)} runs kept in {log}, that run and those under way "
+              "dropped (--resume on the campaign's code runs the rest)", file=sys.stderr,
+              flush=True)
+        return 1
     except OSError as exc:
         if exc.errno != errno.ENOSPC:
             raise

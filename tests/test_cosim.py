@@ -438,10 +438,12 @@ def test_a_step_leaves_no_cyclic_garbage(policies):
 
 def test_a_searcher_waits_at_its_entry_while_the_cap_of_our_cars_is_on_the_move(
         tmp_path, policies):
-    """`CosimConfig.search_cap`: with a cap of 3, a car driving out (``d``, never held
-    itself) and two searchers enter, and the other two searchers wait at their entries
-    while three of our cars are on the move, though 2 spaces are free (free spaces give no
-    room on the lanes: a searcher circles until it finds one)."""
+    """`CosimConfig.search_cap`: with a cap of 3, a car driving out (``d``) and two
+    searchers enter, and the other two searchers wait at their entries while three of our
+    cars are on the move, though 2 spaces are free (free spaces give no room on the lanes:
+    a searcher circles until it finds one) and a parked car stands (it takes none); a car
+    driving out due after them is never held. A held searcher has stood since it came due
+    (`CarView.stood`), as a car held by the entry's clearance has."""
     from courteous.cosim import search_capacity
     from courteous.sense import SpaceView
 
@@ -451,15 +453,20 @@ def test_a_searcher_waits_at_its_entry_while_the_cap_of_our_cars_is_on_the_move(
     sim = fake(red_until=1000.0)                       # all wait at the light: none leaves
     cs = Cosim(sim, LANES, spaces, RunLog(tmp_path / "run"),
                CosimConfig(horizon=2.0, search_cap=3))
+    cs.add(ParkedController("q", np.array([30.0, -2.7, 0.0, 0.0]), "P0"), at=0.0, event=None)
     cs.add(car("d", 49.0, policies), at=0.0)
+    searchers = []
     for k in range(4):
         c = car(f"s{k}", 1.0 + 12.0 * k, policies)
         c.base_mode = "search"
         cs.add(c, at=0.0)
+        searchers.append(c)
+    cs.add(car("e", 61.0, policies), at=0.5)
     cs.run()
     cs.close()
     entered = {e["car"] for e in read_events(tmp_path / "run") if e["type"] == "enter"}
-    assert entered == {"d", "s0", "s1"}
+    assert entered == {"d", "s0", "s1", "e"}
+    assert [c.stood for c in searchers[2:]] == [0.0, 0.0]
     # the cap of a road: a quarter of the cars that fit queued on its lanes with spaces
     assert search_capacity(LANES, spaces) == int(60.0 / (5.1 + 3.0) / 4)          # 1
     assert search_capacity(LANES, {}) == 1

@@ -10,7 +10,7 @@ from pathlib import Path
 
 import pytest
 
-from courteous import stress
+from courteous import campaign, stress
 from courteous.errors import ConfigError
 from courteous.fingerprint import code_fingerprint
 from courteous.resources import block_net
@@ -56,7 +56,10 @@ def test_unparked_while_free_counts_only_searchers_in_the_block_beside_a_long_fr
 
 def test_a_torn_last_line_is_run_again_and_a_bad_line_is_named(tmp_path):
     log = tmp_path / "stress.jsonl"
-    log.write_text(json.dumps({"index": 0, "status": "ok"}) + "\n" + '{"index": 1, "sta')
+    row = {**stress.asdict(stress.draw_run(0, 0, (300.0, 600.0), "fake")), "status": "ok",
+           "collisions": 0, "deadlocks": 0, "errors": 0, "min_clearance": 0.2, "parked": 1,
+           "exited": 0, "unparked_while_free": 0, "wall_s": 1.0}
+    log.write_text(json.dumps(row) + "\n" + '{"index": 1, "sta')
     assert list(stress.read_rows(log)) == [0]
     log.write_text('{"index": 0\n' + json.dumps({"index": 1}) + "\n")
     with pytest.raises(ConfigError, match=r"stress.jsonl:1: not a stress row"):
@@ -89,7 +92,7 @@ def test_a_net_that_is_not_the_block_is_one_line_before_any_run(capsys, tmp_path
     assert not (tmp_path / "o").exists()
 
 
-def _collide(run, net, out, keep_all=True, code=None):
+def _collide(run, net, out, keep_all=True, code=None, source=None):
     """A stand-in for `stress.execute`: run 1 has a collision."""
     return {**stress.asdict(run), "code": code, "status": "ok", "collisions": int(run.index == 1),
             "deadlocks": 0, "errors": 0, "min_clearance": -0.1 if run.index == 1 else 0.5,
@@ -144,7 +147,62 @@ def test_the_report_names_each_failed_run_with_the_command_that_replays_it(
         "(no stress.jsonl)")
 
 
-def _disk_full(run, net, out, keep_all=True, code=None):
+def _other_code(run, net, out, keep_all=True, code=None, source=None):
+    """A stand-in for `stress.execute`: from run 1 on the files on disk are other code's."""
+    return _collide(run, net, out, code=code if run.index < 1 else "e" * 16)
+
+
+def test_code_changed_under_the_campaign_stops_it_in_one_line(tmp_path, capsys,
+                                                            monkeypatch):
+    """A run whose files on disk are no longer the campaign's code (its row names another
+    fingerprint) stops the campaign: one line, exit 1, the rows before it kept, its own
+    not written."""
+    monkeypatch.setattr(stress, "execute", _other_code)
+    out = tmp_path / "o"
+    assert stress.main(["--runs", "3", "--seed-base", "5", "--out", str(out),
+                        "--no-progress", "--workers", "1"]) == 1
+    err = capsys.readouterr().err.strip()
+    assert err.startswith("python -m courteous.stress: the code changed under the campaign "
+                          f"(run 1 would run code {'e' * 16}, the campaign's is "
+                          f"{code_fingerprint(*campaign.fingerprint_files(block_net()))})")
+    assert "\n" not in err and "--resume" in err
+    assert sorted(stress.read_rows(out / "stress.jsonl")) == [0]
+
+
+def test_report_reads_a_campaign_from_before_fingerprints_and_a_resume_refuses_it(
+        tmp_path, capsys, monkeypatch):
+    """A campaign file without ``code`` (made before campaigns kept one) is reported, with
+    its code "not recorded", and its totals.json left as it was; ``--resume`` refuses it in
+    one line; a row with a missing figure is one line naming the file and line."""
+    monkeypatch.setattr(stress, "execute", _collide)
+    out = tmp_path / "b"
+    args = ["--out", str(out), "--no-progress", "--workers", "1"]
+    assert stress.main(["--runs", "2", *args]) == 1
+    capsys.readouterr()
+    cfile, log = out / "campaign.json", out / "stress.jsonl"
+    rec = json.loads(cfile.read_text())
+    del rec["code"]
+    cfile.write_text(json.dumps(rec))
+    rows = [json.loads(x) for x in log.read_text().splitlines()]
+    log.write_text("".join(json.dumps({k: v for k, v in r.items() if k != "code"}) + "\n"
+                           for r in rows))
+    before = (out / "totals.json").read_text()
+    assert stress.main(["--report", "--out", str(out)]) == 1
+    assert capsys.readouterr().out.startswith("FAILED: 2 runs")
+    assert (out / "totals.json").read_text() == before
+    assert stress.main(["--resume", *args]) == 2
+    assert capsys.readouterr().err.strip() == (
+        f"python -m courteous.stress: --resume: {cfile} is a campaign made before campaigns "
+        "kept the fingerprint of their code: start a new one with another --out")
+    bad = dict(rows[1])
+    del bad["deadlocks"]
+    log.write_text(json.dumps(rows[0]) + "\n" + json.dumps(bad) + "\n")
+    assert stress.main(["--report", "--out", str(out)]) == 2
+    assert capsys.readouterr().err.strip() == (
+        f"python -m courteous.stress: {log}:2: not a stress row (deadlocks None)")
+
+
+def _disk_full(run, net, out, keep_all=True, code=None, source=None):
     """A stand-in for `stress.execute`: runs from 2 on find the disk full."""
     if run.index >= 2:
         return {**stress.asdict(run), "code": code, "status": "failed", "disk_full": True,
@@ -179,7 +237,7 @@ def test_a_clean_run_keeps_its_events_and_summary_not_its_trajectories(tmp_path)
     for name in ("events.jsonl", "summary.json", "demand.json", "trajectories.npz",
                  "fcd.xml", "traj_chunks/chunk_00000.npz"):
         (run / name).write_text("x")
-    stress._lighten(run)
+    campaign._lighten(run)
     assert sorted(p.name for p in run.iterdir()) == sorted(stress.LIGHT_FILES)
 
 
@@ -261,7 +319,7 @@ def test_fresh_seed_runs_whose_lanes_filled_with_our_cars_now_run_clean(seed, tm
                                                                        capsys):
     """Fresh-seed runs (`--seed-base 1000`) that stalled with up to 33 and 37 of our cars
     on the move in the block at once: 1615, 29 searchers for 25 free spaces and 8 leavers
-    within 60 s (a cap on the searchers with no space left held none back); 1779, 37
+    within 60 s (each had a space left for it); 1779, 37
     searchers for 12 free spaces and 8 leavers. The clockwise ring stood full from light
     to light (1779 at 300 s: 25 of 29 cars standing), and leavers waited over 240 s to get
     out into it. A new searcher now waits at its entry while `CosimConfig.search_cap` of
@@ -329,7 +387,7 @@ def test_resume_takes_the_campaigns_settings_and_refuses_others(tmp_path, capsys
     capsys.readouterr()
     recorded = json.loads((out / "campaign.json").read_text())
     assert recorded == {**stress.DEFAULTS, "runs": 2, "seed_base": 1000, "horizon": "300,400",
-                        "code": code_fingerprint(block_net())}
+                        "code": code_fingerprint(*campaign.fingerprint_files(block_net()))}
     assert stress.main(["--runs", "3", "--resume", *args]) == 1
     rows = stress.read_rows(out / "stress.jsonl")
     assert sorted(rows) == [0, 1, 2] and rows[2]["seed"] == 1002
@@ -364,7 +422,7 @@ def test_resume_refuses_a_campaign_of_other_code(tmp_path, capsys, monkeypatch):
     assert stress.main(["--runs", "1", "--seed-base", "7", *args]) == 0
     capsys.readouterr()
     rows = stress.read_rows(out / "stress.jsonl")
-    code = code_fingerprint(block_net())
+    code = code_fingerprint(*campaign.fingerprint_files(block_net()))
     assert rows[0]["code"] == code
     cfile = out / "campaign.json"
     cfile.write_text(json.dumps({**json.loads(cfile.read_text()), "code": "0" * 16}))
