@@ -59,6 +59,7 @@ from courteous.sense import (
     is_physical,
     park,
 )
+from courteous.sense.order import body_in_lane
 from courteous.sense.order import rank as priority_rank
 from courteous.sim.port import SIGNAL_LEFT, SIGNAL_RIGHT, CarState, Simulator
 from courteous.vehicle import _FEW as _FEW_STATES
@@ -195,8 +196,11 @@ class AutomatonController:
     in every visit cell of its area, it moves on to the nearest area it has not tried
     (`_move_on`, event ``search_area``).
     `since` (priority) is the time the car began its current spell of one rank
-    (`courteous.sense.order.priority`): a leaving car that drives on from its space straight
-    into an intersection keeps the time it began to leave.
+    (`courteous.sense.order.priority`): a leaving car begins a spell of rank 2 when it
+    begins to leave, and one of rank 1 in the step its body is first in its lane
+    (`courteous.sense.order.body_in_lane`, checked in `view`, so that every car sees that
+    step's rank and time alike), which it keeps when it drives on from its space straight
+    into an intersection.
     """
 
     def __init__(self, car_id: str, executive: Executive, policies: Mapping[str, Policy],
@@ -231,6 +235,9 @@ class AutomatonController:
         self.stood = math.inf            # when my current spell of standing began [s]
         self._mode_prev: str | None = None
         self._rank_prev: int | None = None
+        self._in_jn = False              # my route began inside an intersection (last step)
+        self._out = False                # leaving: my body has been in my lane
+        self._lanes: Mapping | None = None   # the world's lanes (`body_in_lane`)
         self.finished: str | None = None
         self.route_depth = route_depth
         self._routes: dict[tuple[int, int], tuple[str, ...]] = {}
@@ -332,6 +339,11 @@ class AutomatonController:
                          self.planned_route(), None, inf.space, None, self.since,
                          self.stood)
         self._view = (key, d, v)
+        if not self._out and self._lanes is not None and v.mode == "leave" \
+                and body_in_lane(v, self._lanes):
+            self._out = True    # leaving, the first step my body is in my lane: rank 1
+            self._set_rank(t)
+            return self.view(t)
         return v
 
     def outputs(self) -> tuple[bool, bool, bool, str | None]:
@@ -418,15 +430,22 @@ class AutomatonController:
             self._sensed = (t, inputs, hs)
             self.sense_s = time.perf_counter() - t0
             same = False
-        cmd.hazards = tuple(hs)
         if same:
             d = before
         else:
             if before is None:
                 d = self.executive.start(pose, inputs)
+                if d.policy is not None and not d.error and self._mode_of(d) != self.mode():
+                    # my first state shows another mode than the one I sensed in: the
+                    # automaton takes its next step at once, on readings of that mode
+                    self._log_decision(cmd, None, d, hs, inputs)
+                    before = d
+                    inputs, hs = self._sense_as(t, world, d)
+                    d = self.executive.step(pose, inputs)
             else:
                 d = self.executive.step(pose, inputs)
             self._decided = (pose, inputs)
+        cmd.hazards = tuple(hs)
         self.decision = d
         self._log_decision(cmd, before, d, hs, inputs)
         plan = self.search_plan
@@ -435,12 +454,7 @@ class AutomatonController:
             d = self._move_on(pose, inputs, cmd)
         recover = self._recover(t, world, d, hs, cmd)
         mode = self.mode()
-        route = self._info().route
-        in_jn = bool(route) and route[0] in world.lanes and world.lanes[route[0]].junction
-        r = priority_rank(mode, in_jn)
-        if r != self._rank_prev:
-            self.since = t      # a new spell of my rank (`courteous.sense.order.priority`)
-        self._rank_prev = r
+        self._begin_spells(t, world)
         if mode != self._mode_prev:
             inf = self._info()
             if mode == "park":
@@ -453,6 +467,52 @@ class AutomatonController:
         if d.policy is None or d.stop:
             return cmd, None
         return cmd, self.policies[d.policy]
+
+    def _mode_of(self, d: Decision) -> str:
+        """Return the mode I show in decision `d`'s policy."""
+        inf = self.info.get(d.policy) if d.policy is not None else None
+        return (inf.mode if inf is not None else None) or self.base_mode
+
+    def _sense_as(self, t: float, world: WorldView, d: Decision
+                  ) -> tuple[dict[str, bool | int], list[Hazard]]:
+        """Return my inputs and hazards sensed at time t [s] as I show myself in my first
+        decision `d`. My first state was chosen on readings of the mode I had before it (a
+        car about to leave its space shows ``leave`` only once it has a state, and its
+        manoeuvre's conditions hold only then); the automaton's next step, in the same time
+        step, is taken on these, so that the car does not act on the first. The others
+        sense me as I was in this step."""
+        self.decision = d
+        self._begin_spells(t, world)
+        me = self.view(t)
+        cars = dict(world.cars)
+        cars[me.id] = me
+        standing = world.standing
+        if standing is not None and me.id in standing:
+            standing = None
+        mine = WorldView(world.t, cars, world.lanes, world.spaces, world.red_lanes,
+                         standing=standing, held=world.held, waits=world.waits)
+        out = self.sense(t, mine)
+        self._sensed = (t, *out)
+        return out
+
+    def _begin_spells(self, t: float, world: WorldView) -> None:
+        """Note, for the mode I show now, whether my route begins inside an intersection and,
+        having begun to leave, that my body is off my lane; then begin a new spell of my
+        rank if it changed (`_set_rank`)."""
+        route = self._info().route
+        lanes = self._lanes = world.lanes
+        self._in_jn = bool(route) and route[0] in lanes and lanes[route[0]].junction
+        if self.mode() == "leave" and self._mode_prev != "leave":
+            self._out = False   # I begin to leave with my body off my lane
+        self._set_rank(t)
+
+    def _set_rank(self, t: float) -> None:
+        """Begin a new spell of my rank (`since` = t [s]) when my rank
+        (`courteous.sense.order.rank`) is not the one of my current spell."""
+        r = priority_rank(self.mode(), self._in_jn, self._out)
+        if r != self._rank_prev:
+            self.since = t
+        self._rank_prev = r
 
     def _move_on(self, pose: tuple, inputs: Mapping[str, bool | int], cmd: Command
                  ) -> Decision:

@@ -277,3 +277,74 @@ def test_a_car_due_at_an_occupied_entry_waits_until_it_is_clear(tmp_path, pols):
     k = min(range(len(times)), key=lambda i: abs(times[i] - t_b))
     clearance = CosimConfig().insert_clearance
     assert gaps[k] >= clearance > gaps[k - 1]
+
+
+def test_a_leaver_ranks_after_every_manoeuvre_until_its_body_is_in_its_lane(tmp_path, pols):
+    """A leaving car's rank (`courteous.sense.order.rank_of`) is 2, its spell since it
+    began to leave, while its body is off its lane, and 1 from the step its body is first
+    in its lane, a spell that begins at that step: the view every car senses in that step
+    shows the new rank and time alike (`AutomatonController.view`)."""
+    from courteous.sense.order import body_in_lane, rank_of
+
+    names = tuple(pols)
+    cs = Cosim(FakeSimulator(0.05), LANES, SPACES, RunLog(tmp_path / "run"),
+               CosimConfig(horizon=20.0))
+    neighbours(cs)
+    cs.add(controller("L", cells.PARK_EXIT, pols, automaton(names, 3, start="leave")),
+           at=0.0, event=None)
+    seen = []
+    for _ in range(200):
+        cs.step()
+        w = cs.world
+        car = w.cars.get("L")
+        if car is None or car.mode != "leave":
+            continue
+        seen.append((w.t, rank_of(car, w), car.since, body_in_lane(car, w.lanes)))
+    assert seen and seen[0][1:] == (2, 0.0, False)
+    first = next(i for i, row in enumerate(seen) if row[3])
+    assert all(r == 2 and since == 0.0 and not inl for _, r, since, inl in seen[:first])
+    t_in = seen[first][0]
+    assert t_in > 0.5                    # it backs up and swings out first
+    assert all(r == 1 and since == t_in for _, r, since, _ in seen[first:])
+
+
+def test_a_leaver_next_to_a_manoeuvre_in_progress_does_not_move_at_its_first_step(
+        tmp_path, pols):
+    """L is handed its leaving automaton in S0 while B, across the street, is halfway into
+    T0. L's first state is chosen on readings of the mode it starts in (``leave``), so
+    `parking_conflict` holds it from its first step: it stands, not a step into its
+    manoeuvre, until B has parked (`AutomatonController._sense_as`)."""
+    lanes, spaces, wp, aut_w, info_w = opposite_street()
+
+    def run(name, leaver_at):
+        cs = Cosim(FakeSimulator(0.05), lanes, spaces, RunLog(tmp_path / name),
+                   CosimConfig(horizon=40.0))
+        neighbours(cs)
+        cs.add(AutomatonController("B", Executive(aut_w, domain_test(wp)), wp,
+                                   (X0_T + 4 * W + 0.5, WY, math.pi, 0.0), info_w,
+                                   base_mode="search"), at=0.0)
+        if leaver_at is not None:
+            cs.add(ParkedController("L", np.array([*cells.PARK_EXIT, 0.0]), "S0"), at=0.0,
+                   event=None)
+            cs.add(controller("L", cells.PARK_EXIT, pols,
+                              automaton(tuple(pols), 3, start="leave")),
+                   at=leaver_at, event=None)
+        s = cs.close() if cs.run() else None
+        return s, read_events(tmp_path / name)
+
+    _, ev = run("alone", None)
+    t_start = next(e["t"] for e in ev if e["type"] == "manoeuvre_start" and e["car"] == "B")
+    t_parked = next(e["t"] for e in ev if e["type"] == "parked" and e["car"] == "B")
+    t_hand = round(0.5 * (t_start + t_parked), 1)
+    s, ev = run("both", t_hand)
+    assert s["run"]["collisions"] == 0
+    on = [e for e in ev if e["car"] == "L" and e["type"] == "hazard_on"]
+    assert on and (on[0]["t"], on[0]["cause"], on[0]["other"]) == (
+        t_hand, "parking_conflict", "B")
+    tr = read_trajectories(tmp_path / "both")
+    ids = list(tr["car_ids"])
+    mine = tr["car"] == ids.index("L")
+    parked = next(e["t"] for e in ev if e["type"] == "parked" and e["car"] == "B")
+    still = mine & (tr["t"] >= t_hand) & (tr["t"] <= parked)
+    assert still.sum() > 10
+    assert np.ptp(tr["x"][still]) == 0.0 and np.ptp(tr["y"][still]) == 0.0

@@ -38,6 +38,7 @@ from courteous.sense import (
     yield_turn,
 )
 from courteous.sense.manoeuvre import leave_reach
+from courteous.sense.order import rank_of
 from courteous.sense.world import DEFAULT_PARAMS
 
 PI = math.pi
@@ -622,13 +623,24 @@ def test_parking_and_leaving_at_opposite_curbs_the_later_one_pauses():
     h = parking_conflict(leaver, world(parker, leaver))
     assert (h.value, h.cause, h.other) == (True, "parking_conflict", "a")
     assert not parking_conflict(parker, world(parker, leaver)).value
+    # a leaver that began earlier but stands in its space, its body off its lane, has no
+    # manoeuvre in progress yet (rank 2): the parker goes first and the leaver pauses
     early = CarView("b", leaver.x, leaver.y, PI, mode="leave", space="P_W_2", since=8.0,
                     route=("W",))
-    assert parking_conflict(parker, world(parker, early)).other == "b"
-    # a leaving car already in its lane pauses no more
+    w = world(parker, early)
+    assert rank_of(early, w) == 2 and rank_of(parker, w) == 1
+    assert not parking_conflict(parker, w).value
+    assert parking_conflict(early, w).other == "a"
+    # a leaving car already in its lane pauses no more, and a parker that began after it
+    # pauses for it
     merged = CarView("b", 36.0, 3.0, PI, mode="leave", space="P_W_2", since=12.0,
                      route=("W",))
     assert not parking_conflict(merged, world(parker, merged)).value
+    merged_early = CarView("b", 36.0, 3.0, PI, mode="leave", space="P_W_2", since=8.0,
+                           route=("W",))
+    w = world(parker, merged_early)
+    assert rank_of(merged_early, w) == 1
+    assert parking_conflict(parker, w).other == "b"
 
 
 # -- park input ------------------------------------------------------------------------------
@@ -1151,8 +1163,9 @@ def test_i_keep_clear_of_what_a_car_across_my_corridor_claims():
 def test_a_leaver_pauses_for_a_neighbours_earlier_parking_on_its_curb():
     """The fake-world campaign's collision (stress seed 97, 7 mm deep): l06 began to leave
     its space 5 s after p07 began to park into the next one on the same curb; backing up to
-    pull out, l06 put its rear into p07's sweep. A leaver pauses for an earlier manoeuvre
-    next to it on its curb; a parker pauses for none on its own curb (paused mid-manoeuvre,
+    pull out, l06 put its rear into p07's sweep. A leaver pauses for a manoeuvre ahead of it
+    in the order next to it on its curb (every parking one while its body is off its
+    lane); a parker pauses for none on its own curb (paused mid-manoeuvre,
     it would stand in its neighbour's way)."""
     def leaving(since):
         sp = SPACES["P_E_1"]
@@ -1164,9 +1177,11 @@ def test_a_leaver_pauses_for_a_neighbours_earlier_parking_on_its_curb():
     h = parking_conflict(late, world(parker, late))
     assert (h.value, h.cause, h.other) == (True, "parking_conflict", "p07")
     assert not parking_conflict(parker, world(parker, late)).value
+    # one that began to leave before p07 began to park, but stands in its space with its
+    # body off its lane, has no manoeuvre in progress yet (rank 2): it pauses all the same
     early = leaving(95.0)
     assert not parking_conflict(parker, world(parker, early)).value
-    assert not parking_conflict(early, world(parker, early)).value
+    assert parking_conflict(early, world(parker, early)).other == "p07"
 
 
 def _block_views():

@@ -327,6 +327,19 @@ def test_fresh_seed_runs_whose_lanes_filled_with_our_cars_now_run_clean(seed, tm
     _assert_one_run_clean(seed, tmp_path, capsys)
 
 
+@pytest.mark.slow
+def test_a_fresh_seed_run_whose_leavers_side_by_side_stalled_now_runs_clean(tmp_path,
+                                                                           capsys):
+    """Fresh-seed run 1775 (`--seed-base 1000`): five leavers due within 7 s, four of them
+    side by side on W_out, each waiting for room in the lane. Parkers across the street on
+    W_in paused for them (`parking_conflict`: the leavers had begun first), and the queue
+    on W_out led back to them: its head waited at SW for room on W_in, behind those
+    parkers. Two stall reports; l05 stood 288 s in its space. A leaver whose body is still
+    off its lane now comes after every manoeuvre in progress (`courteous.sense.order`,
+    rank 2), so the parkers go first."""
+    _assert_one_run_clean(1775, tmp_path, capsys)
+
+
 def _assert_sweep_run_clean(occupancy: float, seed: int, horizon: float, tmp_path) -> None:
     """Replay run (occupancy, seed) of the sweep-default SUMO campaign (`--preset sweep`)
     over its first `horizon` seconds and assert it ran with 0 collisions, 0 deadlocks."""

@@ -47,7 +47,8 @@ Conditions (each returns a `Hazard` with its cause and the car it is for):
   entering that intersection on a crossing path, before I pull out.
 - ``parking_conflict``: two cars parking (or one parking, one leaving) close to each other
   at opposite curbs (article Fig. 6e-f), or a leaver next to another manoeuvre on its own
-  curb: the one that started later pauses.
+  curb: the one after in the order pauses (a leaver whose body is still off its lane
+  comes after every manoeuvre in progress).
 """
 
 from courteous.sense.index import in_junction, visible

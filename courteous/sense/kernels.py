@@ -36,7 +36,7 @@ import numba
 import numpy as np
 
 from courteous.sense.index import _cars_table, _ctx, _junction_movers, _visible_step
-from courteous.sense.order import _keeps_corridor, rank
+from courteous.sense.order import _keeps_corridor, rank_of
 from courteous.sense.prefilter import _project
 from courteous.sense.world import CarView, Hazard, SensorParams, WorldView
 
@@ -361,7 +361,7 @@ def ahead_all(world: WorldView, params: SensorParams
     cars = world.cars
     views = [cars[i] for i in ids]
     jn = _junction_movers(world)
-    per = np.array([(c.theta, c.width, c.rear_overhang, c.since, rank(c.mode, c.id in jn),
+    per = np.array([(c.theta, c.width, c.rear_overhang, c.since, rank_of(c, world, c.id in jn),
                      c.mode == "parked") for c in views], dtype=float).reshape(len(ids), 6)
     paths: list = []
     where: dict[int, int] = {}

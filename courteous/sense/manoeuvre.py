@@ -156,8 +156,8 @@ def let_out(me: CarView, world: WorldView, params: SensorParams = DEFAULT_PARAMS
     within `park_clear` of the space's start (plus `release` while I stand), not past it.
 
     A leaving car waits for the cars that would pass it (`passing`, the article's rule),
-    so in a stream it may wait for good: it is first in the order (a manoeuvre), and a
-    wait up the order is one no car answers. Once it has waited that long, the cars of
+    so in a stream it may wait for good: it comes before the traffic in the order (rank
+    2), and a wait up the order is one no car answers. Once it has waited that long, the cars of
     ours coming up behind its space stop short of it; standing, they no longer hold it
     (`passing` waits only for moving cars behind), and it pulls out. The bodies in the
     stretch it merges into still hold it (a physical wait); I stop behind that stretch.
@@ -219,14 +219,17 @@ def passing(me: CarView, world: WorldView, params: SensorParams = DEFAULT_PARAMS
 
 def parking_conflict(me: CarView, world: WorldView,
                      params: SensorParams = DEFAULT_PARAMS) -> Hazard:
-    """Return a hazard when I park near another car in a manoeuvre that started earlier.
+    """Return a hazard when I park or leave near another car's manoeuvre ahead of mine in
+    the order (`priority`).
 
     Two manoeuvres at spaces within `conflict_dist` of each other sweep the same stretch of
     lane: on opposite curbs towards the same lane divider (article Fig. 6e-f: two cars
     parking at once; the same holds for a car parking and one leaving a space), and a
     leaver and a neighbour's manoeuvre on the same curb (it backs up towards the
-    neighbour's space and pulls out into the lane beside it): the one that started later
-    (`priority`) pauses. A parker pauses for no manoeuvre on its own curb (one paused
+    neighbour's space and pulls out into the lane beside it): the one after in the order
+    (`priority`) pauses. That is the one that started later, but that a leaver whose body
+    is still off its lane comes after every manoeuvre in progress (rank 2: it holds no
+    stretch of lane yet). A parker pauses for no manoeuvre on its own curb (one paused
     mid-manoeuvre stands in its neighbour's way; the follower rules keep it apart).
     A leaving car whose body is already in its lane (`_committed`) pauses no more, and no
     car pauses for one that waits for it (`_waits_for`).

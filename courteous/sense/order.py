@@ -1,13 +1,23 @@
 """Right of way: one strict order, and the rule that a car inside the conflict area goes first.
 
 **The order.** `priority(car)` = (rank, since, id), smaller first: rank 0 for parked and
-simulator-driven cars (they never yield to ours), 1 for a car in a manoeuvre (parking,
-leaving) or inside an intersection, 2 for the others; ties by the time the car began its
-current spell of that rank (`since`), then by id. The key is a total strict order on the
-cars of a step, and it is stable: while two cars each stay in their spell of rank 1 their
-order does not change (a car leaving a space straight into an intersection keeps its
-place; were its place reset on entry, a car that had been yielding to it would go first
-now, with its body already in the other's way, and each would stand in the other's).
+simulator-driven cars (they never yield to ours), 1 for a car with a manoeuvre in
+progress (parking, or leaving with its body in its lane) or inside an intersection, 2 for
+a car leaving a space with its body still off its lane, 3 for the others; ties by the
+time the car began its current spell of that rank (`since`), then by id. The key is a
+total strict order on the cars of a step, and it is stable: while two cars each stay in
+their spell of rank 1 their order does not change (a car leaving a space straight into
+an intersection keeps its place; were its place reset on entry, a car that had been
+yielding to it would go first now, with its body already in the other's way, and each
+would stand in the other's). A car that begins a spell of rank 1 comes after every car
+already in one, so no car it was waiting for comes after it.
+
+A leaver that stands in its space holds no stretch of lane, and its neighbours'
+manoeuvres go first. Were it first from the time it began to leave, a parker across the
+street would pause for it however long it waits for room in its lane. That room may be
+held by a queue that leads back to the parker (a car waiting at the intersection for
+room on the parker's lane, behind the parker itself), and leavers side by side would pass
+that wait on to each other one after another (stress seed 1775).
 
 **The waits.** A car waits (its `hazard` holds for another car) in two ways:
 
@@ -73,25 +83,39 @@ verified policies), so its corridor and claimed path cover where it goes.
 from __future__ import annotations
 
 import math
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 
 import numpy as np
 
 from courteous.sense.index import _Ctx, _ctx, in_junction
-from courteous.sense.world import CarView, Hazard, SensorParams, WorldView, _wrap
+from courteous.sense.world import CarView, Hazard, LaneView, SensorParams, WorldView, _wrap
 
 
-def rank(mode: str, inside: bool) -> int:
-    """Return the rank of a car's priority from its mode and whether it is inside an
-    intersection: 0 parked or simulator-driven, 1 in a manoeuvre or inside, 2 the others."""
+def rank(mode: str, inside: bool, out: bool = True) -> int:
+    """Return the rank of a car's priority from its mode, whether it is inside an
+    intersection and, leaving a space, whether its body is in its lane yet (`out`):
+    0 parked or simulator-driven, 1 in a manoeuvre in progress (parking, or leaving with
+    its body in its lane) or inside an intersection, 2 leaving with its body still off
+    its lane, 3 the others."""
     if mode in ("parked", "other"):
         return 0
-    return 1 if mode in ("park", "leave") or inside else 2
+    if mode == "park" or inside or (mode == "leave" and out):
+        return 1
+    return 2 if mode == "leave" else 3
+
+
+def rank_of(car: CarView, world: WorldView, inside: bool | None = None) -> int:
+    """Return the rank (`rank`) of car `car` in `world`; inside: whether it is inside an
+    intersection (None: `in_junction`). A leaving car is out once its body is in its
+    lane (`_committed`)."""
+    if inside is None:
+        inside = in_junction(car, world)
+    return rank(car.mode, inside, car.mode != "leave" or _committed(car, world))
 
 
 def priority(car: CarView, world: WorldView) -> tuple[int, float, str]:
     """Return the priority key of a car: smaller goes first (a total order; module doc)."""
-    return (rank(car.mode, in_junction(car, world)), car.since, car.id)
+    return (rank_of(car, world), car.since, car.id)
 
 
 def _on_lane(ctx: _Ctx) -> bool:
@@ -184,20 +208,27 @@ def claim_yields(me: CarView, hazards: Sequence[Hazard], world: WorldView) -> fr
 
 
 def _committed(me: CarView, world: WorldView) -> bool:
-    """Return whether a leaving car's body is already in its lane (it no longer yields);
-    memoised for this step's world."""
+    """Return whether a leaving car's body is already in its lane (it no longer yields;
+    `body_in_lane`); memoised for this step's world."""
     key = ("_committed", me.id)
     hit = world.cache.get(key)
     if hit is not None and hit[0] is me:
         return hit[1]
-    out = False
-    if me.route and me.route[0] in world.lanes:
-        ln = world.lanes[me.route[0]]
-        s, lat = ln.poly.project(me.samples)
-        inside = (np.abs(lat) < ln.width / 2 - 0.2) & (s > 1e-6) & (s < ln.poly.length - 1e-6)
-        out = bool(inside.any())
+    out = body_in_lane(me, world.lanes)
     world.cache[key] = (me, out)
     return out
+
+
+def body_in_lane(me: CarView, lanes: Mapping[str, LaneView]) -> bool:
+    """Return whether part of my body lies 0.2 m or more inside the first lane of my route
+    (`lanes`: lane id -> `LaneView`), between its ends: a car leaving a space is then in
+    its lane."""
+    if not me.route or me.route[0] not in lanes:
+        return False
+    ln = lanes[me.route[0]]
+    s, lat = ln.poly.project(me.samples)
+    inside = (np.abs(lat) < ln.width / 2 - 0.2) & (s > 1e-6) & (s < ln.poly.length - 1e-6)
+    return bool(inside.any())
 
 
 def waits_for_me(c: CarView, me: CarView, world: WorldView, params: SensorParams) -> bool:
