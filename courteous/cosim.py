@@ -322,6 +322,8 @@ class AutomatonController:
             self.stood = math.inf
         elif self.stood == math.inf:
             self.stood = t      # a new spell of standing (`CarView.stood`)
+        if self._rank_prev is None:
+            self._set_rank(t)   # my first view: my first spell of rank begins now
         x, y, th = self.state.tolist()[:3]
         d = self.decision
         shown = None if d is None else (d.state, d.policy, d.stop, d.signal_l, d.signal_r)
@@ -339,11 +341,12 @@ class AutomatonController:
                          self.planned_route(), None, inf.space, None, self.since,
                          self.stood)
         self._view = (key, d, v)
-        if not self._out and self._lanes is not None and v.mode == "leave" \
-                and body_in_lane(v, self._lanes):
-            self._out = True    # leaving, the first step my body is in my lane: rank 1
-            self._set_rank(t)
-            return self.view(t)
+        if v.mode == "leave" and self._lanes is not None:
+            out = body_in_lane(v, self._lanes)      # what `rank_of` reads from this view
+            if out != self._out:
+                self._out = out     # leaving, my body came into my lane (or left it)
+                self._set_rank(t)
+                return self.view(t)
         return v
 
     def outputs(self) -> tuple[bool, bool, bool, str | None]:
@@ -414,6 +417,7 @@ class AutomatonController:
         t0 = time.perf_counter()
         last = self._sensed
         before = self.decision
+        started = False             # my first state was left within this step
         pose = tuple(self.state.tolist()[:3])
         if (last is not None and before is not None and before.stop and last[2]
                 and self.v == 0.0 and t - last[0] < self.sensor_params.recheck - 1e-9):
@@ -438,8 +442,9 @@ class AutomatonController:
                 if d.policy is not None and not d.error and self._mode_of(d) != self.mode():
                     # my first state shows another mode than the one I sensed in: the
                     # automaton takes its next step at once, on readings of that mode
-                    self._log_decision(cmd, None, d, hs, inputs)
-                    before = d
+                    cmd.events.append(("transition", {"from_state": None, "to_state": d.state,
+                                                      "policy": d.policy}))
+                    before, started = d, True
                     inputs, hs = self._sense_as(t, world, d)
                     d = self.executive.step(pose, inputs)
             else:
@@ -447,7 +452,7 @@ class AutomatonController:
             self._decided = (pose, inputs)
         cmd.hazards = tuple(hs)
         self.decision = d
-        self._log_decision(cmd, before, d, hs, inputs)
+        self._log_decision(cmd, before, d, hs, inputs, started)
         plan = self.search_plan
         if (plan is not None and d.policy is not None and not d.error
                 and self.mode() == "search" and plan.due(d.policy)):
@@ -496,14 +501,14 @@ class AutomatonController:
         return out
 
     def _begin_spells(self, t: float, world: WorldView) -> None:
-        """Note, for the mode I show now, whether my route begins inside an intersection and,
-        having begun to leave, that my body is off my lane; then begin a new spell of my
-        rank if it changed (`_set_rank`)."""
+        """Note, for the decision I show now, whether my route begins inside an
+        intersection and, leaving, whether my body is in my lane (`view`); then begin a
+        new spell of my rank if it changed (`_set_rank`)."""
         route = self._info().route
         lanes = self._lanes = world.lanes
         self._in_jn = bool(route) and route[0] in lanes and lanes[route[0]].junction
-        if self.mode() == "leave" and self._mode_prev != "leave":
-            self._out = False   # I begin to leave with my body off my lane
+        if self.mode() == "leave":
+            self.view(t)
         self._set_rank(t)
 
     def _set_rank(self, t: float) -> None:
@@ -628,7 +633,10 @@ class AutomatonController:
         return self.advance(cmd, new, v, omega)
 
     def _log_decision(self, cmd: Command, before: Decision | None, d: Decision,
-                      hs: list[Hazard], inputs: Mapping[str, bool | int]) -> None:
+                      hs: list[Hazard], inputs: Mapping[str, bool | int],
+                      started: bool = False) -> None:
+        """Append decision `d`'s events to `cmd` (before: the last decision; started:
+        `before` is my first state, left within this step, whose transition is logged)."""
         ev = cmd.events
         if (d.transitioned and d.state != d.previous) or (before is None and d.state is not None):
             ev.append(("transition", {"from_state": d.previous, "to_state": d.state,
@@ -646,7 +654,7 @@ class AutomatonController:
             if pv != self.park_value:
                 ev.append(("park_input", {"value": pv}))
                 self.park_value = pv
-        was_stop = True if before is None else before.stop
+        was_stop = True if before is None or started else before.stop
         if d.stop and not was_stop:
             ev.append(("stop_on", {}))
         elif was_stop and not d.stop:

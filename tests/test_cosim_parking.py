@@ -290,22 +290,25 @@ def test_a_leaver_ranks_after_every_manoeuvre_until_its_body_is_in_its_lane(tmp_
     cs = Cosim(FakeSimulator(0.05), LANES, SPACES, RunLog(tmp_path / "run"),
                CosimConfig(horizon=20.0))
     neighbours(cs)
+    cs.add(ParkedController("L", np.array([*cells.PARK_EXIT, 0.0]), "S0"), at=0.0,
+           event=None)
     cs.add(controller("L", cells.PARK_EXIT, pols, automaton(names, 3, start="leave")),
-           at=0.0, event=None)
+           at=2.0, event=None)
     seen = []
-    for _ in range(200):
+    for _ in range(300):
         cs.step()
         w = cs.world
         car = w.cars.get("L")
         if car is None or car.mode != "leave":
             continue
         seen.append((w.t, rank_of(car, w), car.since, body_in_lane(car, w.lanes)))
-    assert seen and seen[0][1:] == (2, 0.0, False)
+        assert cs.controllers["L"].since == car.since      # what L and the others see
+    assert seen and seen[0][1:] == (2, 2.0, False)
     first = next(i for i, row in enumerate(seen) if row[3])
-    assert all(r == 2 and since == 0.0 and not inl for _, r, since, inl in seen[:first])
+    assert all(r == 2 and since == 2.0 and not inl for _, r, since, inl in seen[:first])
     t_in = seen[first][0]
-    assert t_in > 0.5                    # it backs up and swings out first
-    assert all(r == 1 and since == t_in for _, r, since, _ in seen[first:])
+    assert t_in > 2.5                    # it backs up and swings out first
+    assert all(r == 1 and since == t_in and inl for _, r, since, inl in seen[first:])
 
 
 def test_a_leaver_next_to_a_manoeuvre_in_progress_does_not_move_at_its_first_step(

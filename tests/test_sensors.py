@@ -614,7 +614,7 @@ def test_later_parker_pauses_for_the_earlier_one():
     assert not parking_conflict(far, world(a, far)).value
 
 
-def test_parking_and_leaving_at_opposite_curbs_the_later_one_pauses():
+def test_parking_and_leaving_at_opposite_curbs_the_one_after_in_the_order_pauses():
     parker = CarView("a", 43.0, 0.0, 0.0, mode="park", space="P_E_2", since=10.0,
                      route=("E",))
     sp = SPACES["P_W_2"]

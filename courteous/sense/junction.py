@@ -355,8 +355,8 @@ def _waiting_first(ctx: _Ctx, params: SensorParams) -> str | None:
       held by nobody at the last step nor by a red light before it (`red_holds`: a light
       whose stop line lies beyond, where its lane ends, does not), its path's swept area
       overlapping mine: a
-      manoeuvre in progress, it comes first (and it waits for no car at a border,
-      `_leave_blocked`).
+      leaver comes before the traffic in the order (and it waits for no car at a
+      border, `_leave_blocked`).
 
     So the cars at an intersection's borders enter it, and take the room on a lane they
     merge into, in the order: a stream on one approach does not keep a car on another out
@@ -456,9 +456,9 @@ def _leave_blocked(me: CarView, world: WorldView, params: SensorParams) -> str |
     area, and none of them waits for a car in its space (a car at the border does:
     `_waiting_first`), so I start once it is out of my way. A car that waited for
     another at the last step (`WorldView.waits`) counts only when it is ahead of me in the
-    order (`priority`): its wait may lead to a car that waits for me (a parker across the
-    street, `parking_conflict`), and an order-wait of mine for a car after me would close
-    the cycle."""
+    order (`priority`): its wait may lead to a car that waits for me (a leaver beside me
+    or across the street that began to leave after me, `parking_conflict`), and an
+    order-wait of mine for a car after me would close the cycle."""
     movers = _ctx(me, world, params).movers
     jn = _junction_movers(world)
     if not jn and not any(entering(c, world) for c in movers):

@@ -61,7 +61,8 @@ it. A cycle with both kinds has a physical wait followed by an order-wait (somew
 kind changes); that order-wait's car is inside the conflict area of the physical waiter,
 and gives its wait up at the next step. A cycle of order-waits alone needs one of the waits
 up the order (a car inside an intersection waits for a parker ahead of it, which pauses
-for a leaver across the street, which waits for the car inside to clear its way): the
+for a leaver across the street with its body in its lane, which waits for the sweep of
+the car inside, `courteous.sense.junction._into_sweep`): the
 car last in the order on it gives its wait up (`_closes_cycle`). So either cycle lasts one
 step at most. What remains is a cycle of physical waits alone: a closed ring of bodies,
 each within `safe_gap` ahead of the one behind it, a gridlocked queue which only the
