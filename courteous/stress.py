@@ -275,8 +275,18 @@ def campaign_settings(args: argparse.Namespace, out: Path, flag: str = "--resume
             was = ", ".join(f"{_flag(k)} {recorded[k]}" for k in diff)
             now = ", ".join(f"{_flag(k)} {given[k]}" for k in diff)
             raise ConfigError(f"{flag}: {out} is a campaign of {was}, not {now}")
-        return {**recorded, **given}
-    return {**DEFAULTS, **given}
+        return _preset_simulator({**recorded, **given}, given)
+    return _preset_simulator({**DEFAULTS, **given}, given)
+
+
+def _preset_simulator(cfg: dict[str, Any], given: dict[str, Any]) -> dict[str, Any]:
+    """Return settings `cfg` with ``simulator`` ``sumo`` for ``--preset sweep``, whose runs
+    are SUMO's; ConfigError when ``--simulator fake`` was given with it."""
+    if cfg["preset"] != "sweep":
+        return cfg
+    if given.get("simulator") == "fake":
+        raise ConfigError("--simulator fake: --preset sweep runs in SUMO")
+    return {**cfg, "simulator": "sumo"}
 
 
 def _check_rows(plan: list[StressRun], done: dict[int, dict[str, Any]], log: Path,

@@ -71,6 +71,7 @@ def test_a_torn_last_line_is_run_again_and_a_bad_line_is_named(tmp_path):
     (["--horizon", "600,300"], "--horizon must be 0 < LO <= HI"),
     (["--horizon", "x"], "--horizon must be LO,HI seconds"),
     (["--net", "no/such.net.xml"], "--net: no such file"),
+    (["--preset", "sweep", "--simulator", "fake"], "--preset sweep runs in SUMO"),
 ])
 def test_bad_arguments_are_one_line_and_exit_2(argv, msg, capsys, tmp_path):
     assert stress.main([*argv, "--out", str(tmp_path / "o")]) == 2
@@ -492,3 +493,16 @@ def test_a_signal_stops_the_campaign_in_one_line_with_its_workers(tmp_path, sig)
              and Path(f"/proc/{c}/stat").read_text().split()[2] != "Z"]
     assert children and not alive
     assert json.loads((out / "campaign.json").read_text())["runs"] == 40
+
+
+def test_a_sweep_preset_campaign_records_that_it_runs_in_sumo(tmp_path):
+    """`--preset sweep` runs SUMO's runs: its settings say ``sumo`` (given or not), and a
+    resume of a campaign file that recorded ``fake`` for it reads ``sumo`` too."""
+    args = stress.build_parser().parse_args(["--preset", "sweep", "--out", str(tmp_path)])
+    assert stress.campaign_settings(args, tmp_path)["simulator"] == "sumo"
+    cfg = {**stress.DEFAULTS, "preset": "sweep", "code": "0" * 16}
+    (tmp_path / stress.CAMPAIGN).write_text(json.dumps(cfg))
+    args = stress.build_parser().parse_args(["--resume", "--out", str(tmp_path)])
+    assert stress.campaign_settings(args, tmp_path)["simulator"] == "sumo"
+    args = stress.build_parser().parse_args(["--out", str(tmp_path)])
+    assert stress.campaign_settings(args, tmp_path)["simulator"] == "fake"
