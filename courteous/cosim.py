@@ -236,7 +236,7 @@ class AutomatonController:
         self._mode_prev: str | None = None
         self._rank_prev: int | None = None
         self._in_jn = False              # my route began inside an intersection (last step)
-        self._out = False                # leaving: my body has been in my lane
+        self._out = False                # leaving: my body is in my lane (my last view)
         self._lanes: Mapping | None = None   # the world's lanes (`body_in_lane`)
         self.finished: str | None = None
         self.route_depth = route_depth

@@ -157,10 +157,11 @@ def let_out(me: CarView, world: WorldView, params: SensorParams = DEFAULT_PARAMS
 
     A leaving car waits for the cars that would pass it (`passing`, the article's rule),
     so in a stream it may wait for good: it comes before the traffic in the order (rank
-    2), and a wait up the order is one no car answers. Once it has waited that long, the cars of
-    ours coming up behind its space stop short of it; standing, they no longer hold it
-    (`passing` waits only for moving cars behind), and it pulls out. The bodies in the
-    stretch it merges into still hold it (a physical wait); I stop behind that stretch.
+    2), and a wait up the order is one no car answers. Once it has waited that long, the
+    cars of ours coming up behind its space stop short of it; standing, they no longer
+    hold it (`passing` waits only for moving cars behind), and it pulls out. The bodies in
+    the stretch it merges into still hold it (a physical wait); I stop behind that
+    stretch.
     """
     if me.mode not in ("search", "drive"):
         return NO_HAZARD
@@ -227,8 +228,8 @@ def parking_conflict(me: CarView, world: WorldView,
     parking at once; the same holds for a car parking and one leaving a space), and a
     leaver and a neighbour's manoeuvre on the same curb (it backs up towards the
     neighbour's space and pulls out into the lane beside it): the one after in the order
-    (`priority`) pauses. That is the one that started later, but that a leaver whose body
-    is still off its lane comes after every manoeuvre in progress (rank 2: it holds no
+    (`priority`) pauses: the one that started later, except that a leaver whose body is
+    still off its lane comes after every manoeuvre in progress (rank 2: it holds no
     stretch of lane yet). A parker pauses for no manoeuvre on its own curb (one paused
     mid-manoeuvre stands in its neighbour's way; the follower rules keep it apart).
     A leaving car whose body is already in its lane (`_committed`) pauses no more, and no
